@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.18)
+project(hs-tool VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HSTOOL_BUILD_TESTS "Build unit and CLI tests" ON)
+option(HSTOOL_BUILD_BENCH "Build Google Benchmark kernels" OFF)
+option(HSTOOL_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+
+find_package(Simbody REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CGAL REQUIRED)
+
+# Warnings for our own code only (third-party headers are included as SYSTEM).
+set(HSTOOL_WARNINGS -Wall -Wextra)
+if(HSTOOL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(HSTOOL_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/hs-tool")
+
+add_subdirectory(lib)
+add_subdirectory(apps/hs-tool)
+
+if(HSTOOL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HSTOOL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hs-tool/configs)
+install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 FILES_MATCHING PATTERN "*.1")

@@ -1,0 +1,9 @@
+add_executable(hs-tool
+  main.cpp
+  common.cpp
+  cmd_info.cpp
+  cmd_validate.cpp
+)
+target_link_libraries(hs-tool PRIVATE hstool CLI11::CLI11)
+target_compile_options(hs-tool PRIVATE ${HSTOOL_WARNINGS})
+install(TARGETS hs-tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

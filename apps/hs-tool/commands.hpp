@@ -1,0 +1,35 @@
+// CLI wiring shared by the subcommands. No physics here: subcommands parse options, call lib/, write.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "hstool/config.hpp"
+
+namespace hstool::cli {
+
+/// Options most subcommands share.
+struct ConfigOptions {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string format = "json";
+  std::string output;
+};
+
+/// Adds --config (required), --set, --format, --output.
+void addConfigOptions(CLI::App* sub, ConfigOptions& o, bool with_format = true);
+/// Loads the config with the --set overrides applied.
+Scenario loadWithOverrides(const ConfigOptions& o);
+
+/// A subcommand: its CLI11 app and what runs when it was chosen (returns the exit code).
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+
+Command registerInfo(CLI::App& app);
+Command registerValidate(CLI::App& app);
+
+}  // namespace hstool::cli

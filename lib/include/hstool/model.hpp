@@ -1,0 +1,139 @@
+// The validated robot model: plain structs in SI units, immutable after loading.
+#pragma once
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace hstool {
+
+/// A rigid transform: rotation R and translation p (x_parent = R * x_child + p).
+struct Transform {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  static Transform fromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);  ///< URDF convention
+  Transform operator*(const Transform& o) const { return {R * o.R, R * o.p + p}; }
+  Transform inverse() const { return {R.transpose(), -R.transpose() * p}; }
+  Eigen::Vector3d apply(const Eigen::Vector3d& x) const { return R * x + p; }
+};
+
+/// Inertia tensor about the centre of mass, in the link frame (kg m^2).
+struct Inertia {
+  double ixx = 0, iyy = 0, izz = 0, ixy = 0, ixz = 0, iyz = 0;
+  Eigen::Matrix3d matrix() const;
+};
+
+enum class ShapeType { None, Rod, Cylinder, HollowCylinder, Box, Sphere };
+
+/// Link geometry; also the source of the inertia when none is given.
+/// Rods and cylinders lie along the link's x axis from the origin (0..length) unless `centered`.
+struct Shape {
+  ShapeType type = ShapeType::None;
+  double length = 0;        ///< rod, cylinder, hollow cylinder (m)
+  double radius = 0;        ///< cylinder, hollow cylinder (outer), sphere (m)
+  double inner_radius = 0;  ///< hollow cylinder (m)
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box edge lengths (m)
+  /// Inertia of a body of mass m with this shape about its own centroid, in the link frame.
+  Inertia inertiaAboutCentroid(double mass) const;
+  /// Centroid in the link frame.
+  Eigen::Vector3d centroid() const;
+};
+
+/// A soft cover on a link (seed 000 sec. 2.2, 4.1).
+struct Cover {
+  double thickness = 0;  ///< m
+  double stiffness = 0;  ///< N/m
+  double damping = 0;    ///< N s/m
+};
+
+struct Link {
+  std::string name;
+  double mass = 0;                                ///< kg
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< m, link frame
+  Inertia inertia;                                ///< about the COM, link frame
+  Shape shape;
+  std::optional<Cover> cover;
+};
+
+enum class JointType { Revolute, Prismatic };
+enum class JointMode { Active, Hybrid, Passive, Compliant };
+const char* toString(JointType t);
+const char* toString(JointMode m);
+
+struct JointLimits {
+  double lower = -1e9, upper = 1e9;  ///< rad or m
+  double velocity = 0;               ///< rad/s or m/s; 0 = not given
+  double torque = 0;                 ///< N m or N; 0 = not given
+};
+
+/// A joint connects parent and child. Geometry (see docs/formats.md):
+///   X_parent_child(q) = origin * Motion(axis, q) * post
+/// `origin` is the joint frame in the parent link frame (URDF `origin`), `axis` is a unit vector in
+/// the joint frame, `post` places the child link frame relative to the moved joint frame
+/// (identity for URDF-style descriptions; the DH translation/twist for DH descriptions).
+struct Joint {
+  std::string name;
+  JointType type = JointType::Revolute;
+  std::string parent, child;
+  Transform origin, post;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  JointMode mode = JointMode::Active;
+  double release_time = 0;   ///< s, hybrid joints: clutch release time
+  double stiffness = 0;      ///< N m/rad (or N/m), compliant joints
+  double damping = 0;        ///< N m s/rad (or N s/m), compliant and passive joints (viscous friction)
+  double rotor_inertia = 0;  ///< reflected rotor inertia (kg m^2), removed when a clutch opens
+  JointLimits limits;
+};
+
+enum class BaseType { Fixed, DiffDrive, Omni, PlanarFree, Slider, FreeFloating };
+const char* toString(BaseType t);
+
+struct ReactionWheel {
+  std::string name;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< spin axis in the base frame
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();    ///< position in the base frame
+  double mass = 0;                                  ///< kg
+  double spin_inertia = 0;                          ///< kg m^2 about the spin axis
+  double transverse_inertia = 0;                    ///< kg m^2 about axes across the spin axis
+  double max_torque = 0;                            ///< N m, saturation (0 = not given)
+};
+
+struct Base {
+  BaseType type = BaseType::Fixed;
+  double mass = 0;                                ///< kg (moving bases)
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< base frame
+  Inertia inertia;
+  Shape shape;
+  Transform mount;                                ///< arm mount (the "base" link frame) in the base frame
+  double wheel_radius = 0, track = 0;             ///< m, diff-drive
+  Eigen::Vector3d slider_axis = Eigen::Vector3d::UnitX();  ///< slider base: translation direction (world)
+  std::vector<ReactionWheel> reaction_wheels;
+  bool moving() const { return type != BaseType::Fixed; }
+};
+
+struct Tool {
+  std::string link;
+  Transform offset;  ///< tool frame in the link frame
+};
+
+/// The validated robot. Joints are stored in topological order (every parent before its child);
+/// link 0 is the implicit "base" link (the arm mount), not listed in `links`.
+struct RobotModel {
+  std::string name, source, file;
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< m/s^2, world frame
+  Base base;
+  std::vector<Link> links;
+  std::vector<Joint> joints;
+  std::optional<Tool> tool;
+
+  int linkIndex(const std::string& name) const;   ///< -1 if unknown; "base" is not a link
+  int jointIndex(const std::string& name) const;  ///< -1 if unknown
+  int jointOfChild(const std::string& link) const;  ///< index of the joint whose child is `link`
+  double totalMass() const;                         ///< links + moving base + wheels
+  size_t dof() const { return joints.size(); }
+};
+
+}  // namespace hstool

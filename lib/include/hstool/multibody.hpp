@@ -1,0 +1,74 @@
+// The one place where a RobotModel becomes a Simbody system (Simbody stays behind this header).
+//
+// Conventions (docs/architecture.md):
+//  * Generalized coordinates: the base's mobilities first (if the base moves), then the arm joints in
+//    model order, then reaction wheels. coordinateNames() names every mobility (velocity index).
+//  * All vectors are in the world (Simbody Ground) frame unless the name says otherwise.
+//  * Frame Jacobians returned here have rows [v; w] (linear first); Simbody's native order is [w; v].
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hstool/config.hpp"
+#include "hstool/model.hpp"
+
+namespace hstool {
+
+struct MultibodyImpl;  // Simbody objects; see lib/src/multibody_impl.hpp
+
+class Multibody {
+ public:
+  /// Builds the Simbody system. `extend` (internal use by analyses in lib/src) may add bodies and
+  /// forces before the topology is realized.
+  explicit Multibody(const RobotModel& model, const std::function<void(MultibodyImpl&)>& extend = {});
+  ~Multibody();
+  Multibody(const Multibody&) = delete;
+  Multibody& operator=(const Multibody&) = delete;
+
+  const RobotModel& model() const;
+  int nu() const;  ///< number of mobilities (velocities)
+  const std::vector<std::string>& coordinateNames() const;
+  /// Velocity index of the arm joint j (model order) in the system's u vector.
+  int jointU(int joint) const;
+  /// Velocity indices of the base mobilities (empty for a fixed base).
+  std::vector<int> baseU() const;
+
+  /// Sets the configuration and rates from a scenario state (arm joints and base pose).
+  void setState(const RobotState& s);
+  void setArmQ(const Eigen::VectorXd& q);
+
+  /// Position (world frame) of a point given in a link's frame; link "base" is the arm mount frame.
+  Eigen::Vector3d pointInWorld(const std::string& link, const Eigen::Vector3d& p_link) const;
+  /// Orientation of a link frame in the world.
+  Eigen::Matrix3d linkRotation(const std::string& link) const;
+  /// Position of a world point expressed in the arm mount ("base" link) frame.
+  Eigen::Vector3d worldToArmBase(const Eigen::Vector3d& p_world) const;
+  /// Tool point in the world (requires a tool in the model).
+  Eigen::Vector3d toolInWorld() const;
+
+  /// Joint-space mass matrix M(q), nu x nu.
+  Eigen::MatrixXd massMatrix() const;
+  /// Station (point) Jacobian, 3 x nu, world frame: v_point = J u.
+  Eigen::MatrixXd stationJacobian(const std::string& link, const Eigen::Vector3d& p_link) const;
+  /// Frame Jacobian at a point of a link, 6 x nu, rows [v; w] in the world frame.
+  Eigen::MatrixXd frameJacobian(const std::string& link, const Eigen::Vector3d& p_link) const;
+  /// Generalized forces that hold the system still against gravity: tau = g(q) (nu), i.e. the
+  /// negative of the gravity generalized force. Zero rates are assumed.
+  Eigen::VectorXd gravityTorques() const;
+  /// Wrench each arm joint transmits to its child subtree to hold the current configuration at rest
+  /// against gravity, as [force; moment] (N, N m) at the joint origin, world axes. Its component
+  /// along the joint axis is the holding torque; the rest is carried by the joint's bearings.
+  std::vector<Eigen::Matrix<double, 6, 1>> jointReactions() const;
+
+  MultibodyImpl& impl() { return *impl_; }
+  const MultibodyImpl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<MultibodyImpl> impl_;
+};
+
+}  // namespace hstool

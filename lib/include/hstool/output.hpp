@@ -1,0 +1,44 @@
+// The one output module: JSON summaries (stable key order, fixed significant digits), CSV tables.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hstool/json_reader.hpp"
+
+namespace hstool {
+
+/// Significant digits of every number hs-tool writes.
+inline constexpr int kSignificantDigits = 10;
+
+/// Formats a finite number with `sig` significant digits ("%.10g"), -0 as 0.
+/// A non-finite value is an AnalysisError naming `what` (never a NaN in an output).
+std::string formatNumber(double v, const std::string& what = "value", int sig = kSignificantDigits);
+
+/// Serializes an ordered JSON value: keys in insertion order, numbers via formatNumber, 2-space indent.
+std::string toJsonText(const OJson& j);
+
+/// Helpers to put Eigen objects into JSON (row-major nested arrays).
+OJson toJson(const Eigen::VectorXd& v);
+OJson toJson(const Eigen::MatrixXd& M);
+
+/// A CSV table: header names carry units (peak_force_N); cells are numbers or strings.
+struct Table {
+  struct Cell {
+    Cell(double v) : is_number(true), number(v) {}
+    Cell(std::string s) : is_number(false), text(std::move(s)) {}
+    Cell(const char* s) : is_number(false), text(s) {}
+    bool is_number;
+    double number = 0;
+    std::string text;
+  };
+  std::vector<std::string> header;
+  std::vector<std::vector<Cell>> rows;
+};
+std::string toCsvText(const Table& t, bool with_header = true);
+
+/// Writes text to a file, or to stdout when path is "" or "-". InputError when the file cannot be written.
+void writeText(const std::string& text, const std::string& path);
+
+}  // namespace hstool

@@ -1,0 +1,591 @@
+#include "hstool/config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+#include "hstool/error.hpp"
+
+namespace hstool {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------- overrides
+
+Override parseOverride(const std::string& text) {
+  auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set", "", "expected KEY=VALUE with a dotted key (e.g. impact.human.speed=0.4), got '" + text + "'");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+void applyOverride(Json& doc, const Override& o, const std::string& file, const std::string& what) {
+  std::vector<std::string> parts;
+  std::stringstream ss(o.path);
+  std::string p;
+  while (std::getline(ss, p, '.')) parts.push_back(p);
+  if (parts.empty() || o.path.back() == '.')
+    throw InputError(file, "", what + " " + o.path + ": empty key");
+  Json* cur = &doc;
+  std::string ptr;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string& k = parts[i];
+    bool last = i + 1 == parts.size();
+    if (k.empty()) throw InputError(file, ptr, what + " " + o.path + ": empty key segment");
+    if (cur->is_array()) {
+      char* end = nullptr;
+      long idx = std::strtol(k.c_str(), &end, 10);
+      if (*end != '\0' || idx < 0 || static_cast<size_t>(idx) >= cur->size())
+        throw InputError(file, ptr, what + " " + o.path + ": '" + k + "' is not an index of this array of " +
+                                        std::to_string(cur->size()));
+      cur = &(*cur)[static_cast<size_t>(idx)];
+    } else if (cur->is_object()) {
+      if (!cur->contains(k)) {
+        if (!last) {
+          std::vector<std::string> keys;
+          for (auto it = cur->begin(); it != cur->end(); ++it) keys.push_back(it.key());
+          std::string msg = what + " " + o.path + ": no key '" + k + "' here";
+          std::string near = closest(k, keys);
+          if (!near.empty()) msg += "; did you mean '" + near + "'?";
+          throw InputError(file, ptr, msg);
+        }
+      }
+      cur = &(*cur)[k];
+    } else {
+      throw InputError(file, ptr, what + " " + o.path + ": '" + k + "' cannot be looked up in " + jsonTypeName(*cur));
+    }
+    ptr += "/" + k;
+  }
+  if (cur->is_object() || cur->is_array())
+    throw InputError(file, ptr, what + " " + o.path + ": only scalars can be set (this is " + jsonTypeName(*cur) + ")");
+  Json v;
+  try {
+    v = Json::parse(o.value);
+  } catch (const Json::parse_error&) {
+    v = o.value;  // a bare word: a string
+  }
+  *cur = v;
+}
+
+// ---------------------------------------------------------------- robot
+
+namespace {
+
+Eigen::Vector3d requireUnitAxis(const JsonView& obj, const std::string& key, const Eigen::Vector3d& def) {
+  auto a = obj.vec3(key);
+  if (!a) return def;
+  double n = a->norm();
+  // Decision (docs/formats.md): axes must be unit vectors; rounding up to 1e-6 is normalized silently,
+  // anything else is refused so that a typo cannot silently change a joint.
+  if (std::abs(n - 1.0) > 1e-6)
+    obj.failKey(key, "must be a unit vector (norm " + fmtNum(n) + "), e.g. [0, 0, 1]");
+  return *a / n;
+}
+
+Transform readXyzRpy(const JsonView& v) {
+  v.requireObject();
+  Eigen::Vector3d xyz = v.vec3("xyz", Eigen::Vector3d::Zero());
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+  if (auto r = v.numbers("rpy", 3, true)) rpy = Eigen::Vector3d((*r)[0], (*r)[1], (*r)[2]);
+  v.finish();
+  return Transform::fromXyzRpy(xyz, rpy);
+}
+
+Inertia readInertia(const JsonView& v) {
+  v.requireObject();
+  Inertia I;
+  I.ixx = v.number("ixx", 0.0, Check::NonNegative);
+  I.iyy = v.number("iyy", 0.0, Check::NonNegative);
+  I.izz = v.number("izz", 0.0, Check::NonNegative);
+  I.ixy = v.number("ixy", 0.0);
+  I.ixz = v.number("ixz", 0.0);
+  I.iyz = v.number("iyz", 0.0);
+  v.finish();
+  // Physical realizability: principal moments obey the triangle inequality (checked on the
+  // eigenvalues, with a small tolerance for rounded published values).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I.matrix());
+  Eigen::Vector3d e = es.eigenvalues();
+  double tol = 1e-9 + 1e-6 * e.cwiseAbs().maxCoeff();
+  if (e.minCoeff() < -tol) v.fail("inertia tensor is not positive semi-definite (principal moments " + fmtNum(e[0]) + ", " + fmtNum(e[1]) + ", " + fmtNum(e[2]) + ")");
+  if (e[0] + e[1] < e[2] - tol) v.fail("principal moments violate the triangle inequality (" + fmtNum(e[0]) + " + " + fmtNum(e[1]) + " < " + fmtNum(e[2]) + ")");
+  return I;
+}
+
+Shape readShape(const JsonView& v) {
+  v.requireObject();
+  Shape s;
+  std::string t = v.choice("type", {"rod", "cylinder", "hollow-cylinder", "box", "sphere"});
+  if (t == "rod") {
+    s.type = ShapeType::Rod;
+    s.length = v.number("length", Check::Positive);
+  } else if (t == "cylinder") {
+    s.type = ShapeType::Cylinder;
+    s.length = v.number("length", Check::Positive);
+    s.radius = v.has("diameter") ? v.number("diameter", Check::Positive) / 2 : v.number("radius", Check::Positive);
+  } else if (t == "hollow-cylinder") {
+    s.type = ShapeType::HollowCylinder;
+    s.length = v.number("length", Check::Positive);
+    s.radius = v.has("diameter") ? v.number("diameter", Check::Positive) / 2 : v.number("radius", Check::Positive);
+    s.inner_radius = v.number("inner_radius", Check::NonNegative);
+    if (s.inner_radius >= s.radius)
+      v.failKey("inner_radius", "must be smaller than the outer radius " + fmtNum(s.radius) + " (got " + fmtNum(s.inner_radius) + ")");
+  } else if (t == "box") {
+    s.type = ShapeType::Box;
+    auto sz = v.numbers("size", 3);
+    if (!sz) v.failKey("size", "required key is missing (edge lengths [x, y, z] in m)");
+    for (int i = 0; i < 3; ++i)
+      if (!((*sz)[i] > 0)) v.child("size")[i].fail("must be > 0 (got " + fmtNum((*sz)[i]) + ")");
+    s.size = Eigen::Vector3d((*sz)[0], (*sz)[1], (*sz)[2]);
+  } else {
+    s.type = ShapeType::Sphere;
+    s.radius = v.number("radius", Check::Positive);
+  }
+  v.finish();
+  return s;
+}
+
+Cover readCover(const JsonView& v) {
+  v.requireObject();
+  Cover c;
+  c.thickness = v.number("thickness", Check::Positive);
+  c.stiffness = v.number("stiffness", Check::Positive);
+  c.damping = v.number("damping", Check::NonNegative);
+  v.allow({"material", "source"});
+  if (auto m = v.get("material")) m->string();
+  if (auto s = v.get("source")) s->string();
+  v.finish();
+  return c;
+}
+
+void readMassProps(const JsonView& v, double& mass, Eigen::Vector3d& com, Inertia& inertia, Shape& shape,
+                   bool mass_required) {
+  if (mass_required || v.has("mass")) mass = v.number("mass", Check::Positive);
+  if (auto s = v.get("shape")) shape = readShape(*s);
+  auto c = v.vec3("com");
+  com = c ? *c : shape.centroid();
+  if (auto in = v.get("inertia")) inertia = readInertia(*in);
+  else inertia = shape.inertiaAboutCentroid(mass);
+}
+
+std::string checkName(const JsonView& v, const std::string& key) {
+  std::string n = v.string(key);
+  if (n.empty()) v.failKey(key, "must not be empty");
+  for (char ch : n)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+      v.failKey(key, "names may use letters, digits, '_' and '-' only (got '" + n + "')");
+  return n;
+}
+
+JointLimits readLimits(const JsonView& v, JointType type) {
+  v.requireObject();
+  JointLimits L;
+  bool rev = type == JointType::Revolute;
+  auto lo = rev ? v.angle("lower") : (v.has("lower") ? std::optional<double>(v.number("lower")) : std::nullopt);
+  auto hi = rev ? v.angle("upper") : (v.has("upper") ? std::optional<double>(v.number("upper")) : std::nullopt);
+  if (lo) L.lower = *lo;
+  if (hi) L.upper = *hi;
+  if (L.lower > L.upper) v.failKey("upper", "must be >= lower (" + fmtNum(L.lower) + "), got " + fmtNum(L.upper));
+  if (rev) {
+    auto vel = v.angle("velocity");
+    if (vel) {
+      if (*vel < 0) v.failKey(v.has("velocity") ? "velocity" : "velocity_deg", "must be >= 0");
+      L.velocity = *vel;
+    }
+  } else {
+    L.velocity = v.number("velocity", 0.0, Check::NonNegative);
+  }
+  L.torque = v.number(rev ? "torque" : "force", 0.0, Check::NonNegative);
+  v.finish();
+  return L;
+}
+
+Joint readJoint(const JsonView& v, bool dh) {
+  v.requireObject();
+  Joint j;
+  j.name = checkName(v, "name");
+  std::string t = v.choice("type", {"revolute", "prismatic"}, "revolute");
+  j.type = t == "revolute" ? JointType::Revolute : JointType::Prismatic;
+  j.parent = checkName(v, "parent");
+  j.child = checkName(v, "child");
+  if (j.parent == j.child) v.failKey("child", "a joint cannot connect link '" + j.child + "' to itself");
+  if (dh) {
+    if (v.has("origin")) v.failKey("origin", "not allowed when the robot is described by \"dh\" (the DH row places the joint)");
+    if (v.has("axis")) v.failKey("axis", "not allowed when the robot is described by \"dh\" (DH joints move about/along z)");
+  } else {
+    if (auto o = v.get("origin")) j.origin = readXyzRpy(*o);
+    j.axis = requireUnitAxis(v, "axis", Eigen::Vector3d::UnitZ());
+  }
+  std::string m = v.choice("mode", {"active", "hybrid", "passive", "compliant"}, "active");
+  j.mode = m == "active" ? JointMode::Active : m == "hybrid" ? JointMode::Hybrid : m == "passive" ? JointMode::Passive : JointMode::Compliant;
+  if (auto c = v.get("clutch")) {
+    c->requireObject();
+    j.release_time = c->number("release_time", Check::NonNegative);
+    c->finish();
+    if (j.mode != JointMode::Hybrid) v.failKey("clutch", "only hybrid joints have a clutch (mode is '" + m + "')");
+  } else if (j.mode == JointMode::Hybrid) {
+    v.failKey("clutch", "a hybrid joint needs \"clutch\": {\"release_time\": s} (seed 000 measured 0.045 s)");
+  }
+  if (j.mode == JointMode::Compliant) {
+    j.stiffness = v.number("stiffness", Check::Positive);
+  } else if (v.has("stiffness")) {
+    v.failKey("stiffness", "only compliant joints have a stiffness (mode is '" + m + "')");
+  }
+  j.damping = v.number("damping", 0.0, Check::NonNegative);
+  if (auto l = v.get("limits")) j.limits = readLimits(*l, j.type);
+  v.finish();
+  return j;
+}
+
+ReactionWheel readWheel(const JsonView& v) {
+  v.requireObject();
+  ReactionWheel w;
+  w.name = checkName(v, "name");
+  w.axis = requireUnitAxis(v, "axis", Eigen::Vector3d::UnitZ());
+  w.xyz = v.vec3("xyz", Eigen::Vector3d::Zero());
+  w.mass = v.number("mass", Check::Positive);
+  w.spin_inertia = v.number("spin_inertia", Check::Positive);
+  w.transverse_inertia = v.number("transverse_inertia", w.spin_inertia / 2, Check::NonNegative);
+  w.max_torque = v.number("max_torque", 0.0, Check::NonNegative);
+  v.finish();
+  return w;
+}
+
+Base readBase(const JsonView& v) {
+  v.requireObject();
+  Base b;
+  std::string t = v.choice("type", {"fixed", "diff-drive", "omni", "planar-free", "slider", "free-floating"}, "fixed");
+  b.type = t == "fixed" ? BaseType::Fixed : t == "diff-drive" ? BaseType::DiffDrive : t == "omni" ? BaseType::Omni
+         : t == "planar-free" ? BaseType::PlanarFree : t == "slider" ? BaseType::Slider : BaseType::FreeFloating;
+  if (auto m = v.get("mount")) b.mount = readXyzRpy(*m);
+  v.allow({"name", "source"});
+  if (b.moving()) {
+    readMassProps(v, b.mass, b.com, b.inertia, b.shape, true);
+  } else {
+    for (const char* k : {"mass", "inertia", "com", "shape", "wheel_radius", "track", "axis", "reaction_wheels"})
+      if (v.has(k)) v.failKey(k, "a fixed base takes only \"mount\" (set \"type\" to a moving base to give it mass or wheels)");
+  }
+  if (b.type == BaseType::DiffDrive) {
+    b.wheel_radius = v.number("wheel_radius", Check::Positive);
+    b.track = v.number("track", Check::Positive);
+  } else {
+    for (const char* k : {"wheel_radius", "track"})
+      if (v.has(k)) v.failKey(k, std::string("only a diff-drive base has a ") + k);
+  }
+  if (b.type == BaseType::Slider) b.slider_axis = requireUnitAxis(v, "axis", Eigen::Vector3d::UnitX());
+  else if (v.has("axis")) v.failKey("axis", "only a slider base has an axis");
+  if (auto rw = v.get("reaction_wheels")) {
+    if (b.type != BaseType::FreeFloating) v.failKey("reaction_wheels", "reaction wheels belong to a free-floating base");
+    std::set<std::string> names;
+    for (size_t i = 0; i < rw->size(); ++i) {
+      b.reaction_wheels.push_back(readWheel((*rw)[i]));
+      if (!names.insert(b.reaction_wheels.back().name).second)
+        (*rw)[i].failKey("name", "duplicate reaction wheel name '" + b.reaction_wheels.back().name + "'");
+    }
+  }
+  v.finish();
+  return b;
+}
+
+// DH: each row turns joint i's geometry into origin * Motion(z, q) * post.
+void applyDh(const JsonView& v, RobotModel& r) {
+  v.requireObject();
+  std::string conv = v.choice("convention", {"standard", "modified"});
+  JsonView rows = v.at("rows");
+  if (rows.size() != r.joints.size())
+    rows.fail("expected one row per joint (" + std::to_string(r.joints.size()) + "), got " + std::to_string(rows.size()));
+  v.finish();
+  for (size_t i = 0; i < r.joints.size(); ++i) {
+    JsonView row = rows[i];
+    row.requireObject();
+    Joint& j = r.joints[i];
+    std::string expect_parent = i == 0 ? "base" : r.joints[i - 1].child;
+    if (j.parent != expect_parent)
+      throw InputError(r.file, "/joints/" + std::to_string(i) + "/parent",
+                       "a DH chain is serial: expected parent '" + expect_parent + "', got '" + j.parent + "'");
+    double a = row.number("a"), d = row.number("d");
+    double alpha = row.angle("alpha").value_or(0.0), theta = row.angle("theta").value_or(0.0);
+    row.finish();
+    auto Rz = [](double t) { Transform x; x.R = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix(); return x; };
+    auto Rx = [](double t) { Transform x; x.R = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix(); return x; };
+    auto Tz = [](double s) { Transform x; x.p = Eigen::Vector3d(0, 0, s); return x; };
+    auto Tx = [](double s) { Transform x; x.p = Eigen::Vector3d(s, 0, 0); return x; };
+    j.axis = Eigen::Vector3d::UnitZ();
+    bool rev = j.type == JointType::Revolute;
+    if (conv == "standard") {
+      // Standard DH: A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i); the link frame i is at the distal end.
+      j.origin = rev ? Rz(theta) : Rz(theta) * Tz(d);
+      j.post = rev ? Tz(d) * Tx(a) * Rx(alpha) : Tx(a) * Rx(alpha);
+    } else {
+      // Modified (Craig) DH: A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i).
+      j.origin = rev ? Rx(alpha) * Tx(a) * Rz(theta) : Rx(alpha) * Tx(a) * Rz(theta) * Tz(d);
+      j.post = rev ? Tz(d) : Transform();
+    }
+  }
+}
+
+}  // namespace
+
+RobotModel parseRobot(const Json& doc, const std::string& file) {
+  JsonView v(doc, file);
+  v.requireObject();
+  RobotModel r;
+  r.file = file;
+  std::string fmt = v.string("format", kRobotFormat);
+  if (fmt != kRobotFormat) v.failKey("format", "expected \"" + std::string(kRobotFormat) + "\", got \"" + fmt + "\"");
+  r.name = v.string("name");
+  r.source = v.string("source", "");
+  v.allow({"description", "$schema", "notes"});
+  r.gravity = v.vec3("gravity", Eigen::Vector3d::Zero());
+  if (auto b = v.get("base")) r.base = readBase(*b);
+
+  JsonView links = v.at("links");
+  if (links.size() == 0) links.fail("a robot needs at least one link");
+  std::set<std::string> names{"base"};
+  for (size_t i = 0; i < links.size(); ++i) {
+    JsonView l = links[i];
+    l.requireObject();
+    Link link;
+    link.name = checkName(l, "name");
+    if (link.name == "base") l.failKey("name", "'base' is reserved for the arm mount frame");
+    if (!names.insert(link.name).second) l.failKey("name", "duplicate link name '" + link.name + "'");
+    readMassProps(l, link.mass, link.com, link.inertia, link.shape, true);
+    if (auto c = l.get("cover")) link.cover = readCover(*c);
+    l.allow({"description"});
+    l.finish();
+    r.links.push_back(link);
+  }
+
+  bool dh = v.has("dh");
+  JsonView joints = v.at("joints");
+  std::vector<Joint> js;
+  std::set<std::string> jnames;
+  std::map<std::string, size_t> child_of;  // child link -> joint index
+  for (size_t i = 0; i < joints.size(); ++i) {
+    JsonView jv = joints[i];
+    Joint j = readJoint(jv, dh);
+    if (!jnames.insert(j.name).second) jv.failKey("name", "duplicate joint name '" + j.name + "'");
+    if (!names.count(j.parent)) {
+      std::vector<std::string> cands(names.begin(), names.end());
+      std::string near = closest(j.parent, cands);
+      jv.failKey("parent", "unknown link '" + j.parent + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    }
+    if (!names.count(j.child) || j.child == "base") {
+      std::vector<std::string> cands(names.begin(), names.end());
+      std::string near = closest(j.child, cands);
+      jv.failKey("child", j.child == "base" ? "the base cannot be a child" :
+                 "unknown link '" + j.child + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    }
+    if (child_of.count(j.child))
+      jv.failKey("child", "link '" + j.child + "' already has a parent joint ('" + js[child_of[j.child]].name + "'): the description must be a tree");
+    child_of[j.child] = i;
+    js.push_back(j);
+  }
+  // Topological order from the base; links not reached form a cycle or are disconnected.
+  std::set<std::string> reached{"base"};
+  std::vector<bool> placed(js.size(), false);
+  bool progress = true;
+  while (progress) {
+    progress = false;
+    for (size_t i = 0; i < js.size(); ++i) {
+      if (!placed[i] && reached.count(js[i].parent)) {
+        placed[i] = true;
+        reached.insert(js[i].child);
+        r.joints.push_back(js[i]);
+        progress = true;
+      }
+    }
+  }
+  for (size_t i = 0; i < js.size(); ++i)
+    if (!placed[i])
+      throw InputError(file, "/joints/" + std::to_string(i), "joint '" + js[i].name + "' is not connected to the base (cycle or detached chain through link '" + js[i].parent + "')");
+  for (size_t i = 0; i < r.links.size(); ++i)
+    if (!reached.count(r.links[i].name))
+      throw InputError(file, "/links/" + std::to_string(i), "link '" + r.links[i].name + "' has no joint connecting it to the base");
+  if (dh) {
+    // DH rows follow the joints in the order written; require that order to be the chain order.
+    for (size_t i = 0; i < js.size(); ++i)
+      if (js[i].name != r.joints[i].name)
+        throw InputError(file, "/joints/" + std::to_string(i), "with \"dh\", list the joints from the base outwards");
+    applyDh(v.at("dh"), r);
+  }
+  if (auto t = v.get("tool")) {
+    t->requireObject();
+    Tool tool;
+    tool.link = t->string("link");
+    if (r.linkIndex(tool.link) < 0) {
+      std::vector<std::string> cands;
+      for (auto& l : r.links) cands.push_back(l.name);
+      std::string near = closest(tool.link, cands);
+      t->failKey("link", "unknown link '" + tool.link + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    }
+    Eigen::Vector3d xyz = t->vec3("xyz", Eigen::Vector3d::Zero());
+    Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+    if (auto rr = t->numbers("rpy", 3, true)) rpy = Eigen::Vector3d((*rr)[0], (*rr)[1], (*rr)[2]);
+    tool.offset = Transform::fromXyzRpy(xyz, rpy);
+    t->finish();
+    r.tool = tool;
+  }
+  v.finish();
+  return r;
+}
+
+RobotModel loadRobot(const std::string& path, const std::vector<Override>& overrides) {
+  Json doc = readJsonFile(path);
+  for (const auto& o : overrides) applyOverride(doc, o, path);
+  return parseRobot(doc, path);
+}
+
+// ---------------------------------------------------------------- scenario
+
+const std::vector<std::string>& knownScenarioBlocks() {
+  static const std::vector<std::string> blocks = {};
+  return blocks;
+}
+
+namespace {
+
+RobotState readState(const JsonView& v, const RobotModel& r) {
+  RobotState s;
+  size_t n = r.dof();
+  s.q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  s.qdot = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  // Prismatic joints take metres even in q_deg; the message says so.
+  auto readVec = [&](const std::string& key, Eigen::VectorXd& out) {
+    bool r1 = v.has(key), d1 = v.has(key + "_deg");
+    if (r1 && d1) v.failKey(key + "_deg", "give either '" + key + "' or '" + key + "_deg', not both");
+    if (!r1 && !d1) return;
+    std::string k = r1 ? key : key + "_deg";
+    JsonView a = v.at(k);
+    if (a.size() != n)
+      a.fail("expected " + std::to_string(n) + " values (one per joint: " + [&] {
+        std::string s2;
+        for (size_t i = 0; i < n; ++i) s2 += (i ? ", " : "") + r.joints[i].name;
+        return s2;
+      }() + "), got " + std::to_string(a.size()));
+    for (size_t i = 0; i < n; ++i) {
+      double x = a[i].number();
+      if (d1 && r.joints[i].type == JointType::Revolute) x *= M_PI / 180.0;
+      out[static_cast<Eigen::Index>(i)] = x;
+    }
+  };
+  readVec("q", s.q);
+  readVec("qdot", s.qdot);
+  for (size_t i = 0; i < n; ++i) {
+    const auto& L = r.joints[i].limits;
+    double q = s.q[static_cast<Eigen::Index>(i)];
+    if (q < L.lower - 1e-12 || q > L.upper + 1e-12)
+      throw InputError(v.file(), v.pointer() + (v.has("q") ? "/q/" : "/q_deg/") + std::to_string(i),
+                       "joint '" + r.joints[i].name + "' at " + fmtNum(q) + " is outside its limits [" +
+                           fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]");
+  }
+  if (auto b = v.get("base")) {
+    b->requireObject();
+    s.base_x = b->number("x", 0.0);
+    s.base_y = b->number("y", 0.0);
+    s.base_yaw = b->angle("yaw").value_or(0.0);
+    s.base_vx = b->number("vx", 0.0);
+    s.base_vy = b->number("vy", 0.0);
+    s.base_wz = b->angle("wz").value_or(0.0);
+    b->finish();
+    if (!r.base.moving() && (s.base_x != 0 || s.base_y != 0 || s.base_yaw != 0 || s.base_vx != 0 || s.base_vy != 0 || s.base_wz != 0))
+      b->fail("the robot's base is fixed; a base pose or velocity needs a moving base type");
+  }
+  return s;
+}
+
+}  // namespace
+
+Scenario loadConfig(const std::string& path, const std::vector<Override>& overrides) {
+  Json doc = readJsonFile(path);
+  Scenario sc;
+  sc.file = path;
+  if (!doc.is_object()) throw InputError(path, "/", "expected a JSON object, got " + jsonTypeName(doc));
+  std::string fmt = doc.value("format", std::string());
+  if (!doc.contains("format") || !doc["format"].is_string())
+    throw InputError(path, "/format", std::string("required: \"") + kRobotFormat + "\" or \"" + kScenarioFormat + "\"");
+  if (fmt == kRobotFormat) {
+    for (const auto& o : overrides) applyOverride(doc, o, path);
+    sc.robot = parseRobot(doc, path);
+    sc.is_robot_file = true;
+    sc.name = sc.robot.name;
+    sc.state.q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sc.robot.dof()));
+    sc.state.qdot = sc.state.q;
+    sc.doc = doc;
+    return sc;
+  }
+  if (fmt != kScenarioFormat)
+    throw InputError(path, "/format", "expected \"" + std::string(kRobotFormat) + "\" or \"" + kScenarioFormat + "\", got \"" + fmt + "\"");
+
+  // Resolve the robot: a path relative to the scenario, or inline.
+  if (!doc.contains("robot")) throw InputError(path, "/robot", "required key is missing (a path to a robot file, or the robot inline)");
+  std::string robot_file = path;
+  Json robot_doc;
+  bool robot_by_path = doc["robot"].is_string();
+  if (robot_by_path) {
+    fs::path rp = doc["robot"].get<std::string>();
+    if (rp.is_relative()) rp = fs::path(path).parent_path() / rp;
+    robot_file = rp.lexically_normal().string();
+    try {
+      robot_doc = readJsonFile(robot_file);
+    } catch (const InputError& e) {
+      throw InputError(path, "/robot", "cannot load robot: " + std::string(e.what()));
+    }
+  } else if (doc["robot"].is_object()) {
+    robot_doc = doc["robot"];
+  } else {
+    throw InputError(path, "/robot", "expected a path (string) or an inline robot (object), got " + jsonTypeName(doc["robot"]));
+  }
+  for (const auto& o : overrides) {
+    if (robot_by_path && o.path.rfind("robot.", 0) == 0) {
+      Override ro{o.path.substr(6), o.value};
+      applyOverride(robot_doc, ro, robot_file);
+    } else {
+      applyOverride(doc, o, path);
+      if (!robot_by_path && o.path.rfind("robot.", 0) == 0) robot_doc = doc["robot"];
+    }
+  }
+  if (robot_by_path) {
+    sc.robot = parseRobot(robot_doc, robot_file);
+  } else {
+    // Inline robot: errors carry the scenario file and a /robot prefix.
+    try {
+      sc.robot = parseRobot(robot_doc, path);
+    } catch (const InputError& e) {
+      throw InputError(path, "/robot" + (e.pointer() == "/" ? std::string() : e.pointer()), e.message());
+    }
+  }
+  JsonView v(doc, path);
+  v.string("format");
+  v.at("robot");
+  sc.name = v.string("name", sc.robot.name);
+  v.allow({"description", "source", "$schema", "notes"});
+  sc.state = readState(v, sc.robot);
+  for (const auto& b : knownScenarioBlocks())
+    if (v.has(b)) sc.blocks[b] = doc[b];
+  v.finish();
+  doc["robot"] = robot_doc;
+  sc.doc = doc;
+  return sc;
+}
+
+std::vector<double> parseNumberList(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    double x = std::strtod(item.c_str(), &end);
+    while (end && *end == ' ') ++end;
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(x))
+      throw InputError(option, "", "expected comma-separated numbers, got '" + text + "'");
+    out.push_back(x);
+  }
+  if (out.empty()) throw InputError(option, "", "expected comma-separated numbers, got nothing");
+  return out;
+}
+
+}  // namespace hstool

@@ -1,0 +1,250 @@
+#include "hstool/json_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "hstool/error.hpp"
+
+namespace hstool {
+
+JsonView::JsonView(const Json& j, std::string file, std::string pointer)
+    : JsonView(&j, std::move(file), std::move(pointer), std::make_shared<std::set<std::string>>()) {}
+
+JsonView::JsonView(const Json* j, std::string file, std::string ptr,
+                   std::shared_ptr<std::set<std::string>> asked)
+    : j_(j), file_(std::move(file)), ptr_(std::move(ptr)), asked_(std::move(asked)) {}
+
+std::string JsonView::escape(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+void JsonView::fail(const std::string& message) const { throw InputError(file_, ptr_.empty() ? "/" : ptr_, message); }
+
+void JsonView::failKey(const std::string& key, const std::string& message) const {
+  throw InputError(file_, keyPtr(key), message);
+}
+
+std::string jsonTypeName(const Json& j) {
+  switch (j.type()) {
+    case Json::value_t::null: return "null";
+    case Json::value_t::boolean: return "a boolean";
+    case Json::value_t::number_integer:
+    case Json::value_t::number_unsigned:
+    case Json::value_t::number_float: return "a number";
+    case Json::value_t::string: return "a string";
+    case Json::value_t::array: return "an array";
+    case Json::value_t::object: return "an object";
+    default: return "a value of unexpected type";
+  }
+}
+
+void JsonView::requireObject() const {
+  if (!j_->is_object()) fail("expected an object, got " + jsonTypeName(*j_));
+}
+
+bool JsonView::has(const std::string& key) const {
+  requireObject();
+  asked_->insert(key);
+  return j_->contains(key);
+}
+
+JsonView JsonView::at(const std::string& key) const {
+  if (!has(key)) failKey(key, "required key is missing");
+  return child(key);
+}
+
+std::optional<JsonView> JsonView::get(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  return child(key);
+}
+
+JsonView JsonView::child(const std::string& key) const {
+  return JsonView(&(*j_)[key], file_, keyPtr(key), std::make_shared<std::set<std::string>>());
+}
+
+void JsonView::allow(std::initializer_list<const char*> keys) const {
+  for (const char* k : keys) asked_->insert(k);
+}
+
+void JsonView::finish() const {
+  requireObject();
+  std::vector<std::string> known(asked_->begin(), asked_->end());
+  for (auto it = j_->begin(); it != j_->end(); ++it) {
+    if (asked_->count(it.key())) continue;
+    std::string msg = "unknown key '" + it.key() + "'";
+    std::string near = closest(it.key(), known);
+    if (!near.empty()) msg += "; did you mean '" + near + "'?";
+    else if (!known.empty()) {
+      msg += "; expected one of:";
+      for (const auto& k : known) msg += " " + k;
+    }
+    failKey(it.key(), msg);
+  }
+}
+
+size_t JsonView::size() const {
+  if (!j_->is_array()) fail("expected an array, got " + jsonTypeName(*j_));
+  return j_->size();
+}
+
+JsonView JsonView::operator[](size_t i) const {
+  size();
+  return JsonView(&(*j_)[i], file_, ptr_ + "/" + std::to_string(i), std::make_shared<std::set<std::string>>());
+}
+
+double JsonView::number(Check c) const {
+  if (!j_->is_number()) fail("expected a number, got " + jsonTypeName(*j_));
+  double v = j_->get<double>();
+  if (!std::isfinite(v)) fail("must be a finite number (got " + fmtNum(v) + ")");
+  if (c == Check::Positive && !(v > 0)) fail("must be > 0 (got " + fmtNum(v) + ")");
+  if (c == Check::NonNegative && !(v >= 0)) fail("must be >= 0 (got " + fmtNum(v) + ")");
+  return v;
+}
+
+std::string JsonView::string() const {
+  if (!j_->is_string()) fail("expected a string, got " + jsonTypeName(*j_));
+  return j_->get<std::string>();
+}
+
+bool JsonView::boolean() const {
+  if (!j_->is_boolean()) fail("expected true or false, got " + jsonTypeName(*j_));
+  return j_->get<bool>();
+}
+
+int JsonView::integer(int lo, int hi) const {
+  double v = number();
+  if (v != std::floor(v) || v < lo || v > hi)
+    fail("expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + fmtNum(v) + ")");
+  return static_cast<int>(v);
+}
+
+double JsonView::number(const std::string& key, Check c) const { return at(key).number(c); }
+
+double JsonView::number(const std::string& key, double def, Check c) const {
+  auto v = get(key);
+  return v ? v->number(c) : def;
+}
+
+double JsonView::numberIn(const std::string& key, double def, double lo, double hi) const {
+  auto v = get(key);
+  if (!v) return def;
+  double x = v->number();
+  if (x < lo || x > hi) v->fail("must be in [" + fmtNum(lo) + ", " + fmtNum(hi) + "] (got " + fmtNum(x) + ")");
+  return x;
+}
+
+std::string JsonView::string(const std::string& key) const { return at(key).string(); }
+
+std::string JsonView::string(const std::string& key, const std::string& def) const {
+  auto v = get(key);
+  return v ? v->string() : def;
+}
+
+std::string JsonView::choice(const std::string& key, const std::vector<std::string>& choices,
+                             const std::string& def) const {
+  auto v = get(key);
+  if (!v) {
+    if (def.empty()) failKey(key, "required key is missing");
+    return def;
+  }
+  std::string s = v->string();
+  if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
+  std::string msg = "unknown value '" + s + "'; expected one of:";
+  for (const auto& c : choices) msg += " " + c;
+  std::string near = closest(s, choices);
+  if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+  v->fail(msg);
+}
+
+bool JsonView::boolean(const std::string& key, bool def) const {
+  auto v = get(key);
+  return v ? v->boolean() : def;
+}
+
+std::optional<double> JsonView::angle(const std::string& key) const {
+  bool r = has(key), d = has(key + "_deg");
+  if (r && d) failKey(key + "_deg", "give either '" + key + "' (rad) or '" + key + "_deg', not both");
+  if (r) return at(key).number();
+  if (d) return at(key + "_deg").number() * M_PI / 180.0;
+  return std::nullopt;
+}
+
+std::optional<std::vector<double>> JsonView::numbers(const std::string& key, size_t n, bool angle_alt) const {
+  std::string k = key;
+  double scale = 1.0;
+  if (angle_alt) {
+    bool r = has(key), d = has(key + "_deg");
+    if (r && d) failKey(key + "_deg", "give either '" + key + "' (rad) or '" + key + "_deg', not both");
+    if (d) { k = key + "_deg"; scale = M_PI / 180.0; }
+  }
+  auto v = get(k);
+  if (!v) return std::nullopt;
+  size_t m = v->size();
+  if (n != 0 && m != n)
+    v->fail("expected an array of " + std::to_string(n) + " numbers, got " + std::to_string(m));
+  std::vector<double> out(m);
+  for (size_t i = 0; i < m; ++i) out[i] = (*v)[i].number() * scale;
+  return out;
+}
+
+std::optional<Eigen::Vector3d> JsonView::vec3(const std::string& key) const {
+  auto v = numbers(key, 3);
+  if (!v) return std::nullopt;
+  return Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+}
+
+Eigen::Vector3d JsonView::vec3(const std::string& key, const Eigen::Vector3d& def) const {
+  auto v = vec3(key);
+  return v ? *v : def;
+}
+
+size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  size_t bestd = std::max<size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    size_t d = editDistance(word, c);
+    if (d < bestd) { bestd = d; best = c; }
+  }
+  return best;
+}
+
+Json readJsonFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file for reading");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(path, "", "file is empty; expected a JSON object");
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // nlohmann's message carries line and column.
+    std::string what = e.what();
+    auto pos = what.find("parse error");
+    throw InputError(path, "", "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  }
+}
+
+}  // namespace hstool

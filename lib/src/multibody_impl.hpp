@@ -1,0 +1,47 @@
+// Internal: the Simbody objects behind hstool::Multibody. Only lib/src includes this header.
+#pragma once
+#include <Simbody.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hstool/model.hpp"
+
+namespace hstool {
+
+inline SimTK::Vec3 toSim(const Eigen::Vector3d& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
+inline Eigen::Vector3d toEigen(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+SimTK::Rotation toSim(const Eigen::Matrix3d& R);
+SimTK::Transform toSim(const Transform& X);
+Eigen::MatrixXd toEigen(const SimTK::Matrix& M);
+
+struct MultibodyImpl {
+  const RobotModel& model;
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::MobilizedBody baseBody;  ///< Ground for a fixed base
+  /// The arm mount frame in baseBody's frame.
+  SimTK::Transform X_base_mount;
+  std::vector<SimTK::MobilizedBody> joints;  ///< per arm joint (model order): the child's mobilized body
+  std::vector<SimTK::MobilizedBody> wheels;  ///< reaction wheels
+  std::map<std::string, int> linkJoint;      ///< link name -> joint index
+  /// Transform from the child's Simbody body frame to the link frame (identity in practice: the
+  /// Simbody body frame IS the link frame; M frames carry the joint geometry).
+  std::vector<std::string> coordNames;
+  std::vector<int> jointU;
+  std::vector<int> baseU;
+  SimTK::State state;
+  bool topologyRealized = false;
+
+  explicit MultibodyImpl(const RobotModel& m) : model(m) {}
+
+  /// Mobilized body and the point's transform for a link name ("base" = the mount frame).
+  const SimTK::MobilizedBody& body(const std::string& link) const;
+  SimTK::Vec3 stationOnBody(const std::string& link, const Eigen::Vector3d& p_link) const;
+  /// Realizes the topology, makes the default state and fills coordinate bookkeeping.
+  void finalize();
+};
+
+}  // namespace hstool
