@@ -1,0 +1,62 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(hstool_unit
+  unit/test_loader.cpp
+  unit/test_multibody.cpp
+  unit/test_output.cpp
+)
+target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
+target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(hstool_unit PRIVATE ${HSTOOL_WARNINGS})
+gtest_discover_tests(hstool_unit TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
+add_executable(hs-compare cli/compare.cpp)
+target_link_libraries(hs-compare PRIVATE nlohmann_json::nlohmann_json)
+
+# hs_cli_test(NAME ARGS a b c [EXIT n] [EXPECTED file] [REL r] [ABS a] [STDERR_HAS s1 s2])
+# Paths in ARGS and EXPECTED are relative to the source tree.
+function(hs_cli_test name)
+  cmake_parse_arguments(T "" "EXIT;EXPECTED;REL;ABS" "ARGS;STDERR_HAS" ${ARGN})
+  string(REPLACE ";" "|" args "${T_ARGS}")
+  set(defs -DHSTOOL=$<TARGET_FILE:hs-tool> "-DARGS=${args}" -DWORKDIR=${PROJECT_SOURCE_DIR}
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-out/${name}.out)
+  if(DEFINED T_EXIT)
+    list(APPEND defs -DEXIT=${T_EXIT})
+  endif()
+  if(DEFINED T_EXPECTED)
+    if(NOT DEFINED T_REL)
+      set(T_REL 1e-6)
+    endif()
+    if(NOT DEFINED T_ABS)
+      set(T_ABS 1e-9)
+    endif()
+    list(APPEND defs -DEXPECTED=${PROJECT_SOURCE_DIR}/${T_EXPECTED} -DCOMPARE=$<TARGET_FILE:hs-compare>
+                     -DREL=${T_REL} -DABS=${T_ABS})
+  endif()
+  if(DEFINED T_STDERR_HAS)
+    string(REPLACE ";" "|" errs "${T_STDERR_HAS}")
+    list(APPEND defs "-DSTDERR_HAS=${errs}")
+  endif()
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli.cmake)
+endfunction()
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+
+include(cli/cases.cmake)
+
+# Every shipped robot loads and `info` runs on it; every shipped scenario validates.
+file(GLOB shipped_robots RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/robots/*.json)
+foreach(r IN LISTS shipped_robots)
+  get_filename_component(n ${r} NAME_WE)
+  hs_cli_test(info.robot.${n} ARGS info --config ${r})
+endforeach()
+file(GLOB shipped_configs RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/configs/robots/*.json ${PROJECT_SOURCE_DIR}/configs/scenarios/*.json)
+hs_cli_test(validate.shipped ARGS validate ${shipped_configs})
+
+# Shipped configs against the JSON Schemas (Debian's python3-jsonschema).
+find_program(HSTOOL_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(HSTOOL_SYSTEM_PYTHON)
+  add_test(NAME schema.shipped_configs COMMAND ${HSTOOL_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/configs/schema/check.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -67,6 +67,8 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
     v = Json::parse(o.value);
   } catch (const Json::parse_error&) {
     v = o.value;  // a bare word: a string
+  } catch (const Json::exception&) {  // e.g. 1e999: number overflow
+    throw InputError(file, ptr, what + " " + o.path + ": '" + o.value + "' must be a finite number");
   }
   *cur = v;
 }

@@ -244,6 +244,8 @@ Json readJsonFile(const std::string& path) {
     std::string what = e.what();
     auto pos = what.find("parse error");
     throw InputError(path, "", "not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const Json::exception& e) {  // e.g. a number that overflows a double
+    throw InputError(path, "", std::string("not valid JSON for hs-tool: ") + e.what());
   }
 }
 

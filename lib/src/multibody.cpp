@@ -84,6 +84,7 @@ void MultibodyImpl::finalize() {
   for (size_t w = 0; w < wheels.size(); ++w)
     coordNames[static_cast<size_t>(wheels[w].getFirstUIndex(state))] = model.base.reaction_wheels[w].name;
   topologyRealized = true;
+  system.realize(state, st::Stage::Velocity);  // queries are valid from the start (q = 0)
 }
 
 Multibody::Multibody(const RobotModel& model, const std::function<void(MultibodyImpl&)>& extend)

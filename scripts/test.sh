@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Set-up, build and run every test: the release build, then (unless HSTOOL_SKIP_SANITIZE=1) the
+# same suite under AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/setup.sh
+ctest --test-dir build -j2 --output-on-failure
+
+if [ "${HSTOOL_SKIP_SANITIZE:-0}" != "1" ]; then
+  start=$(date +%s)
+  HSTOOL_BUILD_DIR=build-asan bash scripts/setup.sh -DHSTOOL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan -j2 --output-on-failure
+  echo "sanitizer build + tests took $(( $(date +%s) - start )) s" >&2
+fi

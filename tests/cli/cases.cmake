@@ -1,0 +1,71 @@
+# CLI test cases. Paths are relative to the source tree. Each golden file's reference is stated in
+# tests/cli/expected/README.md (and in its "_reference" key).
+
+# ---- golden outputs
+hs_cli_test(info.ur3e.q1 ARGS info --config configs/robots/ur3e.json --q-deg 0,-120,-90,-150,-90,0
+            EXPECTED tests/cli/expected/info-ur3e-q1.json REL 0 ABS 1e-3)
+hs_cli_test(info.two-link.csv ARGS info --config tests/cli/data/two-link-scenario.json --format csv
+            EXPECTED tests/cli/expected/info-two-link.csv REL 1e-9 ABS 1e-12)
+
+# ---- usage
+hs_cli_test(usage.no-subcommand ARGS EXIT 2)
+hs_cli_test(usage.unknown-option ARGS info --config configs/robots/ur3e.json --bogus EXIT 2)
+hs_cli_test(usage.bad-format ARGS info --config configs/robots/ur3e.json --format xml EXIT 2)
+hs_cli_test(usage.version ARGS --version)
+hs_cli_test(usage.help ARGS --help)
+
+# ---- bad input: exit 3, the file and the JSON path named in the message
+set(B tests/cli/bad)
+set(R tests/cli/data/two-link.json)
+hs_cli_test(bad.missing-file ARGS info --config ${B}/does-not-exist.json EXIT 3
+            STDERR_HAS "does-not-exist.json: cannot open file")
+hs_cli_test(bad.empty ARGS info --config ${B}/empty.json EXIT 3 STDERR_HAS "empty.json: file is empty")
+hs_cli_test(bad.not-json ARGS info --config ${B}/not-json.json EXIT 3 STDERR_HAS "not-json.json: not valid JSON")
+hs_cli_test(bad.top-array ARGS info --config ${B}/top-array.json EXIT 3 STDERR_HAS "top-array.json: /: expected a JSON object")
+hs_cli_test(bad.missing-format ARGS info --config ${B}/missing-format.json EXIT 3 STDERR_HAS "missing-format.json: /format: required")
+hs_cli_test(bad.wrong-format ARGS info --config ${B}/wrong-format.json EXIT 3 STDERR_HAS "wrong-format.json: /format: expected")
+hs_cli_test(bad.negative-mass ARGS info --config ${R} --set links.1.mass=-1 EXIT 3
+            STDERR_HAS "two-link.json: /links/1/mass: must be > 0 (got -1)")
+hs_cli_test(bad.zero-mass ARGS info --config ${R} --set links.0.mass=0 EXIT 3
+            STDERR_HAS "two-link.json: /links/0/mass: must be > 0 (got 0)")
+hs_cli_test(bad.mode-typo ARGS info --config ${R} --set joints.1.mode=activ EXIT 3
+            STDERR_HAS "/joints/1/mode: unknown value 'activ'" "did you mean 'active'?")
+hs_cli_test(bad.non-finite ARGS info --config ${R} --set links.0.shape.length=1e999 EXIT 3
+            STDERR_HAS "two-link.json: /links/0/shape/length: --set links.0.shape.length: '1e999' must be a finite number")
+hs_cli_test(bad.set-unknown-path ARGS info --config ${R} --set linkz.0.mass=1 EXIT 3
+            STDERR_HAS "--set linkz.0.mass: no key 'linkz' here; did you mean 'links'?")
+hs_cli_test(bad.set-index ARGS info --config ${R} --set links.5.mass=1 EXIT 3
+            STDERR_HAS "two-link.json: /links: --set links.5.mass: '5' is not an index")
+hs_cli_test(bad.unknown-key ARGS info --config ${B}/unknown-key.json EXIT 3
+            STDERR_HAS "unknown-key.json: /links/0/mas: unknown key 'mas'; did you mean 'mass'?")
+hs_cli_test(bad.duplicate-link ARGS info --config ${B}/duplicate-link.json EXIT 3
+            STDERR_HAS "/links/1/name: duplicate link name 'l1'")
+hs_cli_test(bad.unknown-parent ARGS info --config ${B}/unknown-parent.json EXIT 3
+            STDERR_HAS "/joints/1/parent: unknown link 'l3'")
+hs_cli_test(bad.cycle ARGS info --config ${B}/cycle.json EXIT 3
+            STDERR_HAS "/joints/0: joint 'j1' is not connected to the base")
+hs_cli_test(bad.non-unit-axis ARGS info --config ${B}/non-unit-axis.json EXIT 3
+            STDERR_HAS "/joints/1/axis: must be a unit vector (norm 2)")
+hs_cli_test(bad.detached-link ARGS info --config ${B}/detached-link.json EXIT 3
+            STDERR_HAS "/links/2: link 'l3' has no joint connecting it to the base")
+hs_cli_test(bad.hybrid-no-clutch ARGS info --config ${B}/hybrid-no-clutch.json EXIT 3
+            STDERR_HAS "/joints/0/clutch: a hybrid joint needs")
+hs_cli_test(bad.inertia ARGS info --config ${B}/bad-inertia.json EXIT 3
+            STDERR_HAS "/links/0/inertia: principal moments violate the triangle inequality")
+hs_cli_test(bad.dh-rows ARGS info --config ${B}/dh-rows.json EXIT 3
+            STDERR_HAS "/dh/rows: expected one row per joint (2), got 1")
+hs_cli_test(bad.tool-link ARGS info --config ${B}/tool-link.json EXIT 3 STDERR_HAS "/tool/link: unknown link 'l9'")
+hs_cli_test(bad.fixed-base-mass ARGS info --config ${B}/fixed-base-mass.json EXIT 3 STDERR_HAS "/base/mass: a fixed base takes only")
+hs_cli_test(bad.links-not-array ARGS info --config ${B}/links-not-array.json EXIT 3 STDERR_HAS "/links: expected an array, got an object")
+hs_cli_test(bad.negative-damping ARGS info --config ${B}/negative-damping.json EXIT 3 STDERR_HAS "/joints/0/damping: must be >= 0 (got -0.5)")
+hs_cli_test(bad.q-count ARGS info --config ${B}/q-count.json EXIT 3 STDERR_HAS "q-count.json: /q_deg: expected 2 values (one per joint: j1, j2), got 3")
+hs_cli_test(bad.q-limit ARGS info --config ${B}/q-limit.json EXIT 3 STDERR_HAS "q-limit.json: /q_deg/1: joint 'j2' at")
+hs_cli_test(bad.q-both ARGS info --config ${B}/q-both.json EXIT 3 STDERR_HAS "q-both.json: /q_deg: give either 'q' or 'q_deg'")
+hs_cli_test(bad.robot-missing-file ARGS info --config ${B}/robot-missing-file.json EXIT 3
+            STDERR_HAS "robot-missing-file.json: /robot: cannot load robot" "nope.json: cannot open file")
+hs_cli_test(bad.scenario-unknown-key ARGS info --config ${B}/scenario-unknown-key.json EXIT 3
+            STDERR_HAS "scenario-unknown-key.json: /impactt: unknown key 'impactt'")
+hs_cli_test(bad.base-pose-fixed ARGS info --config ${B}/base-pose-fixed.json EXIT 3
+            STDERR_HAS "base-pose-fixed.json: /base: the robot's base is fixed")
+hs_cli_test(bad.q-option-count ARGS info --config ${R} --q 0,1,2 EXIT 3 STDERR_HAS "--q: expected 2 values")
+hs_cli_test(bad.validate-mixed ARGS validate ${R} ${B}/cycle.json EXIT 3)

@@ -1,0 +1,45 @@
+# Runs one hs-tool command line and checks it. Variables (from add_test):
+#   HSTOOL      path of the binary
+#   ARGS        the arguments, ';'-separated
+#   WORKDIR     working directory (the source tree, so paths in cases are repo-relative)
+#   EXIT        expected exit code (default 0)
+#   EXPECTED    expected output file (golden; optional)  COMPARE  hs-compare binary
+#   REL, ABS    tolerances for the golden comparison
+#   STDERR_HAS  ';'-separated substrings that stderr must contain (optional)
+#   OUT         where the actual stdout is written
+# Regeneration: with the environment variable HSTOOL_REGEN_GOLDEN=1 the values in EXPECTED are
+# rewritten from the actual output (its keys / '*' cells kept). See tests/README.md: a regenerated
+# file needs an independent check before it is committed.
+if(NOT DEFINED EXIT)
+  set(EXIT 0)
+endif()
+string(REPLACE "|" ";" ARGS "${ARGS}")
+execute_process(COMMAND ${HSTOOL} ${ARGS}
+                WORKING_DIRECTORY ${WORKDIR}
+                OUTPUT_FILE ${OUT}
+                ERROR_VARIABLE err
+                RESULT_VARIABLE rc)
+if(NOT "${rc}" STREQUAL "${EXIT}")
+  file(READ ${OUT} out)
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXIT}\nstdout:\n${out}\nstderr:\n${err}")
+endif()
+if(DEFINED STDERR_HAS)
+  string(REPLACE "|" ";" STDERR_HAS "${STDERR_HAS}")
+  foreach(s IN LISTS STDERR_HAS)
+    string(FIND "${err}" "${s}" pos)
+    if(pos EQUAL -1)
+      message(FATAL_ERROR "stderr does not contain '${s}':\n${err}")
+    endif()
+  endforeach()
+endif()
+if(DEFINED EXPECTED)
+  if("$ENV{HSTOOL_REGEN_GOLDEN}" STREQUAL "1")
+    execute_process(COMMAND ${COMPARE} ${EXPECTED} ${OUT} --regen)
+    message(STATUS "regenerated ${EXPECTED}: check it against an independent value before committing")
+  else()
+    execute_process(COMMAND ${COMPARE} ${EXPECTED} ${OUT} --rel ${REL} --abs ${ABS} RESULT_VARIABLE crc ERROR_VARIABLE cerr)
+    if(NOT crc EQUAL 0)
+      message(FATAL_ERROR "output differs from ${EXPECTED}:\n${cerr}")
+    endif()
+  endif()
+endif()
