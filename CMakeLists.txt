@@ -19,6 +19,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(Threads REQUIRED)
 
 # Warnings for our own code only (third-party headers are included as SYSTEM).
 set(HSTOOL_WARNINGS -Wall -Wextra)

@@ -3,6 +3,7 @@ add_executable(hs-tool
   common.cpp
   cmd_info.cpp
   cmd_validate.cpp
+  cmd_impact.cpp
 )
 target_link_libraries(hs-tool PRIVATE hstool CLI11::CLI11)
 target_compile_options(hs-tool PRIVATE ${HSTOOL_WARNINGS})

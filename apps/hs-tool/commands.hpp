@@ -31,5 +31,6 @@ struct Command {
 
 Command registerInfo(CLI::App& app);
 Command registerValidate(CLI::App& app);
+Command registerImpact(CLI::App& app);
 
 }  // namespace hstool::cli

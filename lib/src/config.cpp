@@ -444,7 +444,7 @@ RobotModel loadRobot(const std::string& path, const std::vector<Override>& overr
 // ---------------------------------------------------------------- scenario
 
 const std::vector<std::string>& knownScenarioBlocks() {
-  static const std::vector<std::string> blocks = {};
+  static const std::vector<std::string> blocks = {"impact"};
   return blocks;
 }
 
@@ -506,9 +506,9 @@ Scenario loadConfig(const std::string& path, const std::vector<Override>& overri
   Scenario sc;
   sc.file = path;
   if (!doc.is_object()) throw InputError(path, "/", "expected a JSON object, got " + jsonTypeName(doc));
-  std::string fmt = doc.value("format", std::string());
   if (!doc.contains("format") || !doc["format"].is_string())
     throw InputError(path, "/format", std::string("required: \"") + kRobotFormat + "\" or \"" + kScenarioFormat + "\"");
+  std::string fmt = doc["format"].get<std::string>();
   if (fmt == kRobotFormat) {
     for (const auto& o : overrides) applyOverride(doc, o, path);
     sc.robot = parseRobot(doc, path);

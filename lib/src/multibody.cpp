@@ -185,6 +185,11 @@ Eigen::Vector3d Multibody::pointInWorld(const std::string& link, const Eigen::Ve
   return toEigen(m.body(link).findStationLocationInGround(m.state, m.stationOnBody(link, p)));
 }
 
+Eigen::Vector3d Multibody::pointVelocityInWorld(const std::string& link, const Eigen::Vector3d& p) const {
+  const MultibodyImpl& m = *impl_;
+  return toEigen(m.body(link).findStationVelocityInGround(m.state, m.stationOnBody(link, p)));
+}
+
 Eigen::Matrix3d Multibody::linkRotation(const std::string& link) const {
   const MultibodyImpl& m = *impl_;
   SimTK::Rotation R = m.body(link).getBodyRotation(m.state);

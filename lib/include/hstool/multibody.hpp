@@ -43,6 +43,8 @@ class Multibody {
 
   /// Position (world frame) of a point given in a link's frame; link "base" is the arm mount frame.
   Eigen::Vector3d pointInWorld(const std::string& link, const Eigen::Vector3d& p_link) const;
+  /// Velocity (world frame) of a point given in a link's frame, at the current rates.
+  Eigen::Vector3d pointVelocityInWorld(const std::string& link, const Eigen::Vector3d& p_link) const;
   /// Orientation of a link frame in the world.
   Eigen::Matrix3d linkRotation(const std::string& link) const;
   /// Position of a world point expressed in the arm mount ("base" link) frame.

@@ -1,0 +1,95 @@
+// `hs-tool impact`: a person (or a fixed barrier) hits a covered link; hybrid joints may release.
+// Seed 000 sec. 2.2 (switching logic, contact model eq. 4-5), 4.2-4.3; seed 001 (moving base into a barrier).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hstool/config.hpp"
+#include "hstool/contact.hpp"
+#include "hstool/output.hpp"
+
+namespace hstool {
+
+enum class ImpactStrategy { Hybrid, Instant, Rigid };
+enum class BaseMode { Braked, Driven, Free };
+const char* toString(ImpactStrategy s);
+const char* toString(BaseMode m);
+
+struct ImpactOptions {
+  // where
+  std::string link;                                       ///< contact link
+  Eigen::Vector3d point_link = Eigen::Vector3d::Zero();   ///< contact point on the link's core, link frame
+  Eigen::Vector3d normal_link = Eigen::Vector3d::UnitY(); ///< outward surface normal at the point, link frame
+  double distance = -1;                                   ///< distance along the link (m), when given that way
+  // contact
+  double cover_thickness = 0;  ///< m
+  ContactLaw law;              ///< cover law; for Kelvin-Voigt the stiffness is the series stiffness
+  double cover_stiffness = 0;  ///< N/m, the cover alone
+  double body_stiffness = 0;   ///< N/m, body region in series (0 = rigid body)
+  // other party
+  bool barrier = false;
+  double human_mass = 0;   ///< kg
+  double human_speed = 0;  ///< m/s toward the link
+  // what the robot does
+  ImpactStrategy strategy = ImpactStrategy::Rigid;
+  int release_joint = -1;       ///< joint index that the clutch opens (strategy hybrid/instant)
+  double detection_delay = 0;   ///< s from first touch to the release command
+  BaseMode base_mode = BaseMode::Braked;
+  // verdict
+  double force_limit = 50;
+  std::string force_limit_source = "seed000-pain";
+  // integration
+  double duration = 3.0;      ///< s, upper bound on the simulated time
+  double settle_time = 0.1;   ///< s of zero force after separation that ends the run
+  double accuracy = 1e-8;     ///< integrator relative accuracy
+  double sample_interval = 0; ///< s; 0 = automatic from the contact time scales
+};
+
+/// Reads the scenario's "impact" block (errors name the scenario file and /impact/...).
+ImpactOptions parseImpactOptions(const Scenario& sc);
+
+struct JointImpact {
+  std::string name;
+  std::string role;    ///< held, blocked, released, passive, compliant
+  bool revolute = true;
+  double peak_torque = 0;  ///< |tau| max over the run, N m (or N)
+};
+
+struct ImpactSeries {
+  std::vector<double> t, force, compression;
+  std::vector<std::vector<double>> q, qdot;  ///< per sample, per arm joint
+};
+
+struct ImpactResult {
+  std::string link, strategy, law, released_joint;
+  double contact_distance_m = -1;
+  double peak_force_N = 0, time_of_peak_s = 0, impulse_Ns = 0, contact_duration_s = 0;
+  double max_compression_m = 0, cover_thickness_m = 0;
+  bool bottomed_out = false;
+  double time_above_limit_s = 0, force_limit_N = 0;
+  std::string force_limit_source;
+  bool pass = true;
+  double approach_speed_m_per_s = 0;
+  std::optional<double> effective_mass_kg;           ///< after the release (nullopt: immovable)
+  std::optional<double> effective_mass_at_touch_kg;  ///< joints as at first touch
+  double reduced_mass_kg = 0, energy_J = 0;
+  double release_time_s = -1;  ///< when the clutch opened (-1: never)
+  std::vector<JointImpact> joints;
+  std::string integrator, ended_by;
+  double accuracy = 0, sample_interval_s = 0, end_time_s = 0;
+  long steps = 0;
+  ImpactSeries series;
+};
+
+ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o);
+
+OJson impactToJson(const ImpactResult& r);
+std::vector<std::string> impactCsvHeader(const ImpactResult& r);
+std::vector<Table::Cell> impactCsvRow(const ImpactResult& r);
+std::string impactSeriesCsv(const RobotModel& robot, const ImpactResult& r);
+std::string impactPlotSvg(const ImpactResult& r);
+
+}  // namespace hstool

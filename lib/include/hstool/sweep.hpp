@@ -1,0 +1,27 @@
+// Parameter sweeps over scenario scalars, run in parallel with a deterministic order.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hstool/config.hpp"
+
+namespace hstool {
+
+/// One swept key: `key=from:to:step` (inclusive, step > 0) or `key=a,b,c`.
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;  ///< as override texts, in order
+};
+
+/// Parses one --sweep argument; InputError("--sweep", ...) when malformed or empty.
+SweepAxis parseSweep(const std::string& text);
+
+/// The grid of all combinations, first axis slowest (row-major), as override lists.
+std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes);
+
+/// Runs fn(i) for i in [0, n) on `jobs` threads. Every index runs; the exception of the lowest
+/// failing index is rethrown after all threads have finished, so failures are deterministic too.
+void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn);
+
+}  // namespace hstool

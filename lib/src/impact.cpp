@@ -1,0 +1,640 @@
+// Impact simulation (seed 000 sec. 2.2, 4.2-4.3; seed 001). See docs/validation.md for the checks.
+#include "hstool/impact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+
+#include <Eigen/Dense>
+
+#include "hstool/error.hpp"
+#include "hstool/multibody.hpp"
+#include "multibody_impl.hpp"
+
+namespace st = SimTK;
+
+namespace hstool {
+
+const char* toString(ImpactStrategy s) {
+  switch (s) {
+    case ImpactStrategy::Hybrid: return "hybrid";
+    case ImpactStrategy::Instant: return "instant";
+    case ImpactStrategy::Rigid: return "rigid";
+  }
+  return "?";
+}
+
+const char* toString(BaseMode m) {
+  switch (m) {
+    case BaseMode::Braked: return "braked";
+    case BaseMode::Driven: return "driven";
+    case BaseMode::Free: return "free";
+  }
+  return "?";
+}
+
+namespace {
+
+/// Length of a link along its x axis from its shape (0 when the shape has none).
+double linkLength(const Link& l) {
+  switch (l.shape.type) {
+    case ShapeType::Rod:
+    case ShapeType::Cylinder:
+    case ShapeType::HollowCylinder: return l.shape.length;
+    case ShapeType::Box: return l.shape.size.x();
+    default: return 0;
+  }
+}
+
+/// True when joint k lies in the subtree of joint j (k == j included).
+bool inSubtree(const RobotModel& r, int j, int k) {
+  while (k >= 0) {
+    if (k == j) return true;
+    const std::string& p = r.joints[static_cast<size_t>(k)].parent;
+    if (p == "base") return false;
+    k = r.jointOfChild(p);
+  }
+  return false;
+}
+
+int findHybridAtOrProximal(const RobotModel& r, int j) {
+  while (j >= 0) {
+    if (r.joints[static_cast<size_t>(j)].mode == JointMode::Hybrid) return j;
+    const std::string& p = r.joints[static_cast<size_t>(j)].parent;
+    if (p == "base") return -1;
+    j = r.jointOfChild(p);
+  }
+  return -1;
+}
+
+}  // namespace
+
+ImpactOptions parseImpactOptions(const Scenario& sc) {
+  auto it = sc.blocks.find("impact");
+  if (it == sc.blocks.end())
+    throw InputError(sc.file, "/impact", "the scenario has no \"impact\" block (see man hs-tool-impact)");
+  const RobotModel& r = sc.robot;
+  JsonView v(it->second, sc.file, "/impact");
+  v.requireObject();
+  ImpactOptions o;
+
+  // --- contact point and normal
+  JsonView c = v.at("contact");
+  c.requireObject();
+  o.link = c.string("link");
+  int li = r.linkIndex(o.link);
+  if (li < 0) {
+    std::vector<std::string> names;
+    for (const auto& l : r.links) names.push_back(l.name);
+    std::string near = closest(o.link, names);
+    c.failKey("link", "unknown link '" + o.link + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
+  }
+  const Link& link = r.links[static_cast<size_t>(li)];
+  bool has_d = c.has("distance"), has_xyz = c.has("xyz");
+  if (has_d == has_xyz) c.fail("give the contact point as \"distance\" (m along the link from its joint) or \"xyz\" (link frame), one of them");
+  if (has_d) {
+    o.distance = c.number("distance", Check::NonNegative);
+    double L = linkLength(link);
+    if (L <= 0) c.failKey("distance", "link '" + o.link + "' has no shape with a length; give the point as \"xyz\"");
+    if (o.distance > L + 1e-12)
+      c.failKey("distance", "the contact point is beyond the link: " + fmtNum(o.distance) + " m > length " + fmtNum(L) + " m");
+    o.point_link = Eigen::Vector3d(o.distance, 0, 0);
+  } else {
+    o.point_link = *c.vec3("xyz");
+  }
+  const Joint& jc = r.joints[static_cast<size_t>(r.jointOfChild(o.link))];
+  if (auto n = c.vec3("normal")) {
+    double nn = n->norm();
+    if (std::abs(nn - 1) > 1e-6) c.failKey("normal", "must be a unit vector (norm " + fmtNum(nn) + ")");
+    o.normal_link = *n / nn;
+  } else {
+    // Default: perpendicular to the link (its x axis) in the plane of motion of its joint.
+    Eigen::Vector3d axis_link = jc.post.R.transpose() * jc.axis;
+    Eigen::Vector3d n0 = axis_link.cross(Eigen::Vector3d::UnitX());
+    if (n0.norm() < 1e-9) c.fail("the link's x axis is parallel to its joint axis: give \"normal\" (link frame)");
+    o.normal_link = n0.normalized();
+  }
+  c.finish();
+
+  // --- cover and contact law
+  std::optional<Cover> cover = link.cover;
+  if (auto cv = v.get("cover")) {
+    cv->requireObject();
+    Cover cc = cover.value_or(Cover{});
+    cc.thickness = cv->number("thickness", cover ? cover->thickness : 0.0, Check::Positive);
+    cc.stiffness = cv->number("stiffness", cover ? cover->stiffness : 0.0, Check::Positive);
+    cc.damping = cv->number("damping", cover ? cover->damping : 0.0, Check::NonNegative);
+    if (!(cc.thickness > 0 && cc.stiffness > 0))
+      cv->fail("link '" + o.link + "' has no cover: give thickness (m) and stiffness (N/m)");
+    cv->finish();
+    cover = cc;
+  }
+  if (!cover) v.failKey("cover", "link '" + o.link + "' has no cover in the robot file; give \"cover\": {thickness, stiffness, damping}");
+  o.cover_thickness = cover->thickness;
+  o.cover_stiffness = cover->stiffness;
+  o.body_stiffness = v.number("body_stiffness", 0.0, Check::NonNegative);
+  std::string law = v.choice("law", {"kelvin-voigt", "hunt-crossley"}, "kelvin-voigt");
+  if (law == "kelvin-voigt") {
+    o.law.type = ContactLawType::KelvinVoigt;
+    o.law.stiffness = seriesStiffness(cover->stiffness, o.body_stiffness);
+    o.law.damping = cover->damping;
+    for (const char* k : {"exponent", "hc_stiffness", "hc_damping"})
+      if (v.has(k)) v.failKey(k, "only for \"law\": \"hunt-crossley\"");
+  } else {
+    o.law.type = ContactLawType::HuntCrossley;
+    o.law.exponent = v.numberIn("exponent", 1.5, 1.0, 3.0);
+    o.law.stiffness = v.number("hc_stiffness", Check::Positive);
+    o.law.hc_damping = v.number("hc_damping", Check::NonNegative);
+    if (o.body_stiffness > 0) v.failKey("body_stiffness", "series body stiffness is defined for the linear (kelvin-voigt) law only");
+  }
+
+  // --- the other party
+  bool has_h = v.has("human"), has_b = v.has("barrier");
+  if (has_h == has_b) v.fail("give either \"human\": {mass, speed} or \"barrier\": {} (one of them)");
+  if (has_h) {
+    JsonView h = v.at("human");
+    h.requireObject();
+    o.human_mass = h.number("mass", Check::Positive);
+    o.human_speed = h.number("speed", Check::Positive);
+    h.allow({"region"});
+    if (h.has("region")) h.failKey("region", "body regions arrive with the ISO/TS 15066 issue; give mass and body_stiffness for now");
+    h.finish();
+  } else {
+    JsonView b = v.at("barrier");
+    b.requireObject();
+    b.finish();
+    o.barrier = true;
+  }
+
+  // --- strategy
+  int jci = r.jointOfChild(o.link);
+  int hyb = findHybridAtOrProximal(r, jci);
+  std::string strat = v.choice("strategy", {"hybrid", "instant", "rigid"}, hyb >= 0 ? "hybrid" : "rigid");
+  o.strategy = strat == "hybrid" ? ImpactStrategy::Hybrid : strat == "instant" ? ImpactStrategy::Instant : ImpactStrategy::Rigid;
+  if (auto rj = v.get("release_joint")) {
+    std::string name = rj->string();
+    int k = r.jointIndex(name);
+    if (k < 0) rj->fail("unknown joint '" + name + "'");
+    if (!inSubtree(r, k, jci)) rj->fail("joint '" + name + "' is not at or proximal to the contact link '" + o.link + "'");
+    if (r.joints[static_cast<size_t>(k)].mode != JointMode::Hybrid) rj->fail("joint '" + name + "' is not a hybrid joint (it has no clutch)");
+    if (o.strategy == ImpactStrategy::Rigid) rj->fail("a release joint needs strategy hybrid or instant");
+    hyb = k;
+  }
+  if (o.strategy != ImpactStrategy::Rigid) {
+    if (hyb < 0)
+      v.failKey("strategy", "no hybrid joint at or proximal to link '" + o.link + "' to release; use \"rigid\"");
+    o.release_joint = hyb;
+  }
+  o.detection_delay = v.number("detection_delay", 0.0, Check::NonNegative);
+
+  // --- base
+  std::string bm = v.choice("base", {"braked", "driven", "free"}, "braked");
+  o.base_mode = bm == "braked" ? BaseMode::Braked : bm == "driven" ? BaseMode::Driven : BaseMode::Free;
+  if (!r.base.moving() && o.base_mode != BaseMode::Braked) v.failKey("base", "the robot's base is fixed");
+
+  // --- limit
+  if (auto fl = v.get("force_limit")) {
+    if (fl->isString()) {
+      std::string s = fl->string();
+      if (s != "seed000-pain") fl->fail("unknown limit set '" + s + "'; expected a number (N) or \"seed000-pain\"");
+    } else {
+      o.force_limit = fl->number(Check::Positive);
+      o.force_limit_source = "scenario";
+    }
+  }
+
+  // --- integration
+  o.duration = v.number("duration", 3.0, Check::Positive);
+  o.settle_time = v.number("settle_time", 0.1, Check::NonNegative);
+  o.accuracy = v.numberIn("accuracy", 1e-8, 1e-14, 1e-2);
+  o.sample_interval = v.number("sample_interval", 0.0, Check::NonNegative);
+  v.allow({"description"});
+  v.finish();
+  return o;
+}
+
+namespace {
+
+/// Compression and its rate: delta = thickness - (h - c) . n0 with c the link point, h the
+/// other party's surface point, n0 the outward normal at first touch (world-fixed).
+struct ContactGeometry {
+  st::MobilizedBody link;
+  st::Vec3 station;
+  st::MobilizedBody human;  // invalid handle for a barrier
+  bool barrier = false;
+  st::Vec3 n0, h0;
+  double thickness = 0;
+  void eval(const st::State& s, double& delta, double& delta_dot) const {
+    st::Vec3 c = link.findStationLocationInGround(s, station);
+    st::Vec3 cd = link.findStationVelocityInGround(s, station);
+    st::Vec3 h = barrier ? h0 : human.getBodyOriginLocation(s);
+    st::Vec3 hd = barrier ? st::Vec3(0) : human.getBodyOriginVelocity(s);
+    delta = thickness - st::dot(h - c, n0);
+    delta_dot = -st::dot(hd - cd, n0);
+  }
+};
+
+class ContactForceImpl : public st::Force::Custom::Implementation {
+ public:
+  ContactForceImpl(ContactGeometry g, ContactLaw law) : g_(std::move(g)), law_(law) {}
+  void calcForce(const st::State& s, st::Vector_<st::SpatialVec>& bodyForces, st::Vector_<st::Vec3>&,
+                 st::Vector&) const override {
+    double d, dd;
+    g_.eval(s, d, dd);
+    double F = contactForce(law_, d, dd);
+    if (F == 0) return;
+    g_.link.applyForceToBodyPoint(s, g_.station, -F * g_.n0, bodyForces);
+    if (!g_.barrier) g_.human.applyForceToBodyPoint(s, st::Vec3(0), F * g_.n0, bodyForces);
+  }
+  st::Real calcPotentialEnergy(const st::State&) const override { return 0; }
+
+ private:
+  ContactGeometry g_;
+  ContactLaw law_;
+};
+
+/// 1 / (u^T J_F M_FF^-1 J_F^T u) over the free coordinates F; nullopt when nothing can move along u.
+std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u,
+                                    const std::vector<int>& free) {
+  if (free.empty()) return std::nullopt;
+  const Eigen::Index n = static_cast<Eigen::Index>(free.size());
+  Eigen::MatrixXd Mf(n, n);
+  Eigen::VectorXd jf(n);
+  Eigen::RowVectorXd uJ = u.transpose() * J;
+  for (Eigen::Index a = 0; a < n; ++a) {
+    jf[a] = uJ[free[static_cast<size_t>(a)]];
+    for (Eigen::Index b = 0; b < n; ++b) Mf(a, b) = M(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
+  }
+  double inv = jf.dot(Mf.ldlt().solve(jf));
+  if (!(inv > 1e-12)) return std::nullopt;
+  return 1.0 / inv;
+}
+
+/// Maximum of sampled values, refined by the parabola through the three samples around it when the
+/// peak is smooth (interior, not at a switching instant t_switch, neighbours in contact).
+std::pair<double, double> refinedMaximum(const std::vector<double>& T, const std::vector<double>& V, double t_switch) {
+  size_t k = static_cast<size_t>(std::max_element(V.begin(), V.end()) - V.begin());
+  std::pair<double, double> best{T[k], V[k]};
+  if (k == 0 || k + 1 >= V.size()) return best;
+  if (t_switch > T[k - 1] && t_switch < T[k + 1]) return best;
+  if (!(V[k - 1] > 0 && V[k + 1] > 0)) return best;
+  double t0 = T[k - 1], t1 = T[k], t2 = T[k + 1];
+  double d01 = (V[k] - V[k - 1]) / (t1 - t0), d12 = (V[k + 1] - V[k]) / (t2 - t1);
+  double a = (d12 - d01) / (t2 - t0);
+  if (!(a < 0)) return best;
+  double tp = 0.5 * (t0 + t1) - d01 / (2 * a);  // vertex of the Newton-form parabola
+  if (!(tp > t0 && tp < t2)) return best;
+  double vp = V[k] + d01 * (tp - t1) + a * (tp - t0) * (tp - t1);
+  if (vp > best.second) best = {tp, vp};
+  return best;
+}
+
+}  // namespace
+
+ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o) {
+  ImpactResult res;
+  res.link = o.link;
+  res.strategy = toString(o.strategy);
+  res.law = toString(o.law.type);
+  res.contact_distance_m = o.distance;
+  res.cover_thickness_m = o.cover_thickness;
+  res.force_limit_N = o.force_limit;
+  res.force_limit_source = o.force_limit_source;
+  const size_t nj = robot.joints.size();
+
+  // ---- roles of the joints (seed 000 sec. 3.2: released joint passive, distal blocked, proximal held)
+  const int rel = o.strategy == ImpactStrategy::Rigid ? -1 : o.release_joint;
+  double t_rel = -1;
+  if (rel >= 0) {
+    res.released_joint = robot.joints[static_cast<size_t>(rel)].name;
+    t_rel = o.strategy == ImpactStrategy::Instant ? 0.0 : o.detection_delay + robot.joints[static_cast<size_t>(rel)].release_time;
+  }
+  res.release_time_s = t_rel;
+  std::vector<std::string> role(nj);
+  for (size_t j = 0; j < nj; ++j) {
+    const Joint& J = robot.joints[j];
+    if (rel >= 0 && static_cast<int>(j) == rel) role[j] = "released";
+    else if (rel >= 0 && inSubtree(robot, rel, static_cast<int>(j))) role[j] = "blocked";
+    else if (J.mode == JointMode::Passive) role[j] = "passive";
+    else if (J.mode == JointMode::Compliant) role[j] = "compliant";
+    else role[j] = "held";
+  }
+
+  // ---- geometry and effective mass at first touch (robot alone)
+  Multibody probe(robot);
+  probe.setState(state);
+  const Eigen::Vector3d c0 = probe.pointInWorld(o.link, o.point_link);
+  const Eigen::Vector3d n0 = (probe.linkRotation(o.link) * o.normal_link).normalized();
+  const Eigen::Vector3d cdot0 = probe.pointVelocityInWorld(o.link, o.point_link);
+  const double approach = (o.barrier ? 0.0 : o.human_speed) + cdot0.dot(n0);
+  if (!(approach > 1e-12))
+    throw AnalysisError("the contact point on '" + o.link + "' is not approaching the " + (o.barrier ? "barrier" : "person") +
+                        " (relative normal speed " + fmtNum(approach) + " m/s)");
+  res.approach_speed_m_per_s = approach;
+  {
+    Eigen::MatrixXd M = probe.massMatrix();
+    Eigen::MatrixXd J = probe.stationJacobian(o.link, o.point_link);
+    std::vector<int> free_touch, free_after;
+    for (size_t j = 0; j < nj; ++j) {
+      int u = probe.jointU(static_cast<int>(j));
+      bool mobile = role[j] == "passive" || role[j] == "compliant";
+      if (mobile || (role[j] == "released" && t_rel == 0)) free_touch.push_back(u);
+      if (mobile || role[j] == "released") free_after.push_back(u);
+    }
+    if (o.base_mode == BaseMode::Free)
+      for (int u : probe.baseU()) { free_touch.push_back(u); free_after.push_back(u); }
+    for (size_t k = 0; k < probe.coordinateNames().size(); ++k) {  // reaction wheels spin freely
+      for (const auto& w : robot.base.reaction_wheels)
+        if (probe.coordinateNames()[k] == w.name) { free_touch.push_back(static_cast<int>(k)); free_after.push_back(static_cast<int>(k)); }
+    }
+    res.effective_mass_at_touch_kg = effectiveMass(M, J, n0, free_touch);
+    res.effective_mass_kg = effectiveMass(M, J, n0, free_after);
+  }
+  const double m_h = o.barrier ? std::numeric_limits<double>::infinity() : o.human_mass;
+  // closed form: reduced mass mu = m * m_e / (m + m_e); an immovable robot gives mu = m
+  auto reduced = [&](std::optional<double> me) {
+    if (!me) return m_h;
+    if (o.barrier) return *me;
+    return m_h * *me / (m_h + *me);
+  };
+  res.reduced_mass_kg = reduced(res.effective_mass_kg);
+  if (!std::isfinite(res.reduced_mass_kg))
+    throw AnalysisError("the robot cannot move along the contact normal and the barrier is fixed: nothing to simulate");
+  res.energy_J = 0.5 * res.reduced_mass_kg * approach * approach;
+
+  // ---- sample interval from the contact time scales
+  double h = o.sample_interval;
+  if (h <= 0) {
+    double mu = std::min(reduced(res.effective_mass_at_touch_kg), res.reduced_mass_kg);
+    double tc;
+    if (o.law.type == ContactLawType::KelvinVoigt) {
+      tc = 2 * M_PI * std::sqrt(mu / o.law.stiffness);
+      if (o.law.damping > 0) tc = std::min(tc, 2 * M_PI * mu / o.law.damping);
+    } else {
+      double n = o.law.exponent;
+      double dmax = std::pow((n + 1) * mu * approach * approach / (2 * o.law.stiffness), 1 / (n + 1));
+      tc = 3 * dmax / approach;
+    }
+    h = std::clamp(tc / 250, 1e-6, 1e-3);
+  }
+  res.sample_interval_s = h;
+
+  // ---- the simulation system: robot + person + contact + joint springs
+  ContactGeometry geo;
+  geo.station = toSim(o.point_link);
+  geo.n0 = toSim(n0);
+  geo.h0 = toSim(Eigen::Vector3d(c0 + o.cover_thickness * n0));
+  geo.thickness = o.cover_thickness;
+  geo.barrier = o.barrier;
+  Multibody sim(robot, [&](MultibodyImpl& m) {
+    for (size_t j = 0; j < nj; ++j) {
+      const Joint& J = robot.joints[j];
+      if (role[j] == "compliant")
+        st::Force::MobilityLinearSpring(m.forces, m.joints[j], st::MobilizerUIndex(0), J.stiffness, state.q[static_cast<Eigen::Index>(j)]);
+      if (J.damping > 0 && (role[j] == "compliant" || role[j] == "passive" || role[j] == "released"))
+        st::Force::MobilityLinearDamper(m.forces, m.joints[j], st::MobilizerUIndex(0), J.damping);
+    }
+    geo.link = m.body(o.link);
+    if (!o.barrier) {
+      st::Body::Rigid body(st::MassProperties(o.human_mass, st::Vec3(0), st::Inertia(0)));
+      st::Transform X_GF(st::Rotation(st::UnitVec3(toSim(Eigen::Vector3d(-n0))), st::XAxis), geo.h0);
+      geo.human = st::MobilizedBody::Slider(m.matter.updGround(), X_GF, body, st::Transform());
+    }
+    st::Force::Custom(m.forces, new ContactForceImpl(geo, o.law));
+  });
+  MultibodyImpl& m = sim.impl();
+  sim.setState(state);
+  st::State& s0 = m.state;
+  if (!o.barrier) {
+    geo.human.setOneQ(s0, 0, 0.0);
+    geo.human.setOneU(s0, 0, o.human_speed);
+  }
+  for (size_t j = 0; j < nj; ++j) {
+    bool lock = role[j] == "held" || role[j] == "blocked" || (role[j] == "released" && t_rel > 0);
+    if (!lock) continue;
+    bool moving = role[j] == "held" && state.qdot[static_cast<Eigen::Index>(j)] != 0;
+    m.joints[j].lock(s0, moving ? st::Motion::Velocity : st::Motion::Position);
+  }
+  if (robot.base.moving()) {
+    if (o.base_mode == BaseMode::Braked) m.baseBody.lock(s0, st::Motion::Position);
+    else if (o.base_mode == BaseMode::Driven) m.baseBody.lock(s0, st::Motion::Velocity);
+  }
+  m.system.realize(s0, st::Stage::Acceleration);
+
+  // ---- integrate, sampling every h (plus the release instant)
+  st::RungeKuttaMersonIntegrator integ(m.system);
+  integ.setAccuracy(o.accuracy);
+  integ.setMaximumStepSize(10 * h);
+  integ.initialize(s0);
+  res.integrator = "RungeKuttaMerson";
+  res.accuracy = o.accuracy;
+
+  std::vector<double> peak_tau(nj, 0.0);
+  st::Vector mf;
+  bool released = t_rel == 0;  // instant: never locked
+  auto sample = [&](const st::State& sIn) {
+    st::State s = sIn;
+    m.system.realize(s, st::Stage::Acceleration);
+    double d, dd;
+    geo.eval(s, d, dd);
+    double F = contactForce(o.law, d, dd);
+    m.matter.findMotionForces(s, mf);
+    std::vector<double> q(nj), qd(nj);
+    for (size_t j = 0; j < nj; ++j) {
+      q[j] = m.joints[j].getOneQ(s, 0);
+      qd[j] = m.joints[j].getOneU(s, 0);
+      const Joint& J = robot.joints[j];
+      double tau = 0;
+      if (m.joints[j].isLocked(s)) tau = mf[m.joints[j].getFirstUIndex(s)];
+      else if (role[j] == "compliant") tau = J.stiffness * (q[j] - state.q[static_cast<Eigen::Index>(j)]) + J.damping * qd[j];
+      else tau = J.damping * qd[j];
+      peak_tau[j] = std::max(peak_tau[j], std::abs(tau));
+    }
+    res.series.t.push_back(s.getTime());
+    res.series.force.push_back(F);
+    res.series.compression.push_back(d);
+    res.series.q.push_back(q);
+    res.series.qdot.push_back(qd);
+  };
+  sample(integ.getState());
+  bool started = res.series.force.back() > 0;
+  double zero_since = -1;
+  long steps = 0;
+  res.ended_by = "duration";
+  double t = 0;
+  while (t < o.duration - 1e-15) {
+    double target = std::min(t + h, o.duration);
+    bool release_now = !released && t_rel > 0 && target >= t_rel - 1e-15;
+    if (release_now) target = t_rel;
+    st::Integrator::SuccessfulStepStatus status = integ.stepTo(target);
+    if (status == st::Integrator::EndOfSimulation) break;
+    t = integ.getTime();
+    if (release_now && std::abs(t - t_rel) < 1e-12) {
+      st::State s = integ.getState();
+      steps += integ.getNumStepsTaken();
+      m.joints[static_cast<size_t>(rel)].unlock(s);  // the clutch opens: joint i goes passive
+      integ.initialize(s);
+      released = true;
+    }
+    sample(integ.getState());
+    double F = res.series.force.back(), d = res.series.compression.back();
+    if (F > 0) started = true;
+    if (started && F == 0 && d <= 0) {
+      if (zero_since < 0) zero_since = t;
+      if (t - zero_since >= o.settle_time - 1e-12) { res.ended_by = "separation"; break; }
+    } else {
+      zero_since = -1;
+    }
+  }
+  steps += integ.getNumStepsTaken();
+  res.steps = steps;
+  res.end_time_s = t;
+
+  // ---- summary from the samples
+  const auto& T = res.series.t;
+  const auto& Fv = res.series.force;
+  auto [tpk, fpk] = refinedMaximum(T, Fv, t_rel);
+  res.peak_force_N = fpk;
+  res.time_of_peak_s = tpk;
+  res.max_compression_m = std::max(0.0, refinedMaximum(T, res.series.compression, t_rel).second);
+  res.bottomed_out = res.max_compression_m >= o.cover_thickness;
+  for (size_t k = 1; k < T.size(); ++k) {
+    double dt = T[k] - T[k - 1], f0 = Fv[k - 1], f1 = Fv[k];
+    res.impulse_Ns += 0.5 * (f0 + f1) * dt;
+    auto timeAbove = [&](double lim) {
+      if (f0 > lim && f1 > lim) return dt;
+      if (f0 <= lim && f1 <= lim) return 0.0;
+      double frac = (std::max(f0, f1) - lim) / std::abs(f1 - f0);  // linear crossing
+      return dt * frac;
+    };
+    res.contact_duration_s += timeAbove(0.0);
+    res.time_above_limit_s += timeAbove(o.force_limit);
+  }
+  res.pass = res.peak_force_N <= o.force_limit;
+  for (size_t j = 0; j < nj; ++j)
+    res.joints.push_back({robot.joints[j].name, role[j], robot.joints[j].type == JointType::Revolute, peak_tau[j]});
+  for (double x : Fv)
+    if (!std::isfinite(x)) throw AnalysisError("non-finite contact force in the simulation");
+  return res;
+}
+
+// ---------------------------------------------------------------- writers
+
+OJson impactToJson(const ImpactResult& r) {
+  OJson j;
+  j["link"] = r.link;
+  if (r.contact_distance_m >= 0) j["contact_distance_m"] = r.contact_distance_m;
+  j["strategy"] = r.strategy;
+  j["released_joint"] = r.released_joint.empty() ? OJson(nullptr) : OJson(r.released_joint);
+  j["release_time_s"] = r.release_time_s >= 0 ? OJson(r.release_time_s) : OJson(nullptr);
+  j["contact_law"] = r.law;
+  j["peak_force_N"] = r.peak_force_N;
+  j["time_of_peak_s"] = r.time_of_peak_s;
+  j["impulse_Ns"] = r.impulse_Ns;
+  j["contact_duration_s"] = r.contact_duration_s;
+  j["max_compression_m"] = r.max_compression_m;
+  j["cover_thickness_m"] = r.cover_thickness_m;
+  j["bottomed_out"] = r.bottomed_out;
+  j["force_limit_N"] = r.force_limit_N;
+  j["force_limit_source"] = r.force_limit_source;
+  j["time_above_limit_s"] = r.time_above_limit_s;
+  j["verdict"] = r.pass ? "pass" : "fail";
+  j["approach_speed_m_per_s"] = r.approach_speed_m_per_s;
+  j["effective_mass_kg"] = r.effective_mass_kg ? OJson(*r.effective_mass_kg) : OJson(nullptr);
+  j["effective_mass_at_touch_kg"] = r.effective_mass_at_touch_kg ? OJson(*r.effective_mass_at_touch_kg) : OJson(nullptr);
+  j["reduced_mass_kg"] = r.reduced_mass_kg;
+  j["energy_J"] = r.energy_J;
+  OJson joints = OJson::array();
+  for (const auto& jt : r.joints)
+    joints.push_back(OJson{{"name", jt.name}, {"role", jt.role}, {jt.revolute ? "peak_torque_Nm" : "peak_force_N", jt.peak_torque}});
+  j["joints"] = joints;
+  j["integrator"] = OJson{{"method", r.integrator}, {"accuracy", r.accuracy}, {"sample_interval_s", r.sample_interval_s},
+                          {"steps", r.steps}, {"end_time_s", r.end_time_s}, {"ended_by", r.ended_by}};
+  return j;
+}
+
+std::vector<std::string> impactCsvHeader(const ImpactResult& r) {
+  std::vector<std::string> h = {"link", "contact_distance_m", "strategy", "released_joint", "release_time_s", "peak_force_N",
+                                "time_of_peak_s", "impulse_Ns", "contact_duration_s", "max_compression_m", "cover_thickness_m",
+                                "bottomed_out", "force_limit_N", "time_above_limit_s", "verdict", "approach_speed_m_per_s",
+                                "effective_mass_kg", "reduced_mass_kg", "energy_J"};
+  for (const auto& jt : r.joints) h.push_back("peak_torque_" + jt.name + (jt.revolute ? "_Nm" : "_N"));
+  return h;
+}
+
+std::vector<Table::Cell> impactCsvRow(const ImpactResult& r) {
+  std::vector<Table::Cell> c;
+  c.emplace_back(r.link);
+  c.emplace_back(r.contact_distance_m >= 0 ? Table::Cell(r.contact_distance_m) : Table::Cell(""));
+  c.emplace_back(r.strategy);
+  c.emplace_back(r.released_joint);
+  c.emplace_back(r.release_time_s >= 0 ? Table::Cell(r.release_time_s) : Table::Cell(""));
+  for (double x : {r.peak_force_N, r.time_of_peak_s, r.impulse_Ns, r.contact_duration_s, r.max_compression_m, r.cover_thickness_m})
+    c.emplace_back(x);
+  c.emplace_back(r.bottomed_out ? "true" : "false");
+  c.emplace_back(r.force_limit_N);
+  c.emplace_back(r.time_above_limit_s);
+  c.emplace_back(r.pass ? "pass" : "fail");
+  c.emplace_back(r.approach_speed_m_per_s);
+  c.emplace_back(r.effective_mass_kg ? Table::Cell(*r.effective_mass_kg) : Table::Cell(""));
+  c.emplace_back(r.reduced_mass_kg);
+  c.emplace_back(r.energy_J);
+  for (const auto& jt : r.joints) c.emplace_back(jt.peak_torque);
+  return c;
+}
+
+std::string impactSeriesCsv(const RobotModel& robot, const ImpactResult& r) {
+  Table t;
+  t.header = {"t_s", "force_N", "compression_m"};
+  for (const auto& J : robot.joints) t.header.push_back("q_" + J.name + (J.type == JointType::Revolute ? "_rad" : "_m"));
+  for (const auto& J : robot.joints) t.header.push_back("qdot_" + J.name + (J.type == JointType::Revolute ? "_rad_per_s" : "_m_per_s"));
+  for (size_t k = 0; k < r.series.t.size(); ++k) {
+    std::vector<Table::Cell> row{r.series.t[k], r.series.force[k], r.series.compression[k]};
+    for (double q : r.series.q[k]) row.emplace_back(q);
+    for (double q : r.series.qdot[k]) row.emplace_back(q);
+    t.rows.push_back(std::move(row));
+  }
+  return toCsvText(t);
+}
+
+std::string impactPlotSvg(const ImpactResult& r) {
+  // A self-contained SVG: force over time, the limit as a dashed red line, labelled axes.
+  const double W = 720, H = 420, L = 70, R = 20, Tm = 40, B = 55;
+  const auto& t = r.series.t;
+  const auto& f = r.series.force;
+  double tmax = t.empty() ? 1 : std::max(t.back(), 1e-6);
+  double fmax = std::max(r.peak_force_N, r.force_limit_N) * 1.1;
+  if (fmax <= 0) fmax = 1;
+  auto X = [&](double x) { return L + (W - L - R) * x / tmax; };
+  auto Y = [&](double y) { return H - B - (H - Tm - B) * y / fmax; };
+  auto num = [](double v) { char b[32]; std::snprintf(b, sizeof b, "%.4g", v); return std::string(b); };
+  auto fix = [](double v) { char b[32]; std::snprintf(b, sizeof b, "%.2f", v); return std::string(b); };
+  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"720\" height=\"420\" viewBox=\"0 0 720 420\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  s += "<rect width=\"720\" height=\"420\" fill=\"white\"/>\n";
+  s += "<text x=\"360\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Contact force on " + r.link + " (" + r.strategy +
+       ", peak " + num(r.peak_force_N) + " N at " + num(r.time_of_peak_s) + " s)</text>\n";
+  // axes and ticks
+  s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(H - B) + "\" x2=\"" + fix(W - R) + "\" y2=\"" + fix(H - B) + "\" stroke=\"black\"/>\n";
+  s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(Tm) + "\" x2=\"" + fix(L) + "\" y2=\"" + fix(H - B) + "\" stroke=\"black\"/>\n";
+  for (int i = 0; i <= 5; ++i) {
+    double tv = tmax * i / 5, fv = fmax * i / 5;
+    s += "<text x=\"" + fix(X(tv)) + "\" y=\"" + fix(H - B + 18) + "\" text-anchor=\"middle\">" + num(tv) + "</text>\n";
+    s += "<text x=\"" + fix(L - 6) + "\" y=\"" + fix(Y(fv) + 4) + "\" text-anchor=\"end\">" + num(fv) + "</text>\n";
+    s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(Y(fv)) + "\" x2=\"" + fix(W - R) + "\" y2=\"" + fix(Y(fv)) + "\" stroke=\"#ddd\"/>\n";
+  }
+  s += "<text x=\"" + fix((L + W - R) / 2) + "\" y=\"" + fix(H - 12) + "\" text-anchor=\"middle\">time t (s)</text>\n";
+  s += "<text x=\"18\" y=\"" + fix((Tm + H - B) / 2) + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " + fix((Tm + H - B) / 2) + ")\">contact force F (N)</text>\n";
+  s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(Y(r.force_limit_N)) + "\" x2=\"" + fix(W - R) + "\" y2=\"" + fix(Y(r.force_limit_N)) +
+       "\" stroke=\"red\" stroke-dasharray=\"6 4\"/>\n";
+  s += "<text x=\"" + fix(W - R - 4) + "\" y=\"" + fix(Y(r.force_limit_N) - 5) + "\" text-anchor=\"end\" fill=\"red\">limit " +
+       num(r.force_limit_N) + " N (" + r.force_limit_source + ")</text>\n";
+  s += "<polyline fill=\"none\" stroke=\"#1f5fbf\" stroke-width=\"1.5\" points=\"";
+  size_t stride = std::max<size_t>(1, t.size() / 2000);
+  for (size_t k = 0; k < t.size(); k += stride) s += fix(X(t[k])) + "," + fix(Y(f[k])) + " ";
+  s += "\"/>\n</svg>\n";
+  return s;
+}
+
+}  // namespace hstool

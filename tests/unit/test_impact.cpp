@@ -1,0 +1,243 @@
+// impact: the Simbody simulation against closed forms (reduced-mass oscillator, Hertz) and seed 000.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hstool/config.hpp"
+#include "hstool/error.hpp"
+#include "hstool/impact.hpp"
+#include "hstool/sweep.hpp"
+
+using namespace hstool;
+
+namespace {
+
+// One uniform rod of mass M, length L, pinned at its end (joint j1 about z), covered (k, c).
+Scenario singleLink(double M, double L, double k, double c, const std::string& mode, const Json& impact) {
+  Json robot = Json::parse(R"({"format": "hs-tool/robot/1", "name": "one-link",
+    "links": [{"name": "link", "mass": 1, "shape": {"type": "rod", "length": 1},
+               "cover": {"thickness": 0.5, "stiffness": 1, "damping": 0}}],
+    "joints": [{"name": "j1", "parent": "base", "child": "link", "axis": [0, 0, 1]}]})");
+  robot["links"][0]["mass"] = M;
+  robot["links"][0]["shape"]["length"] = L;
+  robot["links"][0]["cover"]["stiffness"] = k;
+  robot["links"][0]["cover"]["damping"] = c;
+  robot["joints"][0]["mode"] = mode;
+  if (mode == "hybrid") robot["joints"][0]["clutch"] = {{"release_time", 0.045}};
+  Scenario sc;
+  sc.file = "test.json";
+  sc.robot = parseRobot(robot, "robot.json");
+  sc.state.q = Eigen::VectorXd::Zero(1);
+  sc.state.qdot = Eigen::VectorXd::Zero(1);
+  sc.blocks["impact"] = impact;
+  return sc;
+}
+
+Json impactBlock(double l, double m, double v, const std::string& strategy) {
+  return Json{{"contact", {{"link", "link"}, {"distance", l}}}, {"human", {{"mass", m}, {"speed", v}}}, {"strategy", strategy}};
+}
+
+// closed form: mu s'' + c s' + k s = 0, s(0) = 0, s'(0) = v (seed 000 eq. 4-5 in the relative
+// coordinate s = x - l*delta, with mu = m*me/(m+me), me = J/l^2). Returns s, s'.
+void oscillator(double mu, double k, double c, double v, double t, double& s, double& sd) {
+  double wn = std::sqrt(k / mu), z = c / (2 * std::sqrt(k * mu));
+  if (z < 1 - 1e-9) {
+    double wd = wn * std::sqrt(1 - z * z), a = z * wn;
+    s = v / wd * std::exp(-a * t) * std::sin(wd * t);
+    sd = v * std::exp(-a * t) * (std::cos(wd * t) - a / wd * std::sin(wd * t));
+  } else if (z > 1 + 1e-9) {
+    double r1 = -z * wn + wn * std::sqrt(z * z - 1), r2 = -z * wn - wn * std::sqrt(z * z - 1);
+    s = v / (r1 - r2) * (std::exp(r1 * t) - std::exp(r2 * t));
+    sd = v / (r1 - r2) * (r1 * std::exp(r1 * t) - r2 * std::exp(r2 * t));
+  } else {
+    s = v * t * std::exp(-wn * t);
+    sd = v * std::exp(-wn * t) * (1 - wn * t);
+  }
+}
+
+// Peak of F = k s + c s' and of s over the loaded phase, by dense sampling + golden refinement
+// of the closed-form solution (independent of the simulation).
+void closedFormPeaks(double mu, double k, double c, double v, double& Fmax, double& smax) {
+  auto F = [&](double t) { double s, sd; oscillator(mu, k, c, v, t, s, sd); return k * s + c * sd; };
+  auto S = [&](double t) { double s, sd; oscillator(mu, k, c, v, t, s, sd); return s; };
+  double T = 2 * M_PI * std::sqrt(mu / k) + 10 * mu / std::max(c, 1e-9);
+  auto maximize = [&](auto f) {
+    const int N = 200000;
+    double best = -1e300, tb = 0;
+    for (int i = 0; i <= N; ++i) {
+      double t = T * i / N, y = f(t);
+      if (y > best) { best = y; tb = t; }
+      if (y < 0 && t > 0) break;  // force has reached zero: the loaded phase is over
+    }
+    double a = std::max(0.0, tb - T / N), b = tb + T / N;
+    for (int it = 0; it < 100; ++it) {
+      double m1 = b - (b - a) / 1.618034, m2 = a + (b - a) / 1.618034;
+      if (f(m1) < f(m2)) a = m1; else b = m2;
+    }
+    return std::max(best, f(0.5 * (a + b)));
+  };
+  Fmax = maximize(F);
+  smax = maximize(S);
+}
+
+}  // namespace
+
+struct OscCase { double M, L, l, m, v, k, c; };
+
+class ReducedMassOscillator : public ::testing::TestWithParam<OscCase> {};
+
+TEST_P(ReducedMassOscillator, PeakForceAndCompressionMatchClosedForm) {
+  // A single free link (instant release) is a reduced-mass oscillator in the relative coordinate:
+  // mu = m*me/(m+me), me = I_joint / l^2, I_joint = M L^2 / 3 (uniform rod about its end).
+  const OscCase p = GetParam();
+  Scenario sc = singleLink(p.M, p.L, p.k, p.c, "hybrid", impactBlock(p.l, p.m, p.v, "instant"));
+  ImpactOptions o = parseImpactOptions(sc);
+  ImpactResult r = analyseImpact(sc.robot, sc.state, o);
+  double me = p.M * p.L * p.L / 3 / (p.l * p.l);
+  double mu = p.m * me / (p.m + me);
+  ASSERT_TRUE(r.effective_mass_kg.has_value());
+  EXPECT_NEAR(*r.effective_mass_kg, me, 1e-9 * me);
+  EXPECT_NEAR(r.reduced_mass_kg, mu, 1e-9 * mu);
+  double Fmax, smax;
+  closedFormPeaks(mu, p.k, p.c, p.v, Fmax, smax);
+  EXPECT_NEAR(r.peak_force_N, Fmax, 1e-3 * Fmax) << "zeta = " << p.c / (2 * std::sqrt(p.k * mu));
+  EXPECT_NEAR(r.max_compression_m, smax, 1e-3 * smax);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SeveralCases, ReducedMassOscillator,
+    ::testing::Values(
+        OscCase{5, 1, 0.5, 50, 0.5, 800, 100},    // seed 000 sec. 4.2 link 3 at 0.5 m (underdamped, peak c*v at touch)
+        OscCase{5, 1, 0.7, 50, 0.5, 800, 100},    // seed 000, 0.7 m
+        OscCase{20, 1.2, 0.6, 10, 0.3, 5000, 20}, // lightly damped: peak inside the contact
+        OscCase{20, 1.0, 0.8, 30, 0.2, 2000, 600},// overdamped
+        OscCase{40, 1.0, 0.9, 5, 0.4, 3000, 0}    // undamped
+        ));
+
+TEST(Impact, Seed000Link3AtHalfMetreInstantRelease) {
+  // seed 000 sec. 4.2 parameters on the shipped robot; closed form: mu = 5.882 kg, peak = c*v = 50.0 N
+  // at first touch, max compression 19.21 mm (issue 3 acceptance values, from the oscillator above).
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/seed000-planar3-fixed.json");
+  sc.blocks["impact"] = impactBlock(0.5, 50, 0.5, "instant");
+  sc.blocks["impact"]["contact"]["link"] = "link3";
+  ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  EXPECT_NEAR(r.reduced_mass_kg, 5.882, 0.0005);
+  EXPECT_NEAR(r.peak_force_N, 50.0, 0.05);
+  EXPECT_NEAR(r.time_of_peak_s, 0.0, 1e-12);
+  EXPECT_NEAR(r.max_compression_m, 0.01921, 0.00002);
+  EXPECT_EQ(r.released_joint, "j3");
+  // j3 released: it transmits nothing; j1, j2 held
+  EXPECT_EQ(r.joints[2].role, "released");
+  EXPECT_EQ(r.joints[2].peak_torque, 0.0);
+  EXPECT_EQ(r.joints[0].role, "held");
+}
+
+TEST(Impact, RigidArmIsTheFullHumanMassOscillatorAndHeldTorqueIsForceTimesLever) {
+  // Immovable robot: mu = m (closed form); the held joint carries exactly F*l at every instant
+  // (the locked link does not accelerate: moment balance about the joint).
+  const double l = 0.6, m = 50, v = 0.5, k = 800, c = 100;
+  Scenario sc = singleLink(5, 1, k, c, "active", impactBlock(l, m, v, "rigid"));
+  sc.blocks["impact"]["cover"] = {{"thickness", 0.2}};  // thick enough not to bottom out
+  ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  EXPECT_FALSE(r.effective_mass_kg.has_value());
+  EXPECT_NEAR(r.reduced_mass_kg, m, 1e-12);
+  double Fmax, smax;
+  closedFormPeaks(m, k, c, v, Fmax, smax);
+  EXPECT_NEAR(r.peak_force_N, Fmax, 1e-3 * Fmax);
+  EXPECT_NEAR(r.max_compression_m, smax, 1e-3 * smax);
+  EXPECT_NEAR(r.joints[0].peak_torque, r.peak_force_N * l, 2e-3 * r.peak_force_N * l);
+  EXPECT_EQ(r.ended_by, "separation");
+}
+
+TEST(Impact, HuntCrossleyUndampedMatchesHertzClosedForm) {
+  // closed form (energy): 0.5 mu v^2 = k d^(n+1)/(n+1) -> d_max = ((n+1) mu v^2 / (2k))^(1/(n+1)),
+  // F_max = k d_max^n; no force jump at first touch.
+  const double M = 5, L = 1, l = 0.5, m = 50, v = 0.5, kH = 2.0e5, n = 1.5;
+  Scenario sc = singleLink(M, L, 800, 0, "passive", impactBlock(l, m, v, "rigid"));
+  sc.blocks["impact"]["law"] = "hunt-crossley";
+  sc.blocks["impact"]["hc_stiffness"] = kH;
+  sc.blocks["impact"]["hc_damping"] = 0.0;
+  sc.blocks["impact"]["exponent"] = n;
+  ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  double me = M * L * L / 3 / (l * l), mu = m * me / (m + me);
+  double dmax = std::pow((n + 1) * mu * v * v / (2 * kH), 1 / (n + 1));
+  EXPECT_NEAR(r.max_compression_m, dmax, 1e-3 * dmax);
+  EXPECT_NEAR(r.peak_force_N, kH * std::pow(dmax, n), 1e-3 * kH * std::pow(dmax, n));
+  EXPECT_EQ(r.series.force.front(), 0.0);
+}
+
+TEST(Impact, HybridReleaseLiesBetweenInstantAndRigidAtEverySeed000Point) {
+  // seed 000 sec. 4.2: contact points 0.3, 0.5, 0.7 m on link 3; 0.045 s release (sec. 4.1).
+  Scenario base = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/seed000-planar3-fixed.json");
+  for (double l : {0.3, 0.5, 0.7}) {
+    double F[3], d[3];
+    const char* strategies[3] = {"instant", "hybrid", "rigid"};
+    for (int s = 0; s < 3; ++s) {
+      Scenario sc = base;
+      sc.blocks["impact"] = impactBlock(l, 50, 0.5, strategies[s]);
+      sc.blocks["impact"]["contact"]["link"] = "link3";
+      sc.blocks["impact"]["cover"] = {{"thickness", 0.2}};
+      ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+      F[s] = r.peak_force_N;
+      d[s] = r.max_compression_m;
+    }
+    EXPECT_LE(F[0], F[1]) << "l = " << l;
+    EXPECT_LE(F[1], F[2]) << "l = " << l;
+    EXPECT_LT(d[0], d[1]) << "l = " << l;
+    EXPECT_LT(d[1], d[2]) << "l = " << l;
+  }
+}
+
+TEST(Impact, BadBlocksAreInputErrorsWithPaths) {
+  auto err = [](Json blk) {
+    Scenario sc = singleLink(5, 1, 800, 100, "hybrid", blk);
+    try {
+      parseImpactOptions(sc);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  Json b = impactBlock(1.5, 50, 0.5, "instant");
+  EXPECT_EQ(err(b), "test.json: /impact/contact/distance: the contact point is beyond the link: 1.5 m > length 1 m");
+  b = impactBlock(0.5, 50, 0.5, "instant");
+  b["contact"]["link"] = "lnk";
+  EXPECT_EQ(err(b), "test.json: /impact/contact/link: unknown link 'lnk'; did you mean 'link'?");
+  b = impactBlock(0.5, -50, 0.5, "instant");
+  EXPECT_EQ(err(b), "test.json: /impact/human/mass: must be > 0 (got -50)");
+  b = impactBlock(0.5, 50, 0, "instant");
+  EXPECT_EQ(err(b), "test.json: /impact/human/speed: must be > 0 (got 0)");
+  b = impactBlock(0.5, 50, 0.5, "instant");
+  b["strategy"] = "hybird";
+  EXPECT_NE(err(b).find("/impact/strategy: unknown value 'hybird'"), std::string::npos);
+}
+
+TEST(Sweep, RangesListsAndGridOrder) {
+  SweepAxis a = parseSweep("impact.human.speed=0.1:0.5:0.1");
+  ASSERT_EQ(a.values.size(), 5u);
+  EXPECT_EQ(a.values[2], "0.3");  // not 0.30000000000000004
+  EXPECT_EQ(a.values[4], "0.5");
+  SweepAxis b = parseSweep("impact.contact.distance=0.3,0.5");
+  auto g = sweepGrid({a, b});
+  ASSERT_EQ(g.size(), 10u);
+  EXPECT_EQ(g[1][0].value, "0.1");
+  EXPECT_EQ(g[1][1].value, "0.5");  // last axis fastest
+  EXPECT_THROW(parseSweep("x=1:0:0.1"), InputError);  // empty range
+  EXPECT_THROW(parseSweep("x=1:2:0"), InputError);
+  EXPECT_THROW(parseSweep("x="), InputError);
+}
+
+TEST(Sweep, ParallelResultsDoNotDependOnThreadCount) {
+  Scenario base = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/seed000-planar3-fixed.json");
+  auto run = [&](int jobs) {
+    std::vector<double> peaks(6);
+    parallelFor(6, jobs, [&](size_t i) {
+      Scenario sc = base;
+      sc.blocks["impact"] = impactBlock(0.3 + 0.1 * static_cast<double>(i), 50, 0.5, "hybrid");
+      sc.blocks["impact"]["contact"]["link"] = "link3";
+      peaks[i] = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc)).peak_force_N;
+    });
+    return peaks;
+  };
+  EXPECT_EQ(run(1), run(2));
+}
