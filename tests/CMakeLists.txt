@@ -43,6 +43,16 @@ function(hs_cli_test name)
 endfunction()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 
+# hs_cli_same(NAME ARGS1 ... ARGS2 ...): both command lines must print the same bytes.
+function(hs_cli_same name)
+  cmake_parse_arguments(T "" "" "ARGS1;ARGS2" ${ARGN})
+  string(REPLACE ";" "|" a1 "${T_ARGS1}")
+  string(REPLACE ";" "|" a2 "${T_ARGS2}")
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DHSTOOL=$<TARGET_FILE:hs-tool> "-DARGS1=${a1}" "-DARGS2=${a2}"
+           -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_same.cmake)
+endfunction()
+set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+
 include(cli/cases.cmake)
 
 # Every shipped robot loads and `info` runs on it; every shipped scenario validates.

@@ -24,23 +24,25 @@ Override parseOverride(const std::string& text) {
 }
 
 void applyOverride(Json& doc, const Override& o, const std::string& file, const std::string& what) {
+  // Messages show the path as the user typed it (with a "robot." prefix that was stripped).
+  const std::string shown = what.size() > 6 && what.compare(what.size() - 6, 6, "robot.") == 0 ? what + o.path : what + " " + o.path;
   std::vector<std::string> parts;
   std::stringstream ss(o.path);
   std::string p;
   while (std::getline(ss, p, '.')) parts.push_back(p);
   if (parts.empty() || o.path.back() == '.')
-    throw InputError(file, "", what + " " + o.path + ": empty key");
+    throw InputError(file, "", shown + ": empty key");
   Json* cur = &doc;
   std::string ptr;
   for (size_t i = 0; i < parts.size(); ++i) {
     const std::string& k = parts[i];
     bool last = i + 1 == parts.size();
-    if (k.empty()) throw InputError(file, ptr, what + " " + o.path + ": empty key segment");
+    if (k.empty()) throw InputError(file, ptr, shown + ": empty key segment");
     if (cur->is_array()) {
       char* end = nullptr;
       long idx = std::strtol(k.c_str(), &end, 10);
       if (*end != '\0' || idx < 0 || static_cast<size_t>(idx) >= cur->size())
-        throw InputError(file, ptr, what + " " + o.path + ": '" + k + "' is not an index of this array of " +
+        throw InputError(file, ptr, shown + ": '" + k + "' is not an index of this array of " +
                                         std::to_string(cur->size()));
       cur = &(*cur)[static_cast<size_t>(idx)];
     } else if (cur->is_object()) {
@@ -48,7 +50,7 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
         if (!last) {
           std::vector<std::string> keys;
           for (auto it = cur->begin(); it != cur->end(); ++it) keys.push_back(it.key());
-          std::string msg = what + " " + o.path + ": no key '" + k + "' here";
+          std::string msg = shown + ": no key '" + k + "' here";
           std::string near = closest(k, keys);
           if (!near.empty()) msg += "; did you mean '" + near + "'?";
           throw InputError(file, ptr, msg);
@@ -56,19 +58,19 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
       }
       cur = &(*cur)[k];
     } else {
-      throw InputError(file, ptr, what + " " + o.path + ": '" + k + "' cannot be looked up in " + jsonTypeName(*cur));
+      throw InputError(file, ptr, shown + ": '" + k + "' cannot be looked up in " + jsonTypeName(*cur));
     }
     ptr += "/" + k;
   }
   if (cur->is_object() || cur->is_array())
-    throw InputError(file, ptr, what + " " + o.path + ": only scalars can be set (this is " + jsonTypeName(*cur) + ")");
+    throw InputError(file, ptr, shown + ": only scalars can be set (this is " + jsonTypeName(*cur) + ")");
   Json v;
   try {
     v = Json::parse(o.value);
   } catch (const Json::parse_error&) {
     v = o.value;  // a bare word: a string
   } catch (const Json::exception&) {  // e.g. 1e999: number overflow
-    throw InputError(file, ptr, what + " " + o.path + ": '" + o.value + "' must be a finite number");
+    throw InputError(file, ptr, shown + ": '" + o.value + "' must be a finite number");
   }
   *cur = v;
 }
@@ -506,11 +508,17 @@ Scenario loadConfig(const std::string& path, const std::vector<Override>& overri
   Scenario sc;
   sc.file = path;
   if (!doc.is_object()) throw InputError(path, "/", "expected a JSON object, got " + jsonTypeName(doc));
+  auto isRobotPath = [](const Override& o) { return o.path.rfind("robot.", 0) == 0; };
+  const bool scenario_file = doc.contains("format") && doc["format"] == kScenarioFormat;
+  // Overrides of the document itself first (so --set format=..., --set robot=other.json take effect);
+  // "robot." overrides of a scenario go to its robot once that is resolved.
+  for (const auto& o : overrides)
+    if (!(scenario_file && isRobotPath(o))) applyOverride(doc, o, path);
   if (!doc.contains("format") || !doc["format"].is_string())
     throw InputError(path, "/format", std::string("required: \"") + kRobotFormat + "\" or \"" + kScenarioFormat + "\"");
   std::string fmt = doc["format"].get<std::string>();
   if (fmt == kRobotFormat) {
-    for (const auto& o : overrides) applyOverride(doc, o, path);
+    if (scenario_file) throw InputError(path, "/format", "a scenario cannot be turned into a robot file with --set");
     sc.robot = parseRobot(doc, path);
     sc.is_robot_file = true;
     sc.name = sc.robot.name;
@@ -536,19 +544,14 @@ Scenario loadConfig(const std::string& path, const std::vector<Override>& overri
     } catch (const InputError& e) {
       throw InputError(path, "/robot", "cannot load robot: " + std::string(e.what()));
     }
+    for (const auto& o : overrides)
+      if (isRobotPath(o)) applyOverride(robot_doc, Override{o.path.substr(6), o.value}, robot_file, "--set robot.");
   } else if (doc["robot"].is_object()) {
+    for (const auto& o : overrides)
+      if (isRobotPath(o)) applyOverride(doc, o, path);
     robot_doc = doc["robot"];
   } else {
     throw InputError(path, "/robot", "expected a path (string) or an inline robot (object), got " + jsonTypeName(doc["robot"]));
-  }
-  for (const auto& o : overrides) {
-    if (robot_by_path && o.path.rfind("robot.", 0) == 0) {
-      Override ro{o.path.substr(6), o.value};
-      applyOverride(robot_doc, ro, robot_file);
-    } else {
-      applyOverride(doc, o, path);
-      if (!robot_by_path && o.path.rfind("robot.", 0) == 0) robot_doc = doc["robot"];
-    }
   }
   if (robot_by_path) {
     sc.robot = parseRobot(robot_doc, robot_file);

@@ -105,7 +105,12 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
     o.point_link = *c.vec3("xyz");
   }
   const Joint& jc = r.joints[static_cast<size_t>(r.jointOfChild(o.link))];
-  if (auto n = c.vec3("normal")) {
+  if (c.has("normal") && c.has("normal_world")) c.failKey("normal_world", "give \"normal\" (link frame) or \"normal_world\", not both");
+  if (auto nw = c.vec3("normal_world")) {
+    double nn = nw->norm();
+    if (std::abs(nn - 1) > 1e-6) c.failKey("normal_world", "must be a unit vector (norm " + fmtNum(nn) + ")");
+    o.normal_world = *nw / nn;
+  } else if (auto n = c.vec3("normal")) {
     double nn = n->norm();
     if (std::abs(nn - 1) > 1e-6) c.failKey("normal", "must be a unit vector (norm " + fmtNum(nn) + ")");
     o.normal_link = *n / nn;
@@ -193,6 +198,7 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   std::string bm = v.choice("base", {"braked", "driven", "free"}, "braked");
   o.base_mode = bm == "braked" ? BaseMode::Braked : bm == "driven" ? BaseMode::Driven : BaseMode::Free;
   if (!r.base.moving() && o.base_mode != BaseMode::Braked) v.failKey("base", "the robot's base is fixed");
+  o.gravity_compensation = v.boolean("gravity_compensation", true);
 
   // --- limit
   if (auto fl = v.get("force_limit")) {
@@ -253,6 +259,34 @@ class ContactForceImpl : public st::Force::Custom::Implementation {
  private:
   ContactGeometry g_;
   ContactLaw law_;
+};
+
+/// Ideal gravity feed-forward of compliant joints: tau_j = g_j(q) for the listed mobilities, so a
+/// compliant servo holds its set-point against gravity and only its spring acts on deviations.
+class GravityCompensationImpl : public st::Force::Custom::Implementation {
+ public:
+  GravityCompensationImpl(const st::SimbodyMatterSubsystem& matter, st::Vec3 g, std::vector<int> us)
+      : matter_(matter), g_(g), us_(std::move(us)) {}
+  void calcForce(const st::State& s, st::Vector_<st::SpatialVec>&, st::Vector_<st::Vec3>&, st::Vector& mobilityForces) const override {
+    const int nb = matter_.getNumBodies();
+    st::Vector_<st::SpatialVec> F(nb, st::SpatialVec(st::Vec3(0), st::Vec3(0)));
+    for (st::MobilizedBodyIndex i(1); i < nb; ++i) {
+      const st::MobilizedBody& mb = matter_.getMobilizedBody(i);
+      const st::MassProperties& mp = mb.getBodyMassProperties(s);
+      st::Vec3 f = mp.getMass() * g_;
+      F[i] = st::SpatialVec((mb.getBodyRotation(s) * mp.getMassCenter()) % f, f);
+    }
+    st::Vector gen;
+    matter_.multiplyBySystemJacobianTranspose(s, F, gen);
+    for (int u : us_) mobilityForces[u] -= gen[u];  // cancel gravity's generalized force
+  }
+  st::Real calcPotentialEnergy(const st::State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return true; }
+
+ private:
+  const st::SimbodyMatterSubsystem& matter_;
+  st::Vec3 g_;
+  std::vector<int> us_;
 };
 
 /// 1 / (u^T J_F M_FF^-1 J_F^T u) over the free coordinates F; nullopt when nothing can move along u.
@@ -326,7 +360,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   Multibody probe(robot);
   probe.setState(state);
   const Eigen::Vector3d c0 = probe.pointInWorld(o.link, o.point_link);
-  const Eigen::Vector3d n0 = (probe.linkRotation(o.link) * o.normal_link).normalized();
+  const Eigen::Vector3d n0 = o.normal_world ? *o.normal_world : Eigen::Vector3d((probe.linkRotation(o.link) * o.normal_link).normalized());
   const Eigen::Vector3d cdot0 = probe.pointVelocityInWorld(o.link, o.point_link);
   const double approach = (o.barrier ? 0.0 : o.human_speed) + cdot0.dot(n0);
   if (!(approach > 1e-12))
@@ -403,6 +437,12 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
       geo.human = st::MobilizedBody::Slider(m.matter.updGround(), X_GF, body, st::Transform());
     }
     st::Force::Custom(m.forces, new ContactForceImpl(geo, o.law));
+    if (o.gravity_compensation && robot.gravity.norm() > 0) {
+      std::vector<int> us;
+      for (size_t j = 0; j < nj; ++j)
+        if (role[j] == "compliant") us.push_back(probe.jointU(static_cast<int>(j)));
+      if (!us.empty()) st::Force::Custom(m.forces, new GravityCompensationImpl(m.matter, toSim(robot.gravity), us));
+    }
   });
   MultibodyImpl& m = sim.impl();
   sim.setState(state);

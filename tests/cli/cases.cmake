@@ -69,3 +69,46 @@ hs_cli_test(bad.base-pose-fixed ARGS info --config ${B}/base-pose-fixed.json EXI
             STDERR_HAS "base-pose-fixed.json: /base: the robot's base is fixed")
 hs_cli_test(bad.q-option-count ARGS info --config ${R} --q 0,1,2 EXIT 3 STDERR_HAS "--q: expected 2 values")
 hs_cli_test(bad.validate-mixed ARGS validate ${R} ${B}/cycle.json EXIT 3)
+
+# ---- impact (seed 000 sec. 4.2; references in tests/cli/expected/README.md)
+set(S000 configs/scenarios/seed000-link3-hybrid.json)
+hs_cli_test(impact.seed000.sweep.csv
+            ARGS impact --config ${S000} --format csv --sweep impact.contact.distance=0.3,0.5,0.7
+                 --sweep impact.strategy=instant,hybrid,rigid
+            EXPECTED tests/cli/expected/seed000-sec42-sweep.csv REL 2e-3 ABS 1e-6)
+hs_cli_test(impact.seed000.l05-instant.json ARGS impact --config ${S000} --set impact.strategy=instant
+            EXPECTED tests/cli/expected/impact-seed000-l05-instant.json REL 1e-3 ABS 1e-6)
+hs_cli_test(impact.check-fails ARGS impact --config ${S000} --check EXIT 4 STDERR_HAS "exceeds the force limit")
+hs_cli_test(impact.check-passes ARGS impact --config ${S000} --set impact.strategy=instant --check EXIT 0)
+hs_cli_test(impact.series-plot ARGS impact --config ${S000} --series ${CLI_OUT}/impact-series.csv --plot ${CLI_OUT}/impact.svg)
+hs_cli_test(impact.experiment ARGS impact --config configs/scenarios/seed000-experiment.json)
+hs_cli_same(impact.jobs-deterministic
+            ARGS1 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.0:0.1 --jobs 1
+            ARGS2 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.0:0.1 --jobs 2)
+foreach(s seed001-config1-solid seed001-config2-solid seed001-config1-hollow seed001-config2-hollow)
+  hs_cli_test(impact.${s} ARGS impact --config configs/scenarios/${s}.json)
+endforeach()
+
+# ---- impact bad input: exit 3 with the JSON path
+hs_cli_test(bad.impact.beyond-link ARGS impact --config ${S000} --set impact.contact.distance=1.2 EXIT 3
+            STDERR_HAS "seed000-link3-hybrid.json: /impact/contact/distance: the contact point is beyond the link: 1.2 m > length 1 m")
+hs_cli_test(bad.impact.zero-mass ARGS impact --config ${S000} --set impact.human.mass=0 EXIT 3
+            STDERR_HAS "/impact/human/mass: must be > 0 (got 0)")
+hs_cli_test(bad.impact.negative-speed ARGS impact --config ${S000} --set impact.human.speed=-0.5 EXIT 3
+            STDERR_HAS "/impact/human/speed: must be > 0 (got -0.5)")
+hs_cli_test(bad.impact.robot-mass ARGS impact --config ${S000} --set robot.links.2.mass=-5 EXIT 3
+            STDERR_HAS "seed000-planar3-fixed.json: /links/2/mass: must be > 0 (got -5)")
+hs_cli_test(bad.impact.unknown-link ARGS impact --config ${S000} --set impact.contact.link=link4 EXIT 3
+            STDERR_HAS "/impact/contact/link: unknown link 'link4'; did you mean")
+hs_cli_test(bad.impact.sweep-unknown-key ARGS impact --config ${S000} --sweep impact.humn.speed=0.1,0.2 EXIT 3
+            STDERR_HAS "/impact: --set impact.humn.speed: no key 'humn' here; did you mean 'human'?")
+hs_cli_test(bad.impact.sweep-unknown-leaf ARGS impact --config ${S000} --sweep impact.human.sped=0.1,0.2 EXIT 3
+            STDERR_HAS "/impact/human/sped: unknown key 'sped'; did you mean 'speed'?" "(sweep point impact.human.sped=0.1)")
+hs_cli_test(bad.impact.sweep-empty ARGS impact --config ${S000} --sweep impact.human.speed=1:0.5:0.1 EXIT 3
+            STDERR_HAS "--sweep impact.human.speed: empty sweep range")
+hs_cli_test(bad.impact.no-block ARGS impact --config configs/scenarios/ur3e-q1.json EXIT 3
+            STDERR_HAS "ur3e-q1.json: /impact: the scenario has no \"impact\" block")
+hs_cli_test(bad.impact.strategy ARGS impact --config ${S000} --set impact.strategy=hybird EXIT 3
+            STDERR_HAS "/impact/strategy: unknown value 'hybird'")
+hs_cli_test(usage.impact.series-with-sweep ARGS impact --config ${S000} --sweep impact.human.speed=0.1,0.2 --series x.csv EXIT 3
+            STDERR_HAS "a time series needs a single scenario")

@@ -23,6 +23,7 @@ struct ImpactOptions {
   std::string link;                                       ///< contact link
   Eigen::Vector3d point_link = Eigen::Vector3d::Zero();   ///< contact point on the link's core, link frame
   Eigen::Vector3d normal_link = Eigen::Vector3d::UnitY(); ///< outward surface normal at the point, link frame
+  std::optional<Eigen::Vector3d> normal_world;            ///< the same in the world at first touch (overrides normal_link)
   double distance = -1;                                   ///< distance along the link (m), when given that way
   // contact
   double cover_thickness = 0;  ///< m
@@ -38,6 +39,7 @@ struct ImpactOptions {
   int release_joint = -1;       ///< joint index that the clutch opens (strategy hybrid/instant)
   double detection_delay = 0;   ///< s from first touch to the release command
   BaseMode base_mode = BaseMode::Braked;
+  bool gravity_compensation = true;  ///< compliant joints' servos cancel g(q) (they hold their set-point)
   // verdict
   double force_limit = 50;
   std::string force_limit_source = "seed000-pain";

@@ -1,0 +1,113 @@
+// Micro-benchmarks of the library kernels behind hs-tool (docs/performance.md, scripts/bench.sh).
+// Every kernel works on fixed inputs (shipped robot files, fixed q), so runs are deterministic:
+// the same work every iteration, and the results are checked once before timing.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "hstool/config.hpp"
+#include "hstool/impact.hpp"
+#include "hstool/info.hpp"
+#include "hstool/multibody.hpp"
+
+using namespace hstool;
+
+namespace {
+
+std::string configPath(const std::string& rel) { return std::string(HSTOOL_SOURCE_DIR) + "/" + rel; }
+
+const Scenario& seed000() {
+  static const Scenario sc = loadConfig(configPath("configs/robots/seed000-planar3-fixed.json"));
+  return sc;
+}
+const Scenario& ur3e() {
+  static const Scenario sc = loadConfig(configPath("configs/robots/ur3e.json"));
+  return sc;
+}
+
+// seed 000 sec. 4.2: link 3 hit at 0.5 m from j3 by a 50 kg person at 0.5 m/s.
+Scenario seed000Impact(const std::string& strategy) {
+  Scenario sc = seed000();
+  sc.blocks["impact"] = Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}},
+                             {"human", {{"mass", 50.0}, {"speed", 0.5}}},
+                             {"strategy", strategy}};
+  return sc;
+}
+
+// seed 003 posture q1 (configs/scenarios/ur3e-q1.json): [0, -120, -90, -150, -90, 0] deg.
+RobotState ur3eQ1() {
+  RobotState s = ur3e().state;
+  const double deg[] = {0, -120, -90, -150, -90, 0};
+  for (int i = 0; i < 6; ++i) s.q[i] = deg[i] * M_PI / 180.0;
+  return s;
+}
+
+const char* kStrategies[] = {"instant", "hybrid", "rigid"};
+
+void BM_BuildMultibody(benchmark::State& st) {
+  const RobotModel& robot = st.range(0) == 0 ? seed000().robot : ur3e().robot;
+  st.SetLabel(st.range(0) == 0 ? "seed000-planar3-fixed" : "ur3e");
+  for (auto _ : st) {
+    Multibody mb(robot);
+    benchmark::DoNotOptimize(mb.nu());
+  }
+}
+BENCHMARK(BM_BuildMultibody)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_ImpactScenario(benchmark::State& st) {
+  const std::string strategy = kStrategies[st.range(0)];
+  const Scenario sc = seed000Impact(strategy);
+  const ImpactOptions o = parseImpactOptions(sc);
+  ImpactResult first = analyseImpact(sc.robot, sc.state, o);
+  char label[96];
+  std::snprintf(label, sizeof label, "%s peak=%.6f N steps=%ld", strategy.c_str(), first.peak_force_N, first.steps);
+  st.SetLabel(label);
+  for (auto _ : st) {
+    ImpactResult r = analyseImpact(sc.robot, sc.state, o);
+    if (r.peak_force_N != first.peak_force_N) st.SkipWithError("non-deterministic peak force");
+    benchmark::DoNotOptimize(r.peak_force_N);
+  }
+  st.counters["steps"] = static_cast<double>(first.steps);
+  st.counters["samples"] = static_cast<double>(first.series.t.size());
+}
+BENCHMARK(BM_ImpactScenario)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
+void BM_EffectiveMassJacobian(benchmark::State& st) {
+  Multibody mb(ur3e().robot);
+  mb.setState(ur3eQ1());
+  const Eigen::Vector3d p(0, 0, 0.05);
+  for (auto _ : st) {
+    Eigen::MatrixXd M = mb.massMatrix();
+    Eigen::MatrixXd J = mb.stationJacobian("link6", p);
+    benchmark::DoNotOptimize(M.data());
+    benchmark::DoNotOptimize(J.data());
+  }
+}
+BENCHMARK(BM_EffectiveMassJacobian)->Unit(benchmark::kMicrosecond);
+
+void BM_InfoUr3e(benchmark::State& st) {
+  const RobotModel& robot = ur3e().robot;
+  const RobotState s = ur3eQ1();
+  for (auto _ : st) {
+    InfoResult r = analyseInfo(robot, s);
+    benchmark::DoNotOptimize(r.mass_matrix.data());
+  }
+}
+BENCHMARK(BM_InfoUr3e)->Unit(benchmark::kMicrosecond);
+
+// Loading and validating the robot file too (what `hs-tool info` does besides start-up and output).
+void BM_LoadConfigUr3e(benchmark::State& st) {
+  const std::string path = configPath("configs/robots/ur3e.json");
+  for (auto _ : st) {
+    Scenario sc = loadConfig(path);
+    benchmark::DoNotOptimize(sc.robot.joints.data());
+  }
+}
+BENCHMARK(BM_LoadConfigUr3e)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""Independent closed-form reference for the seed-000 impact golden files (not hs-tool output).
+
+Seed 000 eq. (4)-(5) in the relative coordinate s = x - l*delta (cover compression): while in
+contact, mu*s'' + c*s' + k*s = 0 with mu = m*me/(m+me), me = I_joint/l^2 (small-angle, linear).
+Strategies: instant release: mu = mu_free from t = 0; rigid: the robot does not move, mu = m;
+hybrid: mu = m until the clutch opens at t_r = 0.045 s, then mu_free, with s and s' continuous
+(the link starts from rest, and s'' = -F (1/m + 1/me) holds whatever the velocities).
+The loaded phase ends when F = k s + c s' reaches 0. Peaks are found by dense evaluation of the
+analytic solution and golden-section refinement. Writes seed000-sec42-sweep.csv.
+Run: python3 tests/cli/expected/closed_form_seed000.py  (pure Python, no packages)
+"""
+import math, os
+
+k, c, m, v, tr = 800.0, 100.0, 50.0, 0.5, 0.045
+M3, L3 = 5.0, 1.0
+I3 = M3 * L3 * L3 / 3  # uniform rod about its end
+
+
+def free_response(mu, s0, sd0, t):
+    """Analytic solution of mu s'' + c s' + k s = 0 from (s0, sd0)."""
+    wn, z = math.sqrt(k / mu), c / (2 * math.sqrt(k * mu))
+    if z < 1:
+        sg, wd = z * wn, wn * math.sqrt(1 - z * z)
+        A, B = s0, (sd0 + sg * s0) / wd
+        e = math.exp(-sg * t)
+        s = e * (A * math.cos(wd * t) + B * math.sin(wd * t))
+        sd = e * ((-sg * A + wd * B) * math.cos(wd * t) + (-sg * B - wd * A) * math.sin(wd * t))
+    else:
+        r1, r2 = -z * wn + wn * math.sqrt(z * z - 1), -z * wn - wn * math.sqrt(z * z - 1)
+        C1 = (sd0 - r2 * s0) / (r1 - r2)
+        C2 = s0 - C1
+        s = C1 * math.exp(r1 * t) + C2 * math.exp(r2 * t)
+        sd = C1 * r1 * math.exp(r1 * t) + C2 * r2 * math.exp(r2 * t)
+    return s, sd
+
+
+def state(strategy, mu_free, t):
+    if strategy == "rigid":
+        return free_response(m, 0.0, v, t)
+    if strategy == "instant":
+        return free_response(mu_free, 0.0, v, t)
+    if t < tr:
+        return free_response(m, 0.0, v, t)
+    s1, sd1 = free_response(m, 0.0, v, tr)
+    return free_response(mu_free, s1, sd1, t - tr)
+
+
+def peaks(strategy, l):
+    me = I3 / (l * l)
+    mu = m * me / (m + me)
+    F = lambda t: (lambda s: k * s[0] + c * s[1])(state(strategy, mu, t))
+    S = lambda t: state(strategy, mu, t)[0]
+    T, N = 3.0, 300000
+    def maximize(f):
+        best, tb = -1e300, 0.0
+        for i in range(N + 1):
+            t = T * i / N
+            if t > 0 and F(t) < 0:
+                break
+            y = f(t)
+            if y > best:
+                best, tb = y, t
+        a, b = max(0.0, tb - T / N), tb + T / N
+        for _ in range(200):
+            m1, m2 = b - (b - a) / 1.618034, a + (b - a) / 1.618034
+            if f(m1) < f(m2):
+                a = m1
+            else:
+                b = m2
+        tm = 0.5 * (a + b)
+        return (tm, f(tm)) if f(tm) > best else (tb, best)
+    (tF, Fm), (_, Sm) = maximize(F), maximize(S)
+    return Fm, tF, Sm, me, mu
+
+
+here = os.path.dirname(os.path.abspath(__file__))
+rows = []
+header = ("impact.contact.distance,impact.strategy,link,contact_distance_m,strategy,released_joint,release_time_s,"
+          "peak_force_N,time_of_peak_s,impulse_Ns,contact_duration_s,max_compression_m,cover_thickness_m,bottomed_out,"
+          "force_limit_N,time_above_limit_s,verdict,approach_speed_m_per_s,effective_mass_kg,reduced_mass_kg,energy_J,"
+          "peak_torque_j1_Nm,peak_torque_j2_Nm,peak_torque_j3_Nm")
+for l in (0.3, 0.5, 0.7):
+    for st in ("instant", "hybrid", "rigid"):
+        Fm, tF, Sm, me, mu = peaks(st, l)
+        mu_r = m if st == "rigid" else mu
+        rel = "j3" if st != "rigid" else ""
+        trs = {"instant": "0", "hybrid": "0.045", "rigid": ""}[st]
+        g = lambda x: "%.10g" % x
+        rows.append(",".join([g(l), st, "link3", g(l), st, rel, trs, g(Fm), g(tF), "*", "*", g(Sm), "0.06",
+                              "true" if Sm >= 0.06 else "false", "50", "*", "pass" if Fm <= 50 else "fail", "0.5",
+                              g(me) if st != "rigid" else "", g(mu_r), g(0.5 * mu_r * v * v), "*", "*",
+                              # statics: a held joint 3 carries F*l while the link is locked (rigid: always)
+                              "0" if st == "instant" else ("*" if st == "hybrid" else g(Fm * l))]))
+with open(os.path.join(here, "seed000-sec42-sweep.csv"), "w") as f:
+    f.write(header + "\n" + "\n".join(rows) + "\n")
+print(header)
+print("\n".join(rows))

@@ -1,0 +1,11 @@
+# Runs hs-tool twice (ARGS1, ARGS2; '|'-separated) and requires byte-identical stdout (determinism).
+foreach(n 1 2)
+  string(REPLACE "|" ";" a "${ARGS${n}}")
+  execute_process(COMMAND ${HSTOOL} ${a} WORKING_DIRECTORY ${WORKDIR} OUTPUT_VARIABLE out${n} RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 AND NOT rc EQUAL 4)
+    message(FATAL_ERROR "run ${n} exited ${rc}: ${err}")
+  endif()
+endforeach()
+if(NOT out1 STREQUAL out2)
+  message(FATAL_ERROR "outputs differ:\n--- ${ARGS1}\n${out1}\n--- ${ARGS2}\n${out2}")
+endif()
