@@ -60,7 +60,11 @@ Command registerImpact(CLI::App& app) {
             std::vector<ImpactResult> results(grid.size());
             parallelFor(grid.size(), o->jobs, [&](size_t i) { results[i] = analyseImpact(scs[i].robot, scs[i].state, opts[i]); });
             bool any_fail = false;
-            for (const auto& r : results) any_fail = any_fail || !r.pass;
+            for (size_t i = 0; i < results.size(); ++i) {
+              any_fail = any_fail || !results[i].pass;
+              for (const auto& w : results[i].warnings)
+                std::cerr << "hs-tool: warning: " << (grid.size() > 1 ? "scenario " + std::to_string(i + 1) + ": " : std::string()) << w << "\n";
+            }
             std::string text;
             if (o->c.format == "csv") {
               Table t;

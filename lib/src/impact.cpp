@@ -471,7 +471,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   res.integrator = "RungeKuttaMerson";
   res.accuracy = o.accuracy;
 
-  std::vector<double> peak_tau(nj, 0.0);
+  std::vector<double> peak_tau(nj, 0.0), excursion(nj, 0.0);
   st::Vector mf;
   bool released = t_rel == 0;  // instant: never locked
   auto sample = [&](const st::State& sIn) {
@@ -491,6 +491,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
       else if (role[j] == "compliant") tau = J.stiffness * (q[j] - state.q[static_cast<Eigen::Index>(j)]) + J.damping * qd[j];
       else tau = J.damping * qd[j];
       peak_tau[j] = std::max(peak_tau[j], std::abs(tau));
+      if (F > 0) excursion[j] = std::max(excursion[j], std::abs(q[j] - state.q[static_cast<Eigen::Index>(j)]));
     }
     res.series.t.push_back(s.getTime());
     res.series.force.push_back(F);
@@ -554,7 +555,13 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   }
   res.pass = res.peak_force_N <= o.force_limit;
   for (size_t j = 0; j < nj; ++j)
-    res.joints.push_back({robot.joints[j].name, role[j], robot.joints[j].type == JointType::Revolute, peak_tau[j]});
+    res.joints.push_back({robot.joints[j].name, role[j], robot.joints[j].type == JointType::Revolute, peak_tau[j], excursion[j]});
+  // The contact is a material point of the link against a plane moving along the world-fixed normal
+  // (the small-rotation reading of seed 000 eq. 4-5); say so when a joint swung far during contact.
+  for (const auto& jt : res.joints)
+    if (jt.revolute && jt.max_excursion > 0.35)
+      res.warnings.push_back("joint '" + jt.name + "' turned " + fmtNum(std::round(jt.max_excursion * 180 / M_PI)) +
+                             " deg while in contact: the contact model (fixed contact point, world-fixed normal) assumes small rotations");
   for (double x : Fv)
     if (!std::isfinite(x)) throw AnalysisError("non-finite contact force in the simulation");
   return res;
@@ -588,7 +595,8 @@ OJson impactToJson(const ImpactResult& r) {
   j["energy_J"] = r.energy_J;
   OJson joints = OJson::array();
   for (const auto& jt : r.joints)
-    joints.push_back(OJson{{"name", jt.name}, {"role", jt.role}, {jt.revolute ? "peak_torque_Nm" : "peak_force_N", jt.peak_torque}});
+    joints.push_back(OJson{{"name", jt.name}, {"role", jt.role}, {jt.revolute ? "peak_torque_Nm" : "peak_force_N", jt.peak_torque},
+                           {jt.revolute ? "max_excursion_rad" : "max_excursion_m", jt.max_excursion}});
   j["joints"] = joints;
   j["integrator"] = OJson{{"method", r.integrator}, {"accuracy", r.accuracy}, {"sample_interval_s", r.sample_interval_s},
                           {"steps", r.steps}, {"end_time_s", r.end_time_s}, {"ended_by", r.ended_by}};

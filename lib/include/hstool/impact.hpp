@@ -58,6 +58,7 @@ struct JointImpact {
   std::string role;    ///< held, blocked, released, passive, compliant
   bool revolute = true;
   double peak_torque = 0;  ///< |tau| max over the run, N m (or N)
+  double max_excursion = 0;  ///< max |q - q0| while in contact, rad (or m)
 };
 
 struct ImpactSeries {
@@ -84,6 +85,7 @@ struct ImpactResult {
   double accuracy = 0, sample_interval_s = 0, end_time_s = 0;
   long steps = 0;
   ImpactSeries series;
+  std::vector<std::string> warnings;  ///< for stderr: model limits that the run came close to
 };
 
 ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o);

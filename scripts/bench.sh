@@ -1,0 +1,182 @@
+#!/usr/bin/env bash
+# Performance benchmarks (docs/performance.md): builds build-bench/ (Release, Google Benchmark
+# kernels), runs the kernels, then whole-process comparisons:
+#   (a) `hs-tool impact` on one scenario (seed 000 link 3 at 0.5 m, 50 kg at 0.5 m/s, instant release)
+#   (b) a 1,000-scenario sweep with --jobs 1 and --jobs 2 (speed-up; outputs must be byte-identical)
+#   (c) the SciPy baseline bench/scipy_impact.py (per-solve time in-process, and the process time)
+#   (d) start-up: `hs-tool info --config configs/robots/ur3e.json` and `hs-tool --version`
+# and prints a table with the ratios and the project's targets. Takes about 2-3 minutes on 2 cores.
+#
+# Environment: HSTOOL_BENCH_DIR (build dir, default build-bench), HSTOOL_BENCH_OUT (result files,
+# default $HSTOOL_BENCH_DIR/bench-results), HSTOOL_BENCH_MIN_TIME (seconds per kernel, default 0.5),
+# HSTOOL_BENCH_JOBS (build parallelism, default 2).
+# Needs: cmake, libbenchmark-dev, hyperfine, /usr/bin/python3 with python3-scipy and python3-numpy.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+B=${HSTOOL_BENCH_DIR:-build-bench}
+OUT=${HSTOOL_BENCH_OUT:-$B/bench-results}
+MIN_TIME=${HSTOOL_BENCH_MIN_TIME:-0.5}
+PY=/usr/bin/python3
+start_all=$(date +%s)
+
+need() { command -v "$1" >/dev/null 2>&1 || { echo "bench.sh: '$1' not found ($2)" >&2; exit 1; }; }
+need cmake "apt-get install -y cmake"
+need hyperfine "apt-get install -y hyperfine"
+[ -x "$PY" ] || { echo "bench.sh: $PY not found" >&2; exit 1; }
+"$PY" -c 'import scipy, numpy' 2>/dev/null || { echo "bench.sh: apt-get install -y python3-scipy python3-numpy" >&2; exit 1; }
+
+echo "== build ($B, Release, HSTOOL_BUILD_BENCH=ON)" >&2
+cmake -S "$ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release -DHSTOOL_BUILD_BENCH=ON -DHSTOOL_BUILD_TESTS=OFF >/dev/null
+cmake --build "$B" -j"${HSTOOL_BENCH_JOBS:-2}" >/dev/null
+HS="$ROOT/$B/apps/hs-tool/hs-tool"
+KERNELS="$ROOT/$B/bench/bench_kernels"
+mkdir -p "$OUT"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+
+# Machine and load (other work on the machine skews the numbers, the thread speed-up most).
+{
+  echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+  echo "nproc: $(nproc)"
+  echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
+  echo "loadavg_before: $(cut -d' ' -f1-3 /proc/loadavg)"
+  echo "git: $(git rev-parse --short HEAD 2>/dev/null || echo '?')$(git diff --quiet 2>/dev/null || echo ' (+ uncommitted changes)')"
+} > "$OUT/machine.txt"
+cat "$OUT/machine.txt" >&2
+
+# The scenario: seed 000 sec. 4.2, link 3 hit at 0.5 m by 50 kg at 0.5 m/s, instant release
+# (the case of bench/scipy_impact.py and of BM_ImpactScenario/0).
+SC="$TMP/seed000-link3-l0.5-instant.json"
+cat > "$SC" <<EOF
+{
+  "format": "hs-tool/scenario/1",
+  "name": "bench-seed000-link3-l0.5-instant",
+  "robot": "$ROOT/configs/robots/seed000-planar3-fixed.json",
+  "impact": {"contact": {"link": "link3", "distance": 0.5}, "human": {"mass": 50, "speed": 0.5}, "strategy": "instant"}
+}
+EOF
+
+echo "== kernels (Google Benchmark, min_time $MIN_TIME s, 3 repetitions)" >&2
+"$KERNELS" --benchmark_min_time="$MIN_TIME" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+  --benchmark_out="$OUT/kernels.json" --benchmark_out_format=json >&2
+
+echo "== (a) hs-tool impact, one scenario (whole process)" >&2
+"$HS" impact --config "$SC" > "$OUT/impact-one.json"
+hyperfine -N --warmup 3 --min-runs 20 --export-json "$OUT/hf-impact-one.json" "$HS impact --config $SC" >&2
+SHIPPED=""
+for f in configs/scenarios/seed000-link3-hybrid.json configs/scenarios/seed000-link3-l0.5-hybrid.json; do
+  if [ -f "$f" ]; then SHIPPED=$f; break; fi
+done
+if [ -n "$SHIPPED" ] && "$HS" impact --config "$SHIPPED" > /dev/null 2>&1; then
+  hyperfine -N --warmup 2 --min-runs 10 --export-json "$OUT/hf-impact-shipped.json" "$HS impact --config $ROOT/$SHIPPED" >&2
+else
+  rm -f "$OUT/hf-impact-shipped.json"
+fi
+
+echo "== (b) 1,000-scenario sweep, --jobs 1 and --jobs 2" >&2
+SWEEP="impact.human.speed=0.001:1.0:0.001"
+wall() {  # wall seconds of "$@" (stdout to $OUT/..., given as the first argument)
+  local out=$1; shift
+  local t0 t1
+  t0=$(date +%s%N)
+  "$@" > "$out"
+  t1=$(date +%s%N)
+  echo "scale=4; ($t1 - $t0) / 1000000000" | bc
+}
+T1=$(wall "$OUT/sweep-j1.json" "$HS" impact --config "$SC" --sweep "$SWEEP" --jobs 1)
+T2=$(wall "$OUT/sweep-j2.json" "$HS" impact --config "$SC" --sweep "$SWEEP" --jobs 2)
+N1=$("$PY" -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$OUT/sweep-j1.json")
+if cmp -s "$OUT/sweep-j1.json" "$OUT/sweep-j2.json"; then IDENT=yes; else IDENT=no; fi
+echo "sweep: $N1 scenarios, jobs 1 $T1 s, jobs 2 $T2 s, byte-identical: $IDENT" >&2
+printf '{"n": %s, "jobs1_s": %s, "jobs2_s": %s, "identical": "%s", "sweep": "%s"}\n' "$N1" "$T1" "$T2" "$IDENT" "$SWEEP" > "$OUT/sweep.json"
+
+echo "== (c) SciPy baseline" >&2
+"$PY" bench/scipy_impact.py --repeat 50 > "$OUT/scipy.json"
+hyperfine -N --warmup 1 --min-runs 5 --export-json "$OUT/hf-scipy-process.json" "$PY $ROOT/bench/scipy_impact.py" >&2
+
+echo "== (d) start-up" >&2
+hyperfine -N --warmup 5 --min-runs 30 --export-json "$OUT/hf-startup.json" \
+  "$HS --version" "$HS info --config $ROOT/configs/robots/ur3e.json" >&2
+
+echo "loadavg_after: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/machine.txt"
+echo "script_wall_s: $(( $(date +%s) - start_all ))" >> "$OUT/machine.txt"
+
+# ---- the table
+"$PY" - "$OUT" <<'EOF'
+import json, os, sys
+out = sys.argv[1]
+J = lambda f: json.load(open(os.path.join(out, f)))
+machine = dict(l.split(": ", 1) for l in open(os.path.join(out, "machine.txt")).read().splitlines())
+
+kern = {}
+for b in J("kernels.json")["benchmarks"]:
+    if b.get("aggregate_name") == "median":
+        kern[b["run_name"]] = (b["real_time"], b["time_unit"], b.get("label", ""))
+def us(name):
+    t, unit, _ = kern[name]
+    return t * {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[unit]
+
+def hf(f, i=0):
+    r = J(f)["results"][i]
+    return r["median"], r["stddev"] or 0.0
+
+hs_one = J("impact-one.json")
+sc = J("scipy.json")
+sw = J("sweep.json")
+hs_in_us = us("BM_ImpactScenario/0")
+sc_in_us = sc["solve_time_median_s"] * 1e6
+ratio = sc_in_us / hs_in_us
+agree = abs(hs_one["peak_force_N"] - sc["peak_force_N"]) / abs(sc["peak_force_N"]) * 100
+agree_c = abs(hs_one["max_compression_m"] - sc["max_compression_m"]) / abs(sc["max_compression_m"]) * 100
+speedup = sw["jobs1_s"] / sw["jobs2_s"]
+v_med, v_sd = hf("hf-startup.json", 0)
+i_med, i_sd = hf("hf-startup.json", 1)
+a_med, a_sd = hf("hf-impact-one.json")
+p_med, p_sd = hf("hf-scipy-process.json")
+
+rows = []
+def row(what, value, note=""):
+    rows.append((what, value, note))
+for name in ["BM_BuildMultibody/0", "BM_BuildMultibody/1", "BM_ImpactScenario/0", "BM_ImpactScenario/1",
+             "BM_ImpactScenario/2", "BM_EffectiveMassJacobian", "BM_InfoUr3e", "BM_LoadConfigUr3e"]:
+    if name in kern:
+        row(f"kernel {name}", f"{us(name):,.1f} us", kern[name][2])
+row("(a) hs-tool impact, one scenario, whole process", f"{a_med*1e3:.1f} ms +- {a_sd*1e3:.1f}", "seed000 link3 l=0.5 m, instant")
+if os.path.exists(os.path.join(out, "hf-impact-shipped.json")):
+    s_med, s_sd = hf("hf-impact-shipped.json")
+    row("(a') hs-tool impact, shipped scenario", f"{s_med*1e3:.1f} ms +- {s_sd*1e3:.1f}", J("hf-impact-shipped.json")["results"][0]["command"].split()[-1])
+row(f"(b) sweep {sw['n']} scenarios, --jobs 1", f"{sw['jobs1_s']:.2f} s", f"{sw['jobs1_s']/sw['n']*1e3:.2f} ms/scenario")
+row(f"(b) sweep {sw['n']} scenarios, --jobs 2", f"{sw['jobs2_s']:.2f} s", f"{sw['jobs2_s']/sw['n']*1e3:.2f} ms/scenario")
+row("(b) speed-up 1 -> 2 threads", f"{speedup:.2f}x", f"outputs byte-identical: {sw['identical']}")
+row("(c) scipy solve_ivp RK45, per solve (in-process)", f"{sc_in_us/1e3:.2f} ms", f"median of {sc['repeat']}; {sc['steps']} steps, {sc['nfev']} f-evals")
+row("(c) scipy script, whole process", f"{p_med*1e3:.0f} ms +- {p_sd*1e3:.0f}", "python3 start-up + imports + 1 solve")
+row("(c) hs-tool impact in-process (BM_ImpactScenario/0)", f"{hs_in_us/1e3:.2f} ms", f"{hs_one['integrator']['steps']} steps")
+row("ratio scipy / hs-tool, in-process", f"{ratio:.2f}x", "target >= 20x")
+row("ratio scipy / hs-tool, whole process", f"{p_med/a_med:.2f}x", "")
+row("peak force hs-tool / scipy", f"{hs_one['peak_force_N']:.6f} / {sc['peak_force_N']:.6f} N", f"differ by {agree:.4f} % (target <= 0.1 %)")
+row("max compression hs-tool / scipy", f"{hs_one['max_compression_m']*1e3:.5f} / {sc['max_compression_m']*1e3:.5f} mm", f"differ by {agree_c:.4f} %")
+row("(d) hs-tool --version", f"{v_med*1e3:.1f} ms +- {v_sd*1e3:.1f}", "target <= 30 ms")
+row("(d) hs-tool info --config ur3e.json", f"{i_med*1e3:.1f} ms +- {i_sd*1e3:.1f}", "target <= 30 ms")
+
+w0 = max(len(r[0]) for r in rows); w1 = max(len(r[1]) for r in rows)
+lines = [f"| {'measurement'.ljust(w0)} | {'value'.ljust(w1)} | note |", f"|{'-'*(w0+2)}|{'-'*(w1+2)}|------|"]
+lines += [f"| {a.ljust(w0)} | {b.ljust(w1)} | {c} |" for a, b, c in rows]
+
+targets = [
+    ("impact >= 20x faster than scipy (in-process) at <= 0.1 % peak-force agreement",
+     ratio >= 20 and agree <= 0.1, f"{ratio:.2f}x, {agree:.4f} %"),
+    ("sweep speed-up 1 -> 2 threads >= 1.8x (1,000 scenarios, identical output)",
+     speedup >= 1.8 and sw["identical"] == "yes" and sw["n"] == 1000, f"{speedup:.2f}x, identical {sw['identical']}, n = {sw['n']}"),
+    ("start-up <= 30 ms (hs-tool --version and info ur3e)", max(v_med, i_med) <= 0.030,
+     f"{v_med*1e3:.1f} ms, {i_med*1e3:.1f} ms"),
+]
+lines += ["", "| target | met | measured |", "|---|---|---|"]
+lines += [f"| {t} | {'MET' if ok else 'MISSED'} | {m} |" for t, ok, m in targets]
+lines += ["", f"machine: {machine['nproc']} x {machine['cpu']}; load average before {machine['loadavg_before']}, "
+          f"after {machine['loadavg_after']}; {machine['git']}; script wall {machine['script_wall_s']} s"]
+text = "\n".join(lines) + "\n"
+open(os.path.join(out, "results.md"), "w").write(text)
+print(text)
+EOF
+echo "results in $OUT (results.md, kernels.json, hf-*.json, sweep-j*.json)" >&2
