@@ -112,3 +112,7 @@ hs_cli_test(bad.impact.strategy ARGS impact --config ${S000} --set impact.strate
             STDERR_HAS "/impact/strategy: unknown value 'hybird'")
 hs_cli_test(usage.impact.series-with-sweep ARGS impact --config ${S000} --sweep impact.human.speed=0.1,0.2 --series x.csv EXIT 3
             STDERR_HAS "a time series needs a single scenario")
+
+# ---- documentation: a man page per subcommand
+add_test(NAME cli.man-pages COMMAND ${CMAKE_COMMAND} -DHSTOOL=$<TARGET_FILE:hs-tool> -DSRC=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/man_pages.cmake)
