@@ -9,7 +9,8 @@
 #
 # Environment: HSTOOL_BENCH_DIR (build dir, default build-bench), HSTOOL_BENCH_OUT (result files,
 # default $HSTOOL_BENCH_DIR/bench-results), HSTOOL_BENCH_MIN_TIME (seconds per kernel, default 0.5),
-# HSTOOL_BENCH_JOBS (build parallelism, default 2).
+# HSTOOL_BENCH_JOBS (build parallelism, default 2), HSTOOL_BENCH_PROFILE=1 (also perf-profile
+# BM_ImpactScenario/0 into $OUT/profile.txt; needs /usr/bin/perf, adds ~30 s).
 # Needs: cmake, libbenchmark-dev, hyperfine, /usr/bin/python3 with python3-scipy and python3-numpy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -98,6 +99,20 @@ hyperfine -N --warmup 1 --min-runs 5 --export-json "$OUT/hf-scipy-process.json" 
 echo "== (d) start-up" >&2
 hyperfine -N --warmup 5 --min-runs 30 --export-json "$OUT/hf-startup.json" \
   "$HS --version" "$HS info --config $ROOT/configs/robots/ur3e.json" >&2
+
+if [ "${HSTOOL_BENCH_PROFILE:-0}" = "1" ]; then
+  echo "== profile of BM_ImpactScenario/0 (perf record --call-graph dwarf)" >&2
+  PERF=${PERF:-/usr/bin/perf}
+  "$PERF" record -q -o "$OUT/perf-impact.data" -F 500 --call-graph dwarf,16384 "$KERNELS" \
+    --benchmark_filter='BM_ImpactScenario/0$' --benchmark_min_time=1 >/dev/null 2>&1
+  {
+    "$PERF" script -i "$OUT/perf-impact.data" -F ip,sym 2>/dev/null | "$PY" bench/perf_breakdown.py
+    echo
+    echo "top self time:"
+    "$PERF" report -i "$OUT/perf-impact.data" --no-children --sort symbol --stdio -g none 2>/dev/null | grep '%' | head -15
+  } > "$OUT/profile.txt"
+  cat "$OUT/profile.txt" >&2
+fi
 
 echo "loadavg_after: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/machine.txt"
 echo "script_wall_s: $(( $(date +%s) - start_all ))" >> "$OUT/machine.txt"

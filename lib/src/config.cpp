@@ -372,17 +372,10 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
     JsonView jv = joints[i];
     Joint j = readJoint(jv, dh);
     if (!jnames.insert(j.name).second) jv.failKey("name", "duplicate joint name '" + j.name + "'");
-    if (!names.count(j.parent)) {
-      std::vector<std::string> cands(names.begin(), names.end());
-      std::string near = closest(j.parent, cands);
-      jv.failKey("parent", "unknown link '" + j.parent + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
-    }
-    if (!names.count(j.child) || j.child == "base") {
-      std::vector<std::string> cands(names.begin(), names.end());
-      std::string near = closest(j.child, cands);
-      jv.failKey("child", j.child == "base" ? "the base cannot be a child" :
-                 "unknown link '" + j.child + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
-    }
+    const std::vector<std::string> cands(names.begin(), names.end());
+    if (!names.count(j.parent)) jv.failKey("parent", unknownName("link", j.parent, cands));
+    if (j.child == "base") jv.failKey("child", "the base cannot be a child");
+    if (!names.count(j.child)) jv.failKey("child", unknownName("link", j.child, cands));
     if (child_of.count(j.child))
       jv.failKey("child", "link '" + j.child + "' already has a parent joint ('" + js[child_of[j.child]].name + "'): the description must be a tree");
     child_of[j.child] = i;
@@ -420,12 +413,7 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
     t->requireObject();
     Tool tool;
     tool.link = t->string("link");
-    if (r.linkIndex(tool.link) < 0) {
-      std::vector<std::string> cands;
-      for (auto& l : r.links) cands.push_back(l.name);
-      std::string near = closest(tool.link, cands);
-      t->failKey("link", "unknown link '" + tool.link + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
-    }
+    if (r.linkIndex(tool.link) < 0) t->failKey("link", unknownName("link", tool.link, r.linkNames()));
     Eigen::Vector3d xyz = t->vec3("xyz", Eigen::Vector3d::Zero());
     Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
     if (auto rr = t->numbers("rpy", 3, true)) rpy = Eigen::Vector3d((*rr)[0], (*rr)[1], (*rr)[2]);

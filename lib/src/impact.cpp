@@ -85,12 +85,7 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   c.requireObject();
   o.link = c.string("link");
   int li = r.linkIndex(o.link);
-  if (li < 0) {
-    std::vector<std::string> names;
-    for (const auto& l : r.links) names.push_back(l.name);
-    std::string near = closest(o.link, names);
-    c.failKey("link", "unknown link '" + o.link + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"));
-  }
+  if (li < 0) c.failKey("link", unknownName("link", o.link, r.linkNames()));
   const Link& link = r.links[static_cast<size_t>(li)];
   bool has_d = c.has("distance"), has_xyz = c.has("xyz");
   if (has_d == has_xyz) c.fail("give the contact point as \"distance\" (m along the link from its joint) or \"xyz\" (link frame), one of them");
@@ -181,7 +176,7 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   if (auto rj = v.get("release_joint")) {
     std::string name = rj->string();
     int k = r.jointIndex(name);
-    if (k < 0) rj->fail("unknown joint '" + name + "'");
+    if (k < 0) rj->fail(unknownName("joint", name, r.jointNames()));
     if (!inSubtree(r, k, jci)) rj->fail("joint '" + name + "' is not at or proximal to the contact link '" + o.link + "'");
     if (r.joints[static_cast<size_t>(k)].mode != JointMode::Hybrid) rj->fail("joint '" + name + "' is not a hybrid joint (it has no clutch)");
     if (o.strategy == ImpactStrategy::Rigid) rj->fail("a release joint needs strategy hybrid or instant");
@@ -268,16 +263,8 @@ class GravityCompensationImpl : public st::Force::Custom::Implementation {
   GravityCompensationImpl(const st::SimbodyMatterSubsystem& matter, st::Vec3 g, std::vector<int> us)
       : matter_(matter), g_(g), us_(std::move(us)) {}
   void calcForce(const st::State& s, st::Vector_<st::SpatialVec>&, st::Vector_<st::Vec3>&, st::Vector& mobilityForces) const override {
-    const int nb = matter_.getNumBodies();
-    st::Vector_<st::SpatialVec> F(nb, st::SpatialVec(st::Vec3(0), st::Vec3(0)));
-    for (st::MobilizedBodyIndex i(1); i < nb; ++i) {
-      const st::MobilizedBody& mb = matter_.getMobilizedBody(i);
-      const st::MassProperties& mp = mb.getBodyMassProperties(s);
-      st::Vec3 f = mp.getMass() * g_;
-      F[i] = st::SpatialVec((mb.getBodyRotation(s) * mp.getMassCenter()) % f, f);
-    }
     st::Vector gen;
-    matter_.multiplyBySystemJacobianTranspose(s, F, gen);
+    matter_.multiplyBySystemJacobianTranspose(s, gravityBodyForces(matter_, s, g_), gen);
     for (int u : us_) mobilityForces[u] -= gen[u];  // cancel gravity's generalized force
   }
   st::Real calcPotentialEnergy(const st::State&) const override { return 0; }

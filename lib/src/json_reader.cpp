@@ -230,6 +230,11 @@ std::string closest(const std::string& word, const std::vector<std::string>& can
   return best;
 }
 
+std::string unknownName(const std::string& kind, const std::string& name, const std::vector<std::string>& candidates) {
+  std::string near = closest(name, candidates);
+  return "unknown " + kind + " '" + name + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?");
+}
+
 Json readJsonFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file for reading");

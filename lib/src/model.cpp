@@ -100,6 +100,18 @@ int RobotModel::jointOfChild(const std::string& link) const {
   return -1;
 }
 
+std::vector<std::string> RobotModel::linkNames() const {
+  std::vector<std::string> n;
+  for (const auto& l : links) n.push_back(l.name);
+  return n;
+}
+
+std::vector<std::string> RobotModel::jointNames() const {
+  std::vector<std::string> n;
+  for (const auto& j : joints) n.push_back(j.name);
+  return n;
+}
+
 double RobotModel::totalMass() const {
   double m = 0;
   for (const auto& l : links) m += l.mass;

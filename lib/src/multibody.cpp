@@ -43,6 +43,18 @@ SimTK::MassProperties massProps(double mass, const Eigen::Vector3d& com, const I
 
 }  // namespace
 
+st::Vector_<st::SpatialVec> gravityBodyForces(const st::SimbodyMatterSubsystem& matter, const st::State& s, const st::Vec3& g) {
+  const int nb = matter.getNumBodies();
+  st::Vector_<st::SpatialVec> F(nb, st::SpatialVec(st::Vec3(0), st::Vec3(0)));
+  for (st::MobilizedBodyIndex i(1); i < nb; ++i) {
+    const st::MobilizedBody& mb = matter.getMobilizedBody(i);
+    const st::MassProperties& mp = mb.getBodyMassProperties(s);
+    st::Vec3 f = mp.getMass() * g;
+    F[i] = st::SpatialVec((mb.getBodyRotation(s) * mp.getMassCenter()) % f, f);  // moment about the body origin
+  }
+  return F;
+}
+
 const st::MobilizedBody& MultibodyImpl::body(const std::string& link) const {
   if (link == "base") return baseBody;
   auto it = linkJoint.find(link);
@@ -238,18 +250,8 @@ Eigen::MatrixXd Multibody::frameJacobian(const std::string& link, const Eigen::V
 
 Eigen::VectorXd Multibody::gravityTorques() const {
   const MultibodyImpl& m = *impl_;
-  const int nb = m.matter.getNumBodies();
-  st::Vector_<st::SpatialVec> F(nb, st::SpatialVec(st::Vec3(0), st::Vec3(0)));
-  const st::Vec3 g = toSim(m.model.gravity);
-  for (st::MobilizedBodyIndex i(1); i < nb; ++i) {
-    const st::MobilizedBody& mb = m.matter.getMobilizedBody(i);
-    const st::MassProperties& mp = mb.getBodyMassProperties(m.state);
-    st::Vec3 com_G = mb.getBodyRotation(m.state) * mp.getMassCenter();
-    st::Vec3 f = mp.getMass() * g;
-    F[i] = st::SpatialVec(com_G % f, f);
-  }
   st::Vector f;
-  m.matter.multiplyBySystemJacobianTranspose(m.state, F, f);
+  m.matter.multiplyBySystemJacobianTranspose(m.state, gravityBodyForces(m.matter, m.state, toSim(m.model.gravity)), f);
   Eigen::VectorXd tau(f.size());
   for (int i = 0; i < f.size(); ++i) tau[i] = -f[i];
   return tau;

@@ -15,6 +15,9 @@ inline Eigen::Vector3d toEigen(const SimTK::Vec3& v) { return Eigen::Vector3d(v[
 SimTK::Rotation toSim(const Eigen::Matrix3d& R);
 SimTK::Transform toSim(const Transform& X);
 Eigen::MatrixXd toEigen(const SimTK::Matrix& M);
+/// Gravity on every body as spatial forces [moment about the body origin; force], ground frame.
+SimTK::Vector_<SimTK::SpatialVec> gravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
+                                                    const SimTK::Vec3& g);
 
 struct MultibodyImpl {
   const RobotModel& model;

@@ -91,6 +91,9 @@ size_t editDistance(const std::string& a, const std::string& b);
 /// Closest candidate within a small edit distance, or "".
 std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 
+/// "unknown link 'x'; did you mean 'y'?" (the suggestion only when one is close).
+std::string unknownName(const std::string& kind, const std::string& name, const std::vector<std::string>& candidates);
+
 /// Human-readable JSON type name for messages.
 std::string jsonTypeName(const Json& j);
 

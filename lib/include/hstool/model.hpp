@@ -132,6 +132,8 @@ struct RobotModel {
   int linkIndex(const std::string& name) const;   ///< -1 if unknown; "base" is not a link
   int jointIndex(const std::string& name) const;  ///< -1 if unknown
   int jointOfChild(const std::string& link) const;  ///< index of the joint whose child is `link`
+  std::vector<std::string> linkNames() const;
+  std::vector<std::string> jointNames() const;
   double totalMass() const;                         ///< links + moving base + wheels
   size_t dof() const { return joints.size(); }
 };
