@@ -45,6 +45,10 @@ trap 'rm -rf "$TMP"' EXIT
   echo "git: $(git rev-parse --short HEAD 2>/dev/null || echo '?')$(git diff --quiet 2>/dev/null || echo ' (+ uncommitted changes)')"
 } > "$OUT/machine.txt"
 cat "$OUT/machine.txt" >&2
+if awk -v n="$(nproc)" '{ exit !($1 > 0.5 * n) }' /proc/loadavg; then
+  echo "bench.sh: WARNING: the machine is busy (load $(cut -d' ' -f1 /proc/loadavg) on $(nproc) cores);" \
+       "timings, the thread speed-up most, will be pessimistic" >&2
+fi
 
 # The scenario: seed 000 sec. 4.2, link 3 hit at 0.5 m by 50 kg at 0.5 m/s, instant release
 # (the case of bench/scipy_impact.py and of BM_ImpactScenario/0).
@@ -77,20 +81,29 @@ fi
 
 echo "== (b) 1,000-scenario sweep, --jobs 1 and --jobs 2" >&2
 SWEEP="impact.human.speed=0.001:1.0:0.001"
-wall() {  # wall seconds of "$@" (stdout to $OUT/..., given as the first argument)
+timed() {  # timed OUTFILE CMD...: runs CMD > OUTFILE, prints "wall_s cpu_s" (cpu = user + sys of CMD)
   local out=$1; shift
-  local t0 t1
-  t0=$(date +%s%N)
-  "$@" > "$out"
-  t1=$(date +%s%N)
-  echo "scale=4; ($t1 - $t0) / 1000000000" | bc
+  "$PY" - "$out" "$@" <<'PYEOF'
+import os, subprocess, sys, time
+out, cmd = sys.argv[1], sys.argv[2:]
+t0 = time.perf_counter()
+with open(out, "wb") as f:
+    p = subprocess.Popen(cmd, stdout=f, stdin=subprocess.DEVNULL)
+    _, status, ru = os.wait4(p.pid, 0)
+wall = time.perf_counter() - t0
+if os.waitstatus_to_exitcode(status) != 0:
+    sys.exit(f"bench.sh: {' '.join(cmd)} failed")
+print(f"{wall:.4f} {ru.ru_utime + ru.ru_stime:.4f}")
+PYEOF
 }
-T1=$(wall "$OUT/sweep-j1.json" "$HS" impact --config "$SC" --sweep "$SWEEP" --jobs 1)
-T2=$(wall "$OUT/sweep-j2.json" "$HS" impact --config "$SC" --sweep "$SWEEP" --jobs 2)
+read -r T1 C1 < <(timed "$OUT/sweep-j1.json" "$HS" impact --config "$SC" --sweep "$SWEEP" --jobs 1)
+read -r T2 C2 < <(timed "$OUT/sweep-j2.json" "$HS" impact --config "$SC" --sweep "$SWEEP" --jobs 2)
+[ -n "${T1:-}" ] && [ -n "${T2:-}" ] || { echo "bench.sh: the sweep failed" >&2; exit 1; }
 N1=$("$PY" -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$OUT/sweep-j1.json")
 if cmp -s "$OUT/sweep-j1.json" "$OUT/sweep-j2.json"; then IDENT=yes; else IDENT=no; fi
-echo "sweep: $N1 scenarios, jobs 1 $T1 s, jobs 2 $T2 s, byte-identical: $IDENT" >&2
-printf '{"n": %s, "jobs1_s": %s, "jobs2_s": %s, "identical": "%s", "sweep": "%s"}\n' "$N1" "$T1" "$T2" "$IDENT" "$SWEEP" > "$OUT/sweep.json"
+echo "sweep: $N1 scenarios, jobs 1 $T1 s (cpu $C1 s), jobs 2 $T2 s (cpu $C2 s), byte-identical: $IDENT" >&2
+printf '{"n": %s, "jobs1_s": %s, "jobs2_s": %s, "jobs1_cpu_s": %s, "jobs2_cpu_s": %s, "identical": "%s", "sweep": "%s"}\n' \
+  "$N1" "$T1" "$T2" "$C1" "$C2" "$IDENT" "$SWEEP" > "$OUT/sweep.json"
 
 echo "== (c) SciPy baseline" >&2
 "$PY" bench/scipy_impact.py --repeat 50 > "$OUT/scipy.json"
@@ -109,7 +122,7 @@ if [ "${HSTOOL_BENCH_PROFILE:-0}" = "1" ]; then
     "$PERF" script -i "$OUT/perf-impact.data" -F ip,sym 2>/dev/null | "$PY" bench/perf_breakdown.py
     echo
     echo "top self time:"
-    "$PERF" report -i "$OUT/perf-impact.data" --no-children --sort symbol --stdio -g none 2>/dev/null | grep '%' | head -15
+    "$PERF" report -i "$OUT/perf-impact.data" --no-children --sort symbol --stdio -g none 2>/dev/null | awk '/%/ && n++ < 15' 
   } > "$OUT/profile.txt"
   cat "$OUT/profile.txt" >&2
 fi
@@ -163,7 +176,9 @@ if os.path.exists(os.path.join(out, "hf-impact-shipped.json")):
     row("(a') hs-tool impact, shipped scenario", f"{s_med*1e3:.1f} ms +- {s_sd*1e3:.1f}", J("hf-impact-shipped.json")["results"][0]["command"].split()[-1])
 row(f"(b) sweep {sw['n']} scenarios, --jobs 1", f"{sw['jobs1_s']:.2f} s", f"{sw['jobs1_s']/sw['n']*1e3:.2f} ms/scenario")
 row(f"(b) sweep {sw['n']} scenarios, --jobs 2", f"{sw['jobs2_s']:.2f} s", f"{sw['jobs2_s']/sw['n']*1e3:.2f} ms/scenario")
-row("(b) speed-up 1 -> 2 threads", f"{speedup:.2f}x", f"outputs byte-identical: {sw['identical']}")
+row("(b) speed-up 1 -> 2 threads (wall)", f"{speedup:.2f}x", f"outputs byte-identical: {sw['identical']}")
+row("(b) CPU time (user+sys) jobs 1 / jobs 2", f"{sw['jobs1_cpu_s']:.2f} / {sw['jobs2_cpu_s']:.2f} s",
+    f"parallel efficiency: jobs-2 CPU/wall = {sw['jobs2_cpu_s']/sw['jobs2_s']:.2f} cores busy")
 row("(c) scipy solve_ivp RK45, per solve (in-process)", f"{sc_in_us/1e3:.2f} ms", f"median of {sc['repeat']}; {sc['steps']} steps, {sc['nfev']} f-evals")
 row("(c) scipy script, whole process", f"{p_med*1e3:.0f} ms +- {p_sd*1e3:.0f}", "python3 start-up + imports + 1 solve")
 row("(c) hs-tool impact in-process (BM_ImpactScenario/0)", f"{hs_in_us/1e3:.2f} ms", f"{hs_one['integrator']['steps']} steps")

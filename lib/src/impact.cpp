@@ -293,6 +293,14 @@ std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::Matri
   return 1.0 / inv;
 }
 
+/// The contact law evaluated without its no-tension clip (negative once the bodies pull apart);
+/// continuous through the loss of contact, unlike the force itself.
+double unclippedLaw(const ContactLaw& law, double delta, double delta_dot) {
+  if (law.type == ContactLawType::KelvinVoigt) return law.stiffness * delta + law.damping * delta_dot;
+  double p = std::copysign(std::pow(std::abs(delta), law.exponent), delta);
+  return law.stiffness * p * (1.0 + 1.5 * law.hc_damping * delta_dot);
+}
+
 /// Maximum of sampled values, refined by the parabola through the three samples around it when the
 /// peak is smooth (interior, not at a switching instant t_switch, neighbours in contact).
 std::pair<double, double> refinedMaximum(const std::vector<double>& T, const std::vector<double>& V, double t_switch) {
@@ -459,6 +467,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   res.accuracy = o.accuracy;
 
   std::vector<double> peak_tau(nj, 0.0), excursion(nj, 0.0);
+  std::vector<double> raw;  // the contact law without the no-tension clip, to locate the end of contact
   st::Vector mf;
   bool released = t_rel == 0;  // instant: never locked
   auto sample = [&](const st::State& sIn) {
@@ -467,6 +476,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     double d, dd;
     geo.eval(s, d, dd);
     double F = contactForce(o.law, d, dd);
+    raw.push_back(F > 0 ? F : unclippedLaw(o.law, d, dd));
     m.matter.findMotionForces(s, mf);
     std::vector<double> q(nj), qd(nj);
     for (size_t j = 0; j < nj; ++j) {
@@ -531,14 +541,16 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   for (size_t k = 1; k < T.size(); ++k) {
     double dt = T[k] - T[k - 1], f0 = Fv[k - 1], f1 = Fv[k];
     res.impulse_Ns += 0.5 * (f0 + f1) * dt;
-    auto timeAbove = [&](double lim) {
-      if (f0 > lim && f1 > lim) return dt;
-      if (f0 <= lim && f1 <= lim) return 0.0;
-      double frac = (std::max(f0, f1) - lim) / std::abs(f1 - f0);  // linear crossing
-      return dt * frac;
+    // Time above a level, with the crossing found by linear interpolation. For the contact itself
+    // the unclipped law value (continuous through the loss of contact) locates the crossing; the
+    // clipped force would put it at the next sample.
+    auto timeAbove = [&](double a, double b, double lim) {
+      if (a > lim && b > lim) return dt;
+      if (a <= lim && b <= lim) return 0.0;
+      return dt * (std::max(a, b) - lim) / std::abs(b - a);
     };
-    res.contact_duration_s += timeAbove(0.0);
-    res.time_above_limit_s += timeAbove(o.force_limit);
+    res.contact_duration_s += timeAbove(raw[k - 1], raw[k], 0.0);
+    res.time_above_limit_s += timeAbove(f0, f1, o.force_limit);
   }
   res.pass = res.peak_force_N <= o.force_limit;
   for (size_t j = 0; j < nj; ++j)

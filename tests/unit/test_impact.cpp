@@ -147,6 +147,10 @@ TEST(Impact, RigidArmIsTheFullHumanMassOscillatorAndHeldTorqueIsForceTimesLever)
   EXPECT_NEAR(r.max_compression_m, smax, 1e-3 * smax);
   EXPECT_NEAR(r.joints[0].peak_torque, r.peak_force_N * l, 2e-3 * r.peak_force_N * l);
   EXPECT_EQ(r.ended_by, "separation");
+  // closed form: the loaded phase ends when k s + c s' = 0, i.e. tan(wd t) = -c wd / (k - c sigma)
+  double wn = std::sqrt(k / m), z = c / (2 * std::sqrt(k * m)), sg = z * wn, wd = wn * std::sqrt(1 - z * z);
+  double t_end = (M_PI - std::atan(c * wd / (k - c * sg))) / wd;  // 0.6807 s
+  EXPECT_NEAR(r.contact_duration_s, t_end, 1e-3 * t_end);
 }
 
 TEST(Impact, HuntCrossleyUndampedMatchesHertzClosedForm) {
