@@ -9,8 +9,8 @@
 #
 # Environment: HSTOOL_BENCH_DIR (build dir, default build-bench), HSTOOL_BENCH_OUT (result files,
 # default $HSTOOL_BENCH_DIR/bench-results), HSTOOL_BENCH_MIN_TIME (seconds per kernel, default 0.5),
-# HSTOOL_BENCH_JOBS (build parallelism, default 2), HSTOOL_BENCH_PROFILE=1 (also perf-profile
-# BM_ImpactScenario/0 into $OUT/profile.txt; needs /usr/bin/perf, adds ~30 s).
+# HSTOOL_BENCH_PROFILE=1 (also perf-profile
+# BM_ImpactScenario/0 into $OUT/profile.txt; needs /usr/bin/perf, adds ~15 s).
 # Needs: cmake, libbenchmark-dev, hyperfine, /usr/bin/python3 with python3-scipy and python3-numpy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,7 +29,7 @@ need hyperfine "apt-get install -y hyperfine"
 
 echo "== build ($B, Release, HSTOOL_BUILD_BENCH=ON)" >&2
 cmake -S "$ROOT" -B "$B" -DCMAKE_BUILD_TYPE=Release -DHSTOOL_BUILD_BENCH=ON -DHSTOOL_BUILD_TESTS=OFF >/dev/null
-cmake --build "$B" -j"${HSTOOL_BENCH_JOBS:-2}" >/dev/null
+cmake --build "$B" -j2 >/dev/null  # 2 cores: never more
 HS="$ROOT/$B/apps/hs-tool/hs-tool"
 KERNELS="$ROOT/$B/bench/bench_kernels"
 mkdir -p "$OUT"
@@ -116,6 +116,7 @@ hyperfine -N --warmup 5 --min-runs 30 --export-json "$OUT/hf-startup.json" \
 if [ "${HSTOOL_BENCH_PROFILE:-0}" = "1" ]; then
   echo "== profile of BM_ImpactScenario/0 (perf record --call-graph dwarf)" >&2
   PERF=${PERF:-/usr/bin/perf}
+  rm -f "$OUT/perf-impact.data" "$OUT/perf-impact.data.old"
   "$PERF" record -q -o "$OUT/perf-impact.data" -F 500 --call-graph dwarf,16384 "$KERNELS" \
     --benchmark_filter='BM_ImpactScenario/0$' --benchmark_min_time=1 >/dev/null 2>&1
   {

@@ -209,8 +209,8 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   // --- integration
   o.duration = v.number("duration", 3.0, Check::Positive);
   o.settle_time = v.number("settle_time", 0.1, Check::NonNegative);
-  o.accuracy = v.numberIn("accuracy", 1e-8, 1e-14, 1e-2);
-  o.sample_interval = v.number("sample_interval", 0.0, Check::NonNegative);
+  o.accuracy = v.numberIn("accuracy", 1e-7, 1e-14, 1e-2);
+  o.max_step = v.number("max_step", 0.0, Check::NonNegative);
   v.allow({"description"});
   v.finish();
   return o;
@@ -234,6 +234,12 @@ struct ContactGeometry {
     st::Vec3 hd = barrier ? st::Vec3(0) : human.getBodyOriginVelocity(s);
     delta = thickness - st::dot(h - c, n0);
     delta_dot = -st::dot(hd - cd, n0);
+  }
+  /// d^2 delta / dt^2 (needs the state realized through accelerations).
+  double deltaDdot(const st::State& s) const {
+    st::Vec3 ca = link.findStationAccelerationInGround(s, station);
+    st::Vec3 ha = barrier ? st::Vec3(0) : human.getBodyOriginAcceleration(s);
+    return -st::dot(ha - ca, n0);
   }
 };
 
@@ -301,22 +307,46 @@ double unclippedLaw(const ContactLaw& law, double delta, double delta_dot) {
   return law.stiffness * p * (1.0 + 1.5 * law.hc_damping * delta_dot);
 }
 
-/// Maximum of sampled values, refined by the parabola through the three samples around it when the
-/// peak is smooth (interior, not at a switching instant t_switch, neighbours in contact).
-std::pair<double, double> refinedMaximum(const std::vector<double>& T, const std::vector<double>& V, double t_switch) {
+/// dF/dt of the (unclipped) law along a trajectory with delta, delta', delta''.
+double lawRate(const ContactLaw& law, double d, double dd, double ddd) {
+  if (law.type == ContactLawType::KelvinVoigt) return law.stiffness * dd + law.damping * ddd;
+  if (d <= 0) return 0;
+  double n = law.exponent, c = law.hc_damping;
+  return law.stiffness * (n * std::pow(d, n - 1) * dd * (1 + 1.5 * c * dd) + std::pow(d, n) * 1.5 * c * ddd);
+}
+
+/// Maximum of sampled values V(T) with their time derivatives D, refined inside the step where the
+/// derivative changes sign by the cubic Hermite interpolant (exact for cubics; the integrator's own
+/// steps are far apart compared with a 1 ms grid, so a parabola through samples is not enough).
+/// Not across a switching instant (t_switch) or a step where the quantity is clipped to zero.
+std::pair<double, double> refinedMaximum(const std::vector<double>& T, const std::vector<double>& V,
+                                         const std::vector<double>& D, double t_switch) {
   size_t k = static_cast<size_t>(std::max_element(V.begin(), V.end()) - V.begin());
   std::pair<double, double> best{T[k], V[k]};
-  if (k == 0 || k + 1 >= V.size()) return best;
-  if (t_switch > T[k - 1] && t_switch < T[k + 1]) return best;
-  if (!(V[k - 1] > 0 && V[k + 1] > 0)) return best;
-  double t0 = T[k - 1], t1 = T[k], t2 = T[k + 1];
-  double d01 = (V[k] - V[k - 1]) / (t1 - t0), d12 = (V[k + 1] - V[k]) / (t2 - t1);
-  double a = (d12 - d01) / (t2 - t0);
-  if (!(a < 0)) return best;
-  double tp = 0.5 * (t0 + t1) - d01 / (2 * a);  // vertex of the Newton-form parabola
-  if (!(tp > t0 && tp < t2)) return best;
-  double vp = V[k] + d01 * (tp - t1) + a * (tp - t0) * (tp - t1);
-  if (vp > best.second) best = {tp, vp};
+  for (size_t a : {k > 0 ? k - 1 : k, k}) {
+    size_t b = a + 1;
+    if (b >= V.size() || a == b) continue;
+    if (!(V[a] > 0 && V[b] > 0) || !(D[a] > 0 && D[b] < 0)) continue;
+    if (t_switch >= T[a] && t_switch <= T[b]) continue;  // a kink: no smooth interpolant
+    double h = T[b] - T[a];
+    // p(x) = h00 V_a + h10 h D_a + h01 V_b + h11 h D_b, x in [0, 1]; p'(x) = A x^2 + B x + C
+    double A = 6 * V[a] + 3 * h * D[a] - 6 * V[b] + 3 * h * D[b];
+    double B = -6 * V[a] - 4 * h * D[a] + 6 * V[b] - 2 * h * D[b];
+    double C = h * D[a];
+    double x = -1;
+    if (std::abs(A) < 1e-300) x = -C / B;
+    else {
+      double disc = B * B - 4 * A * C;
+      if (disc < 0) continue;
+      double sq = std::sqrt(disc);
+      for (double r : {(-B - sq) / (2 * A), (-B + sq) / (2 * A)})
+        if (r > 0 && r < 1 && (x < 0 || r < x)) x = r;  // first root: the maximum (p' goes + to -)
+    }
+    if (!(x > 0 && x < 1)) continue;
+    double x2 = x * x, x3 = x2 * x;
+    double p = (2 * x3 - 3 * x2 + 1) * V[a] + (x3 - 2 * x2 + x) * h * D[a] + (-2 * x3 + 3 * x2) * V[b] + (x3 - x2) * h * D[b];
+    if (p > best.second) best = {T[a] + x * h, p};
+  }
   return best;
 }
 
@@ -393,8 +423,8 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     throw AnalysisError("the robot cannot move along the contact normal and the barrier is fixed: nothing to simulate");
   res.energy_J = 0.5 * res.reduced_mass_kg * approach * approach;
 
-  // ---- sample interval from the contact time scales
-  double h = o.sample_interval;
+  // ---- largest step (= sample spacing) from the contact time scales
+  double h = o.max_step;
   if (h <= 0) {
     double mu = std::min(reduced(res.effective_mass_at_touch_kg), res.reduced_mass_kg);
     double tc;
@@ -406,9 +436,9 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
       double dmax = std::pow((n + 1) * mu * approach * approach / (2 * o.law.stiffness), 1 / (n + 1));
       tc = 3 * dmax / approach;
     }
-    h = std::clamp(tc / 250, 1e-6, 1e-3);
+    h = std::clamp(tc / 20, 1e-6, 1e-2);
   }
-  res.sample_interval_s = h;
+  res.max_step_s = h;
 
   // ---- the simulation system: robot + person + contact + joint springs
   ContactGeometry geo;
@@ -458,25 +488,36 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   }
   m.system.realize(s0, st::Stage::Acceleration);
 
-  // ---- integrate, sampling every h (plus the release instant)
+  // ---- integrate; a sample at every internal step of the integrator (at most h apart) and at the
+  // release instant, which is a scheduled event so that no step crosses it
   st::RungeKuttaMersonIntegrator integ(m.system);
   integ.setAccuracy(o.accuracy);
-  integ.setMaximumStepSize(10 * h);
+  integ.setMaximumStepSize(h);
+  integ.setReturnEveryInternalStep(true);
   integ.initialize(s0);
   res.integrator = "RungeKuttaMerson";
   res.accuracy = o.accuracy;
 
   std::vector<double> peak_tau(nj, 0.0), excursion(nj, 0.0);
   std::vector<double> raw;  // the contact law without the no-tension clip, to locate the end of contact
+  std::vector<double> dF, dDelta;  // time derivatives of force and compression, for peak refinement
   st::Vector mf;
+  st::State scratch;
   bool released = t_rel == 0;  // instant: never locked
   auto sample = [&](const st::State& sIn) {
-    st::State s = sIn;
-    m.system.realize(s, st::Stage::Acceleration);
+    const st::State* sp = &sIn;
+    if (sIn.getSystemStage() < st::Stage::Acceleration) {  // motion forces need accelerations
+      scratch = sIn;
+      m.system.realize(scratch, st::Stage::Acceleration);
+      sp = &scratch;
+    }
+    const st::State& s = *sp;
     double d, dd;
     geo.eval(s, d, dd);
     double F = contactForce(o.law, d, dd);
     raw.push_back(F > 0 ? F : unclippedLaw(o.law, d, dd));
+    dF.push_back(lawRate(o.law, d, dd, geo.deltaDdot(s)));
+    dDelta.push_back(dd);
     m.matter.findMotionForces(s, mf);
     std::vector<double> q(nj), qd(nj);
     for (size_t j = 0; j < nj; ++j) {
@@ -493,8 +534,8 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     res.series.t.push_back(s.getTime());
     res.series.force.push_back(F);
     res.series.compression.push_back(d);
-    res.series.q.push_back(q);
-    res.series.qdot.push_back(qd);
+    res.series.q.push_back(std::move(q));
+    res.series.qdot.push_back(std::move(qd));
   };
   sample(integ.getState());
   bool started = res.series.force.back() > 0;
@@ -503,13 +544,12 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   res.ended_by = "duration";
   double t = 0;
   while (t < o.duration - 1e-15) {
-    double target = std::min(t + h, o.duration);
-    bool release_now = !released && t_rel > 0 && target >= t_rel - 1e-15;
-    if (release_now) target = t_rel;
-    st::Integrator::SuccessfulStepStatus status = integ.stepTo(target);
+    const bool release_pending = !released && t_rel > 0;
+    st::Integrator::SuccessfulStepStatus status =
+        release_pending ? integ.stepTo(o.duration, t_rel) : integ.stepTo(o.duration);
     if (status == st::Integrator::EndOfSimulation) break;
     t = integ.getTime();
-    if (release_now && std::abs(t - t_rel) < 1e-12) {
+    if (release_pending && status == st::Integrator::ReachedScheduledEvent) {
       st::State s = integ.getState();
       steps += integ.getNumStepsTaken();
       m.joints[static_cast<size_t>(rel)].unlock(s);  // the clutch opens: joint i goes passive
@@ -533,10 +573,11 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   // ---- summary from the samples
   const auto& T = res.series.t;
   const auto& Fv = res.series.force;
-  auto [tpk, fpk] = refinedMaximum(T, Fv, t_rel);
+  const double t_kink = t_rel > 0 ? t_rel : -1;  // the clutch opening is a kink; instant release has none
+  auto [tpk, fpk] = refinedMaximum(T, Fv, dF, t_kink);
   res.peak_force_N = fpk;
   res.time_of_peak_s = tpk;
-  res.max_compression_m = std::max(0.0, refinedMaximum(T, res.series.compression, t_rel).second);
+  res.max_compression_m = std::max(0.0, refinedMaximum(T, res.series.compression, dDelta, t_kink).second);
   res.bottomed_out = res.max_compression_m >= o.cover_thickness;
   for (size_t k = 1; k < T.size(); ++k) {
     double dt = T[k] - T[k - 1], f0 = Fv[k - 1], f1 = Fv[k];
@@ -597,7 +638,7 @@ OJson impactToJson(const ImpactResult& r) {
     joints.push_back(OJson{{"name", jt.name}, {"role", jt.role}, {jt.revolute ? "peak_torque_Nm" : "peak_force_N", jt.peak_torque},
                            {jt.revolute ? "max_excursion_rad" : "max_excursion_m", jt.max_excursion}});
   j["joints"] = joints;
-  j["integrator"] = OJson{{"method", r.integrator}, {"accuracy", r.accuracy}, {"sample_interval_s", r.sample_interval_s},
+  j["integrator"] = OJson{{"method", r.integrator}, {"accuracy", r.accuracy}, {"max_step_s", r.max_step_s},
                           {"steps", r.steps}, {"end_time_s", r.end_time_s}, {"ended_by", r.ended_by}};
   return j;
 }

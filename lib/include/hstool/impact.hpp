@@ -46,8 +46,8 @@ struct ImpactOptions {
   // integration
   double duration = 3.0;      ///< s, upper bound on the simulated time
   double settle_time = 0.1;   ///< s of zero force after separation that ends the run
-  double accuracy = 1e-8;     ///< integrator relative accuracy
-  double sample_interval = 0; ///< s; 0 = automatic from the contact time scales
+  double accuracy = 1e-7;     ///< integrator relative accuracy
+  double max_step = 0;        ///< s, largest integrator step (= sample spacing); 0 = automatic
 };
 
 /// Reads the scenario's "impact" block (errors name the scenario file and /impact/...).
@@ -82,7 +82,7 @@ struct ImpactResult {
   double release_time_s = -1;  ///< when the clutch opened (-1: never)
   std::vector<JointImpact> joints;
   std::string integrator, ended_by;
-  double accuracy = 0, sample_interval_s = 0, end_time_s = 0;
+  double accuracy = 0, max_step_s = 0, end_time_s = 0;
   long steps = 0;
   ImpactSeries series;
   std::vector<std::string> warnings;  ///< for stderr: model limits that the run came close to
