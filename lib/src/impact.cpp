@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "hstool/error.hpp"
+#include "hstool/iso15066.hpp"
 #include "hstool/multibody.hpp"
 #include "multibody_impl.hpp"
 
@@ -118,6 +119,41 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   }
   c.finish();
 
+  // --- the other party (a body region sets the person's mass, body stiffness and force limit)
+  bool has_h = v.has("human"), has_b = v.has("barrier");
+  if (has_h == has_b) v.fail("give either \"human\": {mass, speed} or \"barrier\": {} (one of them)");
+  const BodyRegion* region = nullptr;
+  if (has_h) {
+    JsonView h = v.at("human");
+    h.requireObject();
+    if (auto rg = h.get("region")) {
+      std::string id = rg->string();
+      region = findBodyRegion(id);
+      if (!region) rg->fail(unknownName("body region", id, bodyRegionIds()));
+      o.body_region = region->id;
+    }
+    o.human_mass = region ? h.number("mass", region->m_H_kg, Check::Positive) : h.number("mass", Check::Positive);
+    o.human_speed = h.number("speed", Check::Positive);
+    if (auto ar = h.get("area")) {
+      if (!region) ar->fail("a specific area needs a \"region\"");
+      std::string an = ar->string();
+      const BodyArea* area = region->findArea(an);
+      if (!area) {
+        std::vector<std::string> names;
+        for (const auto& x : region->areas) names.push_back(x.name);
+        ar->fail(unknownName("area of '" + region->id + "'", an, names));
+      }
+      o.body_area = area->name;
+    }
+    if (auto ca = h.get("contact_area_cm2")) o.contact_area_cm2 = ca->number(Check::Positive);
+    h.finish();
+  } else {
+    JsonView b = v.at("barrier");
+    b.requireObject();
+    b.finish();
+    o.barrier = true;
+  }
+
   // --- cover and contact law
   std::optional<Cover> cover = link.cover;
   if (auto cv = v.get("cover")) {
@@ -134,7 +170,7 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   if (!cover) v.failKey("cover", "link '" + o.link + "' has no cover in the robot file; give \"cover\": {thickness, stiffness, damping}");
   o.cover_thickness = cover->thickness;
   o.cover_stiffness = cover->stiffness;
-  o.body_stiffness = v.number("body_stiffness", 0.0, Check::NonNegative);
+  o.body_stiffness = v.number("body_stiffness", region ? region->kNperM() : 0.0, Check::NonNegative);
   std::string law = v.choice("law", {"kelvin-voigt", "hunt-crossley"}, "kelvin-voigt");
   if (law == "kelvin-voigt") {
     o.law.type = ContactLawType::KelvinVoigt;
@@ -147,25 +183,9 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
     o.law.exponent = v.numberIn("exponent", 1.5, 1.0, 3.0);
     o.law.stiffness = v.number("hc_stiffness", Check::Positive);
     o.law.hc_damping = v.number("hc_damping", Check::NonNegative);
-    if (o.body_stiffness > 0) v.failKey("body_stiffness", "series body stiffness is defined for the linear (kelvin-voigt) law only");
-  }
-
-  // --- the other party
-  bool has_h = v.has("human"), has_b = v.has("barrier");
-  if (has_h == has_b) v.fail("give either \"human\": {mass, speed} or \"barrier\": {} (one of them)");
-  if (has_h) {
-    JsonView h = v.at("human");
-    h.requireObject();
-    o.human_mass = h.number("mass", Check::Positive);
-    o.human_speed = h.number("speed", Check::Positive);
-    h.allow({"region"});
-    if (h.has("region")) h.failKey("region", "body regions arrive with the ISO/TS 15066 issue; give mass and body_stiffness for now");
-    h.finish();
-  } else {
-    JsonView b = v.at("barrier");
-    b.requireObject();
-    b.finish();
-    o.barrier = true;
+    if (v.has("body_stiffness") || region)
+      v.failKey(region ? "human" : "body_stiffness", "a series body stiffness (given, or from a body region) is defined for the linear (kelvin-voigt) law only");
+    o.body_stiffness = 0;
   }
 
   // --- strategy
@@ -195,15 +215,26 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   if (!r.base.moving() && o.base_mode != BaseMode::Braked) v.failKey("base", "the robot's base is fixed");
   o.gravity_compensation = v.boolean("gravity_compensation", true);
 
-  // --- limit
+  // --- limit: a number, "seed000-pain", or "iso15066:<region>"; a body region gives its own by default
   if (auto fl = v.get("force_limit")) {
-    if (fl->isString()) {
-      std::string s = fl->string();
-      if (s != "seed000-pain") fl->fail("unknown limit set '" + s + "'; expected a number (N) or \"seed000-pain\"");
+    ForceLimit f = parseForceLimit(*fl);
+    o.force_limit = f.value_N;
+    o.force_limit_source = f.source;
+  } else if (region) {
+    if (region->transientPermitted()) {
+      o.force_limit = *region->f_transient_N;
+      o.force_limit_source = "iso15066:" + region->id;
     } else {
-      o.force_limit = fl->number(Check::Positive);
-      o.force_limit_source = "scenario";
+      o.contact_not_permitted = true;
+      o.force_limit = 0;
+      o.force_limit_source = "iso15066:" + region->id + " (no transient contact permitted)";
     }
+  }
+  if (o.contact_area_cm2 > 0) {
+    if (!region) v.failKey("human", "contact_area_cm2 needs a body \"region\" for its pressure limit");
+    const BodyArea& area = o.body_area.empty() ? region->weakestArea() : *region->findArea(o.body_area);
+    o.body_area = area.name;
+    if (auto pt = region->pTransient(area)) o.pressure_limit = *pt;
   }
 
   // --- integration
@@ -282,22 +313,6 @@ class GravityCompensationImpl : public st::Force::Custom::Implementation {
   std::vector<int> us_;
 };
 
-/// 1 / (u^T J_F M_FF^-1 J_F^T u) over the free coordinates F; nullopt when nothing can move along u.
-std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u,
-                                    const std::vector<int>& free) {
-  if (free.empty()) return std::nullopt;
-  const Eigen::Index n = static_cast<Eigen::Index>(free.size());
-  Eigen::MatrixXd Mf(n, n);
-  Eigen::VectorXd jf(n);
-  Eigen::RowVectorXd uJ = u.transpose() * J;
-  for (Eigen::Index a = 0; a < n; ++a) {
-    jf[a] = uJ[free[static_cast<size_t>(a)]];
-    for (Eigen::Index b = 0; b < n; ++b) Mf(a, b) = M(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
-  }
-  double inv = jf.dot(Mf.ldlt().solve(jf));
-  if (!(inv > 1e-12)) return std::nullopt;
-  return 1.0 / inv;
-}
 
 /// The contact law evaluated without its no-tension clip (negative once the bodies pull apart);
 /// continuous through the loss of contact, unlike the force itself.
@@ -361,6 +376,12 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   res.cover_thickness_m = o.cover_thickness;
   res.force_limit_N = o.force_limit;
   res.force_limit_source = o.force_limit_source;
+  res.contact_permitted = !o.contact_not_permitted;
+  res.body_region = o.body_region;
+  res.body_area = o.body_area;
+  res.body_stiffness_N_per_m = o.body_stiffness;
+  res.contact_area_cm2 = o.contact_area_cm2;
+  res.pressure_limit_N_per_cm2 = o.pressure_limit;
   const size_t nj = robot.joints.size();
 
   // ---- roles of the joints (seed 000 sec. 3.2: released joint passive, distal blocked, proximal held)
@@ -591,9 +612,13 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
       return dt * (std::max(a, b) - lim) / std::abs(b - a);
     };
     res.contact_duration_s += timeAbove(raw[k - 1], raw[k], 0.0);
-    res.time_above_limit_s += timeAbove(f0, f1, o.force_limit);
+    if (!o.contact_not_permitted) res.time_above_limit_s += timeAbove(f0, f1, o.force_limit);
   }
-  res.pass = res.peak_force_N <= o.force_limit;
+  res.pass = !o.contact_not_permitted && res.peak_force_N <= o.force_limit;
+  if (o.contact_area_cm2 > 0) {
+    res.peak_pressure_N_per_cm2 = res.peak_force_N / o.contact_area_cm2;  // uniform over the contact area
+    if (o.pressure_limit > 0 && res.peak_pressure_N_per_cm2 > o.pressure_limit) res.pass = false;
+  }
   for (size_t j = 0; j < nj; ++j)
     res.joints.push_back({robot.joints[j].name, role[j], robot.joints[j].type == JointType::Revolute, peak_tau[j], excursion[j]});
   // The contact is a material point of the link against a plane moving along the world-fixed normal
@@ -624,8 +649,18 @@ OJson impactToJson(const ImpactResult& r) {
   j["max_compression_m"] = r.max_compression_m;
   j["cover_thickness_m"] = r.cover_thickness_m;
   j["bottomed_out"] = r.bottomed_out;
-  j["force_limit_N"] = r.force_limit_N;
+  if (!r.body_region.empty()) {
+    j["body_region"] = r.body_region;
+    j["body_stiffness_N_per_m"] = r.body_stiffness_N_per_m;
+  }
+  j["force_limit_N"] = r.contact_permitted ? OJson(r.force_limit_N) : OJson(nullptr);
   j["force_limit_source"] = r.force_limit_source;
+  if (r.contact_area_cm2 > 0) {
+    j["contact_area_cm2"] = r.contact_area_cm2;
+    j["body_area"] = r.body_area;
+    j["peak_pressure_N_per_cm2"] = r.peak_pressure_N_per_cm2;
+    j["pressure_limit_N_per_cm2"] = r.pressure_limit_N_per_cm2 > 0 ? OJson(r.pressure_limit_N_per_cm2) : OJson(nullptr);
+  }
   j["time_above_limit_s"] = r.time_above_limit_s;
   j["verdict"] = r.pass ? "pass" : "fail";
   j["approach_speed_m_per_s"] = r.approach_speed_m_per_s;
@@ -662,7 +697,7 @@ std::vector<Table::Cell> impactCsvRow(const ImpactResult& r) {
   for (double x : {r.peak_force_N, r.time_of_peak_s, r.impulse_Ns, r.contact_duration_s, r.max_compression_m, r.cover_thickness_m})
     c.emplace_back(x);
   c.emplace_back(r.bottomed_out ? "true" : "false");
-  c.emplace_back(r.force_limit_N);
+  c.emplace_back(r.contact_permitted ? Table::Cell(r.force_limit_N) : Table::Cell(""));
   c.emplace_back(r.time_above_limit_s);
   c.emplace_back(r.pass ? "pass" : "fail");
   c.emplace_back(r.approach_speed_m_per_s);
@@ -693,7 +728,8 @@ std::string impactPlotSvg(const ImpactResult& r) {
   const auto& t = r.series.t;
   const auto& f = r.series.force;
   double tmax = t.empty() ? 1 : std::max(t.back(), 1e-6);
-  double fmax = std::max(r.peak_force_N, r.force_limit_N) * 1.1;
+  const bool limit_line = r.contact_permitted;
+  double fmax = std::max(r.peak_force_N, limit_line ? r.force_limit_N : 0.0) * 1.1;
   if (fmax <= 0) fmax = 1;
   auto X = [&](double x) { return L + (W - L - R) * x / tmax; };
   auto Y = [&](double y) { return H - B - (H - Tm - B) * y / fmax; };
@@ -714,9 +750,9 @@ std::string impactPlotSvg(const ImpactResult& r) {
   }
   s += "<text x=\"" + fix((L + W - R) / 2) + "\" y=\"" + fix(H - 12) + "\" text-anchor=\"middle\">time t (s)</text>\n";
   s += "<text x=\"18\" y=\"" + fix((Tm + H - B) / 2) + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " + fix((Tm + H - B) / 2) + ")\">contact force F (N)</text>\n";
-  s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(Y(r.force_limit_N)) + "\" x2=\"" + fix(W - R) + "\" y2=\"" + fix(Y(r.force_limit_N)) +
+  if (limit_line) s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(Y(r.force_limit_N)) + "\" x2=\"" + fix(W - R) + "\" y2=\"" + fix(Y(r.force_limit_N)) +
        "\" stroke=\"red\" stroke-dasharray=\"6 4\"/>\n";
-  s += "<text x=\"" + fix(W - R - 4) + "\" y=\"" + fix(Y(r.force_limit_N) - 5) + "\" text-anchor=\"end\" fill=\"red\">limit " +
+  if (limit_line) s += "<text x=\"" + fix(W - R - 4) + "\" y=\"" + fix(Y(r.force_limit_N) - 5) + "\" text-anchor=\"end\" fill=\"red\">limit " +
        num(r.force_limit_N) + " N (" + r.force_limit_source + ")</text>\n";
   s += "<polyline fill=\"none\" stroke=\"#1f5fbf\" stroke-width=\"1.5\" points=\"";
   size_t stride = std::max<size_t>(1, t.size() / 2000);

@@ -221,6 +221,10 @@ size_t editDistance(const std::string& a, const std::string& b) {
 }
 
 std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
+  // A candidate that starts with the word ("hand" -> "hand-fingers") is the best guess.
+  if (word.size() >= 3)
+    for (const auto& c : candidates)
+      if (c.size() > word.size() && c.compare(0, word.size(), word) == 0) return c;
   std::string best;
   size_t bestd = std::max<size_t>(2, word.size() / 3) + 1;
   for (const auto& c : candidates) {

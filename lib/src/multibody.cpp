@@ -1,5 +1,9 @@
 #include "hstool/multibody.hpp"
 
+#include <algorithm>
+
+#include <Eigen/Dense>
+
 #include "hstool/error.hpp"
 #include "multibody_impl.hpp"
 
@@ -222,6 +226,33 @@ Eigen::Vector3d Multibody::toolInWorld() const {
   const auto& t = impl_->model.tool;
   if (!t) throw AnalysisError("the robot has no tool point");
   return pointInWorld(t->link, t->offset.p);
+}
+
+std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u,
+                                    const std::vector<int>& free) {
+  if (free.empty()) return std::nullopt;
+  const Eigen::Index n = static_cast<Eigen::Index>(free.size());
+  Eigen::MatrixXd Mf(n, n);
+  Eigen::VectorXd jf(n);
+  Eigen::RowVectorXd uJ = u.transpose() * J;
+  for (Eigen::Index a = 0; a < n; ++a) {
+    jf[a] = uJ[free[static_cast<size_t>(a)]];
+    for (Eigen::Index b = 0; b < n; ++b) Mf(a, b) = M(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
+  }
+  double inv = jf.dot(Mf.ldlt().solve(jf));
+  if (!(inv > 1e-12)) return std::nullopt;
+  return 1.0 / inv;
+}
+
+std::optional<double> Multibody::effectiveMassAt(const std::string& link, const Eigen::Vector3d& p, const Eigen::Vector3d& u,
+                                                 const std::vector<int>& locked_joints, bool base_free) const {
+  std::vector<int> free;
+  const MultibodyImpl& m = *impl_;
+  for (size_t j = 0; j < m.joints.size(); ++j)
+    if (std::find(locked_joints.begin(), locked_joints.end(), static_cast<int>(j)) == locked_joints.end()) free.push_back(m.jointU[j]);
+  if (base_free) free.insert(free.end(), m.baseU.begin(), m.baseU.end());
+  for (const auto& w : m.wheels) free.push_back(w.getFirstUIndex(m.state));
+  return effectiveMass(massMatrix(), stationJacobian(link, p), u, free);
 }
 
 Eigen::MatrixXd Multibody::massMatrix() const {

@@ -34,6 +34,11 @@ struct ImpactOptions {
   bool barrier = false;
   double human_mass = 0;   ///< kg
   double human_speed = 0;  ///< m/s toward the link
+  std::string body_region;    ///< ISO/TS 15066 region id ("" = none)
+  std::string body_area;      ///< specific area for the pressure check
+  double contact_area_cm2 = 0;  ///< > 0 enables the pressure check
+  double pressure_limit = 0;    ///< N/cm^2, transient, of body_area (0 = none)
+  bool contact_not_permitted = false;  ///< the region permits no transient contact (skull, face)
   // what the robot does
   ImpactStrategy strategy = ImpactStrategy::Rigid;
   int release_joint = -1;       ///< joint index that the clutch opens (strategy hybrid/instant)
@@ -74,6 +79,9 @@ struct ImpactResult {
   bool bottomed_out = false;
   double time_above_limit_s = 0, force_limit_N = 0;
   std::string force_limit_source;
+  bool contact_permitted = true;
+  std::string body_region, body_area;
+  double body_stiffness_N_per_m = 0, contact_area_cm2 = 0, peak_pressure_N_per_cm2 = 0, pressure_limit_N_per_cm2 = 0;
   bool pass = true;
   double approach_speed_m_per_s = 0;
   std::optional<double> effective_mass_kg;           ///< after the release (nullopt: immovable)

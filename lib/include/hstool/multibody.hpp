@@ -8,6 +8,7 @@
 #pragma once
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,14 @@
 namespace hstool {
 
 struct MultibodyImpl;  // Simbody objects; see lib/src/multibody_impl.hpp
+
+/// Effective mass at a point along the unit direction u (world), with only the mobilities in `free`
+/// moving (the others locked): m = 1 / (u^T J_F M_FF^-1 J_F^T u) (Khatib 1995; ISO/TS 15066 A.3).
+/// M is the system mass matrix, J the 3 x nu station Jacobian of the point. nullopt when nothing
+/// can move along u (an immovable robot). The one implementation used by impact, speed-limit and
+/// manipulability.
+std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u,
+                                    const std::vector<int>& free);
 
 class Multibody {
  public:
@@ -52,6 +61,10 @@ class Multibody {
   /// Tool point in the world (requires a tool in the model).
   Eigen::Vector3d toolInWorld() const;
 
+  /// Effective mass at a link point along u (world) with the given arm joints locked (by index);
+  /// base mobilities move only when `base_free`, reaction wheels always spin freely.
+  std::optional<double> effectiveMassAt(const std::string& link, const Eigen::Vector3d& p_link, const Eigen::Vector3d& u,
+                                        const std::vector<int>& locked_joints, bool base_free) const;
   /// Joint-space mass matrix M(q), nu x nu.
   Eigen::MatrixXd massMatrix() const;
   /// Station (point) Jacobian, 3 x nu, world frame: v_point = J u.
