@@ -10,6 +10,7 @@ add_library(hstool
   src/impact.cpp
   src/sweep.cpp
   src/iso15066.cpp
+  src/speed_limit.cpp
 )
 target_include_directories(hstool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(hstool SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})

@@ -6,6 +6,7 @@ add_executable(hstool_unit
   unit/test_multibody.cpp
   unit/test_output.cpp
   unit/test_impact.cpp
+  unit/test_iso15066.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

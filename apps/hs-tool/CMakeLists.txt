@@ -4,6 +4,8 @@ add_executable(hs-tool
   cmd_info.cpp
   cmd_validate.cpp
   cmd_impact.cpp
+  cmd_speed_limit.cpp
+  cmd_limits.cpp
 )
 target_link_libraries(hs-tool PRIVATE hstool CLI11::CLI11)
 target_compile_options(hs-tool PRIVATE ${HSTOOL_WARNINGS})

@@ -32,5 +32,7 @@ struct Command {
 Command registerInfo(CLI::App& app);
 Command registerValidate(CLI::App& app);
 Command registerImpact(CLI::App& app);
+Command registerSpeedLimit(CLI::App& app);
+Command registerLimits(CLI::App& app);
 
 }  // namespace hstool::cli

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "hstool/error.hpp"
+#include "hstool/output.hpp"
 
 namespace hstool {
 
@@ -86,6 +87,44 @@ ForceLimit parseForceLimit(const JsonView& v) {
     return fl;
   }
   v.fail("unknown limit '" + s + "'; expected a number (N), \"seed000-pain\" or \"iso15066:<region>\"");
+}
+
+Table limitsToTable(const std::vector<const BodyRegion*>& regions) {
+
+              Table t;
+              t.header = {"region", "area", "p_qs_N_per_cm2", "p_transient_N_per_cm2", "f_qs_N", "f_transient_N", "k_N_per_mm", "m_H_kg"};
+              for (const BodyRegion* r : regions)
+                for (const auto& a : r->areas) {
+                  auto pt = r->pTransient(a);
+                  t.rows.push_back({r->id, a.name, a.p_qs_N_per_cm2, pt ? Table::Cell(*pt) : Table::Cell("not permitted"), r->f_qs_N,
+                                    r->f_transient_N ? Table::Cell(*r->f_transient_N) : Table::Cell("not permitted"), r->k_N_per_mm, r->m_H_kg});
+                }
+              return t;
+}
+
+OJson limitsToJson(const std::vector<const BodyRegion*>& regions) {
+            OJson j;
+            j["source"] = kIso15066Source;
+            OJson arr = OJson::array();
+            for (const BodyRegion* r : regions) {
+              OJson areas = OJson::array();
+              for (const auto& a : r->areas) {
+                auto pt = r->pTransient(a);
+                areas.push_back(OJson{{"name", a.name}, {"p_qs_N_per_cm2", a.p_qs_N_per_cm2},
+                                      {"p_transient_N_per_cm2", pt ? OJson(*pt) : OJson(nullptr)}});
+              }
+              OJson rj{{"region", r->id}, {"name", r->name}, {"f_qs_N", r->f_qs_N},
+                       {"f_transient_N", r->f_transient_N ? OJson(*r->f_transient_N) : OJson(nullptr)},
+                       {"k_N_per_mm", r->k_N_per_mm}, {"m_H_kg", r->m_H_kg}, {"areas", areas}};
+              if (!r->transientPermitted()) rj["note"] = "no transient contact permitted";
+              arr.push_back(rj);
+            }
+            j["regions"] = arr;
+            j["limit_sets"] = OJson::array({OJson{{"name", "seed000-pain"}, {"force_N", 50.0},
+                                                  {"source", "seed 000 sec. 4.2 (pain tolerance after Yamada et al. 1997)"}},
+                                            OJson{{"name", "iso15066:<region>"}, {"force_N", "the region's transient force limit"},
+                                                  {"source", "ISO/TS 15066 Table A.2"}}});
+            return j;
 }
 
 }  // namespace hstool

@@ -116,3 +116,18 @@ hs_cli_test(usage.impact.series-with-sweep ARGS impact --config ${S000} --sweep 
 # ---- documentation: a man page per subcommand
 add_test(NAME cli.man-pages COMMAND ${CMAKE_COMMAND} -DHSTOOL=$<TARGET_FILE:hs-tool> -DSRC=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/man_pages.cmake)
+
+# ---- ISO/TS 15066 (issue 4)
+hs_cli_test(speed-limit.slider.json ARGS speed-limit --config tests/cli/data/slider-speed-limit.json
+            EXPECTED tests/cli/expected/speed-limit-slider.json REL 5e-4 ABS 1e-9)
+hs_cli_test(speed-limit.check ARGS speed-limit --config tests/cli/data/slider-speed-limit.json --check EXIT 4
+            STDERR_HAS "exceeds its ISO/TS 15066 limit")
+hs_cli_test(limits.csv ARGS limits --format csv)
+hs_cli_test(limits.region ARGS limits --region hand-fingers)
+hs_cli_test(bad.limits.region ARGS limits --region hnd EXIT 3 STDERR_HAS "--region: unknown body region 'hnd'")
+hs_cli_test(bad.speed-limit.region ARGS speed-limit --config tests/cli/data/slider-speed-limit.json --set speed_limit.regions.0=chst
+            EXIT 3 STDERR_HAS "slider-speed-limit.json: /speed_limit/regions/0: unknown body region 'chst'" "did you mean 'chest'?")
+hs_cli_test(bad.speed-limit.area ARGS speed-limit --config tests/cli/data/slider-speed-limit.json --set speed_limit.contact_area_cm2=-1
+            EXIT 3 STDERR_HAS "/speed_limit/contact_area_cm2: must be > 0 (got -1)")
+hs_cli_test(bad.impact.no-transient ARGS impact --config configs/scenarios/seed000-link3-hybrid.json --set impact.force_limit=iso15066:face
+            EXIT 3 STDERR_HAS "/impact/force_limit: ISO/TS 15066 permits no transient contact for 'face'")

@@ -49,4 +49,10 @@ struct ForceLimit {
 /// region where no transient contact is permitted).
 ForceLimit parseForceLimit(const JsonView& v);
 
+/// The table as hs-tool assumes it: JSON (regions with their areas, and the named limit sets) or CSV
+/// (one row per specific area).
+OJson limitsToJson(const std::vector<const BodyRegion*>& regions);
+struct Table;
+Table limitsToTable(const std::vector<const BodyRegion*>& regions);
+
 }  // namespace hstool

@@ -1,0 +1,262 @@
+#include "hstool/speed_limit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "hstool/contact.hpp"
+#include "hstool/error.hpp"
+#include "hstool/multibody.hpp"
+
+namespace hstool {
+
+SpeedLimitOptions parseSpeedLimitOptions(const Scenario& sc) {
+  const RobotModel& r = sc.robot;
+  SpeedLimitOptions o;
+  o.file = sc.file;
+  Json empty = Json::object();
+  auto it = sc.blocks.find("speed_limit");
+  JsonView v(it == sc.blocks.end() ? empty : it->second, sc.file, "/speed_limit");
+  v.requireObject();
+  if (auto pts = v.get("points")) {
+    if (pts->size() == 0) pts->fail("give at least one point");
+    for (size_t i = 0; i < pts->size(); ++i) {
+      JsonView p = (*pts)[i];
+      p.requireObject();
+      SpeedPoint sp;
+      sp.name = p.string("name", "");
+      if (p.has("link")) {
+        sp.link = p.string("link");
+        if (r.linkIndex(sp.link) < 0) p.failKey("link", unknownName("link", sp.link, r.linkNames()));
+        bool hd = p.has("distance"), hx = p.has("xyz");
+        if (hd == hx) p.fail("give the point as \"distance\" (m along the link's x axis) or \"xyz\" (link frame)");
+        sp.point_link = hd ? Eigen::Vector3d(p.number("distance", Check::NonNegative), 0, 0) : *p.vec3("xyz");
+        if (sp.name.empty()) sp.name = sp.link;
+      } else {
+        if (!r.tool) p.fail("the robot has no tool point: give \"link\" and \"xyz\"");
+        if (p.has("xyz") || p.has("distance")) p.fail("a point without \"link\" is the tool point; give \"link\" to place another");
+        sp.link = r.tool->link;
+        sp.point_link = r.tool->offset.p;
+        if (sp.name.empty()) sp.name = "tool";
+      }
+      if (auto n = p.vec3("normal_world")) {
+        double nn = n->norm();
+        if (std::abs(nn - 1) > 1e-6) p.failKey("normal_world", "must be a unit vector (norm " + fmtNum(nn) + ")");
+        sp.normal_world = *n / nn;
+      }
+      sp.use_cover = p.boolean("cover", true);
+      p.finish();
+      o.points.push_back(sp);
+    }
+  } else {
+    if (!r.tool) v.fail("the robot has no tool point: give \"points\"");
+    o.points.push_back({"tool", r.tool->link, r.tool->offset.p, std::nullopt, true});
+  }
+  if (auto rg = v.get("regions")) {
+    if (rg->size() == 0) rg->fail("give at least one body region");
+    for (size_t i = 0; i < rg->size(); ++i) {
+      std::string id = (*rg)[i].string();
+      const BodyRegion* b = findBodyRegion(id);
+      if (!b) (*rg)[i].fail(unknownName("body region", id, bodyRegionIds()));
+      o.regions.push_back(b);
+    }
+  } else {
+    for (const auto& b : isoBodyRegions()) o.regions.push_back(&b);
+  }
+  if (v.has("contact_area_cm2")) o.contact_area_cm2 = v.number("contact_area_cm2", Check::Positive);
+  o.payload_kg = v.number("payload_kg", 0.0, Check::NonNegative);
+  if (auto lk = v.get("locked")) {
+    for (size_t i = 0; i < lk->size(); ++i) {
+      std::string n = (*lk)[i].string();
+      int j = r.jointIndex(n);
+      if (j < 0) (*lk)[i].fail(unknownName("joint", n, r.jointNames()));
+      o.locked_joints.push_back(j);
+    }
+  }
+  o.base_free = v.boolean("base_free", false);
+  if (o.base_free && !r.base.moving()) v.failKey("base_free", "the robot's base is fixed");
+  v.finish();
+  return o;
+}
+
+namespace {
+std::optional<double> vmax(double F, double mu, double k) { return F / std::sqrt(mu * k); }  // ISO/TS 15066 A.3
+}  // namespace
+
+SpeedLimitResult analyseSpeedLimit(const RobotModel& robot, const std::vector<RobotState>& states, const SpeedLimitOptions& o) {
+  SpeedLimitResult res;
+  Multibody mb(robot);
+  // The standard's simple estimate m_R = M/2 + m_L, M = mass of the moving parts: the links with a
+  // free (not locked) joint on their chain to the base.
+  double moving_mass = 0;
+  for (const auto& l : robot.links) {
+    bool moves = false;
+    for (int j = robot.jointOfChild(l.name); j >= 0 && !moves;) {
+      moves = std::find(o.locked_joints.begin(), o.locked_joints.end(), j) == o.locked_joints.end();
+      const std::string& parent = robot.joints[static_cast<size_t>(j)].parent;
+      j = parent == "base" ? -1 : robot.jointOfChild(parent);
+    }
+    if (moves) moving_mass += l.mass;
+  }
+  for (size_t si = 0; si < states.size(); ++si) {
+    mb.setState(states[si]);
+    for (size_t pi = 0; pi < o.points.size(); ++pi) {
+      const SpeedPoint& p = o.points[pi];
+      Eigen::Vector3d vel = mb.pointVelocityInWorld(p.link, p.point_link);
+      Eigen::Vector3d u;
+      if (p.normal_world) u = *p.normal_world;
+      else if (vel.norm() > 1e-12) u = vel.normalized();
+      else
+        throw InputError(o.file, "/speed_limit/points/" + std::to_string(pi),
+                         "point '" + p.name + "' is at rest" + (states.size() > 1 ? " in trajectory row " + std::to_string(si + 1) : std::string()) +
+                             ": give \"normal_world\" for its contact direction");
+      std::optional<double> mR = mb.effectiveMassAt(p.link, p.point_link, u, o.locked_joints, o.base_free);
+      if (!mR) throw AnalysisError("point '" + p.name + "' cannot move along the contact direction: no effective mass");
+      const Link& link = robot.links[static_cast<size_t>(robot.linkIndex(p.link))];
+      const std::optional<Cover>& cover = p.use_cover ? link.cover : std::nullopt;
+      for (const BodyRegion* b : o.regions) {
+        SpeedLimitRow row;
+        row.sample = static_cast<int>(si);
+        row.point = p.name;
+        row.region = b->id;
+        row.m_R_kg = *mR + o.payload_kg;
+        row.m_R_simple_kg = moving_mass / 2 + o.payload_kg;
+        row.m_H_kg = b->m_H_kg;
+        row.mu_kg = 1.0 / (1.0 / b->m_H_kg + 1.0 / row.m_R_kg);  // A.3 reduced mass
+        row.k_body_N_per_m = b->kNperM();
+        if (cover) row.k_covered_N_per_m = seriesStiffness(cover->stiffness, row.k_body_N_per_m);
+        const double k_gov = row.k_covered_N_per_m.value_or(row.k_body_N_per_m);
+        row.speed_m_per_s = vel.dot(u);
+        row.energy_J = 0.5 * row.mu_kg * row.speed_m_per_s * row.speed_m_per_s;
+        if (!b->transientPermitted()) {
+          row.verdict = row.speed_m_per_s > 0 ? "not-permitted" : "pass";
+        } else {
+          row.f_transient_N = b->f_transient_N;
+          row.v_max_bare = vmax(*b->f_transient_N, row.mu_kg, row.k_body_N_per_m);
+          if (row.k_covered_N_per_m) row.v_max_covered = vmax(*b->f_transient_N, row.mu_kg, *row.k_covered_N_per_m);
+          row.v_max = row.v_max_covered ? row.v_max_covered : row.v_max_bare;
+          double F_gov = *b->f_transient_N;
+          if (o.contact_area_cm2 > 0) {
+            double Fp = *b->pTransient(b->weakestArea()) * o.contact_area_cm2;  // p_max A
+            row.v_max_pressure = vmax(Fp, row.mu_kg, k_gov);
+            if (*row.v_max_pressure < *row.v_max) { row.v_max = row.v_max_pressure; F_gov = Fp; }
+          }
+          row.energy_limit_J = F_gov * F_gov / (2 * k_gov);  // A.3: E = F^2 / (2k)
+          row.verdict = row.speed_m_per_s <= *row.v_max ? "pass" : "fail";
+        }
+        if (row.verdict != "pass") res.any_fail = true;
+        res.rows.push_back(row);
+      }
+    }
+  }
+  return res;
+}
+
+std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotModel& robot, const RobotState& base) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path, "", "cannot open file for reading");
+  std::string line;
+  if (!std::getline(f, line)) throw InputError(path, "", "empty file; expected a header row q_<joint>,...");
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) {
+      while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+      header.push_back(c);
+    }
+  }
+  const size_t n = robot.joints.size();
+  std::vector<int> qcol(n, -1), qdcol(n, -1);
+  for (size_t c = 0; c < header.size(); ++c) {
+    bool known = false;
+    for (size_t j = 0; j < n; ++j) {
+      if (header[c] == "q_" + robot.joints[j].name) { qcol[j] = static_cast<int>(c); known = true; }
+      if (header[c] == "qdot_" + robot.joints[j].name) { qdcol[j] = static_cast<int>(c); known = true; }
+    }
+    if (!known && header[c] != "t_s")
+      throw InputError(path, "", "line 1: unknown column '" + header[c] + "'; expected q_<joint>, qdot_<joint> or t_s");
+  }
+  for (size_t j = 0; j < n; ++j)
+    if (qcol[j] < 0) throw InputError(path, "", "line 1: missing column q_" + robot.joints[j].name);
+  std::vector<RobotState> out;
+  int lineno = 1;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.find_first_not_of(" \r") == std::string::npos) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (cells.size() != header.size())
+      throw InputError(path, "", "line " + std::to_string(lineno) + ": expected " + std::to_string(header.size()) + " values, got " + std::to_string(cells.size()));
+    auto num = [&](int col) {
+      char* end = nullptr;
+      double x = std::strtod(cells[static_cast<size_t>(col)].c_str(), &end);
+      while (end && (*end == ' ' || *end == '\r')) ++end;
+      if (end == cells[static_cast<size_t>(col)].c_str() || *end != '\0' || !std::isfinite(x))
+        throw InputError(path, "", "line " + std::to_string(lineno) + ", column " + header[static_cast<size_t>(col)] + ": not a finite number");
+      return x;
+    };
+    RobotState s = base;
+    for (size_t j = 0; j < n; ++j) {
+      s.q[static_cast<Eigen::Index>(j)] = num(qcol[j]);
+      if (qdcol[j] >= 0) s.qdot[static_cast<Eigen::Index>(j)] = num(qdcol[j]);
+    }
+    out.push_back(s);
+  }
+  if (out.empty()) throw InputError(path, "", "no configurations after the header");
+  return out;
+}
+
+namespace {
+OJson opt(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
+Table::Cell optCell(const std::optional<double>& v) { return v ? Table::Cell(*v) : Table::Cell(""); }
+}  // namespace
+
+OJson speedLimitToJson(const SpeedLimitResult& r) {
+  OJson rows = OJson::array();
+  for (const auto& x : r.rows) {
+    OJson j;
+    j["sample"] = x.sample;
+    j["point"] = x.point;
+    j["region"] = x.region;
+    j["m_R_kg"] = x.m_R_kg;
+    j["m_R_simple_kg"] = x.m_R_simple_kg;
+    j["m_H_kg"] = x.m_H_kg;
+    j["mu_kg"] = x.mu_kg;
+    j["k_body_N_per_m"] = x.k_body_N_per_m;
+    j["k_covered_N_per_m"] = opt(x.k_covered_N_per_m);
+    j["f_transient_N"] = opt(x.f_transient_N);
+    j["v_max_bare_m_per_s"] = opt(x.v_max_bare);
+    j["v_max_covered_m_per_s"] = opt(x.v_max_covered);
+    j["v_max_pressure_m_per_s"] = opt(x.v_max_pressure);
+    j["v_max_m_per_s"] = opt(x.v_max);
+    j["energy_limit_J"] = opt(x.energy_limit_J);
+    j["speed_m_per_s"] = x.speed_m_per_s;
+    j["energy_J"] = x.energy_J;
+    j["verdict"] = x.verdict;
+    if (x.verdict == "not-permitted" || !x.f_transient_N) j["note"] = "no transient contact permitted (ISO/TS 15066 Table A.2)";
+    rows.push_back(j);
+  }
+  OJson out;
+  out["source"] = kIso15066Source;
+  out["rows"] = rows;
+  return out;
+}
+
+Table speedLimitToTable(const SpeedLimitResult& r) {
+  Table t;
+  t.header = {"sample", "point", "region", "m_R_kg", "m_R_simple_kg", "m_H_kg", "mu_kg", "k_body_N_per_m", "k_covered_N_per_m",
+              "f_transient_N", "v_max_bare_m_per_s", "v_max_covered_m_per_s", "v_max_pressure_m_per_s", "v_max_m_per_s",
+              "energy_limit_J", "speed_m_per_s", "energy_J", "verdict"};
+  for (const auto& x : r.rows)
+    t.rows.push_back({static_cast<double>(x.sample), x.point, x.region, x.m_R_kg, x.m_R_simple_kg, x.m_H_kg, x.mu_kg,
+                      x.k_body_N_per_m, optCell(x.k_covered_N_per_m), optCell(x.f_transient_N), optCell(x.v_max_bare),
+                      optCell(x.v_max_covered), optCell(x.v_max_pressure), optCell(x.v_max), optCell(x.energy_limit_J),
+                      x.speed_m_per_s, x.energy_J, x.verdict});
+  return t;
+}
+
+}  // namespace hstool
