@@ -131,3 +131,8 @@ hs_cli_test(bad.speed-limit.area ARGS speed-limit --config tests/cli/data/slider
             EXIT 3 STDERR_HAS "/speed_limit/contact_area_cm2: must be > 0 (got -1)")
 hs_cli_test(bad.impact.no-transient ARGS impact --config configs/scenarios/seed000-link3-hybrid.json --set impact.force_limit=iso15066:face
             EXIT 3 STDERR_HAS "/impact/force_limit: ISO/TS 15066 permits no transient contact for 'face'")
+hs_cli_test(speed-limit.trajectory.csv ARGS speed-limit --config tests/cli/data/slider-speed-limit.json
+            --trajectory tests/cli/data/slider-traj.csv --format csv
+            EXPECTED tests/cli/expected/speed-limit-slider-traj.csv REL 1e-9 ABS 1e-12)
+hs_cli_test(bad.speed-limit.trajectory-column ARGS speed-limit --config tests/cli/data/slider-speed-limit.json
+            --trajectory tests/cli/data/two-link.json EXIT 3 STDERR_HAS "two-link.json: line 1: unknown column")
