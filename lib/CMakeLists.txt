@@ -11,10 +11,12 @@ add_library(hstool
   src/sweep.cpp
   src/iso15066.cpp
   src/speed_limit.cpp
+  src/geometry.cpp
+  src/cover.cpp
 )
 target_include_directories(hstool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(hstool SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
-target_link_libraries(hstool PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${Simbody_LIBRARIES} Threads::Threads)
+target_link_libraries(hstool PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${Simbody_LIBRARIES} Threads::Threads CGAL::CGAL)
 target_compile_options(hstool PRIVATE ${HSTOOL_WARNINGS})
 target_compile_definitions(hstool PUBLIC HSTOOL_VERSION="${PROJECT_VERSION}")
 # GCC 12 reports -Warray-bounds inside SimTK::Rotation's inlined copy (a known false positive of

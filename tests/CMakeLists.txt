@@ -7,6 +7,7 @@ add_executable(hstool_unit
   unit/test_output.cpp
   unit/test_impact.cpp
   unit/test_iso15066.cpp
+  unit/test_cover.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -34,5 +34,6 @@ Command registerValidate(CLI::App& app);
 Command registerImpact(CLI::App& app);
 Command registerSpeedLimit(CLI::App& app);
 Command registerLimits(CLI::App& app);
+Command registerCoverThickness(CLI::App& app);
 
 }  // namespace hstool::cli

@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   app.footer("Exit codes: 0 ok, 1 analysis failed, 2 usage, 3 invalid input, 4 limit exceeded (--check).\n"
              "See man hs-tool and man hs-tool-<subcommand>.");
   std::vector<cli::Command> cmds = {cli::registerInfo(app), cli::registerValidate(app), cli::registerImpact(app),
-                                     cli::registerSpeedLimit(app), cli::registerLimits(app)};
+                                     cli::registerSpeedLimit(app), cli::registerLimits(app),
+                                     cli::registerCoverThickness(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -136,3 +136,22 @@ hs_cli_test(speed-limit.trajectory.csv ARGS speed-limit --config tests/cli/data/
             EXPECTED tests/cli/expected/speed-limit-slider-traj.csv REL 1e-9 ABS 1e-12)
 hs_cli_test(bad.speed-limit.trajectory-column ARGS speed-limit --config tests/cli/data/slider-speed-limit.json
             --trajectory tests/cli/data/two-link.json EXIT 3 STDERR_HAS "two-link.json: line 1: unknown column")
+
+# ---- cover-thickness (issue 5)
+set(SC000 configs/scenarios/seed000-cover-thickness.json)
+hs_cli_test(cover.seed000.json ARGS cover-thickness --config ${SC000} EXPECTED tests/cli/expected/cover-seed000.json REL 2e-3 ABS 1e-6)
+hs_cli_test(cover.seed000.csv-series ARGS cover-thickness --config ${SC000} --format csv --series ${CLI_OUT}/cover-series.csv
+            --plot ${CLI_OUT}/cover.svg --jobs 2)
+hs_cli_test(cover.check ARGS cover-thickness --config ${SC000} --check EXIT 4 STDERR_HAS "no thickness of this material")
+hs_cli_test(cover.collide ARGS cover-thickness --config ${SC000} --set cover_thickness.configurations_deg.1.1=150
+            --set cover_thickness.configurations_deg.1.2=150 STDERR_HAS "covers of link3/link1 overlap")
+hs_cli_test(bad.cover.ratio ARGS cover-thickness --config ${SC000} --set cover_thickness.usable_ratio=0 EXIT 3
+            STDERR_HAS "seed000-cover-thickness.json: /cover_thickness/usable_ratio: must be in (0, 1] (got 0)")
+hs_cli_test(bad.cover.ratio-negative ARGS cover-thickness --config ${SC000} --set cover_thickness.usable_ratio=-0.2 EXIT 3
+            STDERR_HAS "/cover_thickness/usable_ratio: must be in (0, 1] (got -0.2)")
+hs_cli_test(bad.cover.empty-speeds ARGS cover-thickness --config ${SC000} --set cover_thickness.speeds.to=0.05 EXIT 3
+            STDERR_HAS "/cover_thickness/speeds: empty range: to (0.05) < from (0.1)")
+hs_cli_test(bad.cover.no-geometry ARGS cover-thickness --config tests/cli/data/cover-no-shape.json EXIT 3
+            STDERR_HAS "cover-no-shape.json: /cover_thickness/clearance: link 'l1' has a cover but no shape")
+hs_cli_test(bad.cover.no-impact ARGS cover-thickness --config configs/scenarios/ur3e-q1.json EXIT 3
+            STDERR_HAS "ur3e-q1.json: /impact: cover-thickness simulates the scenario's")
