@@ -13,6 +13,7 @@ add_library(hstool
   src/speed_limit.cpp
   src/geometry.cpp
   src/cover.cpp
+  src/passive_select.cpp
 )
 target_include_directories(hstool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(hstool SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})

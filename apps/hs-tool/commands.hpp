@@ -35,5 +35,6 @@ Command registerImpact(CLI::App& app);
 Command registerSpeedLimit(CLI::App& app);
 Command registerLimits(CLI::App& app);
 Command registerCoverThickness(CLI::App& app);
+Command registerPassiveSelect(CLI::App& app);
 
 }  // namespace hstool::cli

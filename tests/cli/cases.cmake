@@ -155,3 +155,16 @@ hs_cli_test(bad.cover.no-geometry ARGS cover-thickness --config tests/cli/data/c
             STDERR_HAS "cover-no-shape.json: /cover_thickness/clearance: link 'l1' has a cover but no shape")
 hs_cli_test(bad.cover.no-impact ARGS cover-thickness --config configs/scenarios/ur3e-q1.json EXIT 3
             STDERR_HAS "ur3e-q1.json: /impact: cover-thickness simulates the scenario's")
+
+# ---- passive-select (issue 6)
+hs_cli_test(passive-select.seed004.json ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            EXPECTED tests/cli/expected/passive-select-seed004.json REL 1e-6 ABS 1e-9)
+hs_cli_test(passive-select.seed000.json ARGS passive-select --config configs/scenarios/seed000-passive-select.json
+            EXPECTED tests/cli/expected/passive-select-seed000.json REL 1e-3 ABS 1e-6)
+hs_cli_test(passive-select.sets.csv ARGS passive-select --config configs/scenarios/seed004-passive-select.json --max-passive 2 --format csv)
+hs_cli_test(bad.passive-select.link ARGS passive-select --config configs/scenarios/seed000-passive-select.json
+            --set impact.contact.link=link9 EXIT 3 STDERR_HAS "seed000-passive-select.json: /impact/contact/link: unknown link 'link9'")
+hs_cli_test(bad.passive-select.wrench ARGS passive-select --config configs/scenarios/seed004-passive-select.json --wrench 1,2,3 EXIT 3
+            STDERR_HAS "--wrench: expected 6 values")
+hs_cli_test(bad.passive-select.max ARGS passive-select --config configs/scenarios/seed004-passive-select.json --max-passive 4 EXIT 3
+            STDERR_HAS "--max-passive: larger than the number of candidate joints (3)")

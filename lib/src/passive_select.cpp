@@ -1,0 +1,301 @@
+#include "hstool/passive_select.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <Eigen/Dense>
+
+#include "hstool/error.hpp"
+#include "hstool/impact.hpp"
+#include "hstool/multibody.hpp"
+
+namespace hstool {
+
+PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passive_cli, const std::vector<double>& wrench_cli) {
+  const RobotModel& r = sc.robot;
+  PassiveSelectOptions o;
+  Json empty = Json::object();
+  auto it = sc.blocks.find("passive_select");
+  JsonView v(it == sc.blocks.end() ? empty : it->second, sc.file, "/passive_select");
+  v.requireObject();
+  const Json* imp = sc.blocks.count("impact") ? &sc.blocks.at("impact") : nullptr;
+  if (auto c = v.get("contact")) {
+    c->requireObject();
+    o.contact_link = c->string("link");
+    if (r.linkIndex(o.contact_link) < 0) c->failKey("link", unknownName("link", o.contact_link, r.linkNames()));
+    o.contact_distance = c->number("distance", Check::NonNegative);
+    c->finish();
+  } else if (imp && imp->contains("contact") && (*imp)["contact"].contains("distance")) {
+    o.contact_link = (*imp)["contact"].value("link", "");
+    o.contact_distance = (*imp)["contact"]["distance"].get<double>();
+    if (r.linkIndex(o.contact_link) < 0) throw InputError(sc.file, "/impact/contact/link", unknownName("link", o.contact_link, r.linkNames()));
+  }
+  o.l_lim = v.number("l_lim", 0.0, Check::NonNegative);
+  if (auto cs = v.get("candidates")) {
+    if (cs->size() == 0) cs->fail("give at least one joint");
+    for (size_t i = 0; i < cs->size(); ++i) {
+      std::string n = (*cs)[i].string();
+      int j = r.jointIndex(n);
+      if (j < 0) (*cs)[i].fail(unknownName("joint", n, r.jointNames()));
+      o.candidates.push_back(j);
+    }
+  } else {
+    o.candidates.resize(r.dof());
+    std::iota(o.candidates.begin(), o.candidates.end(), 0);
+  }
+  auto mp = v.get("max_passive");
+  o.max_passive = mp ? mp->integer(1, 64) : 1;
+  if (max_passive_cli > 0) o.max_passive = max_passive_cli;
+  if (o.max_passive > static_cast<int>(o.candidates.size()))
+    throw InputError(max_passive_cli > 0 ? "--max-passive" : sc.file, max_passive_cli > 0 ? "" : "/passive_select/max_passive",
+                     "larger than the number of candidate joints (" + std::to_string(o.candidates.size()) + ")");
+  if (auto w = v.numbers("wrench", 6)) o.wrench = Eigen::Matrix<double, 6, 1>(w->data());
+  if (!wrench_cli.empty()) {  // the command line wins
+    if (wrench_cli.size() != 6) throw InputError("--wrench", "", "expected 6 values fx,fy,fz,tx,ty,tz (N, N m), got " + std::to_string(wrench_cli.size()));
+    o.wrench = Eigen::Matrix<double, 6, 1>(wrench_cli.data());
+  }
+  o.simulate = v.boolean("simulate", imp != nullptr && !o.contact_link.empty());
+  if (o.simulate && !imp) v.failKey("simulate", "the simulated criterion needs the scenario's \"impact\" block");
+  if (!r.tool) v.fail("the robot has no tool point (the wrench acts there)");
+  v.finish();
+  return o;
+}
+
+WrenchResponse wrenchResponse(const RobotModel& robot_in, const RobotState& state, const std::vector<int>& passive,
+                              const Eigen::Matrix<double, 6, 1>& W) {
+  // A fixed (or wheeled) base becomes a free base held still, so that its six mobilities carry the
+  // mount's reaction; its mass does not matter (its accelerations are zero).
+  RobotModel robot = robot_in;
+  const bool floating = robot.base.type == BaseType::FreeFloating;
+  if (!floating) {
+    Base b;
+    b.type = BaseType::FreeFloating;
+    b.mass = 1;
+    b.inertia.ixx = b.inertia.iyy = b.inertia.izz = 1;
+    b.mount = robot.base.mount;
+    robot.base = b;
+  }
+  Multibody mb(robot);
+  RobotState s = state;
+  s.qdot.setZero();  // the static response
+  s.base_vx = s.base_vy = s.base_wz = 0;
+  mb.setState(s);
+  const Eigen::MatrixXd M = mb.massMatrix();
+  const Eigen::MatrixXd J = mb.frameJacobian(robot.tool->link, robot.tool->offset.p);  // rows [v; w]
+  const Eigen::VectorXd f = J.transpose() * W;  // generalized force of the wrench
+  const std::vector<int> bu = mb.baseU();      // [wx, wy, wz, vx, vy, vz]
+  std::vector<int> U;                           // unknown accelerations
+  for (int j : passive) U.push_back(mb.jointU(j));
+  if (floating)
+    for (int k = 3; k < 6; ++k) U.push_back(bu[static_cast<size_t>(k)]);  // translation free, attitude held
+  WrenchResponse r;
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(M.rows());
+  if (!U.empty()) {
+    const Eigen::Index n = static_cast<Eigen::Index>(U.size());
+    Eigen::MatrixXd Muu(n, n);
+    Eigen::VectorXd fu(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      fu[i] = f[U[static_cast<size_t>(i)]];
+      for (Eigen::Index k = 0; k < n; ++k) Muu(i, k) = M(U[static_cast<size_t>(i)], U[static_cast<size_t>(k)]);
+    }
+    Eigen::VectorXd au = Muu.ldlt().solve(fu);  // M_UU a_U = f_U (no other force acts on the free mobilities)
+    for (Eigen::Index i = 0; i < n; ++i) a[U[static_cast<size_t>(i)]] = au[i];
+  }
+  // What the held mobilities must supply: tau_K = (M a - f)_K; the base's are the reaction.
+  const Eigen::VectorXd tau = M * a - f;
+  r.base_torque = Eigen::Vector3d(tau[bu[0]], tau[bu[1]], tau[bu[2]]);
+  if (!floating) r.base_force = Eigen::Vector3d(tau[bu[3]], tau[bu[4]], tau[bu[5]]);
+  const Eigen::VectorXd acc = J * a;
+  r.tool_accel = acc.head<3>();
+  r.tool_ang_accel = acc.tail<3>();
+  return r;
+}
+
+namespace {
+
+/// Joints on the chain from the base to joint j (j included), nearest first.
+std::vector<int> chainToBase(const RobotModel& r, int j) {
+  std::vector<int> c;
+  while (j >= 0) {
+    c.push_back(j);
+    const std::string& p = r.joints[static_cast<size_t>(j)].parent;
+    j = p == "base" ? -1 : r.jointOfChild(p);
+  }
+  return c;
+}
+
+void rank(std::vector<PassiveCandidate>& cs, const std::function<std::optional<double>(const PassiveCandidate&)>& key,
+          int PassiveCandidate::*field) {
+  std::vector<size_t> idx;
+  for (size_t i = 1; i < cs.size(); ++i)  // the baseline (index 0) is a reference, not a choice
+    if (key(cs[i])) idx.push_back(i);
+  std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return *key(cs[a]) < *key(cs[b]) - 1e-12; });
+  for (size_t k = 0; k < idx.size(); ++k) cs[idx[k]].*field = static_cast<int>(k + 1);
+}
+
+}  // namespace
+
+PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelectOptions& o) {
+  const RobotModel& robot = sc.robot;
+  PassiveSelectResult res;
+  res.reaction_kind = robot.base.type == BaseType::FreeFloating ? "attitude torque the reaction wheels must supply (free-floating base)"
+                                                                  : "torque at the base mount (base held)";
+  // candidate sets: all active, then every combination of 1..max_passive candidates
+  std::vector<std::vector<int>> sets{{}};
+  std::function<void(size_t, std::vector<int>&)> rec = [&](size_t start, std::vector<int>& cur) {
+    if (!cur.empty()) sets.push_back(cur);
+    if (static_cast<int>(cur.size()) == o.max_passive) return;
+    for (size_t i = start; i < o.candidates.size(); ++i) {
+      cur.push_back(o.candidates[i]);
+      rec(i + 1, cur);
+      cur.pop_back();
+    }
+  };
+  std::vector<int> cur;
+  rec(0, cur);
+  std::stable_sort(sets.begin() + 1, sets.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+
+  double sat = 0;  // the smallest wheel saturation torque (all wheels must give one)
+  bool all_sat = !robot.base.reaction_wheels.empty();
+  for (const auto& w : robot.base.reaction_wheels) {
+    all_sat = all_sat && w.max_torque > 0;
+    sat = sat == 0 ? w.max_torque : std::min(sat, w.max_torque);
+  }
+
+  // distance rule (seed 000 sec. 2.2.3): joint i of the hit link if l > l_lim, else the nearest
+  // proximal joint whose distance to the contact point meets l_lim; the joints distal to it are blocked
+  int rule_joint = -1;
+  if (!o.contact_link.empty()) {
+    int i = robot.jointOfChild(o.contact_link);
+    if (o.contact_distance > o.l_lim) {
+      rule_joint = i;
+    } else {
+      Multibody mb(robot);
+      mb.setState(sc.state);
+      Eigen::Vector3d pc = mb.pointInWorld(o.contact_link, Eigen::Vector3d(o.contact_distance, 0, 0));
+      for (int j : chainToBase(robot, i)) {
+        if (j == i) continue;
+        const Joint& J = robot.joints[static_cast<size_t>(j)];
+        Eigen::Vector3d pj = mb.pointInWorld(J.parent, J.origin.p);
+        if ((pc - pj).norm() >= o.l_lim) { rule_joint = j; break; }
+      }
+    }
+  }
+
+  std::optional<ImpactOptions> imp;
+  if (o.simulate) imp = parseImpactOptions(sc);
+  const int contact_joint = o.contact_link.empty() ? -1 : robot.jointOfChild(o.contact_link);
+  for (const auto& set : sets) {
+    PassiveCandidate c;
+    c.joints = set;
+    for (int j : set) c.name += (c.name.empty() ? "" : "+") + robot.joints[static_cast<size_t>(j)].name;
+    if (set.empty()) c.name = "none (all active)";
+    c.distance_rule = set.size() == 1 && set[0] == rule_joint;
+    // reaction and deformation over the six unit wrenches (world axes), and for the given wrench
+    for (int k = 0; k < 6; ++k) {
+      Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+      w[k] = 1;
+      WrenchResponse wr = wrenchResponse(robot, sc.state, set, w);
+      c.reaction_worst = std::max(c.reaction_worst, wr.base_torque.norm());
+      c.deformation_worst = std::max(c.deformation_worst, wr.tool_accel.norm());
+    }
+    if (all_sat) c.reaction_worst_normalized = c.reaction_worst / sat;
+    if (o.wrench) {
+      WrenchResponse wr = wrenchResponse(robot, sc.state, set, *o.wrench);
+      c.reaction_for_wrench = wr.base_torque.norm();
+      c.deformation_for_wrench = wr.tool_accel.norm();
+    }
+    // simulated peak force: the single joint released at the contact (instant, or with its clutch)
+    if (imp && set.size() <= 1) {
+      ImpactOptions io = *imp;
+      bool ok = true;
+      if (set.empty()) {
+        io.strategy = ImpactStrategy::Rigid;
+        io.release_joint = -1;
+      } else {
+        const auto chain = chainToBase(robot, contact_joint);
+        ok = std::find(chain.begin(), chain.end(), set[0]) != chain.end();  // only joints at or proximal to the hit link help
+        io.release_joint = set[0];
+        if (io.strategy == ImpactStrategy::Rigid || robot.joints[static_cast<size_t>(set[0])].mode != JointMode::Hybrid)
+          io.strategy = ImpactStrategy::Instant;
+      }
+      if (ok) {
+        ImpactResult ir = analyseImpact(robot, sc.state, io);
+        c.peak_force_N = ir.peak_force_N;
+        double tp = 0;  // the largest peak torque among the held joints proximal to the released one
+        for (const auto& jt : ir.joints)
+          if (jt.role == "held") tp = std::max(tp, jt.peak_torque);
+        c.proximal_torque_Nm = tp;
+      }
+    }
+    res.candidates.push_back(c);
+  }
+  // ranks: simulated by peak force, then by the torque reaching the proximal joints
+  rank(res.candidates, [](const PassiveCandidate& c) -> std::optional<double> {
+    if (!c.peak_force_N) return std::nullopt;
+    return *c.peak_force_N + 1e-9 * c.proximal_torque_Nm.value_or(0);
+  }, &PassiveCandidate::rank_simulated);
+  rank(res.candidates, [&](const PassiveCandidate& c) -> std::optional<double> {
+    return o.wrench ? c.reaction_for_wrench : std::optional<double>(c.reaction_worst);
+  }, &PassiveCandidate::rank_reaction);
+  rank(res.candidates, [&](const PassiveCandidate& c) -> std::optional<double> {
+    return o.wrench ? c.deformation_for_wrench : std::optional<double>(c.deformation_worst);
+  }, &PassiveCandidate::rank_deformation);
+  for (const auto& c : res.candidates) {
+    if (c.distance_rule) res.selected_distance_rule = c.name;
+    if (c.rank_simulated == 1) res.selected_simulated = c.name;
+    if (c.rank_reaction == 1) res.selected_reaction = c.name;
+    if (c.rank_deformation == 1) res.selected_deformation = c.name;
+  }
+  return res;
+}
+
+namespace {
+OJson opt(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
+Table::Cell optCell(const std::optional<double>& v) { return v ? Table::Cell(*v) : Table::Cell(""); }
+OJson optRank(int r) { return r > 0 ? OJson(r) : OJson(nullptr); }
+}  // namespace
+
+OJson passiveSelectToJson(const PassiveSelectResult& r) {
+  OJson out;
+  out["reaction"] = r.reaction_kind;
+  OJson sel;
+  sel["distance_rule"] = r.selected_distance_rule.empty() ? OJson(nullptr) : OJson(r.selected_distance_rule);
+  sel["simulated_peak_force"] = r.selected_simulated.empty() ? OJson(nullptr) : OJson(r.selected_simulated);
+  sel["base_reaction"] = r.selected_reaction.empty() ? OJson(nullptr) : OJson(r.selected_reaction);
+  sel["task_deformation"] = r.selected_deformation.empty() ? OJson(nullptr) : OJson(r.selected_deformation);
+  out["selected"] = sel;
+  OJson rows = OJson::array();
+  for (const auto& c : r.candidates) {
+    rows.push_back(OJson{{"passive", c.name},
+                         {"distance_rule", c.distance_rule},
+                         {"peak_force_N", opt(c.peak_force_N)},
+                         {"proximal_torque_Nm", opt(c.proximal_torque_Nm)},
+                         {"rank_simulated", optRank(c.rank_simulated)},
+                         {"reaction_worst_Nm_per_unit", c.reaction_worst},
+                         {"reaction_worst_normalized", opt(c.reaction_worst_normalized)},
+                         {"reaction_for_wrench_Nm", opt(c.reaction_for_wrench)},
+                         {"rank_reaction", optRank(c.rank_reaction)},
+                         {"deformation_worst_m_per_s2_per_unit", c.deformation_worst},
+                         {"deformation_for_wrench_m_per_s2", opt(c.deformation_for_wrench)},
+                         {"rank_deformation", optRank(c.rank_deformation)}});
+  }
+  out["candidates"] = rows;
+  return out;
+}
+
+Table passiveSelectToTable(const PassiveSelectResult& r) {
+  Table t;
+  t.header = {"passive", "distance_rule", "peak_force_N", "proximal_torque_Nm", "rank_simulated", "reaction_worst_Nm_per_unit",
+              "reaction_worst_normalized", "reaction_for_wrench_Nm", "rank_reaction", "deformation_worst_m_per_s2_per_unit",
+              "deformation_for_wrench_m_per_s2", "rank_deformation"};
+  auto rk = [](int x) { return x > 0 ? Table::Cell(static_cast<double>(x)) : Table::Cell(""); };
+  for (const auto& c : r.candidates)
+    t.rows.push_back({c.name, c.distance_rule ? "true" : "false", optCell(c.peak_force_N), optCell(c.proximal_torque_Nm),
+                      rk(c.rank_simulated), c.reaction_worst, optCell(c.reaction_worst_normalized), optCell(c.reaction_for_wrench),
+                      rk(c.rank_reaction), c.deformation_worst, optCell(c.deformation_for_wrench), rk(c.rank_deformation)});
+  return t;
+}
+
+}  // namespace hstool
