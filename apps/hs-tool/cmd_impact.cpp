@@ -20,7 +20,7 @@ Command registerImpact(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("impact", "simulate a person or a barrier hitting a covered link; peak force, compression, verdict");
   sub->footer(
       "Examples:\n"
-      "  hs-tool impact --config configs/scenarios/seed000-link3-l0.5-hybrid.json | jq .peak_force_N\n"
+      "  hs-tool impact --config configs/scenarios/seed000-link3-hybrid.json | jq .peak_force_N\n"
       "  hs-tool impact --config s.json --sweep impact.human.speed=0.1:1.0:0.1 --format csv > sweep.csv\n"
       "  hs-tool impact --config s.json --series force.csv --plot force.svg --check\n"
       "Exit 4 with --check when any scenario exceeds its force limit.");
