@@ -6,6 +6,7 @@
 #include <set>
 
 #include "hstool/error.hpp"
+#include "hstool/contact.hpp"
 #include "hstool/geometry.hpp"
 #include "hstool/impact.hpp"
 #include "hstool/multibody.hpp"
@@ -128,6 +129,8 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
   res.usable_ratio = o.usable_ratio;
   res.margin = o.margin;
   const Json& tmpl = sc.blocks.at("impact");
+  const ImpactOptions tio = parseImpactOptions(sc);  // validates the template (file and path in its errors)
+  if (tio.barrier) throw InputError(sc.file, "/impact", "cover-thickness sizes covers against a person: the impact block needs \"human\", not a barrier");
 
   // The grid of hits per link, built as impact blocks and validated by the impact parser.
   struct Job {
@@ -156,15 +159,14 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
             j.sc = sc;
             Json blk = tmpl;
             Json contact = {{"link", L.name}, {"distance", d}};
-            if (tmpl.contains("contact") && tmpl["contact"].value("link", "") == L.name && tmpl["contact"].contains("normal"))
-              contact["normal"] = tmpl["contact"]["normal"];
+            const bool same_link = tio.link == L.name;
+            if (same_link && tmpl["contact"].contains("normal")) contact["normal"] = tmpl["contact"]["normal"];
             blk["contact"] = contact;
-            if (!blk.contains("human")) throw InputError(sc.file, "/impact", "cover-thickness sizes covers against a person: the impact block needs \"human\"");
             blk["human"]["speed"] = v;
             if (m > 0) blk["human"]["mass"] = m;
             if (!st.empty()) blk["strategy"] = st;
-            else if (tmpl.contains("strategy") && L.name != tmpl["contact"].value("link", "")) blk.erase("strategy");  // automatic per link
-            if (blk.contains("release_joint") && L.name != tmpl["contact"].value("link", "")) blk.erase("release_joint");
+            else if (tmpl.contains("strategy") && !same_link) blk.erase("strategy");  // automatic per link
+            if (blk.contains("release_joint") && !same_link) blk.erase("release_joint");
             j.sc.blocks["impact"] = blk;
             j.io = parseImpactOptions(j.sc);
             j.c.speed = v;
@@ -196,7 +198,7 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
       if (r.release_time_s >= 0) {
         any_release = true;
         // seed 000 sec. 4.1: the cover must absorb the approach during detection + release (+ stop)
-        tmax = std::max(tmax, c.speed * (r.release_time_s + o.stop_time));
+        tmax = std::max(tmax, r.approach_speed_m_per_s * (r.release_time_s + o.stop_time));
       }
       if (c.max_compression_m > best_c) { best_c = c.max_compression_m; lr.governing = c; }
       if (c.peak_force_N > best_f) { best_f = c.peak_force_N; lr.worst_force = c; }
@@ -223,9 +225,10 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
       size_t wi = 0;
       for (size_t i = 0; i < all.size(); ++i)
         if (all[i].link == li && results[i].peak_force_N == best_f) { wi = i; break; }
-      auto scaled = [&](const Job& j, double s) {
+      auto scaled = [&](const Job& j, double s) {  // a softer cover: its own k and c scaled, the body in series as before
         ImpactOptions io = j.io;
-        io.law.stiffness *= s;
+        if (io.law.type == ContactLawType::KelvinVoigt) io.law.stiffness = seriesStiffness(s * io.cover_stiffness, io.body_stiffness);
+        else io.law.stiffness *= s;
         io.law.damping *= s;
         return analyseImpact(j.sc.robot, j.sc.state, io);
       };
@@ -235,7 +238,7 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
         if (scaled(all[wi], mid).peak_force_N <= all[wi].io.force_limit) lo = mid; else hi = mid;
       }
       if (lo > 0) {
-        lr.softest_stiffness = all[wi].io.law.stiffness * lo;
+        lr.softest_stiffness = (all[wi].io.law.type == ContactLawType::KelvinVoigt ? all[wi].io.cover_stiffness : all[wi].io.law.stiffness) * lo;
         lr.softest_damping = all[wi].io.law.damping * lo;
         double dmax = 0;
         for (size_t i = 0; i < all.size(); ++i)

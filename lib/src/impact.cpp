@@ -213,6 +213,8 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   std::string bm = v.choice("base", {"braked", "driven", "free"}, "braked");
   o.base_mode = bm == "braked" ? BaseMode::Braked : bm == "driven" ? BaseMode::Driven : BaseMode::Free;
   if (!r.base.moving() && o.base_mode != BaseMode::Braked) v.failKey("base", "the robot's base is fixed");
+  if (o.base_mode == BaseMode::Braked && (sc.state.base_vx != 0 || sc.state.base_vy != 0 || sc.state.base_wz != 0))
+    v.failKey("base", "the scenario gives the base a velocity, which a braked base would stop at touch: use \"driven\" or \"free\"");
   o.gravity_compensation = v.boolean("gravity_compensation", true);
 
   // --- limit: a number, "seed000-pain", or "iso15066:<region>"; a body region gives its own by default
@@ -242,6 +244,7 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   o.settle_time = v.number("settle_time", 0.1, Check::NonNegative);
   o.accuracy = v.numberIn("accuracy", 1e-7, 1e-14, 1e-2);
   o.max_step = v.number("max_step", 0.0, Check::NonNegative);
+  if (o.max_step != 0 && o.max_step < 1e-7) v.failKey("max_step", "must be 0 (automatic) or >= 1e-7 s (got " + fmtNum(o.max_step) + ")");
   v.allow({"description"});
   v.finish();
   return o;
@@ -276,9 +279,13 @@ struct ContactGeometry {
 
 class ContactForceImpl : public st::Force::Custom::Implementation {
  public:
-  ContactForceImpl(ContactGeometry g, ContactLaw law) : g_(std::move(g)), law_(law) {}
+  ContactForceImpl(ContactGeometry g, ContactLaw law, st::Vec3 person_weight)
+      : g_(std::move(g)), law_(law), person_weight_(person_weight) {}
   void calcForce(const st::State& s, st::Vector_<st::SpatialVec>& bodyForces, st::Vector_<st::Vec3>&,
                  st::Vector&) const override {
+    // The person walks on at their speed: the floor carries their weight, so the robot's gravity
+    // field must not pull them along the slider (cancel it).
+    if (!g_.barrier) g_.human.applyForceToBodyPoint(s, st::Vec3(0), -person_weight_, bodyForces);
     double d, dd;
     g_.eval(s, d, dd);
     double F = contactForce(law_, d, dd);
@@ -291,6 +298,7 @@ class ContactForceImpl : public st::Force::Custom::Implementation {
  private:
   ContactGeometry g_;
   ContactLaw law_;
+  st::Vec3 person_weight_;
 };
 
 /// Ideal gravity feed-forward of compliant joints: tau_j = g_j(q) for the listed mobilities, so a
@@ -408,11 +416,8 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   const Eigen::Vector3d c0 = probe.pointInWorld(o.link, o.point_link);
   const Eigen::Vector3d n0 = o.normal_world ? *o.normal_world : Eigen::Vector3d((probe.linkRotation(o.link) * o.normal_link).normalized());
   const Eigen::Vector3d cdot0 = probe.pointVelocityInWorld(o.link, o.point_link);
-  const double approach = (o.barrier ? 0.0 : o.human_speed) + cdot0.dot(n0);
-  if (!(approach > 1e-12))
-    throw AnalysisError("the contact point on '" + o.link + "' is not approaching the " + (o.barrier ? "barrier" : "person") +
-                        " (relative normal speed " + fmtNum(approach) + " m/s)");
-  res.approach_speed_m_per_s = approach;
+  // only for the time-scale estimate; the reported approach speed comes from the locked state below
+  const double approach = std::max((o.barrier ? 0.0 : o.human_speed) + cdot0.dot(n0), 1e-6);
   {
     Eigen::MatrixXd M = probe.massMatrix();
     Eigen::MatrixXd J = probe.stationJacobian(o.link, o.point_link);
@@ -429,6 +434,14 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
       for (const auto& w : robot.base.reaction_wheels)
         if (probe.coordinateNames()[k] == w.name) { free_touch.push_back(static_cast<int>(k)); free_after.push_back(static_cast<int>(k)); }
     }
+    // A free joint whose outboard links have no inertia about it makes the dynamics singular.
+    for (size_t j = 0; j < nj; ++j) {
+      int u = probe.jointU(static_cast<int>(j));
+      if (std::find(free_after.begin(), free_after.end(), u) != free_after.end() && !(M(u, u) > 1e-12))
+        throw InputError(robot.file, "/links/" + std::to_string(robot.linkIndex(robot.joints[j].child)),
+                         "link '" + robot.joints[j].child + "' has no inertia about joint '" + robot.joints[j].name +
+                             "', which is free in this impact: give it a shape or an inertia");
+    }
     res.effective_mass_at_touch_kg = effectiveMass(M, J, n0, free_touch);
     res.effective_mass_kg = effectiveMass(M, J, n0, free_after);
   }
@@ -442,7 +455,6 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   res.reduced_mass_kg = reduced(res.effective_mass_kg);
   if (!std::isfinite(res.reduced_mass_kg))
     throw AnalysisError("the robot cannot move along the contact normal and the barrier is fixed: nothing to simulate");
-  res.energy_J = 0.5 * res.reduced_mass_kg * approach * approach;
 
   // ---- largest step (= sample spacing) from the contact time scales
   double h = o.max_step;
@@ -482,7 +494,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
       st::Transform X_GF(st::Rotation(st::UnitVec3(toSim(Eigen::Vector3d(-n0))), st::XAxis), geo.h0);
       geo.human = st::MobilizedBody::Slider(m.matter.updGround(), X_GF, body, st::Transform());
     }
-    st::Force::Custom(m.forces, new ContactForceImpl(geo, o.law));
+    st::Force::Custom(m.forces, new ContactForceImpl(geo, o.law, toSim(Eigen::Vector3d(o.human_mass * robot.gravity))));
     if (o.gravity_compensation && robot.gravity.norm() > 0) {
       std::vector<int> us;
       for (size_t j = 0; j < nj; ++j)
@@ -500,7 +512,12 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   for (size_t j = 0; j < nj; ++j) {
     bool lock = role[j] == "held" || role[j] == "blocked" || (role[j] == "released" && t_rel > 0);
     if (!lock) continue;
-    bool moving = role[j] == "held" && state.qdot[static_cast<Eigen::Index>(j)] != 0;
+    // Held joints (and the released one until its clutch opens) are servoed: at velocity level
+    // when the scenario gives them a rate. Blocked joints are braked: their rate stops at touch.
+    const double qd = state.qdot[static_cast<Eigen::Index>(j)];
+    bool moving = (role[j] == "held" || role[j] == "released") && qd != 0;
+    if (role[j] == "blocked" && qd != 0)
+      res.warnings.push_back("joint '" + robot.joints[j].name + "' is blocked at touch: its rate " + fmtNum(qd) + " is stopped");
     m.joints[j].lock(s0, moving ? st::Motion::Velocity : st::Motion::Position);
   }
   if (robot.base.moving()) {
@@ -508,6 +525,15 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     else if (o.base_mode == BaseMode::Driven) m.baseBody.lock(s0, st::Motion::Velocity);
   }
   m.system.realize(s0, st::Stage::Acceleration);
+  {
+    double d0, dd0;
+    geo.eval(s0, d0, dd0);  // the approach speed the simulation starts with (after the locks)
+    if (!(dd0 > 1e-12))
+      throw AnalysisError("the contact point on '" + o.link + "' is not approaching the " + (o.barrier ? "barrier" : "person") +
+                          " (relative normal speed " + fmtNum(dd0) + " m/s once the joints are held as their roles say)");
+    res.approach_speed_m_per_s = dd0;
+    res.energy_J = 0.5 * res.reduced_mass_kg * dd0 * dd0;
+  }
 
   // ---- integrate; a sample at every internal step of the integrator (at most h apart) and at the
   // release instant, which is a scheduled event so that no step crosses it
@@ -526,6 +552,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   st::State scratch;
   bool released = t_rel == 0;  // instant: never locked
   auto sample = [&](const st::State& sIn) {
+    if (!res.series.t.empty() && sIn.getTime() == res.series.t.back()) return;  // one row per instant
     const st::State* sp = &sIn;
     if (sIn.getSystemStage() < st::Stage::Acceleration) {  // motion forces need accelerations
       scratch = sIn;
@@ -564,20 +591,25 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   long steps = 0;
   res.ended_by = "duration";
   double t = 0;
+  try {
   while (t < o.duration - 1e-15) {
     const bool release_pending = !released && t_rel > 0;
     st::Integrator::SuccessfulStepStatus status =
         release_pending ? integ.stepTo(o.duration, t_rel) : integ.stepTo(o.duration);
     if (status == st::Integrator::EndOfSimulation) break;
     t = integ.getTime();
+    if (steps + integ.getNumStepsTaken() > 2000000)
+      throw AnalysisError("more than 2e6 integrator steps before t = " + fmtNum(t) + " s: shorten duration or raise max_step");
     if (release_pending && status == st::Integrator::ReachedScheduledEvent) {
+      sample(integ.getState());  // the held state at t_rel: the force and the held torques peak here
       st::State s = integ.getState();
       steps += integ.getNumStepsTaken();
       m.joints[static_cast<size_t>(rel)].unlock(s);  // the clutch opens: joint i goes passive
       integ.initialize(s);
       released = true;
+    } else {
+      sample(integ.getState());
     }
-    sample(integ.getState());
     double F = res.series.force.back(), d = res.series.compression.back();
     if (F > 0) started = true;
     if (started && F == 0 && d <= 0) {
@@ -586,6 +618,12 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     } else {
       zero_since = -1;
     }
+  }
+  } catch (const AnalysisError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw AnalysisError("the integrator failed at t = " + fmtNum(integ.getTime()) + " s (check for extreme masses, speeds or " +
+                        "stiffnesses, or a link without inertia about a free joint): " + e.what());
   }
   steps += integ.getNumStepsTaken();
   res.steps = steps;
@@ -615,6 +653,12 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     if (!o.contact_not_permitted) res.time_above_limit_s += timeAbove(f0, f1, o.force_limit);
   }
   res.pass = !o.contact_not_permitted && res.peak_force_N <= o.force_limit;
+  if (res.bottomed_out) {
+    // Past its thickness the cover no longer acts: the link itself hits and the force law is void.
+    res.pass = false;
+    res.warnings.push_back("the cover bottomed out (compression " + fmtNum(res.max_compression_m) + " m >= thickness " +
+                           fmtNum(o.cover_thickness) + " m): the contact law no longer holds; verdict fail");
+  }
   if (o.contact_area_cm2 > 0) {
     res.peak_pressure_N_per_cm2 = res.peak_force_N / o.contact_area_cm2;  // uniform over the contact area
     if (o.pressure_limit > 0 && res.peak_pressure_N_per_cm2 > o.pressure_limit) res.pass = false;

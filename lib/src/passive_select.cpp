@@ -26,10 +26,12 @@ PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passi
     if (r.linkIndex(o.contact_link) < 0) c->failKey("link", unknownName("link", o.contact_link, r.linkNames()));
     o.contact_distance = c->number("distance", Check::NonNegative);
     c->finish();
-  } else if (imp && imp->contains("contact") && (*imp)["contact"].contains("distance")) {
-    o.contact_link = (*imp)["contact"].value("link", "");
-    o.contact_distance = (*imp)["contact"]["distance"].get<double>();
-    if (r.linkIndex(o.contact_link) < 0) throw InputError(sc.file, "/impact/contact/link", unknownName("link", o.contact_link, r.linkNames()));
+  } else if (imp) {
+    ImpactOptions io = parseImpactOptions(sc);  // validates the block (file and path in its errors)
+    if (io.distance >= 0) {
+      o.contact_link = io.link;
+      o.contact_distance = io.distance;
+    }
   }
   o.l_lim = v.number("l_lim", 0.0, Check::NonNegative);
   if (auto cs = v.get("candidates")) {
@@ -99,6 +101,12 @@ WrenchResponse wrenchResponse(const RobotModel& robot_in, const RobotState& stat
       fu[i] = f[U[static_cast<size_t>(i)]];
       for (Eigen::Index k = 0; k < n; ++k) Muu(i, k) = M(U[static_cast<size_t>(i)], U[static_cast<size_t>(k)]);
     }
+    for (size_t i = 0; i < passive.size(); ++i)
+      if (!(Muu(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) > 1e-12)) {
+        const Joint& Jt = robot.joints[static_cast<size_t>(passive[i])];
+        throw InputError(robot.file, "/links/" + std::to_string(robot.linkIndex(Jt.child)),
+                         "link '" + Jt.child + "' has no inertia about joint '" + Jt.name + "', which is passive here: give it a shape or an inertia");
+      }
     Eigen::VectorXd au = Muu.ldlt().solve(fu);  // M_UU a_U = f_U (no other force acts on the free mobilities)
     for (Eigen::Index i = 0; i < n; ++i) a[U[static_cast<size_t>(i)]] = au[i];
   }
@@ -130,7 +138,7 @@ void rank(std::vector<PassiveCandidate>& cs, const std::function<std::optional<d
   std::vector<size_t> idx;
   for (size_t i = 1; i < cs.size(); ++i)  // the baseline (index 0) is a reference, not a choice
     if (key(cs[i])) idx.push_back(i);
-  std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return *key(cs[a]) < *key(cs[b]) - 1e-12; });
+  std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return *key(cs[a]) < *key(cs[b]); });
   for (size_t k = 0; k < idx.size(); ++k) cs[idx[k]].*field = static_cast<int>(k + 1);
 }
 

@@ -82,6 +82,19 @@ SpeedLimitOptions parseSpeedLimitOptions(const Scenario& sc) {
 
 namespace {
 std::optional<double> vmax(double F, double mu, double k) { return F / std::sqrt(mu * k); }  // ISO/TS 15066 A.3
+
+/// The covered limit: the A.3 energy balance with the cover (k_c, thickness t) in series with the body
+/// (k_b), allowing the cover to bottom out at F_b = k_c t, after which the body spring alone continues:
+///   F_lim <= F_b:  v = F_lim / sqrt(mu k_s)
+///   F_lim >  F_b:  1/2 mu v^2 = F_b^2/(2 k_s) + (F_lim^2 - F_b^2)/(2 k_b)
+/// and the cover's damping jump at first touch, c v <= F_lim. Returns v and which bound governs.
+std::pair<double, std::string> coveredLimit(double F, double mu, const Cover& c, double kb) {
+  const double ks = seriesStiffness(c.stiffness, kb), Fb = c.stiffness * c.thickness;
+  double v = F <= Fb ? F / std::sqrt(mu * ks) : std::sqrt((Fb * Fb / ks + (F * F - Fb * Fb) / kb) / mu);
+  std::string by = F <= Fb ? "force" : "force (cover bottoms out at " + fmtNum(Fb) + " N)";
+  if (c.damping > 0 && F / c.damping < v) { v = F / c.damping; by = "damping jump c v at first touch"; }
+  return {v, by};
+}
 }  // namespace
 
 SpeedLimitResult analyseSpeedLimit(const RobotModel& robot, const std::vector<RobotState>& states, const SpeedLimitOptions& o) {
@@ -134,15 +147,19 @@ SpeedLimitResult analyseSpeedLimit(const RobotModel& robot, const std::vector<Ro
         } else {
           row.f_transient_N = b->f_transient_N;
           row.v_max_bare = vmax(*b->f_transient_N, row.mu_kg, row.k_body_N_per_m);
-          if (row.k_covered_N_per_m) row.v_max_covered = vmax(*b->f_transient_N, row.mu_kg, *row.k_covered_N_per_m);
+          if (cover) {
+            auto [vc, by] = coveredLimit(*b->f_transient_N, row.mu_kg, *cover, row.k_body_N_per_m);
+            row.v_max_covered = vc;
+            row.covered_limited_by = by;
+          }
           row.v_max = row.v_max_covered ? row.v_max_covered : row.v_max_bare;
-          double F_gov = *b->f_transient_N;
           if (o.contact_area_cm2 > 0) {
             double Fp = *b->pTransient(b->weakestArea()) * o.contact_area_cm2;  // p_max A
-            row.v_max_pressure = vmax(Fp, row.mu_kg, k_gov);
-            if (*row.v_max_pressure < *row.v_max) { row.v_max = row.v_max_pressure; F_gov = Fp; }
+            row.v_max_pressure = cover ? coveredLimit(Fp, row.mu_kg, *cover, row.k_body_N_per_m).first : *vmax(Fp, row.mu_kg, k_gov);
+            if (*row.v_max_pressure < *row.v_max) row.v_max = row.v_max_pressure;
           }
-          row.energy_limit_J = F_gov * F_gov / (2 * k_gov);  // A.3: E = F^2 / (2k)
+          // A.3: the energy transferred at the limit, 1/2 mu v_max^2 (= F^2/(2k) without bottoming out)
+          row.energy_limit_J = 0.5 * row.mu_kg * *row.v_max * *row.v_max;
           row.verdict = row.speed_m_per_s <= *row.v_max ? "pass" : "fail";
         }
         if (row.verdict != "pass") res.any_fail = true;
@@ -231,6 +248,7 @@ OJson speedLimitToJson(const SpeedLimitResult& r) {
     j["f_transient_N"] = opt(x.f_transient_N);
     j["v_max_bare_m_per_s"] = opt(x.v_max_bare);
     j["v_max_covered_m_per_s"] = opt(x.v_max_covered);
+    if (!x.covered_limited_by.empty()) j["covered_limited_by"] = x.covered_limited_by;
     j["v_max_pressure_m_per_s"] = opt(x.v_max_pressure);
     j["v_max_m_per_s"] = opt(x.v_max);
     j["energy_limit_J"] = opt(x.energy_limit_J);

@@ -58,6 +58,9 @@ SweepAxis parseSweep(const std::string& text) {
 }
 
 std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes) {
+  double total = 1;
+  for (const auto& a : axes) total *= static_cast<double>(a.values.size());
+  if (total > 1e7) throw InputError("--sweep", "", "the grid has " + fmtNum(total) + " scenarios; at most 10^7 in one run (use several runs)");
   std::vector<std::vector<Override>> grid{{}};
   for (const auto& a : axes) {
     std::vector<std::vector<Override>> next;

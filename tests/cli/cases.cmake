@@ -168,3 +168,17 @@ hs_cli_test(bad.passive-select.wrench ARGS passive-select --config configs/scena
             STDERR_HAS "--wrench: expected 6 values")
 hs_cli_test(bad.passive-select.max ARGS passive-select --config configs/scenarios/seed004-passive-select.json --max-passive 4 EXIT 3
             STDERR_HAS "--max-passive: larger than the number of candidate joints (3)")
+
+# ---- regressions from the review of issues 2-6
+hs_cli_test(bad.impact.braked-moving-base ARGS impact --config configs/scenarios/seed001-config1-solid.json --set impact.base=braked
+            EXIT 3 STDERR_HAS "seed001-config1-solid.json: /impact/base: the scenario gives the base a velocity")
+hs_cli_test(impact.bottomed-out-fails ARGS impact --config configs/scenarios/seed000-link3-hybrid.json --set impact.strategy=rigid
+            --set impact.force_limit=100 --check EXIT 4 STDERR_HAS "the cover bottomed out")
+hs_cli_test(bad.impact.no-inertia ARGS impact --config tests/cli/data/no-inertia-scenario.json EXIT 3
+            STDERR_HAS "no-inertia.json: /links/1: link 'l2' has no inertia about joint 'j2'")
+hs_cli_test(bad.impact.max-step ARGS impact --config configs/scenarios/seed000-link3-hybrid.json --set impact.max_step=1e-300 EXIT 3
+            STDERR_HAS "/impact/max_step: must be 0 (automatic) or >= 1e-7 s")
+hs_cli_test(bad.sweep.grid-too-large ARGS impact --config configs/scenarios/seed000-link3-hybrid.json
+            --sweep impact.human.speed=1:9999999:1 --sweep impact.human.mass=1:9999999:1 EXIT 3 STDERR_HAS "at most 10^7")
+hs_cli_test(bad.passive-select.impact-type ARGS passive-select --config configs/scenarios/seed000-passive-select.json
+            --set impact.contact.distance="\"0.5\"" EXIT 3 STDERR_HAS "/impact/contact/distance: expected a number, got a string")

@@ -245,3 +245,37 @@ TEST(Sweep, ParallelResultsDoNotDependOnThreadCount) {
   };
   EXPECT_EQ(run(1), run(2));
 }
+
+TEST(Impact, GravityDoesNotPullThePersonAlongAVerticalApproach) {
+  // review finding: with gravity on and a vertical approach the person must still be the 50 kg
+  // oscillator of the rigid closed form (81.07 N), not free-fall onto the link.
+  Json robot = Json::parse(R"({"format": "hs-tool/robot/1", "name": "v", "gravity": [0, 0, -9.81],
+    "links": [{"name": "l1", "mass": 5, "shape": {"type": "rod", "length": 1},
+               "cover": {"thickness": 0.2, "stiffness": 800, "damping": 100}}],
+    "joints": [{"name": "j1", "parent": "base", "child": "l1", "axis": [0, 1, 0]}]})");
+  Scenario sc;
+  sc.file = "s.json";
+  sc.robot = parseRobot(robot, "r.json");
+  sc.state.q = Eigen::VectorXd::Zero(1);
+  sc.state.qdot = Eigen::VectorXd::Zero(1);
+  sc.blocks["impact"] = Json{{"contact", {{"link", "l1"}, {"distance", 0.5}, {"normal_world", {0, 0, 1}}}},
+                             {"human", {{"mass", 50}, {"speed", 0.5}}}, {"strategy", "rigid"}};
+  ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  double Fmax, smax;
+  closedFormPeaks(50, 800, 100, 0.5, Fmax, smax);
+  EXPECT_NEAR(r.peak_force_N, Fmax, 1e-3 * Fmax);
+  EXPECT_EQ(r.ended_by, "separation");
+}
+
+TEST(Impact, AMovingHeldJointKeepsItsRateAndTheApproachSpeedIsTheSimulatedOne) {
+  // review finding: a hybrid joint moving at 1 rad/s is servoed (velocity lock) until its clutch opens;
+  // the approach speed is v_person + l * qdot = 0.01 + 0.5 = 0.51 m/s, and the Kelvin-Voigt force at
+  // first touch is c * 0.51 = 51 N (closed form).
+  Scenario sc = singleLink(5, 1, 800, 100, "hybrid", impactBlock(0.5, 50, 0.01, "hybrid"));
+  sc.state.qdot[0] = 1.0;
+  // the person comes from +y; the link turning at +1 rad/s moves its point toward +y: approaching
+  ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  EXPECT_NEAR(r.approach_speed_m_per_s, 0.51, 1e-12);
+  EXPECT_NEAR(r.series.force.front(), 100 * 0.51, 1e-9);
+  EXPECT_NEAR(r.series.qdot[1][0], 1.0, 1e-9);  // still turning before the release
+}

@@ -71,7 +71,7 @@ Scenario sliderScenario(const Json& block, double qdot = 0.5) {
   // one 10 kg body on a prismatic joint along x: the effective mass along x is 10 kg exactly
   Json robot = Json::parse(R"({"format": "hs-tool/robot/1", "name": "slider",
     "links": [{"name": "c", "mass": 10, "shape": {"type": "box", "size": [0.2, 0.2, 0.2]},
-               "cover": {"thickness": 0.02, "stiffness": 5000, "damping": 10}}],
+               "cover": {"thickness": 0.1, "stiffness": 5000, "damping": 10}}],
     "joints": [{"name": "x", "type": "prismatic", "parent": "base", "child": "c", "axis": [1, 0, 0]}],
     "tool": {"link": "c", "xyz": [0.1, 0, 0]}})");
   Scenario sc;
@@ -141,6 +141,26 @@ TEST(SpeedLimit, CoverRaisesEveryLimitAndEnergyMatchesFSquaredOver2k) {
     double k = *row.k_covered_N_per_m;
     EXPECT_NEAR(*row.energy_limit_J, *row.f_transient_N * *row.f_transient_N / (2 * k), 1e-9 * *row.energy_limit_J);
   }
+}
+
+TEST(SpeedLimit, ThinCoverBottomsOutAndDampingJumpLimits) {
+  // hand check of the covered bound: seed-000-like cover k_c = 800 N/m, t = 0.06 m, c = 100 N s/m on a
+  // 10 kg slider against the chest (F_T = 280 N, k_b = 25000 N/m, m_H = 40 kg, mu = 8 kg): the cover
+  // bottoms out at F_b = 48 N, so 1/2 mu v^2 = F_b^2/(2 k_s) + (F_T^2 - F_b^2)/(2 k_b) -> v = 0.8672 m/s
+  // (k_s = 775.2 N/m), above the bare 0.6261 m/s and below the damping bound F_T / c = 2.8 m/s; with
+  // c = 400 N s/m the damping bound binds: 0.7 m/s.
+  Scenario sc = sliderScenario(block({"chest"}, true));
+  sc.robot.links[0].cover = Cover{0.06, 800, 100};
+  SpeedLimitResult r = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
+  double ks = 1 / (1 / 800.0 + 1 / 25000.0), Fb = 48, mu = 8;
+  double v = std::sqrt((Fb * Fb / ks + (280.0 * 280 - Fb * Fb) / 25000) / mu);
+  EXPECT_NEAR(*r.rows[0].v_max_covered, v, 1e-12);
+  EXPECT_NEAR(v, 0.8672, 1e-4);
+  EXPECT_GT(*r.rows[0].v_max_covered, *r.rows[0].v_max_bare);  // the bottomed-out cover still helps
+  sc.robot.links[0].cover = Cover{0.06, 800, 400};
+  r = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
+  EXPECT_NEAR(*r.rows[0].v_max_covered, 280.0 / 400, 1e-12);
+  EXPECT_EQ(r.rows[0].covered_limited_by, "damping jump c v at first touch");
 }
 
 TEST(SpeedLimit, PressureLimitWithAContactArea) {

@@ -42,6 +42,7 @@ struct SpeedLimitRow {
   std::optional<double> f_transient_N;                 ///< none: no transient contact permitted
   std::optional<double> v_max_bare, v_max_covered;     ///< force-based, m/s
   std::optional<double> v_max_pressure;                ///< pressure-based (covered when covered), m/s
+  std::string covered_limited_by;                      ///< which bound sets v_max_covered
   std::optional<double> v_max;                         ///< governing limit, m/s
   std::optional<double> energy_limit_J;                ///< F^2 / (2k) at the governing stiffness
   double speed_m_per_s = 0;                            ///< current speed of the point along u

@@ -89,9 +89,10 @@ for l in (0.3, 0.5, 0.7):
         g = lambda x: "%.10g" % x
         rows.append(",".join([g(l), st, "link3", g(l), st, rel, trs, g(Fm), g(tF), "*", "*", g(Sm), "0.06",
                               "true" if Sm >= 0.06 else "false", "50", "*", "pass" if Fm <= 50 else "fail", "0.5",
-                              g(me) if st != "rigid" else "", g(mu_r), g(0.5 * mu_r * v * v), "*", "*",
-                              # statics: a held joint 3 carries F*l while the link is locked (rigid: always)
-                              "0" if st == "instant" else ("*" if st == "hybrid" else g(Fm * l))]))
+                              g(me) if st != "rigid" else "", g(mu_r), g(0.5 * mu_r * v * v)] +
+                             # statics: while the arm is locked (rigid: always; hybrid: until the clutch opens at the
+                             # force peak) the held joints carry F times their lever arm to the contact point
+                             (["*", "*", "0"] if st == "instant" else [g(Fm * (2.5 + l)), g(Fm * (1.0 + l)), g(Fm * l)])))
 with open(os.path.join(here, "seed000-sec42-sweep.csv"), "w") as f:
     f.write(header + "\n" + "\n".join(rows) + "\n")
 print(header)
