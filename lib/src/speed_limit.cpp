@@ -32,6 +32,12 @@ SpeedLimitOptions parseSpeedLimitOptions(const Scenario& sc) {
         bool hd = p.has("distance"), hx = p.has("xyz");
         if (hd == hx) p.fail("give the point as \"distance\" (m along the link's x axis) or \"xyz\" (link frame)");
         sp.point_link = hd ? Eigen::Vector3d(p.number("distance", Check::NonNegative), 0, 0) : *p.vec3("xyz");
+        if (hd) {
+          const Shape& sh = r.links[static_cast<size_t>(r.linkIndex(sp.link))].shape;
+          double len = sh.type == ShapeType::Box ? sh.size.x() : sh.length;
+          if (len > 0 && sp.point_link.x() > len + 1e-12)
+            p.failKey("distance", "the point is beyond the link: " + fmtNum(sp.point_link.x()) + " m > length " + fmtNum(len) + " m");
+        }
         if (sp.name.empty()) sp.name = sp.link;
       } else {
         if (!r.tool) p.fail("the robot has no tool point: give \"link\" and \"xyz\"");
@@ -189,8 +195,12 @@ std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotMo
   for (size_t c = 0; c < header.size(); ++c) {
     bool known = false;
     for (size_t j = 0; j < n; ++j) {
-      if (header[c] == "q_" + robot.joints[j].name) { qcol[j] = static_cast<int>(c); known = true; }
-      if (header[c] == "qdot_" + robot.joints[j].name) { qdcol[j] = static_cast<int>(c); known = true; }
+      for (auto [prefix, cols] : {std::pair<const char*, std::vector<int>*>{"q_", &qcol}, {"qdot_", &qdcol}})
+        if (header[c] == prefix + robot.joints[j].name) {
+          if ((*cols)[j] >= 0) throw InputError(path, "", "line 1: column '" + header[c] + "' appears twice");
+          (*cols)[j] = static_cast<int>(c);
+          known = true;
+        }
     }
     if (!known && header[c] != "t_s")
       throw InputError(path, "", "line 1: unknown column '" + header[c] + "'; expected q_<joint>, qdot_<joint> or t_s");
@@ -219,6 +229,11 @@ std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotMo
     RobotState s = base;
     for (size_t j = 0; j < n; ++j) {
       s.q[static_cast<Eigen::Index>(j)] = num(qcol[j]);
+      const JointLimits& L = robot.joints[j].limits;
+      if (s.q[static_cast<Eigen::Index>(j)] < L.lower - 1e-12 || s.q[static_cast<Eigen::Index>(j)] > L.upper + 1e-12)
+        throw InputError(path, "", "line " + std::to_string(lineno) + ": joint '" + robot.joints[j].name + "' at " +
+                                       fmtNum(s.q[static_cast<Eigen::Index>(j)]) + " is outside its limits [" + fmtNum(L.lower) + ", " +
+                                       fmtNum(L.upper) + "]");
       if (qdcol[j] >= 0) s.qdot[static_cast<Eigen::Index>(j)] = num(qdcol[j]);
     }
     out.push_back(s);
