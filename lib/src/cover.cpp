@@ -16,15 +16,6 @@ namespace hstool {
 
 namespace {
 
-double linkLengthOf(const Link& l) {
-  switch (l.shape.type) {
-    case ShapeType::Rod:
-    case ShapeType::Cylinder:
-    case ShapeType::HollowCylinder: return l.shape.length;
-    case ShapeType::Box: return l.shape.size.x();
-    default: return 0;
-  }
-}
 
 /// A list of numbers, or {"from", "to", "step"} (inclusive).
 std::vector<double> readValues(const JsonView& v, Check c) {
@@ -144,7 +135,7 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
     const Link& L = robot.links[static_cast<size_t>(robot.linkIndex(o.links[li]))];
     std::vector<double> ds = o.distances;
     if (ds.empty()) {
-      double len = linkLengthOf(L);
+      double len = L.shape.extentX();
       if (len <= 0) throw InputError(sc.file, "/cover_thickness/distances", "link '" + L.name + "' has no length: give \"distances\"");
       ds = {0.25 * len, 0.5 * len, 0.75 * len, len};
     }
@@ -305,8 +296,6 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
 }
 
 namespace {
-OJson opt(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
-Table::Cell optCell(const std::optional<double>& v) { return v ? Table::Cell(*v) : Table::Cell(""); }
 OJson caseJson(const CoverCase& c) {
   return OJson{{"speed_m_per_s", c.speed}, {"distance_m", c.distance}, {"strategy", c.strategy}, {"mass_kg", c.mass},
                {"max_compression_m", c.max_compression_m}, {"peak_force_N", c.peak_force_N}};
@@ -321,7 +310,7 @@ OJson coverToJson(const CoverThicknessResult& r) {
   for (const auto& l : r.links) {
     OJson j;
     j["link"] = l.link;
-    j["kinematic_thickness_m"] = opt(l.kinematic_thickness_m);
+    j["kinematic_thickness_m"] = optJson(l.kinematic_thickness_m);
     j["dynamic_compression_m"] = l.dynamic_compression_m;
     j["recommended_thickness_m"] = l.recommended_thickness_m;
     j["governing_case"] = caseJson(l.governing);
@@ -330,9 +319,9 @@ OJson coverToJson(const CoverThicknessResult& r) {
     j["worst_force_case"] = caseJson(l.worst_force);
     if (l.softest_stiffness) {
       j["softest_cover"] = OJson{{"stiffness_N_per_m", *l.softest_stiffness}, {"damping_Ns_per_m", *l.softest_damping},
-                                 {"thickness_m", opt(l.thickness_for_softest_m)}};
+                                 {"thickness_m", optJson(l.thickness_for_softest_m)}};
     }
-    j["min_clearance_m"] = opt(l.min_clearance_m);
+    j["min_clearance_m"] = optJson(l.min_clearance_m);
     j["clearance_pair"] = l.clearance_pair.empty() ? OJson(nullptr) : OJson(l.clearance_pair);
     j["verdict"] = l.verdict;
     j["notes"] = l.notes;

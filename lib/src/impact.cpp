@@ -38,16 +38,6 @@ const char* toString(BaseMode m) {
 
 namespace {
 
-/// Length of a link along its x axis from its shape (0 when the shape has none).
-double linkLength(const Link& l) {
-  switch (l.shape.type) {
-    case ShapeType::Rod:
-    case ShapeType::Cylinder:
-    case ShapeType::HollowCylinder: return l.shape.length;
-    case ShapeType::Box: return l.shape.size.x();
-    default: return 0;
-  }
-}
 
 /// True when joint k lies in the subtree of joint j (k == j included).
 bool inSubtree(const RobotModel& r, int j, int k) {
@@ -92,7 +82,7 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   if (has_d == has_xyz) c.fail("give the contact point as \"distance\" (m along the link from its joint) or \"xyz\" (link frame), one of them");
   if (has_d) {
     o.distance = c.number("distance", Check::NonNegative);
-    double L = linkLength(link);
+    double L = link.shape.extentX();
     if (L <= 0) c.failKey("distance", "link '" + o.link + "' has no shape with a length; give the point as \"xyz\"");
     if (o.distance > L + 1e-12)
       c.failKey("distance", "the contact point is beyond the link: " + fmtNum(o.distance) + " m > length " + fmtNum(L) + " m");

@@ -58,6 +58,16 @@ Eigen::Vector3d Shape::centroid() const {
   }
 }
 
+double Shape::extentX() const {
+  switch (type) {
+    case ShapeType::Rod:
+    case ShapeType::Cylinder:
+    case ShapeType::HollowCylinder: return length;
+    case ShapeType::Box: return size.x();
+    default: return 0;
+  }
+}
+
 const char* toString(JointType t) { return t == JointType::Revolute ? "revolute" : "prismatic"; }
 
 const char* toString(JointMode m) {

@@ -118,6 +118,9 @@ std::string toCsvText(const Table& t, bool with_header) {
   return out;
 }
 
+OJson optJson(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
+Table::Cell optCell(const std::optional<double>& v) { return v ? Table::Cell(*v) : Table::Cell(""); }
+
 void writeText(const std::string& text, const std::string& path) {
   if (path.empty() || path == "-") {
     std::cout << text << std::flush;

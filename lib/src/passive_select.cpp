@@ -260,8 +260,6 @@ PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelect
 }
 
 namespace {
-OJson opt(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
-Table::Cell optCell(const std::optional<double>& v) { return v ? Table::Cell(*v) : Table::Cell(""); }
 OJson optRank(int r) { return r > 0 ? OJson(r) : OJson(nullptr); }
 }  // namespace
 
@@ -278,15 +276,15 @@ OJson passiveSelectToJson(const PassiveSelectResult& r) {
   for (const auto& c : r.candidates) {
     rows.push_back(OJson{{"passive", c.name},
                          {"distance_rule", c.distance_rule},
-                         {"peak_force_N", opt(c.peak_force_N)},
-                         {"proximal_torque_Nm", opt(c.proximal_torque_Nm)},
+                         {"peak_force_N", optJson(c.peak_force_N)},
+                         {"proximal_torque_Nm", optJson(c.proximal_torque_Nm)},
                          {"rank_simulated", optRank(c.rank_simulated)},
                          {"reaction_worst_Nm_per_unit", c.reaction_worst},
-                         {"reaction_worst_normalized", opt(c.reaction_worst_normalized)},
-                         {"reaction_for_wrench_Nm", opt(c.reaction_for_wrench)},
+                         {"reaction_worst_normalized", optJson(c.reaction_worst_normalized)},
+                         {"reaction_for_wrench_Nm", optJson(c.reaction_for_wrench)},
                          {"rank_reaction", optRank(c.rank_reaction)},
                          {"deformation_worst_m_per_s2_per_unit", c.deformation_worst},
-                         {"deformation_for_wrench_m_per_s2", opt(c.deformation_for_wrench)},
+                         {"deformation_for_wrench_m_per_s2", optJson(c.deformation_for_wrench)},
                          {"rank_deformation", optRank(c.rank_deformation)}});
   }
   out["candidates"] = rows;

@@ -33,8 +33,7 @@ SpeedLimitOptions parseSpeedLimitOptions(const Scenario& sc) {
         if (hd == hx) p.fail("give the point as \"distance\" (m along the link's x axis) or \"xyz\" (link frame)");
         sp.point_link = hd ? Eigen::Vector3d(p.number("distance", Check::NonNegative), 0, 0) : *p.vec3("xyz");
         if (hd) {
-          const Shape& sh = r.links[static_cast<size_t>(r.linkIndex(sp.link))].shape;
-          double len = sh.type == ShapeType::Box ? sh.size.x() : sh.length;
+          double len = r.links[static_cast<size_t>(r.linkIndex(sp.link))].shape.extentX();
           if (len > 0 && sp.point_link.x() > len + 1e-12)
             p.failKey("distance", "the point is beyond the link: " + fmtNum(sp.point_link.x()) + " m > length " + fmtNum(len) + " m");
         }
@@ -243,8 +242,6 @@ std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotMo
 }
 
 namespace {
-OJson opt(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
-Table::Cell optCell(const std::optional<double>& v) { return v ? Table::Cell(*v) : Table::Cell(""); }
 }  // namespace
 
 OJson speedLimitToJson(const SpeedLimitResult& r) {
@@ -259,14 +256,14 @@ OJson speedLimitToJson(const SpeedLimitResult& r) {
     j["m_H_kg"] = x.m_H_kg;
     j["mu_kg"] = x.mu_kg;
     j["k_body_N_per_m"] = x.k_body_N_per_m;
-    j["k_covered_N_per_m"] = opt(x.k_covered_N_per_m);
-    j["f_transient_N"] = opt(x.f_transient_N);
-    j["v_max_bare_m_per_s"] = opt(x.v_max_bare);
-    j["v_max_covered_m_per_s"] = opt(x.v_max_covered);
+    j["k_covered_N_per_m"] = optJson(x.k_covered_N_per_m);
+    j["f_transient_N"] = optJson(x.f_transient_N);
+    j["v_max_bare_m_per_s"] = optJson(x.v_max_bare);
+    j["v_max_covered_m_per_s"] = optJson(x.v_max_covered);
     if (!x.covered_limited_by.empty()) j["covered_limited_by"] = x.covered_limited_by;
-    j["v_max_pressure_m_per_s"] = opt(x.v_max_pressure);
-    j["v_max_m_per_s"] = opt(x.v_max);
-    j["energy_limit_J"] = opt(x.energy_limit_J);
+    j["v_max_pressure_m_per_s"] = optJson(x.v_max_pressure);
+    j["v_max_m_per_s"] = optJson(x.v_max);
+    j["energy_limit_J"] = optJson(x.energy_limit_J);
     j["speed_m_per_s"] = x.speed_m_per_s;
     j["energy_J"] = x.energy_J;
     j["verdict"] = x.verdict;

@@ -40,6 +40,9 @@ struct Shape {
   Inertia inertiaAboutCentroid(double mass) const;
   /// Centroid in the link frame.
   Eigen::Vector3d centroid() const;
+  /// Extent along the link's x axis from its origin: the length of a rod or cylinder, a box's x
+  /// size; 0 for shapes without one (sphere, none).
+  double extentX() const;
 };
 
 /// A soft cover on a link (seed 000 sec. 2.2, 4.1).

@@ -1,5 +1,6 @@
 // The one output module: JSON summaries (stable key order, fixed significant digits), CSV tables.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct Table {
   std::vector<std::vector<Cell>> rows;
 };
 std::string toCsvText(const Table& t, bool with_header = true);
+
+/// An optional number as JSON (null when absent) or as a CSV cell (empty when absent).
+OJson optJson(const std::optional<double>& v);
+Table::Cell optCell(const std::optional<double>& v);
 
 /// Writes text to a file, or to stdout when path is "" or "-". InputError when the file cannot be written.
 void writeText(const std::string& text, const std::string& path);
