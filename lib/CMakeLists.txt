@@ -14,6 +14,7 @@ add_library(hstool
   src/geometry.cpp
   src/cover.cpp
   src/passive_select.cpp
+  src/manipulability.cpp
 )
 target_include_directories(hstool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(hstool SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})

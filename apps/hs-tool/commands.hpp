@@ -36,5 +36,6 @@ Command registerSpeedLimit(CLI::App& app);
 Command registerLimits(CLI::App& app);
 Command registerCoverThickness(CLI::App& app);
 Command registerPassiveSelect(CLI::App& app);
+Command registerManipulability(CLI::App& app);
 
 }  // namespace hstool::cli

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
              "See man hs-tool and man hs-tool-<subcommand>.");
   std::vector<cli::Command> cmds = {cli::registerInfo(app), cli::registerValidate(app), cli::registerImpact(app),
                                      cli::registerSpeedLimit(app), cli::registerLimits(app),
-                                     cli::registerCoverThickness(app), cli::registerPassiveSelect(app)};
+                                     cli::registerCoverThickness(app), cli::registerPassiveSelect(app),
+                                     cli::registerManipulability(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -182,3 +182,13 @@ hs_cli_test(bad.sweep.grid-too-large ARGS impact --config configs/scenarios/seed
             --sweep impact.human.speed=1:9999999:1 --sweep impact.human.mass=1:9999999:1 EXIT 3 STDERR_HAS "at most 10^7")
 hs_cli_test(bad.passive-select.impact-type ARGS passive-select --config configs/scenarios/seed000-passive-select.json
             --set impact.contact.distance="\"0.5\"" EXIT 3 STDERR_HAS "/impact/contact/distance: expected a number, got a string")
+
+# ---- manipulability (issue 7, indices only)
+hs_cli_test(manipulability.ur3e.q1 ARGS manipulability --config configs/robots/ur3e.json --q-deg 0,-120,-90,-150,-90,0
+            EXPECTED tests/cli/expected/manipulability-ur3e-q1.json REL 0 ABS 1e-3)
+hs_cli_test(manipulability.csv ARGS manipulability --config configs/robots/ur3e.json --axes trans --format csv)
+hs_cli_test(bad.manipulability.q-count ARGS manipulability --config configs/robots/ur3e.json --q 0,1 EXIT 3 STDERR_HAS "--q: expected 6 values")
+hs_cli_test(bad.manipulability.q-limit ARGS manipulability --config tests/cli/data/two-link.json --q-deg 0,170 EXIT 3
+            STDERR_HAS "--q-deg: joint 'j2' at" "outside its limits")
+hs_cli_test(bad.manipulability.torque-limits ARGS manipulability --config tests/cli/data/two-link.json EXIT 3
+            STDERR_HAS "/manipulability/W_lim: joint 'j1' has no torque limit")

@@ -1,0 +1,67 @@
+// hs-tool manipulability: posture quality indices at a configuration (seeds 002, 003).
+#include "commands.hpp"
+#include "hstool/error.hpp"
+#include "hstool/manipulability.hpp"
+#include "hstool/speed_limit.hpp"
+
+namespace hstool::cli {
+
+Command registerManipulability(CLI::App& app) {
+  struct Opts {
+    ConfigOptions c;
+    std::string q, q_deg, axes, configurations;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand("manipulability", "posture quality: Yoshikawa, condition, dynamic indices, effective masses, g(q), seed 003's F");
+  sub->footer(
+      "Examples:\n"
+      "  hs-tool manipulability --config configs/robots/ur3e.json --q-deg 0,-120,-90,-150,-90,0 | jq .yoshikawa\n"
+      "  hs-tool manipulability --config configs/robots/ur3e.json --axes trans --configurations q.csv --format csv\n"
+      "Jacobian rows are [v; w] in the world frame. (The null-space posture optimizer of seed 003 is not built yet.)");
+  addConfigOptions(sub, o->c);
+  auto* qo = sub->add_option("--q", o->q, "joint positions (rad), comma-separated");
+  sub->add_option("--q-deg", o->q_deg, "joint positions in degrees, comma-separated")->excludes(qo);
+  sub->add_option("--axes", o->axes, "Jacobian rows: all, trans, rot, xy, planar")->check(CLI::IsMember({"all", "trans", "rot", "xy", "planar"}));
+  sub->add_option("--configurations", o->configurations, "CSV of configurations (q_<joint> columns): one output row each");
+  return {sub, [o]() {
+            Scenario sc = loadWithOverrides(o->c);
+            const std::string& text = !o->q.empty() ? o->q : o->q_deg;
+            if (!text.empty()) {
+              std::string opt = !o->q.empty() ? "--q" : "--q-deg";
+              std::vector<double> q = parseNumberList(text, opt);
+              if (q.size() != sc.robot.dof())
+                throw InputError(opt, "", "expected " + std::to_string(sc.robot.dof()) + " values (one per arm joint), got " + std::to_string(q.size()));
+              for (size_t i = 0; i < q.size(); ++i) {
+                double v = !o->q_deg.empty() && sc.robot.joints[i].type == JointType::Revolute ? q[i] * M_PI / 180 : q[i];
+                const auto& L = sc.robot.joints[i].limits;
+                if (v < L.lower - 1e-12 || v > L.upper + 1e-12)
+                  throw InputError(opt, "", "joint '" + sc.robot.joints[i].name + "' at " + fmtNum(v) + " is outside its limits");
+                sc.state.q[static_cast<Eigen::Index>(i)] = v;
+              }
+            }
+            ManipulabilityOptions opts = parseManipulabilityOptions(sc);
+            if (!o->axes.empty()) opts.axes = o->axes;  // the command line wins
+            std::vector<RobotState> states{sc.state};
+            if (!o->configurations.empty()) states = readTrajectoryCsv(o->configurations, sc.robot, sc.state);
+            if (o->c.format == "csv") {
+              Table t;
+              t.header = {"sample"};
+              for (const auto& h : manipulabilityCsvHeader()) t.header.push_back(h);
+              for (size_t i = 0; i < states.size(); ++i) {
+                std::vector<Table::Cell> row{static_cast<double>(i)};
+                for (auto& c : manipulabilityCsvRow(analyseManipulability(sc.robot, states[i], opts))) row.push_back(c);
+                t.rows.push_back(std::move(row));
+              }
+              writeText(toCsvText(t), o->c.output);
+            } else if (states.size() == 1) {
+              writeText(toJsonText(manipulabilityToJson(sc.robot, analyseManipulability(sc.robot, states[0], opts))), o->c.output);
+            } else {
+              OJson arr = OJson::array();
+              for (const auto& s : states) arr.push_back(manipulabilityToJson(sc.robot, analyseManipulability(sc.robot, s, opts)));
+              writeText(toJsonText(arr), o->c.output);
+            }
+            return 0;
+          }};
+}
+
+}  // namespace hstool::cli

@@ -1,0 +1,55 @@
+// `hs-tool manipulability`: posture quality at a configuration (seed 002 eq. 11-13, seed 003 eq. 29-38).
+// Rows of every Jacobian here are [v; w] (linear first), world frame.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hstool/config.hpp"
+#include "hstool/output.hpp"
+
+namespace hstool {
+
+struct ManipulabilityOptions {
+  std::string axes = "all";  ///< rows of the Jacobian used: all [v; w], trans (v), rot (w), xy (v_x, v_y), planar (v_x, v_y, w_z)
+  std::string link;                                ///< the point (default: the tool)
+  Eigen::Vector3d point_link = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> directions;         ///< unit directions (world) for effective masses
+  std::vector<int> locked_joints;                  ///< held joints for the dynamic indices
+  // seed 003 objectives (Table 2 defaults; K_opt and delta are not given by the paper)
+  Eigen::Matrix3d K_opt = Eigen::Matrix3d::Identity();  ///< end-effector stiffness of eq. 35-37 (N/m)
+  Eigen::Vector3d delta = Eigen::Vector3d::UnitZ();     ///< direction of the force capacity, eq. 36
+  Eigen::VectorXd W_lim;                                ///< diag of eq. 30 (default 1/torque limits)
+  double w1 = 0.1, w2 = 0.8, w3 = 0.1, a1 = 40, a2 = 1.0 / 1600, a3 = 1.0 / 200;
+  // seed 002 eq. 12: singularity-avoidance potential
+  double k_s = 1.0, m_0 = 0.01;
+};
+
+ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc);
+
+struct ManipulabilityResult {
+  int rows = 0, cols = 0;
+  Eigen::MatrixXd J;                 ///< the Jacobian used (rows by `axes`), arm joints as columns
+  Eigen::VectorXd singular_values;   ///< descending
+  Eigen::MatrixXd principal_axes;    ///< columns: left singular vectors (velocity and force ellipsoid axes)
+  double yoshikawa = 0;              ///< sqrt(det(J J^T)) (|det J| when square); seed 002 eq. 11
+  std::optional<double> condition;   ///< sigma_max / sigma_min (none when singular)
+  double inverse_condition = 0, sigma_min = 0;
+  double dynamic_manipulability = 0; ///< sqrt(det(J M^-1 M^-T J^T)) (Yoshikawa 1985)
+  std::optional<Eigen::MatrixXd> lambda;  ///< operational-space inertia of the chosen rows, (J M^-1 J^T)^-1; none when singular
+  std::vector<std::pair<Eigen::Vector3d, std::optional<double>>> effective_masses;
+  Eigen::VectorXd gravity_torques, gravity_ratio;  ///< g(q) and g_i / tau_lim,i (0 when no limit)
+  double F1 = 0, F2 = 0, F3 = 0, F = 0, singularity_potential = 0;
+  std::vector<std::string> notes;
+};
+
+ManipulabilityResult analyseManipulability(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o);
+
+OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& r);
+/// One row per configuration: the scalar indices.
+std::vector<std::string> manipulabilityCsvHeader();
+std::vector<Table::Cell> manipulabilityCsvRow(const ManipulabilityResult& r);
+
+}  // namespace hstool

@@ -1,0 +1,209 @@
+#include "hstool/manipulability.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "hstool/error.hpp"
+#include "hstool/multibody.hpp"
+
+namespace hstool {
+
+ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
+  const RobotModel& r = sc.robot;
+  ManipulabilityOptions o;
+  Json empty = Json::object();
+  auto it = sc.blocks.find("manipulability");
+  JsonView v(it == sc.blocks.end() ? empty : it->second, sc.file, "/manipulability");
+  v.requireObject();
+  o.axes = v.choice("axes", {"all", "trans", "rot", "xy", "planar"}, "all");
+  if (auto p = v.get("point")) {
+    p->requireObject();
+    o.link = p->string("link");
+    if (r.linkIndex(o.link) < 0) p->failKey("link", unknownName("link", o.link, r.linkNames()));
+    o.point_link = p->vec3("xyz", Eigen::Vector3d::Zero());
+    p->finish();
+  } else {
+    if (!r.tool) v.fail("the robot has no tool point: give \"point\": {link, xyz}");
+    o.link = r.tool->link;
+    o.point_link = r.tool->offset.p;
+  }
+  if (auto ds = v.get("directions")) {
+    for (size_t i = 0; i < ds->size(); ++i) {
+      JsonView d = (*ds)[i];
+      if (d.size() != 3) d.fail("expected [x, y, z]");
+      Eigen::Vector3d u(d[0].number(), d[1].number(), d[2].number());
+      if (u.norm() < 1e-12) d.fail("a zero direction has no effective mass");
+      o.directions.push_back(u.normalized());
+    }
+  } else {
+    o.directions = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  }
+  if (auto lk = v.get("locked"))
+    for (size_t i = 0; i < lk->size(); ++i) {
+      std::string n = (*lk)[i].string();
+      int j = r.jointIndex(n);
+      if (j < 0) (*lk)[i].fail(unknownName("joint", n, r.jointNames()));
+      o.locked_joints.push_back(j);
+    }
+  if (auto k = v.numbers("K_opt_diag", 3)) {
+    for (int i = 0; i < 3; ++i)
+      if (!((*k)[static_cast<size_t>(i)] > 0)) v.child("K_opt_diag")[static_cast<size_t>(i)].fail("must be > 0");
+    o.K_opt = Eigen::Vector3d((*k)[0], (*k)[1], (*k)[2]).asDiagonal();
+  }
+  if (auto d = v.vec3("delta")) {
+    if (d->norm() < 1e-12) v.failKey("delta", "a zero direction");
+    o.delta = d->normalized();
+  }
+  const size_t n = r.dof();
+  o.W_lim = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  if (auto w = v.numbers("W_lim", n)) {
+    for (size_t i = 0; i < n; ++i) {
+      if (!((*w)[i] > 0)) v.child("W_lim")[i].fail("must be > 0");
+      o.W_lim[static_cast<Eigen::Index>(i)] = (*w)[i];
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) {  // seed 003 eq. 30: W_lim = diag(1 / tau_lim)
+      if (!(r.joints[i].limits.torque > 0))
+        v.failKey("W_lim", "joint '" + r.joints[i].name + "' has no torque limit: give \"W_lim\" (one per joint) or the limits");
+      o.W_lim[static_cast<Eigen::Index>(i)] = 1.0 / r.joints[i].limits.torque;
+    }
+  }
+  if (auto w = v.numbers("weights", 3)) { o.w1 = (*w)[0]; o.w2 = (*w)[1]; o.w3 = (*w)[2]; }
+  if (auto a = v.numbers("normalizers", 3)) { o.a1 = (*a)[0]; o.a2 = (*a)[1]; o.a3 = (*a)[2]; }
+  o.k_s = v.number("k_s", 1.0, Check::NonNegative);
+  o.m_0 = v.number("m_0", 0.01, Check::Positive);
+  v.finish();
+  return o;
+}
+
+ManipulabilityResult analyseManipulability(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o) {
+  ManipulabilityResult res;
+  Multibody mb(robot);
+  mb.setState(state);
+  const size_t n = robot.dof();
+  // the arm's columns of the frame Jacobian (base and wheels held)
+  Eigen::MatrixXd Jfull = mb.frameJacobian(o.link, o.point_link);
+  Eigen::MatrixXd Jarm(6, static_cast<Eigen::Index>(n));
+  for (size_t j = 0; j < n; ++j) Jarm.col(static_cast<Eigen::Index>(j)) = Jfull.col(mb.jointU(static_cast<int>(j)));
+  if (o.axes == "trans") res.J = Jarm.topRows(3);
+  else if (o.axes == "rot") res.J = Jarm.bottomRows(3);
+  else if (o.axes == "xy") res.J = Jarm.topRows(2);
+  else if (o.axes == "planar") {
+    res.J = Eigen::MatrixXd(3, Jarm.cols());
+    res.J << Jarm.topRows(2), Jarm.row(5);
+  } else res.J = Jarm;
+  res.rows = static_cast<int>(res.J.rows());
+  res.cols = static_cast<int>(res.J.cols());
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(res.J, Eigen::ComputeFullU);
+  res.singular_values = svd.singularValues();
+  res.principal_axes = svd.matrixU();
+  // seed 002 eq. 11: sqrt(det(J J^T)) = product of the singular values (0 when rank-deficient)
+  const Eigen::Index r = std::min(res.J.rows(), res.J.cols());
+  res.yoshikawa = res.J.rows() > res.J.cols() ? 0.0 : res.singular_values.head(r).prod();
+  const double smax = res.singular_values.size() ? res.singular_values[0] : 0;
+  res.sigma_min = res.J.rows() > res.J.cols() ? 0.0 : res.singular_values[r - 1];
+  const double tiny = 1e-12 * std::max(1.0, smax);
+  if (res.sigma_min > tiny) res.condition = smax / res.sigma_min;
+  res.inverse_condition = smax > 0 ? res.sigma_min / smax : 0;
+  if (!res.condition) res.notes.push_back("the Jacobian is singular here (sigma_min = " + fmtNum(res.sigma_min) + ")");
+
+  // dynamic indices with the listed joints held
+  const Eigen::MatrixXd M = mb.massMatrix();
+  std::vector<int> freeU;
+  for (size_t j = 0; j < n; ++j)
+    if (std::find(o.locked_joints.begin(), o.locked_joints.end(), static_cast<int>(j)) == o.locked_joints.end())
+      freeU.push_back(mb.jointU(static_cast<int>(j)));
+  const Eigen::Index nf = static_cast<Eigen::Index>(freeU.size());
+  Eigen::MatrixXd Mf(nf, nf), Jf(res.J.rows(), nf);
+  for (Eigen::Index a = 0; a < nf; ++a) {
+    for (Eigen::Index b = 0; b < nf; ++b) Mf(a, b) = M(freeU[static_cast<size_t>(a)], freeU[static_cast<size_t>(b)]);
+    int col = -1;
+    for (size_t j = 0; j < n; ++j)
+      if (mb.jointU(static_cast<int>(j)) == freeU[static_cast<size_t>(a)]) col = static_cast<int>(j);
+    Jf.col(a) = res.J.col(col);
+  }
+  if (nf > 0) {
+    Eigen::MatrixXd MinvJt = Mf.ldlt().solve(Jf.transpose());  // M^-1 J^T
+    Eigen::MatrixXd JMinv = MinvJt.transpose();
+    double det = (JMinv * JMinv.transpose()).determinant();
+    res.dynamic_manipulability = det > 0 ? std::sqrt(det) : 0.0;
+    // operational-space inertia of the chosen rows: Lambda = (J M^-1 J^T)^-1 (Khatib 1995)
+    Eigen::MatrixXd Linv = Jf * MinvJt;
+    Eigen::JacobiSVD<Eigen::MatrixXd> ls(Linv);
+    const Eigen::Index k = ls.singularValues().size();
+    if (k > 0 && ls.singularValues()[k - 1] > 1e-12 * std::max(1.0, ls.singularValues()[0])) res.lambda = Linv.inverse();
+    else res.notes.push_back("the operational-space inertia is undefined here (J M^-1 J^T is singular): reported as null");
+  }
+  for (const auto& u : o.directions)
+    res.effective_masses.push_back({u, mb.effectiveMassAt(o.link, o.point_link, u, o.locked_joints, false)});
+
+  // gravity holding torques and their share of the torque limits
+  Eigen::VectorXd g = mb.gravityTorques();
+  res.gravity_torques = Eigen::VectorXd(static_cast<Eigen::Index>(n));
+  res.gravity_ratio = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  for (size_t j = 0; j < n; ++j) {
+    res.gravity_torques[static_cast<Eigen::Index>(j)] = g[mb.jointU(static_cast<int>(j))];
+    double lim = robot.joints[j].limits.torque;
+    if (lim > 0) res.gravity_ratio[static_cast<Eigen::Index>(j)] = g[mb.jointU(static_cast<int>(j))] / lim;
+  }
+
+  // seed 003: F1 = det(J_m J_m^T) (eq. 29) on the 6 x n Jacobian; F2 (eq. 36) and F3 (eq. 37) on the
+  // translational block J_v with the 3 x 3 K_opt: F2 = (delta^T K J_v W W J_v^T K delta)^-1,
+  // F3 = dx_g^T dx_g with dx_g = K^-1 G_m and G_m = (J_v^T)^+ g (eq. 33); F = w1 a1 F1 + w2 a2 F2 - w3 a3 F3.
+  res.F1 = (Jarm * Jarm.transpose()).determinant();
+  const Eigen::MatrixXd Jv = Jarm.topRows(3);
+  const Eigen::MatrixXd W = o.W_lim.asDiagonal();
+  double q2 = o.delta.dot(o.K_opt * Jv * W * W * Jv.transpose() * o.K_opt * o.delta);
+  res.F2 = q2 > 0 ? 1.0 / q2 : 0.0;
+  if (!(q2 > 0)) res.notes.push_back("F2 is undefined (no joint moves the point along delta): reported as 0");
+  Eigen::Vector3d Gm = Jv.transpose().completeOrthogonalDecomposition().solve(res.gravity_torques);
+  Eigen::Vector3d dxg = o.K_opt.inverse() * Gm;
+  res.F3 = dxg.squaredNorm();
+  res.F = o.w1 * o.a1 * res.F1 + o.w2 * o.a2 * res.F2 - o.w3 * o.a3 * res.F3;
+  // seed 002 eq. 12 on the arm Jacobian's Yoshikawa index
+  double mk = std::sqrt(std::max(0.0, (Jarm * Jarm.transpose()).determinant()));
+  res.singularity_potential = mk <= o.m_0 ? o.k_s * (mk - o.m_0) * (mk - o.m_0) : 0.0;
+  return res;
+}
+
+OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& r) {
+  OJson j;
+  j["jacobian_rows"] = r.rows == 6 ? "v_x, v_y, v_z, w_x, w_y, w_z (world)" : (r.rows == 3 ? "3 rows of [v; w] (world)" : "");
+  j["jacobian"] = toJson(r.J);
+  j["singular_values"] = toJson(r.singular_values);
+  j["principal_axes"] = toJson(r.principal_axes);
+  j["yoshikawa"] = r.yoshikawa;
+  j["condition_number"] = optJson(r.condition);
+  j["inverse_condition"] = r.inverse_condition;
+  j["sigma_min"] = r.sigma_min;
+  j["dynamic_manipulability"] = r.dynamic_manipulability;
+  j["lambda"] = r.lambda ? toJson(*r.lambda) : OJson(nullptr);
+  OJson em = OJson::array();
+  for (const auto& [u, m] : r.effective_masses)
+    em.push_back(OJson{{"direction", OJson::array({u.x(), u.y(), u.z()})}, {"effective_mass_kg", optJson(m)}});
+  j["effective_masses"] = em;
+  OJson gt = OJson::object();
+  for (size_t i = 0; i < robot.joints.size(); ++i)
+    gt[robot.joints[i].name] = OJson{{"gravity_torque_Nm", r.gravity_torques[static_cast<Eigen::Index>(i)]},
+                                     {"ratio_to_limit", r.gravity_ratio[static_cast<Eigen::Index>(i)]}};
+  j["gravity"] = gt;
+  j["gravity_torque_norm_Nm"] = r.gravity_torques.norm();
+  j["seed003"] = OJson{{"F1", r.F1}, {"F2", r.F2}, {"F3", r.F3}, {"F", r.F}};
+  j["singularity_potential"] = r.singularity_potential;
+  j["notes"] = r.notes;
+  return j;
+}
+
+std::vector<std::string> manipulabilityCsvHeader() {
+  return {"yoshikawa", "condition_number", "inverse_condition", "sigma_min", "dynamic_manipulability", "gravity_torque_norm_Nm",
+          "F1", "F2", "F3", "F", "singularity_potential"};
+}
+
+std::vector<Table::Cell> manipulabilityCsvRow(const ManipulabilityResult& r) {
+  return {r.yoshikawa, optCell(r.condition), r.inverse_condition, r.sigma_min, r.dynamic_manipulability, r.gravity_torques.norm(),
+          r.F1, r.F2, r.F3, r.F, r.singularity_potential};
+}
+
+}  // namespace hstool

@@ -1,0 +1,155 @@
+// manipulability indices against an independent DH computation and hand-derived planar formulas.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "hstool/config.hpp"
+#include "hstool/error.hpp"
+#include "hstool/manipulability.hpp"
+
+using namespace hstool;
+
+namespace {
+
+// Geometric Jacobian of the UR3e from its published standard DH table (shared/reference/robots.md),
+// written here independently of hs-tool: A_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i);
+// column i: [z_{i-1} x (p_e - p_{i-1}); z_{i-1}].
+Eigen::MatrixXd ur3eJacobian(const Eigen::VectorXd& q) {
+  const double a[6] = {0, -0.24355, -0.2132, 0, 0, 0}, d[6] = {0.15185, 0, 0, 0.13105, 0.08535, 0.0921},
+               al[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  std::vector<Eigen::Vector3d> z{Eigen::Vector3d::UnitZ()}, p{Eigen::Vector3d::Zero()};
+  for (int i = 0; i < 6; ++i) {
+    double c = std::cos(q[i]), s = std::sin(q[i]), ca = std::cos(al[i]), sa = std::sin(al[i]);
+    Eigen::Matrix4d A;
+    A << c, -s * ca, s * sa, a[i] * c, s, c * ca, -c * sa, a[i] * s, 0, sa, ca, d[i], 0, 0, 0, 1;
+    T = T * A;
+    z.push_back(T.block<3, 1>(0, 2));
+    p.push_back(T.block<3, 1>(0, 3));
+  }
+  Eigen::MatrixXd J(6, 6);
+  for (int i = 0; i < 6; ++i) {
+    J.block<3, 1>(0, i) = z[static_cast<size_t>(i)].cross(p[6] - p[static_cast<size_t>(i)]);
+    J.block<3, 1>(3, i) = z[static_cast<size_t>(i)];
+  }
+  return J;
+}
+
+Scenario ur3e() {
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/ur3e.json");
+  sc.state.q << 0, -2 * M_PI / 3, -M_PI / 2, -5 * M_PI / 6, -M_PI / 2, 0;  // seed 003 q1
+  return sc;
+}
+
+const char* kTwoLink = R"({"format": "hs-tool/robot/1", "name": "2r",
+  "links": [{"name": "l1", "mass": 2.0, "shape": {"type": "rod", "length": 0.8}},
+            {"name": "l2", "mass": 1.5, "shape": {"type": "rod", "length": 0.6}}],
+  "joints": [{"name": "j1", "parent": "base", "child": "l1", "limits": {"torque": 10}},
+             {"name": "j2", "parent": "l1", "child": "l2", "origin": {"xyz": [0.8, 0, 0]}, "limits": {"torque": 5}}],
+  "tool": {"link": "l2", "xyz": [0.6, 0, 0]}})";
+
+}  // namespace
+
+TEST(Manipulability, Ur3eYoshikawaEqualsAnIndependentDhComputation) {
+  Scenario sc = ur3e();
+  for (const Eigen::VectorXd& q : {Eigen::VectorXd(sc.state.q), Eigen::VectorXd(Eigen::VectorXd::LinSpaced(6, 0.3, 1.8))}) {
+    sc.state.q = q;
+    Eigen::MatrixXd Jdh = ur3eJacobian(q);
+    ManipulabilityOptions o = parseManipulabilityOptions(sc);
+    ManipulabilityResult r = analyseManipulability(sc.robot, sc.state, o);
+    EXPECT_NEAR(r.yoshikawa, std::abs(Jdh.determinant()), 1e-9);  // 6 x 6: |det J|
+    o.axes = "trans";
+    r = analyseManipulability(sc.robot, sc.state, o);
+    Eigen::MatrixXd Jv = Jdh.topRows(3);
+    EXPECT_NEAR(r.yoshikawa, std::sqrt((Jv * Jv.transpose()).determinant()), 1e-9);
+  }
+}
+
+TEST(Manipulability, Ur3eGravityAtQ1) {
+  // shared/reference/robots.md: g(q1) = [0, 11.7135, 5.7644, 0.2636, 0, 0] N m
+  Scenario sc = ur3e();
+  ManipulabilityResult r = analyseManipulability(sc.robot, sc.state, parseManipulabilityOptions(sc));
+  const double ref[6] = {0, 11.7135, 5.7644, 0.2636, 0, 0};
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(r.gravity_torques[i], ref[i], 1e-3);
+  EXPECT_NEAR(r.gravity_ratio[1], 11.71352 / 56, 1e-5);  // shoulder limit 56 N m
+}
+
+TEST(Manipulability, Planar2RYoshikawaAndEffectiveMassMatchHandFormulas) {
+  // closed forms: w = l1 l2 |sin q2|; effective mass along u: 1 / (u^T J M^-1 J^T u) with the hand-derived
+  // planar 2R M(q) (Spong) and J = [[-l1 s1 - l2 s12, -l2 s12], [l1 c1 + l2 c12, l2 c12]]
+  Scenario sc;
+  sc.file = "s.json";
+  sc.robot = parseRobot(Json::parse(kTwoLink), "r.json");
+  const double m1 = 2, l1 = 0.8, m2 = 1.5, l2 = 0.6, c1 = l1 / 2, c2 = l2 / 2, I1 = m1 * l1 * l1 / 12, I2 = m2 * l2 * l2 / 12;
+  for (double q2 : {0.3, 1.2, 2.5, -1.0}) {
+    const double q1 = 0.4;
+    sc.state.q = Eigen::Vector2d(q1, q2);
+    sc.state.qdot = Eigen::Vector2d::Zero();
+    Eigen::Vector3d u(std::cos(0.7), std::sin(0.7), 0);
+    sc.blocks["manipulability"] = Json{{"axes", "xy"}, {"directions", {{u.x(), u.y(), 0}}}};
+    ManipulabilityResult r = analyseManipulability(sc.robot, sc.state, parseManipulabilityOptions(sc));
+    EXPECT_NEAR(r.yoshikawa, l1 * l2 * std::abs(std::sin(q2)), 1e-12) << q2;
+    Eigen::Matrix2d M, J;
+    M << m1 * c1 * c1 + m2 * (l1 * l1 + c2 * c2 + 2 * l1 * c2 * std::cos(q2)) + I1 + I2, m2 * (c2 * c2 + l1 * c2 * std::cos(q2)) + I2,
+        m2 * (c2 * c2 + l1 * c2 * std::cos(q2)) + I2, m2 * c2 * c2 + I2;
+    double s1 = std::sin(q1), s12 = std::sin(q1 + q2), cq1 = std::cos(q1), c12 = std::cos(q1 + q2);
+    J << -l1 * s1 - l2 * s12, -l2 * s12, l1 * cq1 + l2 * c12, l2 * c12;
+    Eigen::Vector2d u2 = u.head<2>();
+    double me = 1.0 / (u2.transpose() * J * M.inverse() * J.transpose() * u2)(0, 0);
+    ASSERT_TRUE(r.effective_masses[0].second.has_value());
+    EXPECT_NEAR(*r.effective_masses[0].second, me, 1e-9 * me) << q2;
+    ASSERT_TRUE(r.lambda.has_value());  // 2 x 2 operational-space inertia = (J M^-1 J^T)^-1
+    EXPECT_NEAR((*r.lambda)(0, 0), (J * M.inverse() * J.transpose()).inverse()(0, 0), 1e-9);
+  }
+}
+
+TEST(Manipulability, SingularPostureGivesNullNotInfinity) {
+  // the stretched 2R (q2 = 0) is singular: w = 0, no condition number, Lambda undefined -> null
+  Scenario sc;
+  sc.file = "s.json";
+  sc.robot = parseRobot(Json::parse(kTwoLink), "r.json");
+  sc.state.q = Eigen::Vector2d(0.2, 0.0);
+  sc.state.qdot = Eigen::Vector2d::Zero();
+  sc.blocks["manipulability"] = Json{{"axes", "xy"}};
+  ManipulabilityResult r = analyseManipulability(sc.robot, sc.state, parseManipulabilityOptions(sc));
+  EXPECT_NEAR(r.yoshikawa, 0, 1e-12);
+  EXPECT_FALSE(r.condition.has_value());
+  EXPECT_FALSE(r.lambda.has_value());
+  OJson j = manipulabilityToJson(sc.robot, r);
+  EXPECT_TRUE(j["condition_number"].is_null());
+  EXPECT_TRUE(j["lambda"].is_null());
+  EXPECT_NO_THROW(toJsonText(j));  // no NaN reaches the output
+}
+
+TEST(Manipulability, BadInput) {
+  Scenario sc;
+  sc.file = "s.json";
+  sc.robot = parseRobot(Json::parse(kTwoLink), "r.json");
+  sc.state.q = Eigen::Vector2d(0.2, 0.5);
+  sc.state.qdot = Eigen::Vector2d::Zero();
+  sc.blocks["manipulability"] = Json{{"directions", {{0, 0, 0}}}};
+  try {
+    parseManipulabilityOptions(sc);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "s.json: /manipulability/directions/0: a zero direction has no effective mass");
+  }
+  sc.blocks["manipulability"] = Json{{"W_lim", {1, 2, 3}}};
+  EXPECT_THROW(parseManipulabilityOptions(sc), InputError);
+}
+
+#include "hstool/speed_limit.hpp"
+
+TEST(Manipulability, EffectiveMassEqualsSpeedLimitsForTheSamePointAndDirection) {
+  // issue 4 acceptance: the effective mass speed-limit uses equals manipulability's for the same point
+  Scenario sc = ur3e();
+  Eigen::Vector3d u = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  sc.blocks["manipulability"] = Json{{"directions", {{u.x(), u.y(), u.z()}}}};
+  sc.blocks["speed_limit"] = Json{{"points", Json::array({Json{{"normal_world", {u.x(), u.y(), u.z()}}}})}, {"regions", {"chest"}}};
+  ManipulabilityResult m = analyseManipulability(sc.robot, sc.state, parseManipulabilityOptions(sc));
+  SpeedLimitResult s = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
+  ASSERT_TRUE(m.effective_masses[0].second.has_value());
+  EXPECT_DOUBLE_EQ(*m.effective_masses[0].second, s.rows[0].m_R_kg);
+}
