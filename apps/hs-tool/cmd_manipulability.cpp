@@ -9,7 +9,9 @@ namespace hstool::cli {
 Command registerManipulability(CLI::App& app) {
   struct Opts {
     ConfigOptions c;
-    std::string q, q_deg, axes, configurations;
+    std::string q, q_deg, axes, configurations, series;
+    bool optimize = false;
+    int iterations = 3000;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("manipulability", "posture quality: Yoshikawa, condition, dynamic indices, effective masses, g(q), seed 003's F");
@@ -17,12 +19,15 @@ Command registerManipulability(CLI::App& app) {
       "Examples:\n"
       "  hs-tool manipulability --config configs/robots/ur3e.json --q-deg 0,-120,-90,-150,-90,0 | jq .yoshikawa\n"
       "  hs-tool manipulability --config configs/robots/ur3e.json --axes trans --configurations q.csv --format csv\n"
-      "Jacobian rows are [v; w] in the world frame. (The null-space posture optimizer of seed 003 is not built yet.)");
+      "Jacobian rows are [v; w] in the world frame.\n  hs-tool manipulability --config configs/scenarios/ur3e-scout-optimize.json --optimize --series F.csv");
   addConfigOptions(sub, o->c);
   auto* qo = sub->add_option("--q", o->q, "joint positions (rad), comma-separated");
   sub->add_option("--q-deg", o->q_deg, "joint positions in degrees, comma-separated")->excludes(qo);
   sub->add_option("--axes", o->axes, "Jacobian rows: all, trans, rot, xy, planar")->check(CLI::IsMember({"all", "trans", "rot", "xy", "planar"}));
   sub->add_option("--configurations", o->configurations, "CSV of configurations (q_<joint> columns): one output row each");
+  sub->add_flag("--optimize", o->optimize, "seed 003's null-space posture optimizer: raise F while holding the tool pose (the base moves too)");
+  sub->add_option("--iterations", o->iterations, "iteration limit of --optimize")->check(CLI::Range(1, 1000000))->default_val(3000);
+  sub->add_option("--series", o->series, "with --optimize: CSV of the objective F per iteration");
   return {sub, [o]() {
             Scenario sc = loadWithOverrides(o->c);
             const std::string& text = !o->q.empty() ? o->q : o->q_deg;
@@ -41,6 +46,19 @@ Command registerManipulability(CLI::App& app) {
             }
             ManipulabilityOptions opts = parseManipulabilityOptions(sc);
             if (!o->axes.empty()) opts.axes = o->axes;  // the command line wins
+            if (o->optimize) {
+              OptimizeOptions oo;
+              oo.max_iterations = o->iterations;
+              PostureOptimization r = optimizePosture(sc.robot, sc.state, opts, oo);
+              writeText(toJsonText(optimizationToJson(sc.robot, r)), o->c.output);
+              if (!o->series.empty()) {
+                Table t;
+                t.header = {"iteration", "F"};
+                for (size_t i = 0; i < r.history_F.size(); ++i) t.rows.push_back({static_cast<double>(i), r.history_F[i]});
+                writeText(toCsvText(t), o->series);
+              }
+              return 0;
+            }
             std::vector<RobotState> states{sc.state};
             if (!o->configurations.empty()) states = readTrajectoryCsv(o->configurations, sc.robot, sc.state);
             if (o->c.format == "csv") {

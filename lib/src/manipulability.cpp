@@ -168,6 +168,124 @@ ManipulabilityResult analyseManipulability(const RobotModel& robot, const RobotS
   return res;
 }
 
+namespace {
+
+/// The task Jacobian over the commanded velocities: [base (v, omega) or none; arm joints], rows [v; w].
+Eigen::MatrixXd taskJacobian(const Multibody& mb, const RobotModel& r, const RobotState& s, const std::string& link,
+                             const Eigen::Vector3d& p, int& nb) {
+  Eigen::MatrixXd Jf = mb.frameJacobian(link, p);
+  const size_t n = r.dof();
+  const bool dd = r.base.type == BaseType::DiffDrive;
+  nb = dd ? 2 : 0;
+  Eigen::MatrixXd J(6, static_cast<Eigen::Index>(n) + nb);
+  if (dd) {
+    // seed 003 eq. 1-3: (x', y', psi') = P(psi) (v, omega); Simbody's planar u order is [yaw, x, y]
+    const std::vector<int> bu = mb.baseU();
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(3, 2);
+    P(1, 0) = std::cos(s.base_yaw);
+    P(2, 0) = std::sin(s.base_yaw);
+    P(0, 1) = 1;
+    Eigen::MatrixXd Jb(6, 3);
+    for (int k = 0; k < 3; ++k) Jb.col(k) = Jf.col(bu[static_cast<size_t>(k)]);
+    J.leftCols(2) = Jb * P;
+  }
+  for (size_t j = 0; j < n; ++j) J.col(nb + static_cast<Eigen::Index>(j)) = Jf.col(mb.jointU(static_cast<int>(j)));
+  return J;
+}
+
+double objectiveF(const RobotModel& r, const RobotState& s, const ManipulabilityOptions& o) {
+  return analyseManipulability(r, s, o).F;
+}
+
+}  // namespace
+
+PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o,
+                                    const OptimizeOptions& opt) {
+  PostureOptimization res;
+  res.before = state;
+  res.indices_before = analyseManipulability(robot, state, o);
+  Multibody mb(robot);
+  RobotState s = state;
+  s.qdot.setZero();
+  mb.setState(s);
+  const Eigen::Vector3d p_d = mb.pointInWorld(o.link, o.point_link);
+  const Eigen::Matrix3d R_d = mb.linkRotation(o.link);
+  const size_t n = robot.dof();
+  double F = res.indices_before.F, F_ref = F;
+  res.history_F.push_back(F);
+  res.stopped_by = "iterations";
+  for (int it = 0; it < opt.max_iterations; ++it) {
+    mb.setState(s);
+    int nb = 0;
+    Eigen::MatrixXd J = taskJacobian(mb, robot, s, o.link, o.point_link, nb);
+    // gradient of F with respect to the arm joints (central differences; eq. 39 moves only the arm)
+    Eigen::VectorXd grad = Eigen::VectorXd::Zero(J.cols());
+    const double h = 1e-6;
+    for (size_t j = 0; j < n; ++j) {
+      RobotState a = s, b = s;
+      a.q[static_cast<Eigen::Index>(j)] += h;
+      b.q[static_cast<Eigen::Index>(j)] -= h;
+      grad[nb + static_cast<Eigen::Index>(j)] = (objectiveF(robot, a, o) - objectiveF(robot, b, o)) / (2 * h);
+    }
+    Eigen::MatrixXd Jp = J.completeOrthogonalDecomposition().pseudoInverse();
+    Eigen::MatrixXd N = Eigen::MatrixXd::Identity(J.cols(), J.cols()) - Jp * J;  // eq. 40 null-space projector
+    Eigen::VectorXd zn = N * grad;
+    double scale = zn.tail(static_cast<Eigen::Index>(n)).cwiseAbs().maxCoeff();
+    if (!(scale > 1e-14)) { res.stopped_by = "gradient in the null space is zero"; break; }
+    zn *= opt.max_joint_step / scale;
+    // pose correction (eq. 41-45): drive the pose error to zero through J+
+    mb.setState(s);
+    Eigen::Vector3d ep = p_d - mb.pointInWorld(o.link, o.point_link);
+    Eigen::AngleAxisd aa(R_d * mb.linkRotation(o.link).transpose());
+    Eigen::Matrix<double, 6, 1> e;
+    e << ep, aa.angle() * aa.axis();
+    Eigen::VectorXd step = zn + Jp * e;
+    RobotState next = s;
+    for (size_t j = 0; j < n; ++j) {
+      double q = s.q[static_cast<Eigen::Index>(j)] + step[nb + static_cast<Eigen::Index>(j)];
+      const auto& L = robot.joints[j].limits;
+      next.q[static_cast<Eigen::Index>(j)] = std::clamp(q, L.lower, L.upper);
+    }
+    if (nb == 2) {  // integrate the nonholonomic base over the unit step
+      double v = step[0], w = step[1];
+      next.base_x += v * std::cos(s.base_yaw);
+      next.base_y += v * std::sin(s.base_yaw);
+      next.base_yaw += w;
+    }
+    s = next;
+    F = objectiveF(robot, s, o);
+    res.history_F.push_back(F);
+    res.iterations = it + 1;
+    if (res.iterations % 100 == 0) {
+      if (std::abs(F - F_ref) <= opt.tolerance * std::max(1.0, std::abs(F))) { res.stopped_by = "converged"; break; }
+      F_ref = F;
+    }
+  }
+  // final pose clean-up: a few Gauss-Newton steps on the pose error alone
+  for (int k = 0; k < 20; ++k) {
+    mb.setState(s);
+    int nb = 0;
+    Eigen::MatrixXd J = taskJacobian(mb, robot, s, o.link, o.point_link, nb);
+    Eigen::Vector3d ep = p_d - mb.pointInWorld(o.link, o.point_link);
+    Eigen::AngleAxisd aa(R_d * mb.linkRotation(o.link).transpose());
+    Eigen::Matrix<double, 6, 1> e;
+    e << ep, aa.angle() * aa.axis();
+    Eigen::VectorXd step = J.completeOrthogonalDecomposition().solve(e);
+    for (size_t j = 0; j < n; ++j) s.q[static_cast<Eigen::Index>(j)] += step[nb + static_cast<Eigen::Index>(j)];
+    if (nb == 2) {
+      s.base_x += step[0] * std::cos(s.base_yaw);
+      s.base_y += step[0] * std::sin(s.base_yaw);
+      s.base_yaw += step[1];
+    }
+  }
+  mb.setState(s);
+  res.position_error_m = (p_d - mb.pointInWorld(o.link, o.point_link)).norm();
+  res.orientation_error_rad = Eigen::AngleAxisd(R_d * mb.linkRotation(o.link).transpose()).angle();
+  res.after = s;
+  res.indices_after = analyseManipulability(robot, s, o);
+  return res;
+}
+
 OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& r) {
   OJson j;
   j["jacobian_rows"] = r.rows == 6 ? "v_x, v_y, v_z, w_x, w_y, w_z (world)" : (r.rows == 3 ? "3 rows of [v; w] (world)" : "");
@@ -193,6 +311,33 @@ OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& 
   j["seed003"] = OJson{{"F1", r.F1}, {"F2", r.F2}, {"F3", r.F3}, {"F", r.F}};
   j["singularity_potential"] = r.singularity_potential;
   j["notes"] = r.notes;
+  return j;
+}
+
+OJson optimizationToJson(const RobotModel& robot, const PostureOptimization& r) {
+  auto side = [&](const RobotState& s, const ManipulabilityResult& m) {
+    OJson j;
+    j["q_rad"] = toJson(s.q);
+    if (robot.base.moving()) j["base"] = OJson{{"x_m", s.base_x}, {"y_m", s.base_y}, {"yaw_rad", s.base_yaw}};
+    j["F1"] = m.F1;
+    j["F2"] = m.F2;
+    j["F3"] = m.F3;
+    j["F"] = m.F;
+    j["gravity_torques_Nm"] = toJson(m.gravity_torques);
+    j["gravity_torque_norm_Nm"] = m.gravity_torques.norm();
+    j["yoshikawa"] = m.yoshikawa;
+    return j;
+  };
+  OJson j;
+  j["before"] = side(r.before, r.indices_before);
+  j["after"] = side(r.after, r.indices_after);
+  j["gravity_torque_norm_change"] = r.indices_before.gravity_torques.norm() > 0
+                                        ? r.indices_after.gravity_torques.norm() / r.indices_before.gravity_torques.norm() - 1
+                                        : 0.0;
+  j["tool_position_error_m"] = r.position_error_m;
+  j["tool_orientation_error_rad"] = r.orientation_error_rad;
+  j["iterations"] = r.iterations;
+  j["stopped_by"] = r.stopped_by;
   return j;
 }
 

@@ -153,3 +153,15 @@ TEST(Manipulability, EffectiveMassEqualsSpeedLimitsForTheSamePointAndDirection) 
   ASSERT_TRUE(m.effective_masses[0].second.has_value());
   EXPECT_DOUBLE_EQ(*m.effective_masses[0].second, s.rows[0].m_R_kg);
 }
+
+TEST(Manipulability, OptimizerHoldsThePoseRaisesFAndLowersGravityTorques) {
+  // issue 7 acceptance on the UR3e-on-SCOUT from seed 003's q1: tool pose within 1 mm and 1 mrad,
+  // F increases, the gravity-torque 2-norm drops (seed 003 Table 4 reports -44 % on measured torques)
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/ur3e-scout-optimize.json");
+  OptimizeOptions oo;
+  PostureOptimization r = optimizePosture(sc.robot, sc.state, parseManipulabilityOptions(sc), oo);
+  EXPECT_LT(r.position_error_m, 1e-3);
+  EXPECT_LT(r.orientation_error_rad, 1e-3);
+  EXPECT_GT(r.indices_after.F, r.indices_before.F);
+  EXPECT_LT(r.indices_after.gravity_torques.norm(), r.indices_before.gravity_torques.norm());
+}

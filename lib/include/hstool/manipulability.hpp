@@ -47,7 +47,26 @@ struct ManipulabilityResult {
 
 ManipulabilityResult analyseManipulability(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o);
 
+/// Seed 003 eq. 39-40, 45-47: gradient projection of F in the null space of the tool pose task, with the
+/// mobile base moving through its nonholonomic map (diff-drive: v, omega) when it has one.
+struct PostureOptimization {
+  RobotState before, after;
+  ManipulabilityResult indices_before, indices_after;
+  double position_error_m = 0, orientation_error_rad = 0;
+  int iterations = 0;
+  std::string stopped_by;
+  std::vector<double> history_F;
+};
+struct OptimizeOptions {
+  int max_iterations = 3000;
+  double max_joint_step = 0.002;  ///< rad per iteration (the null-space step is scaled to it)
+  double tolerance = 1e-7;        ///< relative change of F over 100 iterations that stops the search
+};
+PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o,
+                                    const OptimizeOptions& opt);
+
 OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& r);
+OJson optimizationToJson(const RobotModel& robot, const PostureOptimization& r);
 /// One row per configuration: the scalar indices.
 std::vector<std::string> manipulabilityCsvHeader();
 std::vector<Table::Cell> manipulabilityCsvRow(const ManipulabilityResult& r);
