@@ -11,6 +11,7 @@
 #include "hstool/config.hpp"
 #include "hstool/impact.hpp"
 #include "hstool/info.hpp"
+#include "hstool/manipulability.hpp"
 #include "hstool/multibody.hpp"
 
 using namespace hstool;
@@ -111,3 +112,41 @@ BENCHMARK(BM_LoadConfigUr3e)->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 BENCHMARK_MAIN();
+
+// issue 7: the 6-DOF indices over a 100k-configuration grid (reused system): Jacobian + Yoshikawa
+// (|det J|) + the effective mass along z at the tool, one configuration per iteration.
+static void BM_ManipulabilityCore(benchmark::State& st) {
+  const Scenario& sc = ur3e();
+  Multibody mb(sc.robot);
+  Eigen::VectorXd q(6);
+  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
+  long k = 0;
+  double acc = 0;
+  for (auto _ : st) {
+    // a 10 x 10 x 10 x 10 x 10 grid over joints 1-5 (joint 6 does not change these indices)
+    long i = k++ % 100000;
+    for (int j = 0; j < 5; ++j, i /= 10) q[j] = -3.0 + 0.6 * static_cast<double>(i % 10);
+    q[5] = 0;
+    mb.setArmQ(q);
+    Eigen::MatrixXd J = mb.frameJacobian("link6", Eigen::Vector3d::Zero());
+    double w = std::abs(J.determinant());
+    auto m = mb.effectiveMassAt("link6", Eigen::Vector3d::Zero(), u, {}, false);
+    acc += w + m.value_or(0);
+    benchmark::DoNotOptimize(acc);
+  }
+  st.counters["configs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ManipulabilityCore);
+
+// everything `hs-tool manipulability` reports for one configuration (SVD, dynamic indices, three
+// effective masses, g(q), seed 003 objectives) on a reused system
+static void BM_ManipulabilityFull(benchmark::State& st) {
+  const Scenario& sc = ur3e();
+  Multibody mb(sc.robot);
+  ManipulabilityOptions o = parseManipulabilityOptions(sc);
+  RobotState s = sc.state;
+  s.q << 0, -2 * M_PI / 3, -M_PI / 2, -5 * M_PI / 6, -M_PI / 2, 0;
+  for (auto _ : st) benchmark::DoNotOptimize(analyseManipulability(mb, s, o).F);
+  st.counters["configs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ManipulabilityFull);

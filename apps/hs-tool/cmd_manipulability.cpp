@@ -2,7 +2,9 @@
 #include "commands.hpp"
 #include "hstool/error.hpp"
 #include "hstool/manipulability.hpp"
+#include "hstool/multibody.hpp"
 #include "hstool/speed_limit.hpp"
+#include "hstool/sweep.hpp"
 
 namespace hstool::cli {
 
@@ -10,6 +12,7 @@ Command registerManipulability(CLI::App& app) {
   struct Opts {
     ConfigOptions c;
     std::string q, q_deg, axes, configurations, series;
+    std::vector<std::string> grid;
     bool optimize = false;
     int iterations = 3000;
   };
@@ -25,6 +28,7 @@ Command registerManipulability(CLI::App& app) {
   sub->add_option("--q-deg", o->q_deg, "joint positions in degrees, comma-separated")->excludes(qo);
   sub->add_option("--axes", o->axes, "Jacobian rows: all, trans, rot, xy, planar")->check(CLI::IsMember({"all", "trans", "rot", "xy", "planar"}));
   sub->add_option("--configurations", o->configurations, "CSV of configurations (q_<joint> columns): one output row each");
+  sub->add_option("--grid", o->grid, "a grid over joint values: JOINT=FROM:TO:STEP or JOINT=A,B,C (rad; JOINT_deg=... in degrees), repeatable");
   sub->add_flag("--optimize", o->optimize, "seed 003's null-space posture optimizer: raise F while holding the tool pose (the base moves too)");
   sub->add_option("--iterations", o->iterations, "iteration limit of --optimize")->check(CLI::Range(1, 1000000))->default_val(3000);
   sub->add_option("--series", o->series, "with --optimize: CSV of the objective F per iteration");
@@ -61,21 +65,49 @@ Command registerManipulability(CLI::App& app) {
             }
             std::vector<RobotState> states{sc.state};
             if (!o->configurations.empty()) states = readTrajectoryCsv(o->configurations, sc.robot, sc.state);
+            if (!o->grid.empty()) {
+              if (!o->configurations.empty()) throw InputError("--grid", "", "give either --grid or --configurations");
+              std::vector<SweepAxis> axes;
+              std::vector<std::pair<int, double>> joint_scale;
+              for (const auto& g : o->grid) {
+                SweepAxis a = parseSweep(g);
+                std::string name = a.key;
+                double scale = 1;
+                if (name.size() > 4 && name.compare(name.size() - 4, 4, "_deg") == 0) { name = name.substr(0, name.size() - 4); scale = M_PI / 180; }
+                int j = sc.robot.jointIndex(name);
+                if (j < 0) throw InputError("--grid", "", unknownName("joint", name, sc.robot.jointNames()));
+                joint_scale.push_back({j, scale});
+                axes.push_back(a);
+              }
+              states.clear();
+              for (const auto& point : sweepGrid(axes)) {
+                RobotState st = sc.state;
+                for (size_t k = 0; k < point.size(); ++k) {
+                  double v = std::strtod(point[k].value.c_str(), nullptr) * joint_scale[k].second;
+                  const auto& L = sc.robot.joints[static_cast<size_t>(joint_scale[k].first)].limits;
+                  if (v < L.lower - 1e-12 || v > L.upper + 1e-12)
+                    throw InputError("--grid", "", "joint '" + sc.robot.joints[static_cast<size_t>(joint_scale[k].first)].name + "' at " + fmtNum(v) + " is outside its limits");
+                  st.q[static_cast<Eigen::Index>(joint_scale[k].first)] = v;
+                }
+                states.push_back(st);
+              }
+            }
+            Multibody mb(sc.robot);  // one system for every configuration
             if (o->c.format == "csv") {
               Table t;
               t.header = {"sample"};
               for (const auto& h : manipulabilityCsvHeader()) t.header.push_back(h);
               for (size_t i = 0; i < states.size(); ++i) {
                 std::vector<Table::Cell> row{static_cast<double>(i)};
-                for (auto& c : manipulabilityCsvRow(analyseManipulability(sc.robot, states[i], opts))) row.push_back(c);
+                for (auto& c : manipulabilityCsvRow(analyseManipulability(mb, states[i], opts))) row.push_back(c);
                 t.rows.push_back(std::move(row));
               }
               writeText(toCsvText(t), o->c.output);
             } else if (states.size() == 1) {
-              writeText(toJsonText(manipulabilityToJson(sc.robot, analyseManipulability(sc.robot, states[0], opts))), o->c.output);
+              writeText(toJsonText(manipulabilityToJson(sc.robot, analyseManipulability(mb, states[0], opts))), o->c.output);
             } else {
               OJson arr = OJson::array();
-              for (const auto& s : states) arr.push_back(manipulabilityToJson(sc.robot, analyseManipulability(sc.robot, s, opts)));
+              for (const auto& s : states) arr.push_back(manipulabilityToJson(sc.robot, analyseManipulability(mb, s, opts)));
               writeText(toJsonText(arr), o->c.output);
             }
             return 0;

@@ -79,8 +79,13 @@ ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
 }
 
 ManipulabilityResult analyseManipulability(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o) {
-  ManipulabilityResult res;
   Multibody mb(robot);
+  return analyseManipulability(mb, state, o);
+}
+
+ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& state, const ManipulabilityOptions& o) {
+  const RobotModel& robot = mb.model();
+  ManipulabilityResult res;
   mb.setState(state);
   const size_t n = robot.dof();
   // the arm's columns of the frame Jacobian (base and wheels held)
@@ -193,8 +198,8 @@ Eigen::MatrixXd taskJacobian(const Multibody& mb, const RobotModel& r, const Rob
   return J;
 }
 
-double objectiveF(const RobotModel& r, const RobotState& s, const ManipulabilityOptions& o) {
-  return analyseManipulability(r, s, o).F;
+double objectiveF(Multibody& mb, const RobotState& s, const ManipulabilityOptions& o) {
+  return analyseManipulability(mb, s, o).F;
 }
 
 }  // namespace
@@ -203,8 +208,9 @@ PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& s
                                     const OptimizeOptions& opt) {
   PostureOptimization res;
   res.before = state;
-  res.indices_before = analyseManipulability(robot, state, o);
   Multibody mb(robot);
+  Multibody probe(robot);  // a second system for the objective, so that mb keeps the iterate
+  res.indices_before = analyseManipulability(probe, state, o);
   RobotState s = state;
   s.qdot.setZero();
   mb.setState(s);
@@ -225,7 +231,7 @@ PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& s
       RobotState a = s, b = s;
       a.q[static_cast<Eigen::Index>(j)] += h;
       b.q[static_cast<Eigen::Index>(j)] -= h;
-      grad[nb + static_cast<Eigen::Index>(j)] = (objectiveF(robot, a, o) - objectiveF(robot, b, o)) / (2 * h);
+      grad[nb + static_cast<Eigen::Index>(j)] = (objectiveF(probe, a, o) - objectiveF(probe, b, o)) / (2 * h);
     }
     Eigen::MatrixXd Jp = J.completeOrthogonalDecomposition().pseudoInverse();
     Eigen::MatrixXd N = Eigen::MatrixXd::Identity(J.cols(), J.cols()) - Jp * J;  // eq. 40 null-space projector
@@ -253,7 +259,7 @@ PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& s
       next.base_yaw += w;
     }
     s = next;
-    F = objectiveF(robot, s, o);
+    F = objectiveF(probe, s, o);
     res.history_F.push_back(F);
     res.iterations = it + 1;
     if (res.iterations % 100 == 0) {
@@ -282,7 +288,7 @@ PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& s
   res.position_error_m = (p_d - mb.pointInWorld(o.link, o.point_link)).norm();
   res.orientation_error_rad = Eigen::AngleAxisd(R_d * mb.linkRotation(o.link).transpose()).angle();
   res.after = s;
-  res.indices_after = analyseManipulability(robot, s, o);
+  res.indices_after = analyseManipulability(probe, s, o);
   return res;
 }
 

@@ -192,3 +192,9 @@ hs_cli_test(bad.manipulability.q-limit ARGS manipulability --config tests/cli/da
             STDERR_HAS "--q-deg: joint 'j2' at" "outside its limits")
 hs_cli_test(bad.manipulability.torque-limits ARGS manipulability --config tests/cli/data/two-link.json EXIT 3
             STDERR_HAS "/manipulability/W_lim: joint 'j1' has no torque limit")
+hs_cli_test(manipulability.grid ARGS manipulability --config configs/robots/ur3e.json --grid shoulder_lift_deg=-180:0:30
+            --grid elbow=-1,0,1 --format csv)
+hs_cli_test(bad.manipulability.grid-joint ARGS manipulability --config configs/robots/ur3e.json --grid shoulder_lft=0,1 EXIT 3
+            STDERR_HAS "--grid: unknown joint 'shoulder_lft'")
+hs_cli_test(manipulability.optimize ARGS manipulability --config configs/scenarios/ur3e-scout-optimize.json --optimize --iterations 50
+            --series ${CLI_OUT}/optimize-F.csv)

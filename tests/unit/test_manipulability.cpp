@@ -165,3 +165,50 @@ TEST(Manipulability, OptimizerHoldsThePoseRaisesFAndLowersGravityTorques) {
   EXPECT_GT(r.indices_after.F, r.indices_before.F);
   EXPECT_LT(r.indices_after.gravity_torques.norm(), r.indices_before.gravity_torques.norm());
 }
+
+TEST(Manipulability, Planar3REffectiveMassMatchesHandDerivation) {
+  // hand derivation for three uniform rods (m_i, l_i) turning about z: M = sum_i m_i Jc_i^T Jc_i +
+  // I_i Jw_i^T Jw_i with the centre Jacobians written from the planar geometry (Jc_i column k =
+  // perp(c_i - joint_k) for k <= i), the tool Jacobian likewise; m_e = 1/(u^T J M^-1 J^T u).
+  Json robot = Json::parse(R"({"format": "hs-tool/robot/1", "name": "3r",
+    "links": [{"name": "a", "mass": 3, "shape": {"type": "rod", "length": 1.5}},
+              {"name": "b", "mass": 3, "shape": {"type": "rod", "length": 1.0}},
+              {"name": "c", "mass": 5, "shape": {"type": "rod", "length": 1.0}}],
+    "joints": [{"name": "j1", "parent": "base", "child": "a", "limits": {"torque": 10}},
+               {"name": "j2", "parent": "a", "child": "b", "origin": {"xyz": [1.5, 0, 0]}, "limits": {"torque": 10}},
+               {"name": "j3", "parent": "b", "child": "c", "origin": {"xyz": [1.0, 0, 0]}, "limits": {"torque": 10}}],
+    "tool": {"link": "c", "xyz": [1.0, 0, 0]}})");
+  Scenario sc;
+  sc.file = "s.json";
+  sc.robot = parseRobot(robot, "r.json");
+  const double m[3] = {3, 3, 5}, L[3] = {1.5, 1.0, 1.0};
+  auto perp = [](Eigen::Vector2d v) { return Eigen::Vector2d(-v.y(), v.x()); };
+  for (const Eigen::Vector3d& q : {Eigen::Vector3d(0.2, 0.7, -0.4), Eigen::Vector3d(1.0, -1.2, 2.0)}) {
+    Eigen::Vector2d jt[3];
+    double phi = 0;
+    Eigen::Vector2d pos(0, 0), c[3];
+    for (int i = 0; i < 3; ++i) {
+      jt[i] = pos;
+      phi += q[i];
+      Eigen::Vector2d e(std::cos(phi), std::sin(phi));
+      c[i] = pos + 0.5 * L[i] * e;
+      pos += L[i] * e;
+    }
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      Eigen::Matrix<double, 2, 3> Jc = Eigen::Matrix<double, 2, 3>::Zero();
+      Eigen::RowVector3d Jw = Eigen::RowVector3d::Zero();
+      for (int k = 0; k <= i; ++k) { Jc.col(k) = perp(c[i] - jt[k]); Jw[k] = 1; }
+      M += m[i] * Jc.transpose() * Jc + m[i] * L[i] * L[i] / 12 * Jw.transpose() * Jw;
+    }
+    Eigen::Matrix<double, 2, 3> Jt;
+    for (int k = 0; k < 3; ++k) Jt.col(k) = perp(pos - jt[k]);
+    Eigen::Vector2d u(std::cos(-0.3), std::sin(-0.3));
+    double me = 1.0 / (u.transpose() * Jt * M.inverse() * Jt.transpose() * u)(0, 0);
+    sc.state.q = q;
+    sc.state.qdot = Eigen::Vector3d::Zero();
+    sc.blocks["manipulability"] = Json{{"directions", {{u.x(), u.y(), 0}}}};
+    ManipulabilityResult r = analyseManipulability(sc.robot, sc.state, parseManipulabilityOptions(sc));
+    EXPECT_NEAR(*r.effective_masses[0].second, me, 1e-9 * me);
+  }
+}

@@ -46,6 +46,9 @@ struct ManipulabilityResult {
 };
 
 ManipulabilityResult analyseManipulability(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o);
+class Multibody;
+/// The same on an already built system (no rebuild per configuration: for grids, CSVs, optimizers).
+ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& state, const ManipulabilityOptions& o);
 
 /// Seed 003 eq. 39-40, 45-47: gradient projection of F in the null space of the tool pose task, with the
 /// mobile base moving through its nonholonomic map (diff-drive: v, omega) when it has one.
