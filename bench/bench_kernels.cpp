@@ -120,6 +120,7 @@ static void BM_ManipulabilityCore(benchmark::State& st) {
   Multibody mb(sc.robot);
   Eigen::VectorXd q(6);
   const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
+  const std::vector<int> free = {0, 1, 2, 3, 4, 5};  // fixed base: the arm joints are the mobilities
   long k = 0;
   double acc = 0;
   for (auto _ : st) {
@@ -128,9 +129,10 @@ static void BM_ManipulabilityCore(benchmark::State& st) {
     for (int j = 0; j < 5; ++j, i /= 10) q[j] = -3.0 + 0.6 * static_cast<double>(i % 10);
     q[5] = 0;
     mb.setArmQ(q);
-    Eigen::MatrixXd J = mb.frameJacobian("link6", Eigen::Vector3d::Zero());
+    Eigen::MatrixXd J = mb.frameJacobian("link6", Eigen::Vector3d::Zero());  // rows [v; w]
     double w = std::abs(J.determinant());
-    auto m = mb.effectiveMassAt("link6", Eigen::Vector3d::Zero(), u, {}, false);
+    // the effective mass from the same Jacobian's translational rows and M(q)
+    auto m = effectiveMass(mb.massMatrix(), J.topRows(3), u, free);
     acc += w + m.value_or(0);
     benchmark::DoNotOptimize(acc);
   }

@@ -1,4 +1,6 @@
 // hs-tool manipulability: posture quality indices at a configuration (seeds 002, 003).
+#include <sstream>
+
 #include "commands.hpp"
 #include "hstool/error.hpp"
 #include "hstool/manipulability.hpp"
@@ -13,6 +15,7 @@ Command registerManipulability(CLI::App& app) {
     ConfigOptions c;
     std::string q, q_deg, axes, configurations, series;
     std::vector<std::string> grid;
+    std::string point, direction, locked;
     bool optimize = false;
     int iterations = 3000;
   };
@@ -28,6 +31,9 @@ Command registerManipulability(CLI::App& app) {
   sub->add_option("--q-deg", o->q_deg, "joint positions in degrees, comma-separated")->excludes(qo);
   sub->add_option("--axes", o->axes, "Jacobian rows: all, trans, rot, xy, planar")->check(CLI::IsMember({"all", "trans", "rot", "xy", "planar"}));
   sub->add_option("--configurations", o->configurations, "CSV of configurations (q_<joint> columns): one output row each");
+  sub->add_option("--point", o->point, "the point: LINK or LINK:x,y,z (link frame, m); default the tool");
+  sub->add_option("--direction", o->direction, "a direction (world) for the effective mass: x,y,z");
+  sub->add_option("--locked", o->locked, "joints held for the dynamic indices: j1,j2,...");
   sub->add_option("--grid", o->grid, "a grid over joint values: JOINT=FROM:TO:STEP or JOINT=A,B,C (rad; JOINT_deg=... in degrees), repeatable");
   sub->add_flag("--optimize", o->optimize, "seed 003's null-space posture optimizer: raise F while holding the tool pose (the base moves too)");
   sub->add_option("--iterations", o->iterations, "iteration limit of --optimize")->check(CLI::Range(1, 1000000))->default_val(3000);
@@ -50,6 +56,34 @@ Command registerManipulability(CLI::App& app) {
             }
             ManipulabilityOptions opts = parseManipulabilityOptions(sc);
             if (!o->axes.empty()) opts.axes = o->axes;  // the command line wins
+            if (!o->point.empty()) {
+              auto colon = o->point.find(':');
+              std::string link = o->point.substr(0, colon);
+              if (sc.robot.linkIndex(link) < 0) throw InputError("--point", "", unknownName("link", link, sc.robot.linkNames()));
+              opts.link = link;
+              opts.point_link = Eigen::Vector3d::Zero();
+              if (colon != std::string::npos) {
+                auto p = parseNumberList(o->point.substr(colon + 1), "--point");
+                if (p.size() != 3) throw InputError("--point", "", "expected LINK:x,y,z");
+                opts.point_link = Eigen::Vector3d(p[0], p[1], p[2]);
+              }
+            }
+            if (!o->direction.empty()) {
+              auto d = parseNumberList(o->direction, "--direction");
+              Eigen::Vector3d u(d.size() == 3 ? Eigen::Vector3d(d[0], d[1], d[2]) : Eigen::Vector3d::Zero());
+              if (d.size() != 3 || u.norm() < 1e-12) throw InputError("--direction", "", "expected a non-zero x,y,z");
+              opts.directions = {u.normalized()};
+            }
+            if (!o->locked.empty()) {
+              opts.locked_joints.clear();
+              std::stringstream ss(o->locked);
+              std::string n;
+              while (std::getline(ss, n, ',')) {
+                int j = sc.robot.jointIndex(n);
+                if (j < 0) throw InputError("--locked", "", unknownName("joint", n, sc.robot.jointNames()));
+                opts.locked_joints.push_back(j);
+              }
+            }
             if (o->optimize) {
               OptimizeOptions oo;
               oo.max_iterations = o->iterations;

@@ -144,6 +144,29 @@ ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& stat
   for (const auto& u : o.directions)
     res.effective_masses.push_back({u, mb.effectiveMassAt(o.link, o.point_link, u, o.locked_joints, false)});
 
+  // whole-body Jacobian with a moving base (seed 003 eq. 1-3): diff-drive [J_b P(psi), J_m] over
+  // (v, omega, q); other moving bases: their mobilities directly
+  if (robot.base.moving()) {
+    const std::vector<int> bu = mb.baseU();
+    const bool dd = robot.base.type == BaseType::DiffDrive;
+    const Eigen::Index nb = dd ? 2 : static_cast<Eigen::Index>(bu.size());
+    Eigen::MatrixXd Jw(6, nb + static_cast<Eigen::Index>(n));
+    if (dd) {
+      Eigen::MatrixXd P = Eigen::MatrixXd::Zero(3, 2);  // Simbody's planar u order is [yaw, x, y]
+      P(1, 0) = std::cos(state.base_yaw);
+      P(2, 0) = std::sin(state.base_yaw);
+      P(0, 1) = 1;
+      Eigen::MatrixXd Jb(6, 3);
+      for (int k = 0; k < 3; ++k) Jb.col(k) = Jfull.col(bu[static_cast<size_t>(k)]);
+      Jw.leftCols(2) = Jb * P;
+    } else {
+      for (Eigen::Index k = 0; k < nb; ++k) Jw.col(k) = Jfull.col(bu[static_cast<size_t>(k)]);
+    }
+    for (size_t j = 0; j < n; ++j) Jw.col(nb + static_cast<Eigen::Index>(j)) = Jarm.col(static_cast<Eigen::Index>(j));
+    res.whole_body_jacobian = Jw;
+    res.whole_body_columns = dd ? "v (m/s), omega (rad/s), then the arm joints" : "the base mobilities (Simbody order), then the arm joints";
+  }
+
   // gravity holding torques and their share of the torque limits
   Eigen::VectorXd g = mb.gravityTorques();
   res.gravity_torques = Eigen::VectorXd(static_cast<Eigen::Index>(n));
@@ -258,8 +281,14 @@ PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& s
       next.base_y += v * std::sin(s.base_yaw);
       next.base_yaw += w;
     }
+    // eq. 38's constraint: the holding torques stay within the joint torque limits
+    ManipulabilityResult mi = analyseManipulability(probe, next, o);
+    bool over = false;
+    for (size_t j = 0; j < n; ++j)
+      over = over || (robot.joints[j].limits.torque > 0 && std::abs(mi.gravity_torques[static_cast<Eigen::Index>(j)]) > robot.joints[j].limits.torque);
+    if (over) { res.stopped_by = "a joint torque limit"; break; }
     s = next;
-    F = objectiveF(probe, s, o);
+    F = mi.F;
     res.history_F.push_back(F);
     res.iterations = it + 1;
     if (res.iterations % 100 == 0) {
@@ -313,6 +342,10 @@ OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& 
     gt[robot.joints[i].name] = OJson{{"gravity_torque_Nm", r.gravity_torques[static_cast<Eigen::Index>(i)]},
                                      {"ratio_to_limit", r.gravity_ratio[static_cast<Eigen::Index>(i)]}};
   j["gravity"] = gt;
+  if (r.whole_body_jacobian) {
+    j["whole_body_jacobian"] = toJson(*r.whole_body_jacobian);
+    j["whole_body_columns"] = r.whole_body_columns;
+  }
   j["gravity_torque_norm_Nm"] = r.gravity_torques.norm();
   j["seed003"] = OJson{{"F1", r.F1}, {"F2", r.F2}, {"F3", r.F3}, {"F", r.F}};
   j["singularity_potential"] = r.singularity_potential;

@@ -42,6 +42,8 @@ struct ManipulabilityResult {
   std::vector<std::pair<Eigen::Vector3d, std::optional<double>>> effective_masses;
   Eigen::VectorXd gravity_torques, gravity_ratio;  ///< g(q) and g_i / tau_lim,i (0 when no limit)
   double F1 = 0, F2 = 0, F3 = 0, F = 0, singularity_potential = 0;
+  std::optional<Eigen::MatrixXd> whole_body_jacobian;  ///< 6 x (base + arm), rows [v; w], world (moving bases)
+  std::string whole_body_columns;
   std::vector<std::string> notes;
 };
 
