@@ -19,18 +19,7 @@ Command registerInfo(CLI::App& app) {
   sub->add_option("--q-deg", o->q_deg, "joint positions in degrees (m for prismatic), comma-separated")->excludes(qo);
   return {sub, [o]() {
             Scenario sc = loadWithOverrides(o->c);
-            const std::string& text = !o->q.empty() ? o->q : o->q_deg;
-            if (!text.empty()) {
-              std::string opt = !o->q.empty() ? "--q" : "--q-deg";
-              std::vector<double> q = parseNumberList(text, opt);
-              if (q.size() != sc.robot.dof())
-                throw InputError(opt, "", "expected " + std::to_string(sc.robot.dof()) + " values (one per arm joint), got " + std::to_string(q.size()));
-              for (size_t i = 0; i < q.size(); ++i) {
-                double v = q[i];
-                if (!o->q_deg.empty() && sc.robot.joints[i].type == JointType::Revolute) v *= M_PI / 180.0;
-                sc.state.q[static_cast<Eigen::Index>(i)] = v;
-              }
-            }
+            applyQOption(sc, o->q, o->q_deg, /*check_limits=*/false);
             InfoResult r = analyseInfo(sc.robot, sc.state);
             writeText(o->c.format == "csv" ? toCsvText(infoToTable(r)) : toJsonText(infoToJson(sc.robot, r)), o->c.output);
             return 0;

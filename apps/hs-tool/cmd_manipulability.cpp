@@ -40,20 +40,7 @@ Command registerManipulability(CLI::App& app) {
   sub->add_option("--series", o->series, "with --optimize: CSV of the objective F per iteration");
   return {sub, [o]() {
             Scenario sc = loadWithOverrides(o->c);
-            const std::string& text = !o->q.empty() ? o->q : o->q_deg;
-            if (!text.empty()) {
-              std::string opt = !o->q.empty() ? "--q" : "--q-deg";
-              std::vector<double> q = parseNumberList(text, opt);
-              if (q.size() != sc.robot.dof())
-                throw InputError(opt, "", "expected " + std::to_string(sc.robot.dof()) + " values (one per arm joint), got " + std::to_string(q.size()));
-              for (size_t i = 0; i < q.size(); ++i) {
-                double v = !o->q_deg.empty() && sc.robot.joints[i].type == JointType::Revolute ? q[i] * M_PI / 180 : q[i];
-                const auto& L = sc.robot.joints[i].limits;
-                if (v < L.lower - 1e-12 || v > L.upper + 1e-12)
-                  throw InputError(opt, "", "joint '" + sc.robot.joints[i].name + "' at " + fmtNum(v) + " is outside its limits");
-                sc.state.q[static_cast<Eigen::Index>(i)] = v;
-              }
-            }
+            applyQOption(sc, o->q, o->q_deg, /*check_limits=*/true);
             ManipulabilityOptions opts = parseManipulabilityOptions(sc);
             if (!o->axes.empty()) opts.axes = o->axes;  // the command line wins
             if (!o->point.empty()) {

@@ -23,6 +23,10 @@ void addConfigOptions(CLI::App* sub, ConfigOptions& o, bool with_format = true);
 /// Loads the config with the --set overrides applied.
 Scenario loadWithOverrides(const ConfigOptions& o);
 
+/// Applies --q / --q-deg (comma-separated, one per arm joint; degrees for revolute joints with
+/// --q-deg) to the scenario's state; `check_limits` refuses values outside the joint limits.
+void applyQOption(Scenario& sc, const std::string& q, const std::string& q_deg, bool check_limits);
+
 /// A subcommand: its CLI11 app and what runs when it was chosen (returns the exit code).
 struct Command {
   CLI::App* app;

@@ -1,4 +1,7 @@
+#include <cmath>
+
 #include "commands.hpp"
+#include "hstool/error.hpp"
 
 namespace hstool::cli {
 
@@ -14,6 +17,22 @@ Scenario loadWithOverrides(const ConfigOptions& o) {
   std::vector<Override> ov;
   for (const auto& s : o.sets) ov.push_back(parseOverride(s));
   return loadConfig(o.config, ov);
+}
+
+void applyQOption(Scenario& sc, const std::string& q, const std::string& q_deg, bool check_limits) {
+  const std::string& text = !q.empty() ? q : q_deg;
+  if (text.empty()) return;
+  const std::string opt = !q.empty() ? "--q" : "--q-deg";
+  std::vector<double> vals = parseNumberList(text, opt);
+  if (vals.size() != sc.robot.dof())
+    throw InputError(opt, "", "expected " + std::to_string(sc.robot.dof()) + " values (one per arm joint), got " + std::to_string(vals.size()));
+  for (size_t i = 0; i < vals.size(); ++i) {
+    double v = q.empty() && sc.robot.joints[i].type == JointType::Revolute ? vals[i] * M_PI / 180.0 : vals[i];
+    const auto& L = sc.robot.joints[i].limits;
+    if (check_limits && (v < L.lower - 1e-12 || v > L.upper + 1e-12))
+      throw InputError(opt, "", "joint '" + sc.robot.joints[i].name + "' at " + fmtNum(v) + " is outside its limits");
+    sc.state.q[static_cast<Eigen::Index>(i)] = v;
+  }
 }
 
 }  // namespace hstool::cli

@@ -78,6 +78,21 @@ ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
   return o;
 }
 
+namespace {
+/// seed 003 eq. 1-3: the diff-drive base's columns of a frame Jacobian over its commands (v, omega):
+/// J_b P(psi) with (x', y', psi') = P(psi) (v, omega); Simbody's planar u order is [yaw, x, y].
+Eigen::MatrixXd diffDriveColumns(const Multibody& mb, double yaw, const Eigen::MatrixXd& Jfull) {
+  const std::vector<int> bu = mb.baseU();
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(3, 2);
+  P(1, 0) = std::cos(yaw);
+  P(2, 0) = std::sin(yaw);
+  P(0, 1) = 1;
+  Eigen::MatrixXd Jb(Jfull.rows(), 3);
+  for (int k = 0; k < 3; ++k) Jb.col(k) = Jfull.col(bu[static_cast<size_t>(k)]);
+  return Jb * P;
+}
+}  // namespace
+
 ManipulabilityResult analyseManipulability(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o) {
   Multibody mb(robot);
   return analyseManipulability(mb, state, o);
@@ -152,13 +167,7 @@ ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& stat
     const Eigen::Index nb = dd ? 2 : static_cast<Eigen::Index>(bu.size());
     Eigen::MatrixXd Jw(6, nb + static_cast<Eigen::Index>(n));
     if (dd) {
-      Eigen::MatrixXd P = Eigen::MatrixXd::Zero(3, 2);  // Simbody's planar u order is [yaw, x, y]
-      P(1, 0) = std::cos(state.base_yaw);
-      P(2, 0) = std::sin(state.base_yaw);
-      P(0, 1) = 1;
-      Eigen::MatrixXd Jb(6, 3);
-      for (int k = 0; k < 3; ++k) Jb.col(k) = Jfull.col(bu[static_cast<size_t>(k)]);
-      Jw.leftCols(2) = Jb * P;
+      Jw.leftCols(2) = diffDriveColumns(mb, state.base_yaw, Jfull);
     } else {
       for (Eigen::Index k = 0; k < nb; ++k) Jw.col(k) = Jfull.col(bu[static_cast<size_t>(k)]);
     }
@@ -206,17 +215,7 @@ Eigen::MatrixXd taskJacobian(const Multibody& mb, const RobotModel& r, const Rob
   const bool dd = r.base.type == BaseType::DiffDrive;
   nb = dd ? 2 : 0;
   Eigen::MatrixXd J(6, static_cast<Eigen::Index>(n) + nb);
-  if (dd) {
-    // seed 003 eq. 1-3: (x', y', psi') = P(psi) (v, omega); Simbody's planar u order is [yaw, x, y]
-    const std::vector<int> bu = mb.baseU();
-    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(3, 2);
-    P(1, 0) = std::cos(s.base_yaw);
-    P(2, 0) = std::sin(s.base_yaw);
-    P(0, 1) = 1;
-    Eigen::MatrixXd Jb(6, 3);
-    for (int k = 0; k < 3; ++k) Jb.col(k) = Jf.col(bu[static_cast<size_t>(k)]);
-    J.leftCols(2) = Jb * P;
-  }
+  if (dd) J.leftCols(2) = diffDriveColumns(mb, s.base_yaw, Jf);
   for (size_t j = 0; j < n; ++j) J.col(nb + static_cast<Eigen::Index>(j)) = Jf.col(mb.jointU(static_cast<int>(j)));
   return J;
 }
