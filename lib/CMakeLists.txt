@@ -9,6 +9,7 @@ add_library(hstool
   src/contact.cpp
   src/impact.cpp
   src/sweep.cpp
+  src/recovery.cpp
   src/iso15066.cpp
   src/speed_limit.cpp
   src/geometry.cpp

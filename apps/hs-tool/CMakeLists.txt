@@ -9,6 +9,7 @@ add_executable(hs-tool
   cmd_cover_thickness.cpp
   cmd_passive_select.cpp
   cmd_manipulability.cpp
+  cmd_recovery_plan.cpp
 )
 target_link_libraries(hs-tool PRIVATE hstool CLI11::CLI11)
 target_compile_options(hs-tool PRIVATE ${HSTOOL_WARNINGS})

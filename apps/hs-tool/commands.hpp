@@ -41,5 +41,6 @@ Command registerLimits(CLI::App& app);
 Command registerCoverThickness(CLI::App& app);
 Command registerPassiveSelect(CLI::App& app);
 Command registerManipulability(CLI::App& app);
+Command registerRecoveryPlan(CLI::App& app);
 
 }  // namespace hstool::cli

@@ -198,3 +198,26 @@ hs_cli_test(bad.manipulability.grid-joint ARGS manipulability --config configs/r
             STDERR_HAS "--grid: unknown joint 'shoulder_lft'")
 hs_cli_test(manipulability.optimize ARGS manipulability --config configs/scenarios/ur3e-scout-optimize.json --optimize --iterations 50
             --series ${CLI_OUT}/optimize-F.csv)
+
+# ---- recovery-plan (issue 8)
+hs_cli_test(recovery.simulation1 ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json
+            EXPECTED tests/cli/expected/recovery-simulation1.json REL 0 ABS 1e-3)
+hs_cli_test(recovery.experiment ARGS recovery-plan --config configs/scenarios/seed000-experiment-recovery.json --check
+            EXPECTED tests/cli/expected/recovery-experiment.json REL 0 ABS 1e-3)
+hs_cli_test(recovery.plan-only.csv ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --plan-only --format csv)
+hs_cli_test(recovery.series-plot ARGS recovery-plan --config configs/scenarios/seed000-experiment-recovery.json
+            --series ${CMAKE_CURRENT_BINARY_DIR}/recovery-series.csv --plot ${CMAKE_CURRENT_BINARY_DIR}/recovery-paths.svg)
+hs_cli_test(bad.recovery.not-hybrid ARGS recovery-plan --config tests/cli/data/recovery-active-joint.json EXIT 3
+            STDERR_HAS "recovery-active-joint.json: /recovery/collision_link: the joint of link 'link3', 'elbow', is active: only a hybrid")
+hs_cli_test(bad.recovery.plan-time ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json
+            --set recovery.times_s.rotate=0 EXIT 3 STDERR_HAS "/recovery/times_s/rotate: must be > 0")
+hs_cli_test(bad.recovery.two-targets ARGS recovery-plan --config tests/cli/data/recovery-two-targets.json EXIT 3
+            STDERR_HAS "recovery-two-targets.json: /recovery/target: give exactly one of")
+hs_cli_test(bad.recovery.no-block ARGS recovery-plan --config configs/scenarios/seed000-planar3-posture.json EXIT 3
+            STDERR_HAS "seed000-planar3-posture.json: /recovery: recovery-plan needs a \"recovery\" block")
+hs_cli_test(bad.recovery.infeasible-dof ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json
+            --set recovery.collision_link=link2 EXIT 1 STDERR_HAS "infeasible: 1 active joint(s) left proximal to 'j2' and the base is fixed")
+hs_cli_test(bad.recovery.unreachable ARGS recovery-plan --config tests/cli/data/recovery-unreachable.json EXIT 1
+            STDERR_HAS "infeasible: the target puts the passive joint 'j3' at")
+hs_cli_test(bad.recovery.no-sim-series ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --plan-only --series x.csv EXIT 3
+            STDERR_HAS "need the simulation")

@@ -1,0 +1,54 @@
+// hs-tool recovery-plan: get the end effector back on task after a collision released a hybrid joint
+// (seed 000 sec. 3.2, 4.4-4.5).
+#include "commands.hpp"
+#include "hstool/error.hpp"
+#include "hstool/recovery.hpp"
+
+namespace hstool::cli {
+
+Command registerRecoveryPlan(CLI::App& app) {
+  struct Opts {
+    ConfigOptions c;
+    std::string series, plot;
+    bool check = false, plan_only = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand("recovery-plan", "plan and verify the recovery after a collision released a hybrid joint (arm-only or base-assisted)");
+  sub->footer(
+      "Examples:\n"
+      "  hs-tool recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json | jq .simulation.final_tool_error_m\n"
+      "  hs-tool recovery-plan --config configs/scenarios/seed000-experiment-recovery.json --series r.csv --plot r.svg\n"
+      "  hs-tool recovery-plan --config s.json --set recovery.times_s.rotate=8 --check\n"
+      "The plan works in the horizontal x-y plane: the passive body's centre of percussion P is held still while the body\n"
+      "turns (rotate) or moved along the body's line with seed 000's eq. 27 (translate). Exit 1 (with the reason) when the\n"
+      "recovery is infeasible; exit 4 with --check when the simulated recovery misses its tolerance or a torque limit.");
+  addConfigOptions(sub, o->c);
+  sub->add_option("--series", o->series, "write the simulated time series (tool, passive joint, P, angles, joints, torques, base) as CSV to FILE");
+  sub->add_option("--plot", o->plot, "write an SVG of the tool, passive-joint and base paths in the plane to FILE");
+  sub->add_flag("--check", o->check, "exit 4 when the simulated recovery is not within tolerance or exceeds a torque limit");
+  sub->add_flag("--plan-only", o->plan_only, "plan without the verifying simulation");
+  return {sub, [o]() {
+            Scenario sc = loadWithOverrides(o->c);
+            RecoveryOptions opts = parseRecoveryOptions(sc);
+            if (o->plan_only) opts.simulate = false;
+            if (!opts.simulate && (!o->series.empty() || !o->plot.empty() || o->check))
+              throw InputError("--series/--plot/--check", "", "need the simulation (drop --plan-only or recovery.simulate = false)");
+            RobotState start = opts.start == "impact" ? stateAfterImpact(sc) : sc.state;
+            RecoveryResult r = planRecovery(sc.robot, start, opts);
+            r.scenario = sc.name;
+            if (o->c.format == "csv") {
+              Table t;
+              t.header = recoveryCsvHeader();
+              t.rows.push_back(recoveryCsvRow(r));
+              writeText(toCsvText(t), o->c.output);
+            } else {
+              writeText(toJsonText(recoveryToJson(r)), o->c.output);
+            }
+            if (!o->series.empty()) writeText(recoverySeriesCsv(r), o->series);
+            if (!o->plot.empty()) writeText(recoveryPlotSvg(r), o->plot);
+            if (o->check && !r.recovered) return static_cast<int>(kExitLimitExceeded);
+            return 0;
+          }};
+}
+
+}  // namespace hstool::cli

@@ -1,0 +1,201 @@
+// recovery-plan: the lumped passive body (seed 000 eq. 9-10), the plan's reference, and the simulated
+// recovery of seed 000 sec. 4.4 Simulation I (arm only) and sec. 4.5's experiment (base assisted).
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "hstool/config.hpp"
+#include "hstool/error.hpp"
+#include "hstool/json_reader.hpp"
+#include "hstool/multibody.hpp"
+#include "hstool/output.hpp"
+#include "hstool/recovery.hpp"
+
+using namespace hstool;
+
+namespace {
+const std::string kSrc = HSTOOL_SOURCE_DIR;
+
+RobotModel planar3(const std::vector<Override>& ov = {}) { return loadRobot(kSrc + "/configs/robots/seed000-planar3-fixed.json", ov); }
+
+LumpedBody lumpAt(const RobotModel& r, const std::vector<double>& q_deg, int passive) {
+  Multibody mb(r);
+  RobotState s;
+  s.q = Eigen::VectorXd(static_cast<Eigen::Index>(r.dof()));
+  for (size_t j = 0; j < r.dof(); ++j) s.q[static_cast<Eigen::Index>(j)] = q_deg[j] * M_PI / 180;
+  s.qdot = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(r.dof()));
+  mb.setState(s);
+  return lumpPassiveBody(mb, passive);
+}
+}  // namespace
+
+TEST(Recovery, SimulationTwoLumpedBodyMatchesThePaper) {
+  // seed 000 sec. 4.4 Simulation II: links 2 and 3 of equal mass (1 m uniform rods), joint 3 blocked
+  // at 90 deg, joint 2 passive: "G relative to the second joint is 0.7905m ... K = 1.0541 m".
+  // Closed form (link-2 frame): G = ((0.5, 0) + (1, 0.5)) / 2 = (0.75, 0.25), |G| = sqrt(0.625);
+  // I_O = 2 (m/12) + m (0.25 + 1.25) so K = (1/6 + 1.5) / (2 sqrt(0.625)) = 1.05409 m.
+  RobotModel r = planar3({{"links.1.mass", "5"}});  // m2 = m3 = 5 kg (the paper's numbers need equal masses)
+  for (double q2 : {20.0, 40.0}) {
+    LumpedBody b = lumpAt(r, {10, q2, 90}, 1);
+    EXPECT_NEAR(b.G_distance_m, std::sqrt(0.625), 1e-12);
+    EXPECT_NEAR(b.G_distance_m, 0.7905, 1e-4);  // the paper's number (truncated: 0.790569)
+    EXPECT_NEAR(b.K_m, (1.0 / 6 + 1.5) / (2 * std::sqrt(0.625)), 1e-12);
+    EXPECT_NEAR(b.K_m, 1.0541, 1e-4);            // the paper's number
+    EXPECT_NEAR(b.mass_kg, 10, 1e-12);
+    EXPECT_NEAR(b.offset_rad, std::atan2(0.25, 0.75), 1e-12);  // G sits 18.43 deg off link 2's axis
+    EXPECT_EQ(b.links.size(), 2u);
+  }
+}
+
+TEST(Recovery, UniformRodCentreOfPercussionIsTwoThirdsOfItsLength) {
+  // closed form: K = (m L^2 / 3) / (m L / 2) = 2 L / 3 (seed 000's k = 2/3 m for the 1 m link 3)
+  for (double L : {0.3, 1.0, 2.5}) {
+    RobotModel r = planar3({{"links.2.shape.length", std::to_string(L)}});
+    LumpedBody b = lumpAt(r, {27.76, 113.24, -120.99}, 2);
+    EXPECT_NEAR(b.K_m, 2 * L / 3, 1e-12) << "L = " << L;
+    EXPECT_NEAR(b.G_distance_m, L / 2, 1e-12);
+  }
+}
+
+TEST(Recovery, ExperimentLinkHasThePapersCentreOfPercussion) {
+  // seed 000 sec. 4.5: "the free link is 0.3m and its mass is 5kg, k=0.185m"; the shipped distribution
+  // (3.5 kg uniform rod + 1.5 kg at mid-length): I_O = 3.5 * 0.09 / 3 + 1.5 * 0.0225 = 0.13875 kg m^2,
+  // K = 0.13875 / (5 * 0.15) = 0.185 m (hand calculation, eq. 10).
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json");
+  Multibody mb(sc.robot);
+  mb.setState(sc.state);
+  LumpedBody b = lumpPassiveBody(mb, 0);
+  EXPECT_NEAR(b.inertia_about_joint_kg_m2, 0.13875, 1e-12);
+  EXPECT_NEAR(b.K_m, 0.185, 1e-12);
+  EXPECT_NEAR(b.joint_m.x(), 0, 1e-12);  // 0.872 m ahead of the base centre, base heading +y
+  EXPECT_NEAR(b.joint_m.y(), 0.872, 1e-12);
+}
+
+TEST(Recovery, ReferenceIsConsistentAndEndsAtTheGoal) {
+  // Each phase's reference: O' and O'' agree with central differences of O; P is fixed while the body
+  // rotates; P'' is along the body's line (the flatness condition, by construction); the stop phase ends
+  // at rest; the last phase ends at the goal.
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json");
+  RecoveryOptions o = parseRecoveryOptions(sc);
+  o.simulate = false;
+  RecoveryResult r = planRecovery(sc.robot, sc.state, o);
+  ASSERT_EQ(r.phases.size(), 4u);
+  EXPECT_EQ(r.phases[0].name, "stop");
+  const double K = r.body.K_m, h = 1e-4;
+  for (const auto& ph : r.phases) {
+    for (double f : {0.13, 0.37, 0.61, 0.89}) {
+      double t = ph.start_s + f * ph.duration_s;
+      RecoveryReference a = recoveryReference(r.phases, K, t - h), b = recoveryReference(r.phases, K, t),
+                        c = recoveryReference(r.phases, K, t + h);
+      EXPECT_NEAR(((c.O - a.O) / (2 * h) - b.Od).norm(), 0, 1e-6) << ph.name << " t " << t;
+      EXPECT_NEAR(((c.O - 2 * b.O + a.O) / (h * h) - b.Odd).norm(), 0, 2e-4) << ph.name << " t " << t;
+      EXPECT_NEAR((c.theta - a.theta) / (2 * h) - b.thetad, 0, 1e-6);
+      Eigen::Vector2d tl(std::cos(b.theta), std::sin(b.theta));
+      EXPECT_NEAR(tl.x() * b.Pdd.y() - tl.y() * b.Pdd.x(), 0, 1e-9);
+      if (ph.name == "rotate") EXPECT_NEAR((b.P - ph.P_from).norm(), 0, 1e-12);
+    }
+  }
+  RecoveryReference end_stop = recoveryReference(r.phases, K, r.phases[0].duration_s - 1e-12);
+  EXPECT_NEAR(end_stop.Od.norm(), 0, 1e-6);
+  EXPECT_NEAR(end_stop.thetad, 0, 1e-9);
+  RecoveryReference end = recoveryReference(r.phases, K, r.plan_time_s + 1);
+  EXPECT_NEAR((end.O - r.O_target).norm(), 0, 1e-9);
+  EXPECT_NEAR(std::remainder(end.theta - r.body.offset_rad - r.angle_target, 2 * M_PI), 0, 1e-9);
+}
+
+TEST(Recovery, SimulationOneArmOnlyReturnsTheToolAndFollowsTheFlatOutput) {
+  // seed 000 sec. 4.4 Simulation I: the tool must return to (1.49, 1.67) m; below 1 cm (issue).
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json");
+  RecoveryOptions o = parseRecoveryOptions(sc);
+  RecoveryResult r = planRecovery(sc.robot, sc.state, o);
+  EXPECT_EQ(r.kind, RecoveryCase::ArmOnly);
+  EXPECT_NEAR(r.tool0.x(), 1.3163, 1e-3);  // the paper's pushed-off tool position
+  EXPECT_NEAR(r.tool0.y(), 1.9708, 1e-3);
+  EXPECT_NEAR(r.rate0, 0.47, 1e-6);
+  ASSERT_TRUE(r.simulated);
+  const auto& last = r.series.back();
+  EXPECT_LT((last.tool - Eigen::Vector2d(1.49, 1.67)).norm(), 0.01);
+  EXPECT_TRUE(r.recovered) << r.verdict;
+  // De Luca & Oriolo: theta = atan2(y_P'', x_P'') (mod pi) wherever P'' != 0. Checked here from the
+  // simulated positions only: P = O + K t(theta) with K = 2/3 m (closed form for the 1 m rod, not the
+  // program's K), P'' by central differences of the 0.01 s samples.
+  const double K = 2.0 / 3;
+  int checked = 0;
+  double worst = 0;
+  auto P = [&](const RecoverySample& x) { return Eigen::Vector2d(x.O + K * Eigen::Vector2d(std::cos(x.angle), std::sin(x.angle))); };
+  for (size_t i = 2; i + 2 < r.series.size(); ++i) {
+    const auto& b = r.series[i];
+    const double h = b.t - r.series[i - 1].t;
+    bool uniform = h > 1e-3;
+    for (size_t k = i - 2; k < i + 2; ++k) uniform = uniform && std::abs(r.series[k + 1].t - r.series[k].t - h) < 1e-9;
+    if (!uniform) continue;
+    // fourth-order central difference (error h^4 P^(6) / 90)
+    Eigen::Vector2d Pdd = (-P(r.series[i + 2]) + 16 * P(r.series[i + 1]) - 30 * P(b) + 16 * P(r.series[i - 1]) - P(r.series[i - 2])) / (12 * h * h);
+    if (Pdd.norm() < 0.03) continue;  // P'' ~ 0 (the rotations about a fixed P): no direction
+    const double dev = std::asin(std::min(1.0, std::abs(std::cos(b.angle) * Pdd.y() - std::sin(b.angle) * Pdd.x()) / Pdd.norm()));
+    worst = std::max(worst, dev);
+    ++checked;
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(r.max_flatness_deviation_rad, 1e-3);  // the program's own check (accelerations from Simbody)
+  EXPECT_LT(r.max_angle_tracking_error_rad, 1e-3);
+}
+
+TEST(Recovery, ExperimentBaseAssistedEndsWithinOneCentimetreAndOneHundredthRadian) {
+  // seed 000 sec. 4.5: the free link 0.1351 rad -> 0, then a 0.40 m translation (issue: 1 cm, 0.01 rad)
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json");
+  RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  EXPECT_EQ(r.kind, RecoveryCase::BaseAssisted);
+  EXPECT_NEAR(r.angle0 - M_PI / 2, 0.1351, 1e-12);
+  ASSERT_TRUE(r.simulated);
+  const auto& last = r.series.back();
+  EXPECT_LT((last.O - Eigen::Vector2d(0, 1.272)).norm(), 0.01);
+  EXPECT_LT(std::abs(last.angle - M_PI / 2), 0.01);
+  EXPECT_GT(last.base_y, 0.35);  // the base carried the joint forward (0.40 m)
+  // the base kept its nonholonomic constraint: its sideways velocity, from position differences, ~ 0
+  double worst = 0;
+  for (size_t i = 1; i < r.series.size(); ++i) {
+    const auto &a = r.series[i - 1], &b = r.series[i];
+    const double h = b.t - a.t;
+    if (h < 1e-3) continue;
+    const double yaw = 0.5 * (a.base_yaw + b.base_yaw);
+    const double lateral = (-(b.base_x - a.base_x) * std::sin(yaw) + (b.base_y - a.base_y) * std::cos(yaw)) / h;
+    worst = std::max(worst, std::abs(lateral));
+  }
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(Recovery, InfeasibleAndBadInputsSayWhy) {
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json");
+  // a hit on link 2 of the fixed-base arm: one active joint left, no base to help (eq. 19)
+  {
+    Scenario s2 = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.collision_link", "link2"}});
+    RecoveryOptions o = parseRecoveryOptions(s2);
+    try {
+      planRecovery(s2.robot, s2.state, o);
+      FAIL() << "expected infeasible";
+    } catch (const AnalysisError& e) {
+      EXPECT_NE(std::string(e.what()).find("fewer than 2 planar degrees of freedom"), std::string::npos) << e.what();
+    }
+  }
+  // a target out of the arm's reach (the arm spans 3.5 m)
+  {
+    Json doc = readJsonFile(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json");
+    doc["robot"] = kSrc + "/configs/robots/seed000-planar3-fixed.json";
+    doc["recovery"]["target"] = Json::parse("{\"tool\": [4, 3]}");
+    const std::string tmp = ::testing::TempDir() + "recovery-unreachable.json";
+    writeText(doc.dump(), tmp);
+    Scenario s3 = loadConfig(tmp);
+    try {
+      planRecovery(s3.robot, s3.state, parseRecoveryOptions(s3));
+      FAIL() << "expected infeasible";
+    } catch (const AnalysisError& e) {
+      EXPECT_NE(std::string(e.what()).find("out of reach"), std::string::npos) << e.what();
+    }
+  }
+  // a passive joint that is not hybrid; a plan time <= 0
+  EXPECT_THROW(parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"robot.joints.2.mode", "active"}})), InputError);
+  EXPECT_THROW(parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.times_s.rotate", "0"}})), InputError);
+  EXPECT_THROW(parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.times_s.stop", "-1"}})), InputError);
+}
