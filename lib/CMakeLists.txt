@@ -10,6 +10,7 @@ add_library(hstool
   src/impact.cpp
   src/sweep.cpp
   src/recovery.cpp
+  src/admittance.cpp
   src/iso15066.cpp
   src/speed_limit.cpp
   src/geometry.cpp

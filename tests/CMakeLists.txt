@@ -11,6 +11,7 @@ add_executable(hstool_unit
   unit/test_passive_select.cpp
   unit/test_manipulability.cpp
   unit/test_recovery.cpp
+  unit/test_admittance.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,6 +10,7 @@ add_executable(hs-tool
   cmd_passive_select.cpp
   cmd_manipulability.cpp
   cmd_recovery_plan.cpp
+  cmd_admittance.cpp
 )
 target_link_libraries(hs-tool PRIVATE hstool CLI11::CLI11)
 target_compile_options(hs-tool PRIVATE ${HSTOOL_WARNINGS})

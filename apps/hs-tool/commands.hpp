@@ -42,5 +42,6 @@ Command registerCoverThickness(CLI::App& app);
 Command registerPassiveSelect(CLI::App& app);
 Command registerManipulability(CLI::App& app);
 Command registerRecoveryPlan(CLI::App& app);
+Command registerAdmittance(CLI::App& app);
 
 }  // namespace hstool::cli

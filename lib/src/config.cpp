@@ -434,7 +434,7 @@ RobotModel loadRobot(const std::string& path, const std::vector<Override>& overr
 // ---------------------------------------------------------------- scenario
 
 const std::vector<std::string>& knownScenarioBlocks() {
-  static const std::vector<std::string> blocks = {"impact", "speed_limit", "cover_thickness", "passive_select", "manipulability", "recovery"};
+  static const std::vector<std::string> blocks = {"impact", "speed_limit", "cover_thickness", "passive_select", "manipulability", "recovery", "admittance", "impedance"};
   return blocks;
 }
 

@@ -221,3 +221,18 @@ hs_cli_test(bad.recovery.unreachable ARGS recovery-plan --config tests/cli/data/
             STDERR_HAS "infeasible: the target puts the passive joint 'j3' at")
 hs_cli_test(bad.recovery.no-sim-series ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --plan-only --series x.csv EXIT 3
             STDERR_HAS "need the simulation")
+
+# ---- admittance (issue 9)
+hs_cli_test(admittance.step ARGS admittance --config tests/cli/data/admittance-step.json
+            EXPECTED tests/cli/expected/admittance-step.json REL 0 ABS 1e-6)
+hs_cli_test(admittance.walk.csv ARGS admittance --config configs/scenarios/ur3e-scout-admittance.json --format csv
+            --series ${CMAKE_CURRENT_BINARY_DIR}/admittance-series.csv)
+hs_cli_test(bad.admittance.csv-row ARGS admittance --config configs/scenarios/ur3e-scout-admittance.json --force-csv tests/cli/data/admittance-bad.csv
+            EXIT 3 STDERR_HAS "admittance-bad.csv:3: column Fy_N: 'abc' is not a finite number")
+hs_cli_test(bad.admittance.negative-mass ARGS admittance --config configs/scenarios/ur3e-scout-admittance.json --set admittance.z.mass_kg=-500
+            EXIT 3 STDERR_HAS "ur3e-scout-admittance.json: /admittance/z/mass_kg: must be > 0")
+hs_cli_test(bad.admittance.negative-damping ARGS admittance --config configs/scenarios/ur3e-scout-admittance.json
+            --set admittance.params.C0_Ns_per_m=-50 EXIT 3 STDERR_HAS "/admittance/params/C0_Ns_per_m: must be > 0")
+hs_cli_test(bad.admittance.method ARGS admittance --config configs/scenarios/ur3e-scout-admittance.json --method V EXIT 3
+            STDERR_HAS "--method: unknown method 'V'")
+hs_cli_test(bad.admittance.no-input ARGS admittance --config tests/cli/data/two-link.json EXIT 3 STDERR_HAS "/admittance/input: required")

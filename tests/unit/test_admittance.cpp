@@ -1,0 +1,147 @@
+// admittance (seed 003 sec. 3): closed forms of the constant admittance and the z support, the fuzzy
+// table at its grid points, eq. 6, the inverse problem, Table 3's ordering.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "hstool/admittance.hpp"
+#include "hstool/error.hpp"
+#include "hstool/output.hpp"
+
+using namespace hstool;
+
+namespace {
+const std::string kSrc = HSTOOL_SOURCE_DIR;
+AdmittanceInput stepInput(const Eigen::Vector3d& F, double D, double T) {
+  AdmittanceInput in;
+  for (long k = 0; k <= static_cast<long>(std::llround(D / T)); ++k) {
+    in.t.push_back(k * T);
+    in.value.push_back(F);
+  }
+  return in;
+}
+}  // namespace
+
+TEST(Admittance, ConstantAdmittanceStepIsTheFirstOrderClosedForm) {
+  // closed form of M v' + C v = F from rest: v(t) = F/C (1 - exp(-t C / M)) (seed 003 eq. 4-5)
+  AdmittanceParams p;
+  for (double F : {10.0, -4.0}) {
+    AdmittanceMethodResult r = runAdmittance(stepInput({F, 0.5 * F, 0}, 5, p.T), AdmittanceMethod::I, p, nullptr);
+    const double C = 50, M = 1.25 * 50;
+    double worst = 0;
+    for (size_t k = 0; k < r.series.t.size(); ++k) {
+      const double t = r.series.t[k];
+      worst = std::max(worst, std::abs(r.series.v[k].x() - F / C * (1 - std::exp(-t * C / M))));
+      worst = std::max(worst, std::abs(r.series.v[k].y() - 0.5 * F / C * (1 - std::exp(-t * C / M))));
+    }
+    EXPECT_LT(worst, 1e-6);
+    EXPECT_NEAR(r.C_min, 50, 1e-12);
+    EXPECT_NEAR(r.M_max, 62.5, 1e-12);
+  }
+}
+
+TEST(Admittance, ZAxisSupportIsTheSecondOrderClosedForm) {
+  // M z'' + B z' + K z = F_z (eq. 24; 500, 500, 1500): underdamped, zeta = B / (2 sqrt(K M)) = 0.2887,
+  // z(t) = F/K (1 - e^(-zeta w t) (cos(wd t) + zeta / sqrt(1 - zeta^2) sin(wd t)))
+  AdmittanceParams p;
+  AdmittanceMethodResult r = runAdmittance(stepInput({0, 0, 30}, 8, p.T), AdmittanceMethod::I, p, nullptr);
+  const double w = std::sqrt(1500.0 / 500), z = 500 / (2 * std::sqrt(1500.0 * 500)), wd = w * std::sqrt(1 - z * z);
+  double worst = 0;
+  for (size_t k = 0; k < r.series.t.size(); ++k) {
+    const double t = r.series.t[k];
+    const double vz = 30.0 / 1500 * std::exp(-z * w * t) * (w / std::sqrt(1 - z * z)) * std::sin(wd * t);  // d/dt of z(t)
+    worst = std::max(worst, std::abs(r.series.v[k].z() - vz));
+  }
+  EXPECT_LT(worst, 1e-9);
+  const double zt = 30.0 / 1500 * (1 - std::exp(-z * w * 8) * (std::cos(wd * 8) + z / std::sqrt(1 - z * z) * std::sin(wd * 8)));
+  EXPECT_NEAR(r.series.z_final, zt, 1e-9);
+  EXPECT_NEAR(r.series.z_final, 0.02, 2e-3);  // F / K = 2 cm: "the displacement ... 1.7 cm" for ~30 N (sec. 5.4)
+}
+
+class FuzzyRow : public ::testing::TestWithParam<int> {};
+TEST_P(FuzzyRow, GridPointsGiveTableOnesClass) {
+  // seed 003 Table 1 (row v_h, column F_h) with VS..VB at 30, 40, 50, 60, 70 N s/m: at the grid
+  // points (peaks 3 N and 0.04 m/s apart) exactly one rule fires fully.
+  static const char* rows[7][7] = {
+      {"VS", "VS", "S", "M", "B", "VB", "VB"}, {"VS", "S", "S", "M", "B", "VB", "VB"}, {"S", "S", "M", "B", "VB", "B", "B"},
+      {"M", "M", "B", "VB", "B", "M", "M"},    {"B", "B", "VB", "B", "M", "S", "S"},   {"VB", "VB", "B", "M", "S", "S", "VS"},
+      {"VB", "VB", "B", "M", "S", "VS", "VS"}};
+  auto value = [](const std::string& c) { return c == "VS" ? 30.0 : c == "S" ? 40.0 : c == "M" ? 50.0 : c == "B" ? 60.0 : 70.0; };
+  FuzzyDamping f;
+  const int i = GetParam();
+  for (int j = 0; j < 7; ++j) {
+    const double v = (i - 3) * 0.04, F = (j - 3) * 3.0;
+    EXPECT_NEAR(f(v, F), value(rows[i][j]), 1e-12) << "v " << v << " F " << F;
+    EXPECT_STREQ(fuzzyClassName(kFuzzyRuleTable[static_cast<size_t>(i)][static_cast<size_t>(j)]), rows[i][j]);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Table1, FuzzyRow, ::testing::Range(0, 7));
+
+TEST(Admittance, FuzzyBetweenGridPointsIsTheCentroidOfTheFiringRules) {
+  // hand calculation: v = 0.02 (ZO 0.5, PS 0.5), F = 0: rules (ZO, ZO) -> VB 0.5, (PS, ZO) -> B 0.5;
+  // centroid (0.5 * 70 + 0.5 * 60) / 1 = 65 N s/m. Outside the domain the shoulders hold: v = 1, F = 100 -> VS.
+  FuzzyDamping f;
+  EXPECT_NEAR(f(0.02, 0), 65, 1e-12);
+  EXPECT_NEAR(f(1, 100), 30, 1e-12);
+  EXPECT_NEAR(f(-1, 100), 70, 1e-12);
+}
+
+TEST(Admittance, VirtualMassOfEquationSix) {
+  // eq. 6 by hand with beta 1.25, epsilon 0.2, mu 0.1, C0 50: C = 30 -> 37.5; C = 50 -> 62.5 (continuous);
+  // C = 70 -> 1.25 (1 - 0.2 (1 - e^-2)) 70 = 72.36837 kg
+  AdmittanceParams p;
+  EXPECT_NEAR(virtualMass(30, p), 37.5, 1e-12);
+  EXPECT_NEAR(virtualMass(50, p), 62.5, 1e-12);
+  EXPECT_NEAR(virtualMass(50 + 1e-9, p), 62.5, 1e-6);
+  EXPECT_NEAR(virtualMass(70, p), 1.25 * (1 - 0.2 * (1 - std::exp(-2.0))) * 70, 1e-12);
+  EXPECT_NEAR(virtualMass(70, p), 72.36837, 1e-5);
+}
+
+TEST(Admittance, InverseProblemRecoversTheForceOfAForwardRun) {
+  // forward: a sine force -> v(t); inverse: that v(t) -> the force again (methods I and III)
+  AdmittanceParams p;
+  AdmittanceInput in;
+  for (long k = 0; k <= 2000; ++k) {
+    const double t = k * p.T;
+    in.t.push_back(t);
+    in.value.push_back(Eigen::Vector3d(8 * std::sin(2 * M_PI * t / 2), 5 * std::sin(2 * M_PI * t / 1.3), 0));
+  }
+  for (auto m : {AdmittanceMethod::I, AdmittanceMethod::III}) {
+    AdmittanceMethodResult fw = runAdmittance(in, m, p, nullptr);
+    AdmittanceInput inv;
+    inv.inverse = true;
+    inv.t = fw.series.t;
+    inv.value = fw.series.v;
+    AdmittanceMethodResult bw = runAdmittance(inv, m, p, nullptr);
+    double worst = 0;
+    for (size_t k = 0; k + 1 < bw.series.t.size(); ++k) worst = std::max(worst, (bw.series.F[k] - fw.series.F[k]).norm());
+    EXPECT_LT(worst, 1e-6) << toString(m);
+  }
+}
+
+TEST(Admittance, WalkReproducesTableThreesOrdering) {
+  // seed 003 Table 3: less force for a similar speed from Method I to IV (max 25.70 > 23.88 > 22.14 > 20.85 N)
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/ur3e-scout-admittance.json");
+  AdmittanceResult r = analyseAdmittance(sc, parseAdmittanceOptions(sc));
+  ASSERT_EQ(r.methods.size(), 4u);
+  for (size_t i = 1; i < 4; ++i) {
+    EXPECT_LT(r.methods[i].max_force_N, r.methods[i - 1].max_force_N) << toString(r.methods[i].method);
+    EXPECT_LT(r.methods[i].mean_force_N, r.methods[i - 1].mean_force_N) << toString(r.methods[i].method);
+    EXPECT_NEAR(r.methods[i].mean_speed_m_s, r.methods[0].mean_speed_m_s, 0.1 * r.methods[0].mean_speed_m_s);
+  }
+  EXPECT_GT(r.methods[3].max_feedforward_m_s, 0);
+}
+
+TEST(Admittance, BadCsvRowNamesFileAndLine) {
+  const std::string path = ::testing::TempDir() + "admittance-bad.csv";
+  writeText("t_s,Fx_N,Fy_N,Fz_N\n0,1,2,3\n0.1,1,abc,3\n", path);
+  try {
+    readAdmittanceCsv(path, false);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Fy_N"), std::string::npos) << e.what();
+  }
+  writeText("t_s,Fx_N\n0,1\n0,2\n", path);
+  EXPECT_THROW(readAdmittanceCsv(path, false), InputError);  // time does not increase
+}
