@@ -114,7 +114,7 @@ RecoveryReference evalPhase(const RecoveryPhase& ph, double K, double tau, int i
     r.theta = e.theta;
     r.thetad = e.thetad;
     r.thetadd = e.thetadd;
-  } else if (ph.name == "rotate") {
+  } else if (ph.name == "rotate" || ph.name == "hold") {
     double f, fd, fdd;
     quintic(tau / ph.duration_s, f, fd, fdd);
     const double d = ph.theta_to_rad - ph.theta_from_rad, T = ph.duration_s;
@@ -221,7 +221,7 @@ std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, do
   std::vector<RecoveryPhase> plan;
   Vector2d O = O0;
   double th = theta0;
-  if (std::abs(w0) > 1e-9 || Od0.norm() > 1e-9) {
+  if (K * std::abs(w0) * o.stop_time_s > 1e-6 || Od0.norm() * o.stop_time_s > 1e-6) {
     plan.push_back(makeStop(O0, Od0, theta0, w0, K, o.stop_time_s));
     O = plan.back().O_to;
     th = plan.back().theta_to_rad;
@@ -241,7 +241,7 @@ std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, do
   };
   const Vector2d Ps = O + K * tvec(th), Pf = Of + K * tvec(thetaf);
   const Vector2d D = Pf - Ps;
-  if (D.norm() > 1e-9) {
+  if (D.norm() > 1e-6) {
     // line up the body with P's travel (either way along it), translate P, turn to the goal angle
     const double a1 = std::atan2(D.y(), D.x()), a2 = a1 + M_PI;
     auto cost = [&](double a) { return std::abs(wrapPi(a - th)) + std::abs(wrapPi(thetaf - a)); };
@@ -263,6 +263,10 @@ std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, do
   }
   const double last = th + wrapPi(thetaf - th);
   if (std::abs(last - th) > 1e-9) rotate(last);
+  if (plan.empty()) {  // already at the goal: hold it
+    rotate(th);
+    plan.back().name = "hold";
+  }
   double t = 0;
   for (auto& ph : plan) {
     ph.start_s = t;
@@ -471,8 +475,15 @@ LumpedBody lumpPassiveBody(const Multibody& mb, int p) {
   for (const auto& pt : pts) IO += pt.m * (pt.c - b.joint_m).squaredNorm();
   b.inertia_about_joint_kg_m2 = IO;
   b.K_m = IO / (b.mass_kg * b.G_distance_m);  // eq. 10
-  b.link_angle_rad = planarAngle(mb.linkRotation(J.child));
-  b.offset_rad = wrapPi(b.theta_G_rad - b.link_angle_rad);
+  const Eigen::Matrix3d Rc = mb.linkRotation(J.child);
+  if (Rc.col(0).head<2>().norm() < 1e-3) {  // the link's x axis is (nearly) vertical: use the line O -> G
+    b.link_angle_rad = b.theta_G_rad;
+    b.offset_rad = 0;
+    b.angle_reference = "the line from the passive joint to G (the link's x axis is vertical)";
+  } else {
+    b.link_angle_rad = planarAngle(Rc);
+    b.offset_rad = wrapPi(b.theta_G_rad - b.link_angle_rad);
+  }
   return b;
 }
 
@@ -597,8 +608,8 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
       if (J.type == JointType::Prismatic && std::abs(a.dot(z)) > 1e-6)
         throw AnalysisError(std::string("recovery-plan works in the horizontal x-y plane: the ") + what + " joint '" + J.name + "' slides out of it");
     };
-    check_axis(p, "passive");
     for (int j : roles.active) check_axis(j, "active");
+    check_axis(p, "passive");
   }
   const std::string Olink = PJ.parent;
   const Eigen::Vector3d Opt = PJ.origin.p;
@@ -635,7 +646,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
   }
   if (PJ.damping > 0)
     res.warnings.push_back("joint '" + PJ.name + "' has damping " + fmtNum(PJ.damping) +
-                           " N m s/rad: the plan assumes a frictionless passive joint (De Luca & Oriolo 2000), the simulation includes it");
+                           " N m s/rad: the plan assumes a frictionless passive joint (De Luca & Oriolo 2000); the simulation includes the damping, which the open-loop passive angle does not correct");
 
   // the lumped body and the initial state
   res.body = lumpPassiveBody(probe, p);
@@ -648,6 +659,9 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     res.rate0 = pb.getBodyAngularVelocity(probe.impl().state)[2];
   }
   res.has_tool = robot.tool.has_value() && std::find(res.body.links.begin(), res.body.links.end(), robot.tool->link) != res.body.links.end();
+  if (o.target_tool && !res.has_tool)
+    throw AnalysisError(std::string("recovery.target.tool needs the tool on the passive body (") + (robot.tool ? "it is on '" + robot.tool->link + "'" : "no tool") +
+                        "): give \"joint\" (the passive joint's position) instead");
   if (robot.tool && !res.has_tool)
     res.warnings.push_back("the tool is on '" + robot.tool->link + "', not on the passive body: the errors are those of the passive joint and angle");
   Vector2d r_tool = Vector2d::Zero();  // the tool relative to O in the passive link's axes
@@ -714,14 +728,19 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     };
     {  // the goal first, from the current configuration
       Eigen::VectorXd qs = q;
+      if (o.target_q) q = *o.target_q;  // the pre-hit configuration reaches its own passive joint position
       double err = solve(res.O_target, 200);
       if (err > 1e-6)
         throw AnalysisError("infeasible: the target puts the passive joint '" + PJ.name + "' at (" + fmtNum(res.O_target.x()) + ", " +
                             fmtNum(res.O_target.y()) + ") m, out of reach of the active joints (closest " + fmtNum(err) + " m away)");
       q = qs;
     }
+    const Eigen::Matrix3d Rparent0 = probe.linkRotation(PJ.parent);
+    const double axis_sign = (probe.linkRotation(PJ.child) * (PJ.post.R.transpose() * PJ.axis)).z() > 0 ? 1.0 : -1.0;
     const double dt = 0.01;
-    for (double t = 0; t <= res.plan_time_s + 1e-12; t += dt) {
+    const long nsteps = static_cast<long>(std::floor(res.plan_time_s / dt + 1e-9));
+    for (long step = 0; step <= nsteps + 1; ++step) {
+      const double t = std::min(step * dt, res.plan_time_s);
       RecoveryReference ref = recoveryReference(res.phases, K, std::min(t, res.plan_time_s));
       double err = solve(ref.O, 50);
       Eigen::MatrixXd J = probe.stationJacobian(Olink, Opt);
@@ -733,6 +752,11 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
         throw AnalysisError("infeasible: the planned path takes the passive joint to (" + fmtNum(ref.O.x()) + ", " + fmtNum(ref.O.y()) +
                             ") m at t = " + fmtNum(t) + " s, " + (err > 1e-6 ? "out of reach of" : "into a singular configuration of") +
                             " the active joints; give a target the swing about the centre of percussion can reach");
+      {  // the passive joint's angle along the plan: the body's turn minus its parent's
+        const Eigen::Matrix3d Rrel = probe.linkRotation(PJ.parent) * Rparent0.transpose();
+        const double dparent = std::atan2(Rrel(1, 0), Rrel(0, 0));
+        q[p] = state.q[p] + axis_sign * ((ref.theta - (res.angle0 + off)) - dparent);
+      }
       for (size_t k = 0; k < robot.joints.size(); ++k) {
         const auto& L = robot.joints[k].limits;
         if (q[static_cast<Eigen::Index>(k)] < L.lower - 1e-9 || q[static_cast<Eigen::Index>(k)] > L.upper + 1e-9)
@@ -758,6 +782,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     for (size_t k = 0; k < roles.active.size(); ++k)
       st::Motion::Custom(m.joints[static_cast<size_t>(roles.active[k])], new DriverMotion(drv, static_cast<int>(k)));
     if (res.base_drives) st::Motion::Custom(m.baseBody, new DriverMotion(drv, -1));
+    if (PJ.damping > 0) st::Force::MobilityLinearDamper(m.forces, m.joints[static_cast<size_t>(p)], st::MobilizerUIndex(0), PJ.damping);
   });
   MultibodyImpl& m = sim.impl();
   drv->m = &m;
@@ -798,6 +823,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
   res.peak_torque.assign(roles.active.size(), 0.0);
   for (int j : roles.active) res.torque_limit.push_back(robot.joints[static_cast<size_t>(j)].limits.torque);
   double angle_prev = res.angle0, unwrapped = res.angle0;
+  const st::Vec3 g_link = ~pbody.getBodyRotation(s0) * st::Vec3(res.body.com_m.x() - O0.x(), res.body.com_m.y() - O0.y(), 0);
   st::Vector mf;
   st::State s;
   for (double t : times) {
@@ -814,8 +840,8 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     smp.phase = ref.phase;
     const Vector2d O = xy(toEigen(drv->Obody.findStationLocationInGround(s, drv->Ostation)));
     const Vector2d aO = xy(toEigen(drv->Obody.findStationAccelerationInGround(s, drv->Ostation)));
-    const SimTK::Rotation R = pbody.getBodyRotation(s);
-    const double a = std::atan2(R[1][0], R[0][0]);
+    const st::Vec3 gw = pbody.getBodyRotation(s) * g_link;  // the line O -> G, fixed in the passive link
+    const double a = std::atan2(gw[1], gw[0]) - off;
     unwrapped += wrapPi(a - angle_prev);
     angle_prev = a;
     smp.angle = unwrapped;
@@ -842,7 +868,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     for (size_t k = 0; k < roles.active.size(); ++k) {
       const auto& mob = m.joints[static_cast<size_t>(roles.active[k])];
       smp.q_active.push_back(mob.getOneQ(s, 0));
-      const double tau = mf[mob.getFirstUIndex(s)];
+      const double tau = -mf[mob.getFirstUIndex(s)];  // findMotionForces: M u' + f_m = f, the actuator applies -f_m
       smp.tau_active.push_back(tau);
       res.peak_torque[k] = std::max(res.peak_torque[k], std::abs(tau));
     }
@@ -854,7 +880,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     if (res.base_drives) {
       const double phi = smp.base_yaw;
       const int u0 = m.baseBody.getFirstUIndex(s);
-      const double F = mf[u0 + 1] * std::cos(phi) + mf[u0 + 2] * std::sin(phi), Tz = mf[u0];
+      const double F = -(mf[u0 + 1] * std::cos(phi) + mf[u0 + 2] * std::sin(phi)), Tz = -mf[u0];
       smp.v = m.baseBody.getOneU(s, 1) * std::cos(phi) + m.baseBody.getOneU(s, 2) * std::sin(phi);
       smp.omega = m.baseBody.getOneU(s, 0);
       if (wr > 0 && track > 0) {
@@ -921,6 +947,7 @@ OJson recoveryToJson(const RecoveryResult& r) {
   b["theta_G_deg"] = r.body.theta_G_rad * 180 / M_PI;
   b["inertia_about_joint_kg_m2"] = r.body.inertia_about_joint_kg_m2;
   b["K_m"] = r.body.K_m;
+  b["passive_angle_reference"] = r.body.angle_reference;
   b["P_m"] = xyJson(r.body.joint_m + r.body.K_m * tvec(r.body.theta_G_rad));
   j["lumped_body"] = b;
   OJson in;

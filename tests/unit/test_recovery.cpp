@@ -199,3 +199,48 @@ TEST(Recovery, InfeasibleAndBadInputsSayWhy) {
   EXPECT_THROW(parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.times_s.rotate", "0"}})), InputError);
   EXPECT_THROW(parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.times_s.stop", "-1"}})), InputError);
 }
+
+TEST(Recovery, HeldTorquesAtTheStartBalanceTheSpinningLinksPull) {
+  // t = 0 of Simulation I: joint 3 at rest, link 3 turning at 0.47 rad/s about it. The link pulls its
+  // joint outward along O -> G with m a w^2 = 5 * 0.5 * 0.47^2 = 0.55225 N (the centripetal force its
+  // pin supplies); joints 1 and 2 (O not accelerating at t = 0: the stop phase starts at rest) hold
+  // it with tau = -J_O^T F, J_O's columns by hand: z x (O - p_j).
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json");
+  RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  const double q1 = sc.state.q[0], q12 = q1 + sc.state.q[1], th = q12 + sc.state.q[2];
+  const Eigen::Vector2d p2(1.5 * std::cos(q1), 1.5 * std::sin(q1)), O = p2 + Eigen::Vector2d(std::cos(q12), std::sin(q12));
+  const Eigen::Vector2d F = 5 * 0.5 * 0.47 * 0.47 * Eigen::Vector2d(std::cos(th), std::sin(th));
+  auto col = [](const Eigen::Vector2d& d) { return Eigen::Vector2d(-d.y(), d.x()); };
+  const double tau1 = -col(O).dot(F), tau2 = -col(O - p2).dot(F);
+  ASSERT_FALSE(r.series.empty());
+  EXPECT_NEAR(r.series[0].tau_active[0], tau1, 1e-6);
+  EXPECT_NEAR(r.series[0].tau_active[1], tau2, 1e-6);
+  EXPECT_NEAR(std::hypot(tau1, tau2), std::hypot(0.3665, 0.5421), 1e-3);  // the reviewer's statics
+}
+
+TEST(Recovery, WheelsPushForwardWhileTheBaseSpeedsUp) {
+  // experiment, first half of the translation (eq. 27: constant forward acceleration): the wheels'
+  // torques drive the base forward, so their sum is positive (sign check of the motion forces)
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json");
+  RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  int checked = 0;
+  for (const auto& x : r.series) {
+    if (x.phase < 0 || r.phases[static_cast<size_t>(x.phase)].name != "translate") continue;
+    const auto& ph = r.phases[static_cast<size_t>(x.phase)];
+    const double f = (x.t - ph.start_s) / ph.duration_s;
+    if (f < 0.1 || f > 0.4) continue;
+    EXPECT_GT(x.wheel_torque_L + x.wheel_torque_R, 0) << "t " << x.t;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+}
+
+TEST(Recovery, TargetEqualToTheStartHolds) {
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json",
+                           {{"qdot_deg.2", "0"}, {"recovery.target.q_deg.2", "-101"}});
+  RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  ASSERT_EQ(r.phases.size(), 1u);
+  EXPECT_EQ(r.phases[0].name, "hold");
+  EXPECT_TRUE(r.recovered);
+  EXPECT_LT(r.final_tool_error_m, 1e-9);
+}

@@ -36,6 +36,7 @@ struct LumpedBody {
   double link_angle_rad = 0;       ///< world angle of the passive link's x axis
   /// theta_G - link_angle: the constant angle between the link's x axis and the line O -> G.
   double offset_rad = 0;
+  std::string angle_reference = "the passive link's x axis";  ///< what the passive angles measure
 };
 
 /// Lumps the subtree of `passive_joint` at the Multibody's current configuration (mb.setState first).
