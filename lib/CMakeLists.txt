@@ -11,6 +11,7 @@ add_library(hstool
   src/sweep.cpp
   src/recovery.cpp
   src/admittance.cpp
+  src/impedance.cpp
   src/iso15066.cpp
   src/speed_limit.cpp
   src/geometry.cpp

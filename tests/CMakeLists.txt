@@ -12,6 +12,7 @@ add_executable(hstool_unit
   unit/test_manipulability.cpp
   unit/test_recovery.cpp
   unit/test_admittance.cpp
+  unit/test_impedance.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,6 +11,7 @@ add_executable(hs-tool
   cmd_manipulability.cpp
   cmd_recovery_plan.cpp
   cmd_admittance.cpp
+  cmd_impedance.cpp
 )
 target_link_libraries(hs-tool PRIVATE hstool CLI11::CLI11)
 target_compile_options(hs-tool PRIVATE ${HSTOOL_WARNINGS})

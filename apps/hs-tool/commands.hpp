@@ -43,5 +43,6 @@ Command registerPassiveSelect(CLI::App& app);
 Command registerManipulability(CLI::App& app);
 Command registerRecoveryPlan(CLI::App& app);
 Command registerAdmittance(CLI::App& app);
+Command registerImpedance(CLI::App& app);
 
 }  // namespace hstool::cli

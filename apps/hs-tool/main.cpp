@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
                                      cli::registerSpeedLimit(app), cli::registerLimits(app),
                                      cli::registerCoverThickness(app), cli::registerPassiveSelect(app),
                                      cli::registerManipulability(app), cli::registerRecoveryPlan(app),
-                                     cli::registerAdmittance(app)};
+                                     cli::registerAdmittance(app), cli::registerImpedance(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -236,3 +236,17 @@ hs_cli_test(bad.admittance.negative-damping ARGS admittance --config configs/sce
 hs_cli_test(bad.admittance.method ARGS admittance --config configs/scenarios/ur3e-scout-admittance.json --method V EXIT 3
             STDERR_HAS "--method: unknown method 'V'")
 hs_cli_test(bad.admittance.no-input ARGS admittance --config tests/cli/data/two-link.json EXIT 3 STDERR_HAS "/admittance/input: required")
+
+# ---- impedance (issue 9)
+hs_cli_test(impedance.two-link ARGS impedance --config tests/cli/data/impedance-two-link.json
+            EXPECTED tests/cli/expected/impedance-two-link.json REL 0 ABS 1e-4)
+hs_cli_test(impedance.ur3e-scout.csv ARGS impedance --config configs/scenarios/ur3e-scout-impedance.json --format csv
+            --series ${CMAKE_CURRENT_BINARY_DIR}/impedance-series.csv)
+hs_cli_test(bad.impedance.zeta ARGS impedance --config configs/scenarios/ur3e-scout-impedance.json --set impedance.damping_ratio=0 EXIT 3
+            STDERR_HAS "ur3e-scout-impedance.json: /impedance/damping_ratio: must be > 0")
+hs_cli_test(bad.impedance.stiffness ARGS impedance --config configs/scenarios/ur3e-scout-impedance.json --set impedance.stiffness_N_per_m=-5 EXIT 3
+            STDERR_HAS "/impedance/stiffness_N_per_m: must be > 0")
+hs_cli_test(bad.impedance.platform-mass ARGS impedance --config configs/scenarios/ur3e-scout-impedance.json --set impedance.platform.mass.0=-30 EXIT 3
+            STDERR_HAS "/impedance/platform/mass/0: must be > 0")
+hs_cli_test(bad.impedance.fixed-platform ARGS impedance --config tests/cli/data/impedance-two-link.json --set "impedance.platform={}" EXIT 3
+            STDERR_HAS "impedance-two-link.json: /impedance/platform: the robot's base is fixed")

@@ -4,6 +4,7 @@
 // consistent N = I - J^T (J^+)^T (eq. 20, 24-25) and an optional platform admittance
 // M_b v' + D_b v = tau_b (eq. 2).
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,10 @@ struct ImpedanceResult {
   double zeta = 0;
   // prediction along the step direction (decoupled 1-DOF: m = 1 / (e^T Lambda^-1 e))
   double apparent_mass_kg = 0, predicted_time_constant_s = 0, predicted_overshoot_percent = 0;
+  /// The linearized closed loop at q with the base held (modal superposition of Lambda x'' + D x' + K x = 0
+  /// from x(0) = -step): progress along the step over time, its 63 % time and overshoot.
+  std::function<double(double)> linear_progress;
+  double linear_time_constant_s = -1, linear_overshoot_percent = 0;
   // simulation
   double rise_time_s = 0, time_constant_s = 0, overshoot_percent = 0;
   std::optional<double> settling_time_s;
