@@ -1,6 +1,8 @@
 // hs-tool impact: how hard is the hit (seed 000 sec. 2.2, 4.2-4.3; seed 001).
 #include <iostream>
 
+#include <unistd.h>
+
 #include "commands.hpp"
 #include "hstool/error.hpp"
 #include "hstool/impact.hpp"
@@ -14,7 +16,8 @@ Command registerImpact(CLI::App& app) {
     std::vector<std::string> sweeps;
     int jobs = 1;
     std::string series, plot;
-    bool check = false, no_header = false;
+    bool check = false, no_header = false, quiet = false;
+    std::string shard;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("impact", "simulate a person or a barrier hitting a covered link; peak force, compression, verdict");
@@ -23,7 +26,8 @@ Command registerImpact(CLI::App& app) {
       "  hs-tool impact --config configs/scenarios/seed000-link3-hybrid.json | jq .peak_force_N\n"
       "  hs-tool impact --config s.json --sweep impact.human.speed=0.1:1.0:0.1 --format csv > sweep.csv\n"
       "  hs-tool impact --config s.json --series force.csv --plot force.svg --check\n"
-      "Exit 4 with --check when any scenario exceeds its force limit.");
+      "  hs-tool impact --config s.json --sweep impact.human.speed=0.1:1.0:0.001 --format csv --shard 2/8 --no-header\n"
+      "Sweeps stream their rows (memory does not grow with the grid). Exit 4 with --check when any scenario exceeds its force limit.");
   addConfigOptions(sub, o->c);
   sub->add_option("--sweep", o->sweeps, "sweep a scenario scalar: KEY=FROM:TO:STEP or KEY=A,B,C (repeat for a grid)");
   sub->add_option("-j,--jobs", o->jobs, "threads for sweeps (same output for any N)")->check(CLI::Range(1, 256))->default_val(1);
@@ -31,6 +35,9 @@ Command registerImpact(CLI::App& app) {
   sub->add_option("--plot", o->plot, "write an SVG plot of force over time with the limit to FILE");
   sub->add_flag("--check", o->check, "exit 4 when any scenario fails its force limit");
   sub->add_flag("--no-header", o->no_header, "CSV without the header row");
+  sub->add_option("--shard", o->shard, "run the K-th of N contiguous slices of the sweep grid (K/N, 1 <= K <= N); with --format csv, "
+                  "slices 1..N concatenated (2..N with --no-header) equal the unsharded output");
+  sub->add_flag("-q,--quiet", o->quiet, "no progress bar on stderr (it is shown for sweeps when stderr is a terminal)");
   return {sub, [o]() {
             std::vector<Override> base;
             for (const auto& s : o->c.sets) base.push_back(parseOverride(s));
@@ -39,72 +46,108 @@ Command registerImpact(CLI::App& app) {
             auto grid = sweepGrid(axes);
             if (grid.size() > 1 && (!o->series.empty() || !o->plot.empty()))
               throw InputError("--series/--plot", "", "a time series needs a single scenario (no --sweep with several values)");
-            // Load and validate every grid point first (in order), so an input error is reported
-            // before any simulation and names the swept key.
-            std::vector<Scenario> scs;
-            std::vector<ImpactOptions> opts;
-            scs.reserve(grid.size());
-            for (const auto& point : grid) {
+            // --shard K/N: the K-th of N contiguous slices of the grid (concatenated in order, the
+            // slices' outputs are the unsharded output; later slices with --no-header for CSV)
+            size_t first = 0, last = grid.size();
+            if (!o->shard.empty()) {
+              Shard sh = parseShard(o->shard);
+              first = grid.size() * static_cast<size_t>(sh.k - 1) / static_cast<size_t>(sh.n);
+              last = grid.size() * static_cast<size_t>(sh.k) / static_cast<size_t>(sh.n);
+              if (axes.empty()) throw InputError("--shard", "", "needs a --sweep to slice");
+              if (o->c.format != "csv") throw InputError("--shard", "", "needs --format csv (the slices' rows concatenate)");
+            }
+            JsonFileCache cache;  // the scenario and robot files are parsed once for the whole grid
+            auto load = [&](size_t i, Scenario& sc, ImpactOptions& op) {
               std::vector<Override> ov = base;
-              ov.insert(ov.end(), point.begin(), point.end());
+              ov.insert(ov.end(), grid[i].begin(), grid[i].end());
               try {
-                scs.push_back(loadConfig(o->c.config, ov));
-                opts.push_back(parseImpactOptions(scs.back()));
+                sc = loadConfig(o->c.config, ov);
+                op = parseImpactOptions(sc);
               } catch (const InputError& e) {
-                if (point.empty()) throw;
+                if (grid[i].empty()) throw;
                 std::string at;
-                for (const auto& p : point) at += (at.empty() ? "" : ", ") + p.path + "=" + p.value;
+                for (const auto& p : grid[i]) at += (at.empty() ? "" : ", ") + p.path + "=" + p.value;
                 throw InputError(e.file(), e.pointer(), e.message() + " (sweep point " + at + ")");
               }
+            };
+            // Validate every grid point of the slice first (in order), so an input error is reported
+            // before any simulation and names the swept key; nothing is kept.
+            if (last - first > 1) {
+              Scenario sc;
+              ImpactOptions op;
+              for (size_t i = first; i < last; ++i) load(i, sc, op);
             }
-            std::vector<ImpactResult> results(grid.size());
-            parallelFor(grid.size(), o->jobs, [&](size_t i) { results[i] = analyseImpact(scs[i].robot, scs[i].state, opts[i]); });
-            bool any_fail = false;
-            for (size_t i = 0; i < results.size(); ++i) {
-              any_fail = any_fail || !results[i].pass;
-              for (const auto& w : results[i].warnings)
-                std::cerr << "hs-tool: warning: " << (grid.size() > 1 ? "scenario " + std::to_string(i + 1) + ": " : std::string()) << w << "\n";
-            }
-            std::string text;
-            if (o->c.format == "csv") {
-              Table t;
-              for (const auto& a : axes) t.header.push_back(a.key);
-              auto h = impactCsvHeader(results[0]);
-              t.header.insert(t.header.end(), h.begin(), h.end());
-              for (size_t i = 0; i < results.size(); ++i) {
-                std::vector<Table::Cell> row;
-                for (const auto& p : grid[i]) row.emplace_back(p.value);
-                auto cells = impactCsvRow(results[i]);
-                row.insert(row.end(), cells.begin(), cells.end());
-                t.rows.push_back(std::move(row));
+            TextSink out(o->c.output);
+            const bool csv = o->c.format == "csv";
+            const bool progress = last - first > 1 && isatty(STDERR_FILENO) && !o->quiet;
+            bool any_fail = false, header_done = false;
+            // Stream: chunks of scenarios run on the threads, their rows written in grid order.
+            const size_t chunk = std::max<size_t>(64, 32 * static_cast<size_t>(o->jobs));
+            std::vector<Scenario> scs;
+            std::vector<ImpactOptions> opts;
+            std::vector<ImpactResult> results;
+            if (!csv && !axes.empty()) out.write("[\n");
+            for (size_t c0 = first; c0 < last; c0 += chunk) {
+              const size_t c1 = std::min(last, c0 + chunk), m = c1 - c0;
+              scs.assign(m, Scenario{});
+              opts.assign(m, ImpactOptions{});
+              results.assign(m, ImpactResult{});
+              for (size_t i = 0; i < m; ++i) load(c0 + i, scs[i], opts[i]);
+              parallelFor(m, o->jobs, [&](size_t i) { results[i] = analyseImpact(scs[i].robot, scs[i].state, opts[i]); });
+              for (size_t i = 0; i < m; ++i) {
+                any_fail = any_fail || !results[i].pass;
+                for (const auto& w : results[i].warnings)
+                  std::cerr << "hs-tool: warning: " << (grid.size() > 1 ? "scenario " + std::to_string(c0 + i + 1) + ": " : std::string()) << w << "\n";
               }
-              text = toCsvText(t, !o->no_header);
-            } else if (axes.empty()) {
-              OJson j, r = impactToJson(results[0]);
-              j["scenario"] = scs[0].name;
-              for (auto it = r.begin(); it != r.end(); ++it) j[it.key()] = it.value();
-              text = toJsonText(j);
-            } else {
-              OJson arr = OJson::array();
-              for (size_t i = 0; i < results.size(); ++i) {
-                OJson j;
-                OJson sw;
-                for (const auto& p : grid[i]) {
-                  Json v;
-                  try { v = Json::parse(p.value); } catch (...) { v = p.value; }
-                  sw[p.path] = v;
+              if (csv) {
+                Table t;
+                for (const auto& a : axes) t.header.push_back(a.key);
+                auto h = impactCsvHeader(results[0]);
+                t.header.insert(t.header.end(), h.begin(), h.end());
+                for (size_t i = 0; i < m; ++i) {
+                  std::vector<Table::Cell> row;
+                  for (const auto& p : grid[c0 + i]) row.emplace_back(p.value);
+                  auto cells = impactCsvRow(results[i]);
+                  row.insert(row.end(), cells.begin(), cells.end());
+                  t.rows.push_back(std::move(row));
                 }
-                j["sweep"] = sw;
-                j["scenario"] = scs[i].name;
-                OJson r = impactToJson(results[i]);
+                out.write(toCsvText(t, !o->no_header && !header_done));
+                header_done = true;
+              } else if (axes.empty()) {
+                OJson j, r = impactToJson(results[0]);
+                j["scenario"] = scs[0].name;
                 for (auto it = r.begin(); it != r.end(); ++it) j[it.key()] = it.value();
-                arr.push_back(j);
+                out.write(toJsonText(j));
+              } else {
+                for (size_t i = 0; i < m; ++i) {
+                  OJson j;
+                  OJson sw;
+                  for (const auto& p : grid[c0 + i]) {
+                    Json v;
+                    try { v = Json::parse(p.value); } catch (...) { v = p.value; }
+                    sw[p.path] = v;
+                  }
+                  j["sweep"] = sw;
+                  j["scenario"] = scs[i].name;
+                  OJson r = impactToJson(results[i]);
+                  for (auto it = r.begin(); it != r.end(); ++it) j[it.key()] = it.value();
+                  out.write(toJsonArrayElementText(j, c0 + i) + (c0 + i + 1 < last ? ",\n" : "\n"));
+                }
               }
-              text = toJsonText(arr);
+              if (progress) {
+                const size_t done = c1 - first, total = last - first;
+                const int width = 40, fill = static_cast<int>(width * done / total);
+                std::cerr << "\r[" << std::string(static_cast<size_t>(fill), '#') << std::string(static_cast<size_t>(width - fill), ' ') << "] " << done << "/"
+                          << total << " scenarios" << std::flush;
+              }
+              if (last - first == 1) {
+                if (!o->series.empty()) writeText(impactSeriesCsv(scs[0].robot, results[0]), o->series);
+                if (!o->plot.empty()) writeText(impactPlotSvg(results[0]), o->plot);
+              }
             }
-            writeText(text, o->c.output);
-            if (!o->series.empty()) writeText(impactSeriesCsv(scs[0].robot, results[0]), o->series);
-            if (!o->plot.empty()) writeText(impactPlotSvg(results[0]), o->plot);
+            if (progress) std::cerr << "\n";
+            if (!csv && !axes.empty()) out.write("]\n");
+            out.close();
             if (any_fail) {
               std::cerr << "hs-tool: " << (grid.size() > 1 ? "some scenarios exceed" : "the peak force exceeds") << " the force limit\n";
               if (o->check) return static_cast<int>(kExitLimitExceeded);

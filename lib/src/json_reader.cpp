@@ -1,5 +1,8 @@
 #include "hstool/json_reader.hpp"
 
+#include <map>
+#include <mutex>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -239,7 +242,38 @@ std::string unknownName(const std::string& kind, const std::string& name, const 
   return "unknown " + kind + " '" + name + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?");
 }
 
+namespace {
+std::mutex g_cache_mutex;
+int g_cache_users = 0;
+std::map<std::string, Json> g_cache;
+Json readJsonFileUncached(const std::string& path);
+}  // namespace
+
+JsonFileCache::JsonFileCache() {
+  std::lock_guard<std::mutex> lock(g_cache_mutex);
+  ++g_cache_users;
+}
+JsonFileCache::~JsonFileCache() {
+  std::lock_guard<std::mutex> lock(g_cache_mutex);
+  if (--g_cache_users == 0) g_cache.clear();
+}
+
 Json readJsonFile(const std::string& path) {
+  {
+    std::lock_guard<std::mutex> lock(g_cache_mutex);
+    if (g_cache_users > 0) {
+      auto it = g_cache.find(path);
+      if (it != g_cache.end()) return it->second;
+    }
+  }
+  Json j = readJsonFileUncached(path);
+  std::lock_guard<std::mutex> lock(g_cache_mutex);
+  if (g_cache_users > 0) g_cache.emplace(path, j);
+  return j;
+}
+
+namespace {
+Json readJsonFileUncached(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file for reading");
   std::stringstream ss;
@@ -257,5 +291,6 @@ Json readJsonFile(const std::string& path) {
     throw InputError(path, "", std::string("not valid JSON for hs-tool: ") + e.what());
   }
 }
+}  // namespace
 
 }  // namespace hstool

@@ -121,6 +121,37 @@ std::string toCsvText(const Table& t, bool with_header) {
 OJson optJson(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
 Table::Cell optCell(const std::optional<double>& v) { return v ? Table::Cell(*v) : Table::Cell(""); }
 
+std::string toJsonArrayElementText(const OJson& e, size_t index) {
+  std::string out = "  ";
+  emit(e, out, 1, "/" + std::to_string(index));
+  return out;
+}
+
+TextSink::TextSink(const std::string& path) : path_(path) {
+  if (!(path.empty() || path == "-")) {
+    file_ = std::make_unique<std::ofstream>(path, std::ios::binary);
+    if (!*file_) throw InputError(path, "", "cannot open file for writing");
+  }
+}
+TextSink::~TextSink() = default;
+void TextSink::write(const std::string& text) {
+  if (!file_) {
+    std::cout << text;
+    return;
+  }
+  *file_ << text;
+  if (!*file_) throw InputError(path_, "", "write failed");
+}
+void TextSink::close() {
+  if (!file_) {
+    std::cout << std::flush;
+    return;
+  }
+  file_->flush();
+  if (!*file_) throw InputError(path_, "", "write failed");
+  file_.reset();
+}
+
 void writeText(const std::string& text, const std::string& path) {
   if (path.empty() || path == "-") {
     std::cout << text << std::flush;

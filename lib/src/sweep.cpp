@@ -76,6 +76,21 @@ std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes)
   return grid;
 }
 
+Shard parseShard(const std::string& text) {
+  Shard s;
+  auto slash = text.find('/');
+  auto num = [&](const std::string& x, int& out) {
+    char* end = nullptr;
+    long v = std::strtol(x.c_str(), &end, 10);
+    if (x.empty() || *end != '\0' || v < 1 || v > 1000000) return false;
+    out = static_cast<int>(v);
+    return true;
+  };
+  if (slash == std::string::npos || !num(text.substr(0, slash), s.k) || !num(text.substr(slash + 1), s.n) || s.k > s.n)
+    throw InputError("--shard", "", "expected K/N with 1 <= K <= N (e.g. 3/8), got '" + text + "'");
+  return s;
+}
+
 void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn) {
   std::vector<std::exception_ptr> errors(n);
   std::atomic<size_t> next{0};

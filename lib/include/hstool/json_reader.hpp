@@ -100,4 +100,14 @@ std::string jsonTypeName(const Json& j);
 /// Reads and parses a JSON file; InputError on unreadable, empty or malformed files.
 Json readJsonFile(const std::string& path);
 
+/// While an instance lives, readJsonFile parses each path once and returns copies afterwards (sweeps
+/// load the same scenario and robot files for every grid point). The files must not change meanwhile.
+class JsonFileCache {
+ public:
+  JsonFileCache();
+  ~JsonFileCache();
+  JsonFileCache(const JsonFileCache&) = delete;
+  JsonFileCache& operator=(const JsonFileCache&) = delete;
+};
+
 }  // namespace hstool

@@ -1,5 +1,7 @@
 // The one output module: JSON summaries (stable key order, fixed significant digits), CSV tables.
 #pragma once
+#include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,5 +47,24 @@ Table::Cell optCell(const std::optional<double>& v);
 
 /// Writes text to a file, or to stdout when path is "" or "-". InputError when the file cannot be written.
 void writeText(const std::string& text, const std::string& path);
+
+/// One element of a JSON array as toJsonText writes it inside the array (indented, no separator):
+/// "[\n" + e0 + ",\n" + e1 + "\n]\n" equals toJsonText of the array. For streamed output.
+std::string toJsonArrayElementText(const OJson& e, size_t index);
+
+/// Output written piece by piece (stdout for "" or "-"), so long sweeps stream their rows.
+class TextSink {
+ public:
+  explicit TextSink(const std::string& path);
+  ~TextSink();
+  TextSink(const TextSink&) = delete;
+  TextSink& operator=(const TextSink&) = delete;
+  void write(const std::string& text);
+  void close();  ///< flushes; InputError when the write failed
+
+ private:
+  std::string path_;
+  std::unique_ptr<std::ofstream> file_;
+};
 
 }  // namespace hstool

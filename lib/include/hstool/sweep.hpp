@@ -20,6 +20,12 @@ SweepAxis parseSweep(const std::string& text);
 /// The grid of all combinations, first axis slowest (row-major), as override lists.
 std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes);
 
+/// A slice of a sweep: --shard K/N (1 <= K <= N).
+struct Shard {
+  int k = 1, n = 1;
+};
+Shard parseShard(const std::string& text);  ///< InputError("--shard", ...) when malformed
+
 /// Runs fn(i) for i in [0, n) on `jobs` threads. Every index runs; the exception of the lowest
 /// failing index is rethrown after all threads have finished, so failures are deterministic too.
 void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn);
