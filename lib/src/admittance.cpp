@@ -157,6 +157,9 @@ AdmittanceInput readAdmittanceCsv(const std::string& path, bool velocity) {
     in.value.push_back(v);
   }
   if (in.t.size() < 2) throw InputError(path, "", "need at least two rows of samples");
+  const double t0 = in.t.front();
+  for (auto& t : in.t) t -= t0;  // the profile starts at its first row
+  if (t0 != 0) in.description += " (shifted by " + fmtNum(-t0) + " s to start at 0)";
   return in;
 }
 
@@ -169,7 +172,7 @@ AdmittanceInput synthetic(const JsonView& v, double T) {
   const std::string type = v.choice("type", {"step", "ramp", "sine", "walking"});
   const double D = v.number("duration_s", type == "walking" ? 20.0 : 5.0, Check::Positive);
   const long n = static_cast<long>(std::llround(D / T));
-  if (n > 50000000) v.failKey("duration_s", "more than 5e7 control periods");
+  if (n > 2000000) v.failKey("duration_s", "more than 2e6 control periods (the series of every method is kept)");
   if (type == "walking") {
     // the planned hand follows a sine-like path y = A sin(2 pi x / lambda) at a forward speed that rises
     // smoothly to V, holds and falls back to 0; the person's arm pulls the end effector toward it
@@ -198,6 +201,7 @@ AdmittanceInput synthetic(const JsonView& v, double T) {
   if (!F) v.failKey("force_N", "required: [Fx, Fy, Fz] (N)");
   const Eigen::Vector3d F0((*F)[0], (*F)[1], (*F)[2]);
   const double t0 = v.number("start_s", 0.0, Check::NonNegative);
+  if (!(t0 < D)) v.failKey("start_s", "must be smaller than duration_s");
   const double ramp = type == "ramp" ? v.number("ramp_s", 1.0, Check::Positive) : 0;
   const double period = type == "sine" ? v.number("period_s", 2.0, Check::Positive) : 0;
   in.description = type + " force [" + fmtNum(F0.x()) + ", " + fmtNum(F0.y()) + ", " + fmtNum(F0.z()) + "] N from " + fmtNum(t0) + " s, " + fmtNum(D) + " s";
@@ -313,7 +317,10 @@ namespace {
 // eq. 22 as read here: joint j (j < 3) gets gain kf when |tau_j| >= tau_dl or |dtau_j| >= dtau_du, the
 // sine ramp 0.5 (sin(sa |dtau_j| + sb) + 1) between dtau_dl and dtau_du, 0 below; the thresholds are the
 // ends of the sine's rise, dtau_dl = (3 pi / 2 - sb) / sa and dtau_du = (5 pi / 2 - sb) / sa.
-Eigen::Vector3d feedForward(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat, const Eigen::Vector3d& Fhat_dot) {
+// The gate is decided from the observer's state at the start of the control period (its estimate and
+// rate then), the feed-forward applied with the updated estimate: a causal controller, and a gate that
+// does not jump with the force being solved for in the inverse problem.
+Eigen::VectorXd feedForwardGate(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat, const Eigen::Vector3d& Fhat_dot) {
   const Eigen::VectorXd tau = ff.Jv.transpose() * Fhat, dtau = ff.Jv.transpose() * Fhat_dot;
   const double dl = (1.5 * M_PI - p.sb) / p.sa, du = (2.5 * M_PI - p.sb) / p.sa;
   Eigen::VectorXd g = Eigen::VectorXd::Zero(tau.size());
@@ -322,7 +329,10 @@ Eigen::Vector3d feedForward(const FeedForwardModel& ff, const AdmittanceParams& 
     if (a >= p.torque_threshold || r >= du) g[j] = 1;
     else if (r > dl) g[j] = 0.5 * (std::sin(p.sa * r + p.sb) + 1);
   }
-  const Eigen::VectorXd qf = p.T * p.kf * g.asDiagonal() * (ff.MinvJvT * Fhat);  // eq. 21: T K_f M^-1 tau
+  return g;
+}
+Eigen::Vector3d feedForward(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat, const Eigen::VectorXd& gate) {
+  const Eigen::VectorXd qf = p.T * p.kf * gate.asDiagonal() * (ff.MinvJvT * Fhat);  // eq. 21: T K_f M^-1 tau
   return ff.Jv * qf;                                                              // eq. 23
 }
 
@@ -335,6 +345,10 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
   AdmittanceMethodResult res;
   res.method = m;
   if (m == AdmittanceMethod::IV && !ff) throw AnalysisError("method IV needs the robot model for its feed-forward");
+  if (m == AdmittanceMethod::IV && in.inverse)
+    throw AnalysisError("method IV with a hand-velocity input: the exact inverse is unstable (the feed-forward passes the force to the velocity "
+                        "within one control period, so the force that tracks the velocity exactly oscillates and grows); use a walking input "
+                        "(a person model) or a force profile for method IV, or --method I,II,III");
   const double T = p.T;
   const long n = static_cast<long>(std::floor(in.duration() / T + 1e-9));
   // z: M z'' + B z' + K (z - z_d) = F_z, exact zero-order-hold discretization
@@ -378,10 +392,13 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
   res.C_min = res.M_min = 1e300;
   res.C_max = res.M_max = -1e300;
   auto& S = res.series;
+  Eigen::Vector3d Fhat_dot = Eigen::Vector3d::Zero();
+  Eigen::VectorXd gate;
   for (long k = 0; k <= n; ++k) {
     const double t = k * T;
     Eigen::Vector3d F = Eigen::Vector3d::Zero();
     Eigen::Vector2d C, M;
+    if (m == AdmittanceMethod::IV) gate = feedForwardGate(*ff, p, Fhat, Fhat_dot);
     if (in.human) {
       const size_t kk = std::min(static_cast<size_t>(k), in.t.size() - 1);
       F = in.human_stiffness * (in.position[kk] - xr) + in.human_damping * (in.value[kk] - vr);
@@ -395,7 +412,7 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
       auto next = [&](const Eigen::Vector3d& Fv, int axis) {
         Eigen::Vector3d fh = Fhat + aobs * (Fv - Fhat);
         double ff_i = 0;
-        if (m == AdmittanceMethod::IV) ff_i = feedForward(*ff, p, fh, p.observer_rate * (Fv - Fhat))[axis];
+        if (m == AdmittanceMethod::IV) ff_i = feedForward(*ff, p, fh, gate)[axis];
         if (axis < 2) {
           double c, mm;
           CM(vr[axis], Fv[axis], c, mm);
@@ -428,7 +445,13 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
         }
         if ((F - before).norm() < 1e-9) break;
       }
+      double resid = 0;
+      for (int axis = 0; axis < 3; ++axis) resid = std::max(resid, std::abs(next(F, axis) - target[axis]));
+      res.max_inverse_residual_m_s = std::max(res.max_inverse_residual_m_s, resid);
     }
+    if (!F.allFinite() || F.norm() > 1e6)
+      throw AnalysisError(std::string("admittance method ") + toString(m) + ": the force runs away (|F| = " + fmtNum(F.norm()) + " N at t = " + fmtNum(t) +
+                          " s): the loop is unstable at this control period (lower the arm stiffness/damping of the walk, or the feed-forward gain)");
     for (int a = 0; a < 2; ++a) CM(vr[a], F[a], C[a], M[a]);
     S.t.push_back(t);
     S.F.push_back(F);
@@ -453,13 +476,16 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
     // the step to t + T
     for (int a = 0; a < 2; ++a) vd[a] = vadm(vd[a], F[a], C[a], M[a]);
     ez = Phi * ez + Gam * F.z();
-    const Eigen::Vector3d Fhat_dot = p.observer_rate * (F - Fhat);  // eq. 14 with an ideal model: tau_d = J^T F_h
+    Fhat_dot = p.observer_rate * (F - Fhat);  // eq. 14 with an ideal model: tau_d = J^T F_h
     Fhat += aobs * (F - Fhat);
-    dvf = m == AdmittanceMethod::IV ? feedForward(*ff, p, Fhat, Fhat_dot) : Eigen::Vector3d::Zero();
+    dvf = m == AdmittanceMethod::IV ? feedForward(*ff, p, Fhat, gate) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d vnew = Eigen::Vector3d(vd[0], vd[1], ez[1]) + dvf;
     xr += 0.5 * T * (vr + vnew);
     vr = vnew;
   }
+  if (res.max_inverse_residual_m_s > 1e-6)
+    res.warnings.push_back(std::string("method ") + toString(m) + ": the inverse solve misses the hand velocity by up to " + fmtNum(res.max_inverse_residual_m_s) +
+                           " m/s (the feed-forward's gate switches)");
   const double N = static_cast<double>(S.t.size());
   res.mean_force_N = sumF / N;
   res.mean_speed_m_s = sumV / N;
@@ -512,6 +538,8 @@ OJson admittanceToJson(const AdmittanceResult& r) {
     x["max_z_force_N"] = m.max_z_force_N;
     x["max_z_speed_m_s"] = m.max_z_speed_m_s;
     x["max_z_deflection_m"] = m.max_z_deflection_m;
+    if (r.input.inverse) x["max_inverse_residual_m_s"] = m.max_inverse_residual_m_s;
+    x["warnings"] = m.warnings;
     ms.push_back(x);
   }
   j["methods"] = ms;

@@ -42,7 +42,7 @@ double secondOrderCrossing(double w, double z, double level) {
     return 1 + (s2 * std::exp(s1 * t) - s1 * std::exp(s2 * t)) / (s1 - s2);
   };
   // the response rises monotonically to its first peak (or forever when z >= 1): bisection there
-  double hi = z < 1 ? M_PI / (w * std::sqrt(1 - z * z)) : 50 / w;
+  double hi = z < 1 ? M_PI / (w * std::sqrt(1 - z * z)) : std::max(50.0, 20 * z) / w;
   if (y(hi) < level) return -1;
   double lo = 0;
   for (int i = 0; i < 200; ++i) {
@@ -94,6 +94,12 @@ ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
     s->finish();
   }
   if (o.step_m.norm() == 0 && o.step_rot.norm() == 0) v.failKey("step", "give a non-zero translation_m or rotation");
+  if (o.step_rot.norm() >= M_PI) v.failKey("step", "a rotation step must be smaller than pi (180 deg)");
+  if (o.axes == "xy" && o.step_m.z() != 0) v.failKey("step", "a z component with \"axes\": \"xy\"");
+  {
+    const size_t nt = o.axes == "all" ? 6 : o.axes == "trans" ? 3 : 2;
+    if (r.dof() < nt) v.failKey("axes", "the arm has " + std::to_string(r.dof()) + " joints, fewer than the " + std::to_string(nt) + " task axes of \"" + o.axes + "\"");
+  }
   if (o.axes != "all" && o.step_rot.norm() > 0) v.failKey("step", "a rotation step needs \"axes\": \"all\"");
   o.duration_s = v.number("duration_s", o.duration_s, Check::Positive);
   o.sample_s = v.number("sample_s", o.sample_s, Check::Positive);
@@ -117,6 +123,7 @@ ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
     p->finish();
   }
   if (o.duration_s / o.sample_s > 5e6) v.failKey("sample_s", "more than 5e6 samples");
+  if (!(o.sample_s < o.duration_s)) v.failKey("sample_s", "must be smaller than duration_s");
   v.finish();
   return o;
 }
@@ -143,6 +150,7 @@ struct Controller {
   mutable st::Vector q_cache, u_cache;
   mutable Eigen::VectorXd tau_arm, base_udot, null_speed;
   mutable Eigen::MatrixXd Lambda, D;
+  mutable std::string fault;  ///< the first singular configuration met (reported after the step)
 
   void compute(const st::State& s) const {
     auto same = [](const st::Vector& a, const st::Vector& b) {
@@ -175,9 +183,23 @@ struct Controller {
     Eigen::LDLT<Eigen::MatrixXd> Ml(Ma);
     const Eigen::MatrixXd MiJt = Ml.solve(Ja.transpose());
     const Eigen::MatrixXd Li = Ja * MiJt;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> les(0.5 * (Li + Li.transpose()));
-    if (!(les.eigenvalues().minCoeff() > 1e-10 * les.eigenvalues().maxCoeff()))
-      throw AnalysisError("the arm is at (or near) a singular configuration for the task axes: the task inertia is unbounded");
+    {
+      Eigen::JacobiSVD<Eigen::MatrixXd> js(Ja);
+      const auto& sv = js.singularValues();
+      if (!(sv[sv.size() - 1] > 1e-2 * sv[0])) {
+        std::string q;
+        for (size_t a = 0; a < arm_u.size(); ++a) q += (a ? ", " : "") + fmtNum(std::round(s.getQ()[arm_u[a]] * 1e4) / 1e4);
+        // recorded, not thrown: the integrator would swallow an exception from inside a step
+        if (fault.empty())
+          fault = "the arm reached a singular configuration for the task axes at t = " + fmtNum(std::round(s.getTime() * 1e4) / 1e4) +
+                  " s (q = [" + q + "] rad, task Jacobian condition > 100)";
+        tau_arm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm_u.size()));
+        null_speed = tau_arm;
+        base_udot = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(base_u.size()));
+        t_cache = -1;
+        return;
+      }
+    }
     Lambda = Li.inverse();
     Lambda = 0.5 * (Lambda + Lambda.transpose());
     D = doubleDiagonalize(Lambda, K, o->zeta).D;  // D(q): the damping ratio holds along the motion
@@ -224,9 +246,15 @@ struct Controller {
         base_udot[1] = vdot * c - v_f * wz * sn + 10 * vlat * sn;  // keep the no-slip constraint (drift damped)
         base_udot[2] = vdot * sn + v_f * wz * c - 10 * vlat * c;
       } else {
+        // eq. 2 in the base's axes: v_b = R^T v, tau_b = R^T tau; the world acceleration is
+        // R a_b + w x (R v_b)
+        const double c = std::cos(phi), sn = std::sin(phi);
+        const double vbx = c * vx + sn * vy, vby = -sn * vx + c * vy;
+        const double tbx = c * tb[1] + sn * tb[2], tby = -sn * tb[1] + c * tb[2];
+        const double abx = (tbx - o->Db[0] * vbx) / o->Mb[0], aby = (tby - o->Db[1] * vby) / o->Mb[1];
         base_udot[0] = (tb[0] - o->Db[2] * wz) / o->Mb[2];
-        base_udot[1] = (tb[1] - o->Db[0] * vx) / o->Mb[0];
-        base_udot[2] = (tb[2] - o->Db[1] * vy) / o->Mb[1];
+        base_udot[1] = c * abx - sn * aby - wz * vy;
+        base_udot[2] = sn * abx + c * aby + wz * vx;
       }
     }
     t_cache = s.getTime();
@@ -340,7 +368,7 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
   const double amp = e.norm();
   if (amp == 0) throw AnalysisError("the step has no component along the task axes (" + o.axes + ")");
   e /= amp;
-  res.apparent_mass_kg = 1 / e.dot(res.Lambda.inverse() * e);
+  res.apparent_mass_kg = e.dot(res.Lambda * e);  // the other task axes held by their springs
   const double keff = e.dot(res.K * e), w = std::sqrt(keff / res.apparent_mass_kg);
   res.predicted_time_constant_s = secondOrderCrossing(w, o.zeta, 1 - std::exp(-1.0));
   res.predicted_overshoot_percent = o.zeta < 1 ? 100 * std::exp(-M_PI * o.zeta / std::sqrt(1 - o.zeta * o.zeta)) : 0;
@@ -361,7 +389,7 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
       for (Eigen::Index i = 0; i < y0.size(); ++i) x += res.dd.modes.col(i) * y0[i] * h(res.dd.omega[i], t);
       return 1 + e.dot(x) / amp;
     };
-    const double dtl = std::min(o.sample_s, 1e-3);
+    const double dtl = std::max(std::min(o.sample_s, 1e-3), o.duration_s / 1e6);
     double prev = 0, pmax = 0;
     res.linear_time_constant_s = -1;
     for (long k = 1; k * dtl <= o.duration_s + 1e-12; ++k) {
@@ -399,6 +427,7 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
     } catch (const AnalysisError&) {
       throw;
     } catch (const std::exception& ex) {
+      if (!ctl->fault.empty()) throw AnalysisError(ctl->fault + " (a smaller step or another configuration keeps the arm away from it)");
       std::string msg = ex.what();
       const std::string key = "because:";
       auto pos = msg.find(key);
@@ -409,7 +438,10 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
     }
     st::State s = integ.getState();
     m.system.realize(s, st::Stage::Velocity);
+    ctl->fault.clear();  // a rejected trial step may have met it; the accepted state decides
+    ctl->t_cache = -1;
     ctl->compute(s);
+    if (!ctl->fault.empty()) throw AnalysisError(ctl->fault + " (a smaller step or another configuration keeps the arm away from it)");
     const Eigen::Vector3d x = toEigen(ctl->body.findStationLocationInGround(s, ctl->station));
     SimTK::Rotation Rs = ctl->body.getBodyRotation(s);
     Eigen::Matrix3d R;
@@ -486,6 +518,13 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
     res.final_null_space_motion_rad = (P * dq).norm();
   }
   if (!res.reached_63) res.warnings.push_back("the response did not reach 63 % of the step within duration_s: raise it");
+  else if (res.time_constant_s < 20 * o.sample_s)
+    res.warnings.push_back("the 63 % time is less than 20 samples: lower sample_s for accurate step metrics");
+  for (size_t j = 0; j < robot.dof(); ++j) {
+    const double lim = robot.joints[j].limits.torque;
+    if (lim > 0 && res.peak_torque_Nm[j] > lim)
+      res.warnings.push_back("joint '" + robot.joints[j].name + "' needs " + fmtNum(res.peak_torque_Nm[j]) + " N m, over its limit " + fmtNum(lim) + " N m");
+  }
   return res;
 }
 
@@ -507,7 +546,7 @@ OJson impedanceToJson(const ImpedanceResult& r) {
   j["design"] = d;
   OJson p;
   p["apparent_mass_kg"] = r.apparent_mass_kg;
-  p["time_constant_s"] = r.predicted_time_constant_s;
+  p["time_constant_s"] = r.predicted_time_constant_s >= 0 ? OJson(r.predicted_time_constant_s) : OJson(nullptr);
   p["overshoot_percent"] = r.predicted_overshoot_percent;
   j["prediction_1dof"] = p;
   OJson pl;

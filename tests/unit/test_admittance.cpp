@@ -106,17 +106,27 @@ TEST(Admittance, InverseProblemRecoversTheForceOfAForwardRun) {
     in.t.push_back(t);
     in.value.push_back(Eigen::Vector3d(8 * std::sin(2 * M_PI * t / 2), 5 * std::sin(2 * M_PI * t / 1.3), 0));
   }
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/ur3e-scout-admittance.json");
+  const FeedForwardModel ff = feedForwardModel(sc.robot, sc.state);
   for (auto m : {AdmittanceMethod::I, AdmittanceMethod::III}) {
-    AdmittanceMethodResult fw = runAdmittance(in, m, p, nullptr);
+    AdmittanceMethodResult fw = runAdmittance(in, m, p, &ff);
     AdmittanceInput inv;
     inv.inverse = true;
     inv.t = fw.series.t;
     inv.value = fw.series.v;
-    AdmittanceMethodResult bw = runAdmittance(inv, m, p, nullptr);
+    AdmittanceMethodResult bw = runAdmittance(inv, m, p, &ff);
     double worst = 0;
     for (size_t k = 0; k + 1 < bw.series.t.size(); ++k) worst = std::max(worst, (bw.series.F[k] - fw.series.F[k]).norm());
     EXPECT_LT(worst, 1e-6) << toString(m);
+    EXPECT_LT(bw.max_inverse_residual_m_s, 1e-9) << toString(m);
   }
+  // Method IV: the feed-forward passes force to velocity within one period, so the exact inverse is
+  // unstable (it oscillates to hundreds of N); it is refused with that reason
+  AdmittanceInput inv;
+  inv.inverse = true;
+  inv.t = in.t;
+  inv.value.assign(in.t.size(), Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_THROW(runAdmittance(inv, AdmittanceMethod::IV, p, &ff), AnalysisError);
 }
 
 TEST(Admittance, WalkReproducesTableThreesOrdering) {

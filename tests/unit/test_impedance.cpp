@@ -110,10 +110,20 @@ TEST(Impedance, SmallStepOfAPlanarTwoLinkFollowsTheHandDerivedLinearLoop) {
 
 TEST(Impedance, BadInputsNameTheirPath) {
   const std::string f = kSrc + "/configs/scenarios/ur3e-scout-impedance.json";
-  EXPECT_THROW(parseImpedanceOptions(loadConfig(f, {{"impedance.damping_ratio", "0"}})), InputError);
-  EXPECT_THROW(parseImpedanceOptions(loadConfig(f, {{"impedance.stiffness_N_per_m", "-500"}})), InputError);
-  EXPECT_THROW(parseImpedanceOptions(loadConfig(f, {{"impedance.platform.mass.0", "-1"}})), InputError);
-  EXPECT_THROW(parseImpedanceOptions(loadConfig(f, {{"impedance.axes", "trans"}, {"impedance.step.translation_m.0", "0"}})), InputError);
+  auto pointer = [&](std::vector<Override> ov) {
+    try {
+      parseImpedanceOptions(loadConfig(f, ov));
+    } catch (const InputError& e) {
+      return e.pointer();
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(pointer({{"impedance.damping_ratio", "0"}}), "/impedance/damping_ratio");
+  EXPECT_EQ(pointer({{"impedance.stiffness_N_per_m", "-500"}}), "/impedance/stiffness_N_per_m");
+  EXPECT_EQ(pointer({{"impedance.platform.mass.0", "-1"}}), "/impedance/platform/mass/0");
+  EXPECT_EQ(pointer({{"impedance.step.translation_m.0", "0"}}), "/impedance/step");
+  EXPECT_EQ(pointer({{"impedance.step.translation_m.0", "0"}, {"impedance.step.rotation_deg", "[200, 0, 0]"}}), "/impedance/step");
+  EXPECT_EQ(pointer({{"impedance.sample_s", "5"}}), "/impedance/sample_s");
 }
 
 TEST(Impedance, DynamicallyConsistentNullSpaceDampingDoesNotDisturbTheTask) {

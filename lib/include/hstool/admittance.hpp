@@ -95,6 +95,8 @@ struct AdmittanceMethodResult {
   double C_min = 0, C_max = 0, M_min = 0, M_max = 0;
   double max_z_force_N = 0, max_z_speed_m_s = 0, max_z_deflection_m = 0;
   double max_feedforward_m_s = 0;
+  double max_inverse_residual_m_s = 0;  ///< inverse problem: the largest miss of the hand velocity
+  std::vector<std::string> warnings;
   AdmittanceSeries series;
 };
 
