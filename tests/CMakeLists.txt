@@ -13,6 +13,7 @@ add_executable(hstool_unit
   unit/test_recovery.cpp
   unit/test_admittance.cpp
   unit/test_impedance.cpp
+  unit/test_impact_reduced.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -57,6 +58,13 @@ function(hs_cli_same name)
   string(REPLACE ";" "|" a2 "${T_ARGS2}")
   add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DHSTOOL=$<TARGET_FILE:hs-tool> "-DARGS1=${a1}" "-DARGS2=${a2}"
            -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_same.cmake)
+endfunction()
+# hs_cli_shards(NAME NSHARDS ARGS ...): the sweep's N slices concatenated equal the whole output.
+function(hs_cli_shards name nshards)
+  cmake_parse_arguments(T "" "" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" a "${T_ARGS}")
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DHSTOOL=$<TARGET_FILE:hs-tool> "-DARGS=${a}" -DNSHARDS=${nshards}
+           -DWORKDIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_shards.cmake)
 endfunction()
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 

@@ -1,6 +1,8 @@
 // Impact simulation (seed 000 sec. 2.2, 4.2-4.3; seed 001). See docs/validation.md for the checks.
 #include "hstool/impact.hpp"
 
+#include <array>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -234,6 +236,8 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
   o.settle_time = v.number("settle_time", 0.1, Check::NonNegative);
   o.accuracy = v.numberIn("accuracy", 1e-7, 1e-14, 1e-2);
   o.max_step = v.number("max_step", 0.0, Check::NonNegative);
+  o.integrator = v.choice("integrator", {"auto", "simbody", "reduced"}, "auto");
+  o.source_file = sc.file;
   if (o.max_step != 0 && o.max_step < 1e-7) v.failKey("max_step", "must be 0 (automatic) or >= 1e-7 s (got " + fmtNum(o.max_step) + ")");
   v.allow({"description"});
   v.finish();
@@ -363,6 +367,305 @@ std::pair<double, double> refinedMaximum(const std::vector<double>& T, const std
   return best;
 }
 
+// ---------------------------------------------------------------- reduced contact-phase integrator
+// When the robot has at most one free joint during the hit (the released revolute joint; every other
+// joint held or blocked, the base braked or fixed, nothing moving at touch but that joint) and the
+// other party is a person on a line, the system is 2 DOF: the released subtree's angle about its fixed
+// axis and the person's travel. Integrated here with an adaptive Dormand-Prince 5(4) on Eigen-free
+// scalar state, the held joints' torques from the subtree's momentum balance at each sample. Same
+// model, same sampling rule (a sample per accepted step, the release instant a step boundary), same
+// summary code as the Simbody path; the unit test ImpactReduced.* compares the two.
+struct ReducedBody {
+  double m = 0;
+  Eigen::Vector3d r0 = Eigen::Vector3d::Zero();   // COM at touch (world)
+  Eigen::Matrix3d I0 = Eigen::Matrix3d::Zero();   // inertia about the COM at touch (world)
+  bool moving = false;                            // in the released subtree
+  std::vector<int> inboard;                       // joints whose outboard set contains the body
+};
+struct ReducedModel {
+  bool ok = false;
+  std::string why;
+  int rel = -1;
+  Eigen::Vector3d O = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::UnitZ();  // released axis (world)
+  double I = 0, damping = 0, m_sub = 0;
+  Eigen::Vector3d G0 = Eigen::Vector3d::Zero();  // subtree COM at touch
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();  // contact station at touch
+  bool contact_moves = false;
+  double w0 = 0;
+  std::vector<ReducedBody> bodies;
+  std::vector<Eigen::Vector3d> p0, a0;  // joint origins and axes at touch (world)
+  std::vector<bool> joint_moves;        // joint rides on the released subtree
+  std::vector<int> contact_inboard;     // joints inboard of the contact link
+};
+
+Eigen::Matrix3d rotAbout(const Eigen::Vector3d& a, double th) { return Eigen::AngleAxisd(th, a).toRotationMatrix(); }
+
+ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const std::vector<std::string>& role,
+                          int rel, double t_rel, const Multibody& probe) {
+  ReducedModel M;
+  const size_t nj = robot.dof();
+  auto no = [&](const std::string& w) { M.why = w; return M; };
+  if (o.barrier) return no("a barrier (the robot would have to move into it)");
+  if (robot.base.moving() && o.base_mode != BaseMode::Braked) return no("the base moves");
+  if (!robot.base.reaction_wheels.empty()) return no("reaction wheels");
+  for (size_t j = 0; j < nj; ++j) {
+    if (role[j] == "passive" || role[j] == "compliant") return no("joint '" + robot.joints[j].name + "' is " + role[j]);
+    const double qd = state.qdot[static_cast<Eigen::Index>(j)];
+    if (qd != 0 && !(static_cast<int>(j) == rel && t_rel == 0)) return no("joint '" + robot.joints[j].name + "' moves at touch");
+  }
+  if (rel >= 0 && robot.joints[static_cast<size_t>(rel)].type != JointType::Revolute) return no("a prismatic released joint");
+  M.rel = rel;
+  M.p0.resize(nj);
+  M.a0.resize(nj);
+  M.joint_moves.assign(nj, false);
+  for (size_t j = 0; j < nj; ++j) {
+    const Joint& J = robot.joints[j];
+    M.p0[j] = probe.pointInWorld(J.parent, J.origin.p);
+    M.a0[j] = (probe.linkRotation(J.child) * (J.post.R.transpose() * J.axis)).normalized();
+    M.joint_moves[j] = rel >= 0 && inSubtree(robot, rel, static_cast<int>(j)) && static_cast<int>(j) != rel;
+  }
+  if (rel >= 0) {
+    M.O = M.p0[static_cast<size_t>(rel)];
+    M.a = M.a0[static_cast<size_t>(rel)];
+    M.damping = robot.joints[static_cast<size_t>(rel)].damping;
+    M.w0 = state.qdot[rel];
+  }
+  Eigen::Matrix3d IO = Eigen::Matrix3d::Zero();
+  for (size_t j = 0; j < nj; ++j) {
+    const Link& L = robot.links[static_cast<size_t>(robot.linkIndex(robot.joints[j].child))];
+    ReducedBody b;
+    b.m = L.mass;
+    b.r0 = probe.pointInWorld(L.name, L.com);
+    const Eigen::Matrix3d R = probe.linkRotation(L.name);
+    b.I0 = R * L.inertia.matrix() * R.transpose();
+    b.moving = rel >= 0 && inSubtree(robot, rel, static_cast<int>(j));
+    for (size_t k = 0; k < nj; ++k)
+      if (inSubtree(robot, static_cast<int>(k), static_cast<int>(j))) b.inboard.push_back(static_cast<int>(k));
+    if (b.moving) {
+      const Eigen::Vector3d d = b.r0 - M.O;
+      IO += b.I0 + b.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+      M.m_sub += b.m;
+      M.G0 += b.m * b.r0;
+    }
+    M.bodies.push_back(b);
+  }
+  if (M.m_sub > 0) M.G0 /= M.m_sub;
+  M.I = M.a.dot(IO * M.a);
+  if (rel >= 0 && !(M.I > 1e-12)) return no("no inertia about the released joint");
+  M.c0 = probe.pointInWorld(o.link, o.point_link);
+  const int cj = robot.jointOfChild(o.link);
+  M.contact_moves = rel >= 0 && cj >= 0 && inSubtree(robot, rel, cj);
+  for (size_t k = 0; k < nj; ++k)
+    if (cj >= 0 && inSubtree(robot, static_cast<int>(k), cj)) M.contact_inboard.push_back(static_cast<int>(k));
+  M.ok = true;
+  return M;
+}
+
+struct ReducedState {
+  double th = 0, w = 0, s = 0, v = 0;  // released angle change, rate; person travel (along -n0), speed
+};
+
+void runReduced(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const ReducedModel& M, double t_rel, double h,
+                const Eigen::Vector3d& n0, ImpactResult& res, std::vector<double>& raw, std::vector<double>& dF, std::vector<double>& dDelta,
+                std::vector<double>& peak_tau, std::vector<double>& excursion, long& steps, double& t_end) {
+  const size_t nj = robot.dof();
+  const Eigen::Vector3d g = robot.gravity;
+  const double mh = o.human_mass;
+  const double d_off = 0;  // the person starts touching the cover: h0 = c0 + thickness n0
+  bool released = t_rel == 0;
+  // geometry of the contact point and the subtree for an angle th
+  auto contactPoint = [&](double th) -> Eigen::Vector3d {
+    if (!M.contact_moves || th == 0) return M.c0;
+    return M.O + rotAbout(M.a, th) * (M.c0 - M.O);
+  };
+  struct Eval {
+    double d, dd, F, thdd, sdd, ddd;
+    Eigen::Vector3d c, cdot;
+  };
+  auto eval = [&](const ReducedState& y, bool free) {
+    Eval e{};
+    e.c = contactPoint(y.th);
+    e.cdot = (M.contact_moves && free) ? Eigen::Vector3d(y.w * M.a.cross(e.c - M.O)) : Eigen::Vector3d::Zero();
+    // delta = thickness - (h - c) . n0 with the person at h = h0 - s n0, h0 = c0 + thickness n0
+    e.d = d_off + y.s + (e.c - M.c0).dot(n0);
+    e.dd = y.v + e.cdot.dot(n0);
+    e.F = contactForce(o.law, e.d, e.dd);
+    e.sdd = -e.F / mh;
+    e.thdd = 0;
+    if (free) {
+      double tau = -M.damping * y.w;
+      if (M.contact_moves) tau += M.a.dot((e.c - M.O).cross(Eigen::Vector3d(-e.F * n0)));
+      if (g.squaredNorm() > 0) {
+        const Eigen::Vector3d G = y.th == 0 ? M.G0 : Eigen::Vector3d(M.O + rotAbout(M.a, y.th) * (M.G0 - M.O));
+        tau += M.a.dot((G - M.O).cross(Eigen::Vector3d(M.m_sub * g)));
+      }
+      e.thdd = tau / M.I;
+    }
+    Eigen::Vector3d cdd = Eigen::Vector3d::Zero();
+    if (M.contact_moves && free) cdd = e.thdd * M.a.cross(e.c - M.O) + y.w * y.w * M.a.cross(M.a.cross(e.c - M.O));
+    e.ddd = e.sdd + cdd.dot(n0);
+    return e;
+  };
+  auto deriv = [&](const ReducedState& y, bool free) {
+    Eval e = eval(y, free);
+    return std::array<double, 4>{free ? y.w : 0.0, free ? e.thdd : 0.0, y.v, e.sdd};
+  };
+  // held and blocked joints: the torque about each joint's axis that keeps its outboard bodies on
+  // their motion (momentum balance about the joint origin, gravity and the contact force external);
+  // the released joint, once free, carries only its damping
+  auto torques = [&](const ReducedState& y, const Eval& e, bool free, std::vector<double>& tau) {
+    tau.assign(nj, 0.0);
+    const Eigen::Matrix3d R = free && y.th != 0 ? rotAbout(M.a, y.th) : Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d wv = (free ? y.w : 0.0) * M.a, av = (free ? e.thdd : 0.0) * M.a;
+    std::vector<Eigen::Vector3d> r(M.bodies.size()), f(M.bodies.size()), mom(M.bodies.size());
+    for (size_t b = 0; b < M.bodies.size(); ++b) {
+      const ReducedBody& B = M.bodies[b];
+      Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d Iw = B.I0;
+      r[b] = B.r0;
+      Eigen::Vector3d hdot = Eigen::Vector3d::Zero();
+      if (B.moving && free) {
+        r[b] = M.O + R * (B.r0 - M.O);
+        Iw = R * B.I0 * R.transpose();
+        acc = av.cross(r[b] - M.O) + wv.cross(wv.cross(r[b] - M.O));
+        hdot = Iw * av + wv.cross(Iw * wv);
+      }
+      f[b] = B.m * (acc - g);  // net force needed minus gravity's: what the joints and contact supply
+      mom[b] = hdot;
+    }
+    const Eigen::Vector3d Fc = -e.F * n0;
+    for (size_t j = 0; j < nj; ++j) {
+      if (static_cast<int>(j) == M.rel && free) {
+        tau[j] = M.damping * y.w;
+        continue;
+      }
+      const Eigen::Vector3d pj = M.joint_moves[j] && free ? Eigen::Vector3d(M.O + R * (M.p0[j] - M.O)) : M.p0[j];
+      const Eigen::Vector3d aj = M.joint_moves[j] && free ? Eigen::Vector3d(R * M.a0[j]) : M.a0[j];
+      Eigen::Vector3d T = Eigen::Vector3d::Zero();
+      for (size_t b = 0; b < M.bodies.size(); ++b) {
+        const auto& in = M.bodies[b].inboard;
+        if (std::find(in.begin(), in.end(), static_cast<int>(j)) == in.end()) continue;
+        T += (r[b] - pj).cross(f[b]) + mom[b];
+      }
+      if (std::find(M.contact_inboard.begin(), M.contact_inboard.end(), static_cast<int>(j)) != M.contact_inboard.end())
+        T -= (e.c - pj).cross(Fc);
+      tau[j] = aj.dot(T);
+    }
+  };
+
+  ReducedState y;
+  y.v = o.human_speed;
+  y.w = released ? M.w0 : 0.0;
+  {
+    Eval e0 = eval(y, released);
+    if (!(e0.dd > 1e-12))
+      throw AnalysisError("the contact point on '" + o.link + "' is not approaching the person (relative normal speed " + fmtNum(e0.dd) +
+                          " m/s once the joints are held as their roles say)");
+    res.approach_speed_m_per_s = e0.dd;
+    res.energy_J = 0.5 * res.reduced_mass_kg * e0.dd * e0.dd;
+  }
+  res.integrator = "DormandPrince45 (reduced: released joint + person)";
+  res.accuracy = o.accuracy;
+  std::vector<double> tau;
+  const Eigen::VectorXd q0 = state.q;
+  auto sample = [&](double t, const ReducedState& s, bool free) {
+    if (!res.series.t.empty() && t == res.series.t.back()) return;
+    Eval e = eval(s, free);
+    raw.push_back(e.F > 0 ? e.F : unclippedLaw(o.law, e.d, e.dd));
+    dF.push_back(lawRate(o.law, e.d, e.dd, e.ddd));
+    dDelta.push_back(e.dd);
+    torques(s, e, free, tau);
+    std::vector<double> q(nj), qd(nj);
+    for (size_t j = 0; j < nj; ++j) {
+      q[j] = q0[static_cast<Eigen::Index>(j)];
+      qd[j] = 0;
+      if (static_cast<int>(j) == M.rel) {
+        q[j] += s.th;  // the angle about the joint's own (world) axis
+        qd[j] = free ? s.w : 0;
+      }
+      peak_tau[j] = std::max(peak_tau[j], std::abs(tau[j]));
+      if (e.F > 0) excursion[j] = std::max(excursion[j], std::abs(q[j] - q0[static_cast<Eigen::Index>(j)]));
+    }
+    res.series.t.push_back(t);
+    res.series.force.push_back(e.F);
+    res.series.compression.push_back(e.d);
+    res.series.q.push_back(std::move(q));
+    res.series.qdot.push_back(std::move(qd));
+  };
+  // Dormand-Prince 5(4), error per component scaled by (atol + rtol |y|)
+  static const double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+  static const double a21 = 1.0 / 5, a31 = 3.0 / 40, a32 = 9.0 / 40, a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+  static const double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+  static const double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176, a65 = -5103.0 / 18656;
+  static const double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
+  static const double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+  (void)c2; (void)c3; (void)c4; (void)c5;
+  auto add = [](const ReducedState& y, double hh, std::initializer_list<std::pair<double, const std::array<double, 4>*>> ks) {
+    std::array<double, 4> s{y.th, y.w, y.s, y.v};
+    for (const auto& [c, k] : ks)
+      for (int i = 0; i < 4; ++i) s[static_cast<size_t>(i)] += hh * c * (*k)[static_cast<size_t>(i)];
+    return ReducedState{s[0], s[1], s[2], s[3]};
+  };
+  // scales: the contact's time scale makes the step; the tolerance is relative to the state's size
+  const double len = std::max(o.cover_thickness, 1e-3), vel = std::max(o.human_speed, 1e-3);
+  const std::array<double, 4> scale{len / std::max(1e-3, (M.c0 - M.O).norm()), vel / std::max(1e-3, (M.c0 - M.O).norm()), len, vel};
+  double t = 0, hs = std::min(h, 1e-4);
+  sample(0, y, released);
+  bool started = res.series.force.back() > 0;
+  double zero_since = -1;
+  res.ended_by = "duration";
+  while (t < o.duration - 1e-15) {
+    const bool free = released;
+    double limit = o.duration;
+    if (!released && t_rel > 0) limit = std::min(limit, t_rel);
+    double hh = std::min({hs, h, limit - t});
+    for (;;) {
+      auto k1 = deriv(y, free);
+      auto k2 = deriv(add(y, hh, {{a21, &k1}}), free);
+      auto k3 = deriv(add(y, hh, {{a31, &k1}, {a32, &k2}}), free);
+      auto k4 = deriv(add(y, hh, {{a41, &k1}, {a42, &k2}, {a43, &k3}}), free);
+      auto k5 = deriv(add(y, hh, {{a51, &k1}, {a52, &k2}, {a53, &k3}, {a54, &k4}}), free);
+      auto k6 = deriv(add(y, hh, {{a61, &k1}, {a62, &k2}, {a63, &k3}, {a64, &k4}, {a65, &k5}}), free);
+      ReducedState yn = add(y, hh, {{b1, &k1}, {b3, &k3}, {b4, &k4}, {b5, &k5}, {b6, &k6}});
+      auto k7 = deriv(yn, free);
+      double err = 0;
+      const std::array<double, 4> yo{y.th, y.w, y.s, y.v}, ynv{yn.th, yn.w, yn.s, yn.v};
+      for (size_t i = 0; i < 4; ++i) {
+        const double ei = hh * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
+        const double sc = o.accuracy * (scale[i] + std::max(std::abs(yo[i]), std::abs(ynv[i])));
+        err = std::max(err, std::abs(ei) / sc);
+      }
+      if (!std::isfinite(err)) throw AnalysisError("the reduced impact integrator failed at t = " + fmtNum(t) + " s");
+      if (err <= 1 || hh < 1e-12) {
+        t += hh;
+        if (limit - t < 1e-13) t = limit;
+        y = yn;
+        ++steps;
+        hs = hh * std::clamp(0.9 * std::pow(std::max(err, 1e-12), -0.2), 0.2, 5.0);
+        break;
+      }
+      hh *= std::clamp(0.9 * std::pow(err, -0.25), 0.1, 0.9);
+    }
+    if (steps > 2000000) throw AnalysisError("more than 2e6 integrator steps before t = " + fmtNum(t) + " s: shorten duration or raise max_step");
+    if (!released && t_rel > 0 && t >= t_rel) {
+      sample(t, y, false);  // the held state at t_rel
+      released = true;
+      y.w = 0;
+    } else {
+      sample(t, y, released);
+    }
+    double F = res.series.force.back(), d = res.series.compression.back();
+    if (F > 0) started = true;
+    if (started && F == 0 && d <= 0) {
+      if (zero_since < 0) zero_since = t;
+      if (t - zero_since >= o.settle_time - 1e-12) { res.ended_by = "separation"; break; }
+    } else {
+      zero_since = -1;
+    }
+  }
+  t_end = t;
+}
+
 }  // namespace
 
 ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o) {
@@ -463,6 +766,21 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   }
   res.max_step_s = h;
 
+  std::vector<double> peak_tau(nj, 0.0), excursion(nj, 0.0);
+  std::vector<double> raw;  // the contact law without the no-tension clip, to locate the end of contact
+  std::vector<double> dF, dDelta;  // time derivatives of force and compression, for peak refinement
+  long steps = 0;
+  double t = 0;
+  ReducedModel reduced_model;
+  if (o.integrator != "simbody") reduced_model = reducedModel(robot, state, o, role, rel, t_rel, probe);
+  if (o.integrator == "reduced" && !reduced_model.ok)
+    throw InputError(o.source_file, "/impact/integrator", "\"reduced\" needs at most the released joint free and a person: not with " + reduced_model.why);
+  if (reduced_model.ok) {
+    runReduced(robot, state, o, reduced_model, t_rel, h, n0, res, raw, dF, dDelta, peak_tau, excursion, steps, t);
+    res.steps = steps;
+    res.end_time_s = t;
+  } else {
+
   // ---- the simulation system: robot + person + contact + joint springs
   ContactGeometry geo;
   geo.station = toSim(o.point_link);
@@ -535,9 +853,6 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   res.integrator = "RungeKuttaMerson";
   res.accuracy = o.accuracy;
 
-  std::vector<double> peak_tau(nj, 0.0), excursion(nj, 0.0);
-  std::vector<double> raw;  // the contact law without the no-tension clip, to locate the end of contact
-  std::vector<double> dF, dDelta;  // time derivatives of force and compression, for peak refinement
   st::Vector mf;
   st::State scratch;
   bool released = t_rel == 0;  // instant: never locked
@@ -578,9 +893,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   sample(integ.getState());
   bool started = res.series.force.back() > 0;
   double zero_since = -1;
-  long steps = 0;
   res.ended_by = "duration";
-  double t = 0;
   try {
   while (t < o.duration - 1e-15) {
     const bool release_pending = !released && t_rel > 0;
@@ -618,6 +931,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   steps += integ.getNumStepsTaken();
   res.steps = steps;
   res.end_time_s = t;
+  }  // the Simbody path
 
   // ---- summary from the samples
   const auto& T = res.series.t;

@@ -85,6 +85,19 @@ hs_cli_test(impact.experiment ARGS impact --config configs/scenarios/seed000-exp
 hs_cli_same(impact.jobs-deterministic
             ARGS1 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.0:0.1 --jobs 1
             ARGS2 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.0:0.1 --jobs 2)
+hs_cli_same(impact.jobs-deterministic-4
+            ARGS1 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.0:0.1 --sweep impact.contact.distance=0.3,0.7 --jobs 1
+            ARGS2 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.0:0.1 --sweep impact.contact.distance=0.3,0.7 --jobs 4)
+hs_cli_same(impact.jobs-deterministic-json
+            ARGS1 impact --config ${S000} --sweep impact.human.speed=0.2,0.4,0.6 --jobs 1
+            ARGS2 impact --config ${S000} --sweep impact.human.speed=0.2,0.4,0.6 --jobs 4)
+# 23 scenarios in 4 slices (uneven sizes 5, 6, 6, 6) and in 23 slices of one
+hs_cli_shards(impact.shards-4 4 ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.2:0.05 --jobs 2)
+hs_cli_shards(impact.shards-23 23 ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.2:0.05)
+hs_cli_test(bad.impact.shard ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1,0.2 --shard 3/2 EXIT 3
+            STDERR_HAS "--shard: expected K/N with 1 <= K <= N")
+hs_cli_test(bad.impact.shard-json ARGS impact --config ${S000} --sweep impact.human.speed=0.1,0.2 --shard 1/2 EXIT 3
+            STDERR_HAS "--shard: needs --format csv")
 foreach(s seed001-config1-solid seed001-config2-solid seed001-config1-hollow seed001-config2-hollow)
   hs_cli_test(impact.${s} ARGS impact --config configs/scenarios/${s}.json)
 endforeach()

@@ -53,6 +53,11 @@ struct ImpactOptions {
   double settle_time = 0.1;   ///< s of zero force after separation that ends the run
   double accuracy = 1e-7;     ///< integrator relative accuracy
   double max_step = 0;        ///< s, largest integrator step (= sample spacing); 0 = automatic
+  /// "auto": the reduced 2-DOF integrator when the hit allows it (at most the released revolute joint
+  /// free, base braked or fixed, a person, nothing else moving at touch), else Simbody; "simbody",
+  /// "reduced" force one (reduced refuses a scenario it cannot represent).
+  std::string integrator = "auto";
+  std::string source_file;  ///< the scenario file (for messages)
 };
 
 /// Reads the scenario's "impact" block (errors name the scenario file and /impact/...).

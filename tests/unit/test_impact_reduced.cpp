@@ -1,0 +1,71 @@
+// The reduced contact-phase integrator (released joint + person, lib/src/impact.cpp) against the
+// Simbody path on the same scenarios: the same model written twice, one general (Simbody), one
+// specialised (2 DOF, Eigen); they must agree to the integrators' accuracy.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "hstool/config.hpp"
+#include "hstool/error.hpp"
+#include "hstool/impact.hpp"
+
+using namespace hstool;
+
+namespace {
+const std::string kSrc = HSTOOL_SOURCE_DIR;
+
+void compare(const std::string& scenario, const std::vector<Override>& ov, const std::string& what) {
+  std::vector<Override> a = ov, b = ov;
+  a.push_back({"impact.integrator", "simbody"});
+  b.push_back({"impact.integrator", "reduced"});
+  Scenario sa = loadConfig(kSrc + "/configs/scenarios/" + scenario, a), sb = loadConfig(kSrc + "/configs/scenarios/" + scenario, b);
+  ImpactResult ra = analyseImpact(sa.robot, sa.state, parseImpactOptions(sa));
+  ImpactResult rb = analyseImpact(sb.robot, sb.state, parseImpactOptions(sb));
+  EXPECT_NE(ra.integrator, rb.integrator) << what;
+  EXPECT_NEAR(rb.peak_force_N, ra.peak_force_N, 1e-5 * ra.peak_force_N) << what;  // issue 10 asks 0.1 %
+  EXPECT_NEAR(rb.time_of_peak_s, ra.time_of_peak_s, 1e-4 + 1e-4 * ra.time_of_peak_s) << what;
+  EXPECT_NEAR(rb.max_compression_m, ra.max_compression_m, 1e-5 * ra.max_compression_m) << what;
+  EXPECT_NEAR(rb.contact_duration_s, ra.contact_duration_s, 2e-3 * ra.contact_duration_s) << what;
+  EXPECT_NEAR(rb.impulse_Ns, ra.impulse_Ns, 1e-3 * ra.impulse_Ns) << what;
+  EXPECT_NEAR(rb.approach_speed_m_per_s, ra.approach_speed_m_per_s, 1e-12) << what;
+  EXPECT_EQ(rb.pass, ra.pass) << what;
+  ASSERT_EQ(rb.joints.size(), ra.joints.size());
+  for (size_t j = 0; j < ra.joints.size(); ++j) {
+    EXPECT_NEAR(rb.joints[j].peak_torque, ra.joints[j].peak_torque, 1e-3 * std::max(1.0, ra.joints[j].peak_torque)) << what << " joint " << j;
+    // the excursion is the largest |q - q0| over the samples in contact: the last such sample falls
+    // at each integrator's own step, so it agrees to the step (10 %), not to the accuracy; it only
+    // feeds the 20-degree small-rotation warning
+    EXPECT_NEAR(rb.joints[j].max_excursion, ra.joints[j].max_excursion, 0.1 * std::max(1e-3, ra.joints[j].max_excursion)) << what << " joint " << j;
+  }
+}
+}  // namespace
+
+TEST(ImpactReduced, Seed000LinkThreeAllStrategiesAndPoints) {
+  for (const char* st : {"instant", "hybrid", "rigid"})
+    for (const char* d : {"0.3", "0.5", "0.7"})
+      compare("seed000-link3-hybrid.json", {{"impact.strategy", st}, {"impact.contact.distance", d}}, std::string(st) + " at " + d);
+}
+
+TEST(ImpactReduced, HuntCrossleyAndSlowAndFastPeople) {
+  compare("seed000-link3-hybrid.json", {{"impact.human.speed", "0.05"}}, "0.05 m/s");
+  compare("seed000-link3-hybrid.json", {{"impact.human.speed", "2"}, {"impact.strategy", "instant"}}, "2 m/s");
+  compare("seed000-link3-hybrid.json", {{"impact.law", "hunt-crossley"}, {"impact.hc_stiffness", "2e5"}, {"impact.hc_damping", "0.5"}}, "Hunt-Crossley");
+}
+
+TEST(ImpactReduced, GravityInThePlaneAndTheExperimentArm) {
+  // gravity along -y, in the arm's plane: the released link falls, the held joints carry its weight
+  compare("seed000-link3-hybrid.json", {{"robot.gravity.1", "-9.81"}}, "gravity in plane, hybrid");
+  compare("seed000-link3-hybrid.json", {{"robot.gravity.1", "-9.81"}, {"impact.strategy", "rigid"}}, "gravity in plane, rigid");
+  compare("seed000-experiment.json", {}, "experiment (vertical axis, gravity -z)");
+  compare("seed000-experiment.json", {{"impact.strategy", "instant"}}, "experiment, instant");
+}
+
+TEST(ImpactReduced, AutoChoosesItOnlyWhereItApplies) {
+  Scenario s = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json");
+  EXPECT_NE(analyseImpact(s.robot, s.state, parseImpactOptions(s)).integrator.find("reduced"), std::string::npos);
+  // a barrier driven into by the base (seed 001) is not 2 DOF: Simbody
+  Scenario b = loadConfig(kSrc + "/configs/scenarios/seed001-config1-solid.json");
+  EXPECT_EQ(analyseImpact(b.robot, b.state, parseImpactOptions(b)).integrator.find("reduced"), std::string::npos);
+  Scenario f = loadConfig(kSrc + "/configs/scenarios/seed001-config1-solid.json", {{"impact.integrator", "reduced"}});
+  EXPECT_THROW(analyseImpact(f.robot, f.state, parseImpactOptions(f)), InputError);
+}
