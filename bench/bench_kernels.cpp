@@ -58,13 +58,16 @@ void BM_BuildMultibody(benchmark::State& st) {
 }
 BENCHMARK(BM_BuildMultibody)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// /0../2: the default integrator (the reduced 2-DOF path for these hits); /3../5: Simbody forced
 void BM_ImpactScenario(benchmark::State& st) {
-  const std::string strategy = kStrategies[st.range(0)];
-  const Scenario sc = seed000Impact(strategy);
+  const std::string strategy = kStrategies[st.range(0) % 3];
+  Scenario sc = seed000Impact(strategy);
+  if (st.range(0) >= 3) sc.blocks["impact"]["integrator"] = "simbody";
   const ImpactOptions o = parseImpactOptions(sc);
   ImpactResult first = analyseImpact(sc.robot, sc.state, o);
   char label[96];
-  std::snprintf(label, sizeof label, "%s peak=%.6f N steps=%ld", strategy.c_str(), first.peak_force_N, first.steps);
+  std::snprintf(label, sizeof label, "%s %s peak=%.6f N steps=%ld", strategy.c_str(), st.range(0) >= 3 ? "simbody" : "auto",
+                first.peak_force_N, first.steps);
   st.SetLabel(label);
   for (auto _ : st) {
     ImpactResult r = analyseImpact(sc.robot, sc.state, o);
@@ -74,7 +77,7 @@ void BM_ImpactScenario(benchmark::State& st) {
   st.counters["steps"] = static_cast<double>(first.steps);
   st.counters["samples"] = static_cast<double>(first.series.t.size());
 }
-BENCHMARK(BM_ImpactScenario)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ImpactScenario)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
 
 void BM_EffectiveMassJacobian(benchmark::State& st) {
   Multibody mb(ur3e().robot);
@@ -152,3 +155,16 @@ static void BM_ManipulabilityFull(benchmark::State& st) {
   st.counters["configs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ManipulabilityFull);
+
+// seed 003's null-space posture optimizer: 200 iterations from q1 on the UR3e on SCOUT (the
+// tolerance is set to 0 so that every run does all 200); per-iteration time = time / 200
+static void BM_OptimizerIterations(benchmark::State& st) {
+  static const Scenario sc = loadConfig(configPath("configs/scenarios/ur3e-scout-optimize.json"));
+  ManipulabilityOptions o = parseManipulabilityOptions(sc);
+  OptimizeOptions oo;
+  oo.max_iterations = 200;
+  oo.tolerance = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(optimizePosture(sc.robot, sc.state, o, oo).iterations);
+  st.counters["iterations_per_s"] = benchmark::Counter(200.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OptimizerIterations)->Unit(benchmark::kMillisecond);

@@ -79,8 +79,8 @@ else
   rm -f "$OUT/hf-impact-shipped.json"
 fi
 
-echo "== (b) 1,000-scenario sweep, --jobs 1 and --jobs 2" >&2
-SWEEP="impact.human.speed=0.001:1.0:0.001"
+echo "== (b) 10,000-scenario sweep (CSV), --jobs 1 and --jobs 2" >&2
+SWEEP="impact.human.speed=0.0001:1.0:0.0001"
 timed() {  # timed OUTFILE CMD...: runs CMD > OUTFILE, prints "wall_s cpu_s" (cpu = user + sys of CMD)
   local out=$1; shift
   "$PY" - "$out" "$@" <<'PYEOF'
@@ -96,14 +96,25 @@ if os.waitstatus_to_exitcode(status) != 0:
 print(f"{wall:.4f} {ru.ru_utime + ru.ru_stime:.4f}")
 PYEOF
 }
-read -r T1 C1 < <(timed "$OUT/sweep-j1.json" "$HS" impact --config "$SC" --sweep "$SWEEP" --jobs 1)
-read -r T2 C2 < <(timed "$OUT/sweep-j2.json" "$HS" impact --config "$SC" --sweep "$SWEEP" --jobs 2)
+read -r T1 C1 < <(timed "$OUT/sweep-j1.csv" "$HS" impact --config "$SC" --sweep "$SWEEP" --format csv -q --jobs 1)
+read -r T2 C2 < <(timed "$OUT/sweep-j2.csv" "$HS" impact --config "$SC" --sweep "$SWEEP" --format csv -q --jobs 2)
 [ -n "${T1:-}" ] && [ -n "${T2:-}" ] || { echo "bench.sh: the sweep failed" >&2; exit 1; }
-N1=$("$PY" -c 'import json,sys; print(len(json.load(open(sys.argv[1]))))' "$OUT/sweep-j1.json")
-if cmp -s "$OUT/sweep-j1.json" "$OUT/sweep-j2.json"; then IDENT=yes; else IDENT=no; fi
+N1=$(( $(wc -l < "$OUT/sweep-j1.csv") - 1 ))
+if cmp -s "$OUT/sweep-j1.csv" "$OUT/sweep-j2.csv"; then IDENT=yes; else IDENT=no; fi
 echo "sweep: $N1 scenarios, jobs 1 $T1 s (cpu $C1 s), jobs 2 $T2 s (cpu $C2 s), byte-identical: $IDENT" >&2
 printf '{"n": %s, "jobs1_s": %s, "jobs2_s": %s, "jobs1_cpu_s": %s, "jobs2_cpu_s": %s, "identical": "%s", "sweep": "%s"}\n' \
   "$N1" "$T1" "$T2" "$C1" "$C2" "$IDENT" "$SWEEP" > "$OUT/sweep.json"
+
+echo "== (e) peak memory of streamed sweeps: 1,000 and 100,000 scenarios (--jobs 2, CSV to /dev/null)" >&2
+rss() {  # rss N: peak RSS (kB) of a sweep of N scenarios
+  local step; step=$("$PY" -c "print(1.0 / $1)")
+  /usr/bin/time -f "%M %e" -o "$TMP/rss" "$HS" impact --config "$SC" --sweep "impact.human.speed=$step:1.0:$step" --format csv -q --jobs 2 >/dev/null 2>&1
+  cat "$TMP/rss"
+}
+read -r R3 W3 < <(rss 1000)
+read -r R5 W5 < <(rss 100000)
+printf '{"rss_1e3_kB": %s, "wall_1e3_s": %s, "rss_1e5_kB": %s, "wall_1e5_s": %s}\n' "$R3" "$W3" "$R5" "$W5" > "$OUT/rss.json"
+echo "peak RSS: 1e3 scenarios $R3 kB ($W3 s), 1e5 scenarios $R5 kB ($W5 s)" >&2
 
 echo "== (c) SciPy baseline" >&2
 "$PY" bench/scipy_impact.py --repeat 50 > "$OUT/scipy.json"
@@ -168,7 +179,9 @@ rows = []
 def row(what, value, note=""):
     rows.append((what, value, note))
 for name in ["BM_BuildMultibody/0", "BM_BuildMultibody/1", "BM_ImpactScenario/0", "BM_ImpactScenario/1",
-             "BM_ImpactScenario/2", "BM_EffectiveMassJacobian", "BM_InfoUr3e", "BM_LoadConfigUr3e"]:
+             "BM_ImpactScenario/2", "BM_ImpactScenario/3", "BM_ImpactScenario/4", "BM_ImpactScenario/5",
+             "BM_EffectiveMassJacobian", "BM_ManipulabilityCore", "BM_ManipulabilityFull", "BM_OptimizerIterations",
+             "BM_InfoUr3e", "BM_LoadConfigUr3e"]:
     if name in kern:
         row(f"kernel {name}", f"{us(name):,.1f} us", kern[name][2])
 row("(a) hs-tool impact, one scenario, whole process", f"{a_med*1e3:.1f} ms +- {a_sd*1e3:.1f}", "seed000 link3 l=0.5 m, instant")
@@ -180,9 +193,13 @@ row(f"(b) sweep {sw['n']} scenarios, --jobs 2", f"{sw['jobs2_s']:.2f} s", f"{sw[
 row("(b) speed-up 1 -> 2 threads (wall)", f"{speedup:.2f}x", f"outputs byte-identical: {sw['identical']}")
 row("(b) CPU time (user+sys) jobs 1 / jobs 2", f"{sw['jobs1_cpu_s']:.2f} / {sw['jobs2_cpu_s']:.2f} s",
     f"parallel efficiency: jobs-2 CPU/wall = {sw['jobs2_cpu_s']/sw['jobs2_s']:.2f} cores busy")
+rs = J("rss.json")
+row("(e) peak RSS, 1,000-scenario sweep (streamed)", f"{rs['rss_1e3_kB']/1024:.1f} MB", f"{rs['wall_1e3_s']} s")
+row("(e) peak RSS, 100,000-scenario sweep (streamed)", f"{rs['rss_1e5_kB']/1024:.1f} MB", f"{rs['wall_1e5_s']} s")
 row("(c) scipy solve_ivp RK45, per solve (in-process)", f"{sc_in_us/1e3:.2f} ms", f"median of {sc['repeat']}; {sc['steps']} steps, {sc['nfev']} f-evals")
 row("(c) scipy script, whole process", f"{p_med*1e3:.0f} ms +- {p_sd*1e3:.0f}", "python3 start-up + imports + 1 solve")
-row("(c) hs-tool impact in-process (BM_ImpactScenario/0)", f"{hs_in_us/1e3:.2f} ms", f"{hs_one['integrator']['steps']} steps")
+row("(c) hs-tool impact in-process (BM_ImpactScenario/0)", f"{hs_in_us/1e3:.3f} ms", f"{hs_one['integrator']['steps']} steps, {hs_one['integrator']['method']}")
+row("ratio scipy / hs-tool Simbody path, in-process (BM_ImpactScenario/3)", f"{sc_in_us / us('BM_ImpactScenario/3'):.2f}x", "for reference")
 row("ratio scipy / hs-tool, in-process", f"{ratio:.2f}x", "target >= 20x")
 row("ratio scipy / hs-tool, whole process", f"{p_med/a_med:.2f}x", "")
 row("peak force hs-tool / scipy", f"{hs_one['peak_force_N']:.6f} / {sc['peak_force_N']:.6f} N", f"differ by {agree:.4f} % (target <= 0.1 %)")
@@ -197,8 +214,13 @@ lines += [f"| {a.ljust(w0)} | {b.ljust(w1)} | {c} |" for a, b, c in rows]
 targets = [
     ("impact >= 20x faster than scipy (in-process) at <= 0.1 % peak-force agreement",
      ratio >= 20 and agree <= 0.1, f"{ratio:.2f}x, {agree:.4f} %"),
-    ("sweep speed-up 1 -> 2 threads >= 1.8x (1,000 scenarios, identical output)",
-     speedup >= 1.8 and sw["identical"] == "yes" and sw["n"] == 1000, f"{speedup:.2f}x, identical {sw['identical']}, n = {sw['n']}"),
+    ("10,000-scenario impact sweep <= 20 s on 2 cores", sw["jobs2_s"] <= 20 and sw["n"] == 10000, f"{sw['jobs2_s']:.2f} s (n = {sw['n']})"),
+    ("sweep speed-up 1 -> 2 threads >= 1.8x (identical output)",
+     speedup >= 1.8 and sw["identical"] == "yes", f"{speedup:.2f}x, identical {sw['identical']}, n = {sw['n']}"),
+    ("manipulability >= 100k configurations/s per core (BM_ManipulabilityCore)",
+     1e6 / us("BM_ManipulabilityCore") >= 1e5, f"{1e6 / us('BM_ManipulabilityCore'):,.0f} /s"),
+    ("sweep memory does not grow with the number of scenarios (1e3 vs 1e5)",
+     rs["rss_1e5_kB"] <= 1.2 * rs["rss_1e3_kB"] + 2048, f"{rs['rss_1e3_kB']/1024:.1f} MB vs {rs['rss_1e5_kB']/1024:.1f} MB"),
     ("start-up <= 30 ms (hs-tool --version and info ur3e)", max(v_med, i_med) <= 0.030,
      f"{v_med*1e3:.1f} ms, {i_med*1e3:.1f} ms"),
 ]

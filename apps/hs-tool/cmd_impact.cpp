@@ -43,40 +43,42 @@ Command registerImpact(CLI::App& app) {
             for (const auto& s : o->c.sets) base.push_back(parseOverride(s));
             std::vector<SweepAxis> axes;
             for (const auto& s : o->sweeps) axes.push_back(parseSweep(s));
-            auto grid = sweepGrid(axes);
-            if (grid.size() > 1 && (!o->series.empty() || !o->plot.empty()))
+            const size_t grid_n = gridSize(axes);  // points are made on demand: the grid is never held
+            if (grid_n > 1 && (!o->series.empty() || !o->plot.empty()))
               throw InputError("--series/--plot", "", "a time series needs a single scenario (no --sweep with several values)");
             // --shard K/N: the K-th of N contiguous slices of the grid (concatenated in order, the
             // slices' outputs are the unsharded output; later slices with --no-header for CSV)
-            size_t first = 0, last = grid.size();
+            size_t first = 0, last = grid_n;
             if (!o->shard.empty()) {
               Shard sh = parseShard(o->shard);
-              first = grid.size() * static_cast<size_t>(sh.k - 1) / static_cast<size_t>(sh.n);
-              last = grid.size() * static_cast<size_t>(sh.k) / static_cast<size_t>(sh.n);
+              first = grid_n * static_cast<size_t>(sh.k - 1) / static_cast<size_t>(sh.n);
+              last = grid_n * static_cast<size_t>(sh.k) / static_cast<size_t>(sh.n);
               if (axes.empty()) throw InputError("--shard", "", "needs a --sweep to slice");
               if (o->c.format != "csv") throw InputError("--shard", "", "needs --format csv (the slices' rows concatenate)");
             }
             JsonFileCache cache;  // the scenario and robot files are parsed once for the whole grid
             auto load = [&](size_t i, Scenario& sc, ImpactOptions& op) {
+              const std::vector<Override> point = gridPoint(axes, i);
               std::vector<Override> ov = base;
-              ov.insert(ov.end(), grid[i].begin(), grid[i].end());
+              ov.insert(ov.end(), point.begin(), point.end());
               try {
                 sc = loadConfig(o->c.config, ov);
                 op = parseImpactOptions(sc);
               } catch (const InputError& e) {
-                if (grid[i].empty()) throw;
+                if (point.empty()) throw;
                 std::string at;
-                for (const auto& p : grid[i]) at += (at.empty() ? "" : ", ") + p.path + "=" + p.value;
+                for (const auto& p : point) at += (at.empty() ? "" : ", ") + p.path + "=" + p.value;
                 throw InputError(e.file(), e.pointer(), e.message() + " (sweep point " + at + ")");
               }
             };
             // Validate every grid point of the slice first (in order), so an input error is reported
             // before any simulation and names the swept key; nothing is kept.
-            if (last - first > 1) {
-              Scenario sc;
-              ImpactOptions op;
-              for (size_t i = first; i < last; ++i) load(i, sc, op);
-            }
+            if (last - first > 1)  // on the threads; parallelFor rethrows the lowest failing index's error
+              parallelFor(last - first, o->jobs, [&](size_t i) {
+                Scenario sc;
+                ImpactOptions op;
+                load(first + i, sc, op);
+              });
             TextSink out(o->c.output);
             const bool csv = o->c.format == "csv";
             const bool progress = last - first > 1 && isatty(STDERR_FILENO) && !o->quiet;
@@ -92,37 +94,28 @@ Command registerImpact(CLI::App& app) {
               scs.assign(m, Scenario{});
               opts.assign(m, ImpactOptions{});
               results.assign(m, ImpactResult{});
-              for (size_t i = 0; i < m; ++i) load(c0 + i, scs[i], opts[i]);
-              parallelFor(m, o->jobs, [&](size_t i) { results[i] = analyseImpact(scs[i].robot, scs[i].state, opts[i]); });
-              for (size_t i = 0; i < m; ++i) {
-                any_fail = any_fail || !results[i].pass;
-                for (const auto& w : results[i].warnings)
-                  std::cerr << "hs-tool: warning: " << (grid.size() > 1 ? "scenario " + std::to_string(c0 + i + 1) + ": " : std::string()) << w << "\n";
-              }
-              if (csv) {
-                Table t;
-                for (const auto& a : axes) t.header.push_back(a.key);
-                auto h = impactCsvHeader(results[0]);
-                t.header.insert(t.header.end(), h.begin(), h.end());
-                for (size_t i = 0; i < m; ++i) {
+              std::vector<std::string> text(m);  // each scenario's row (or JSON element), formatted on the threads
+              std::vector<std::string> csv_header;
+              for (const auto& a : axes) csv_header.push_back(a.key);
+              parallelFor(m, o->jobs, [&](size_t i) {
+                load(c0 + i, scs[i], opts[i]);
+                results[i] = analyseImpact(scs[i].robot, scs[i].state, opts[i]);
+                const size_t gi = c0 + i;
+                if (csv) {
+                  Table t;
+                  t.header = csv_header;
+                  auto h = impactCsvHeader(results[i]);
+                  t.header.insert(t.header.end(), h.begin(), h.end());
                   std::vector<Table::Cell> row;
-                  for (const auto& p : grid[c0 + i]) row.emplace_back(p.value);
+                  for (const auto& p : gridPoint(axes, gi)) row.emplace_back(p.value);
                   auto cells = impactCsvRow(results[i]);
                   row.insert(row.end(), cells.begin(), cells.end());
                   t.rows.push_back(std::move(row));
-                }
-                out.write(toCsvText(t, !o->no_header && !header_done));
-                header_done = true;
-              } else if (axes.empty()) {
-                OJson j, r = impactToJson(results[0]);
-                j["scenario"] = scs[0].name;
-                for (auto it = r.begin(); it != r.end(); ++it) j[it.key()] = it.value();
-                out.write(toJsonText(j));
-              } else {
-                for (size_t i = 0; i < m; ++i) {
+                  text[i] = toCsvText(t, false);
+                } else if (!axes.empty()) {
                   OJson j;
                   OJson sw;
-                  for (const auto& p : grid[c0 + i]) {
+                  for (const auto& p : gridPoint(axes, gi)) {
                     Json v;
                     try { v = Json::parse(p.value); } catch (...) { v = p.value; }
                     sw[p.path] = v;
@@ -131,8 +124,31 @@ Command registerImpact(CLI::App& app) {
                   j["scenario"] = scs[i].name;
                   OJson r = impactToJson(results[i]);
                   for (auto it = r.begin(); it != r.end(); ++it) j[it.key()] = it.value();
-                  out.write(toJsonArrayElementText(j, c0 + i) + (c0 + i + 1 < last ? ",\n" : "\n"));
+                  text[i] = toJsonArrayElementText(j, gi) + (gi + 1 < last ? ",\n" : "\n");
                 }
+              });
+              for (size_t i = 0; i < m; ++i) {
+                any_fail = any_fail || !results[i].pass;
+                for (const auto& w : results[i].warnings)
+                  std::cerr << "hs-tool: warning: " << (grid_n > 1 ? "scenario " + std::to_string(c0 + i + 1) + ": " : std::string()) << w << "\n";
+              }
+              if (csv && !header_done && !o->no_header) {
+                Table t;
+                t.header = csv_header;
+                auto h = impactCsvHeader(results[0]);
+                t.header.insert(t.header.end(), h.begin(), h.end());
+                out.write(toCsvText(t, true));
+              }
+              header_done = true;
+              if (csv || !axes.empty()) {
+                std::string block;
+                for (auto& x : text) block += x;
+                out.write(block);
+              } else {
+                OJson j, r = impactToJson(results[0]);
+                j["scenario"] = scs[0].name;
+                for (auto it = r.begin(); it != r.end(); ++it) j[it.key()] = it.value();
+                out.write(toJsonText(j));
               }
               if (progress) {
                 const size_t done = c1 - first, total = last - first;
@@ -149,7 +165,7 @@ Command registerImpact(CLI::App& app) {
             if (!csv && !axes.empty()) out.write("]\n");
             out.close();
             if (any_fail) {
-              std::cerr << "hs-tool: " << (grid.size() > 1 ? "some scenarios exceed" : "the peak force exceeds") << " the force limit\n";
+              std::cerr << "hs-tool: " << (grid_n > 1 ? "some scenarios exceed" : "the peak force exceeds") << " the force limit\n";
               if (o->check) return static_cast<int>(kExitLimitExceeded);
             }
             return 0;

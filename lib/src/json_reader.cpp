@@ -1,6 +1,7 @@
 #include "hstool/json_reader.hpp"
 
 #include <map>
+#include <memory>
 #include <mutex>
 
 #include <algorithm>
@@ -245,7 +246,7 @@ std::string unknownName(const std::string& kind, const std::string& name, const 
 namespace {
 std::mutex g_cache_mutex;
 int g_cache_users = 0;
-std::map<std::string, Json> g_cache;
+std::map<std::string, std::shared_ptr<const Json>> g_cache;
 Json readJsonFileUncached(const std::string& path);
 }  // namespace
 
@@ -259,16 +260,18 @@ JsonFileCache::~JsonFileCache() {
 }
 
 Json readJsonFile(const std::string& path) {
+  std::shared_ptr<const Json> hit;
   {
     std::lock_guard<std::mutex> lock(g_cache_mutex);
     if (g_cache_users > 0) {
       auto it = g_cache.find(path);
-      if (it != g_cache.end()) return it->second;
+      if (it != g_cache.end()) hit = it->second;
     }
   }
+  if (hit) return *hit;  // the copy outside the lock
   Json j = readJsonFileUncached(path);
   std::lock_guard<std::mutex> lock(g_cache_mutex);
-  if (g_cache_users > 0) g_cache.emplace(path, j);
+  if (g_cache_users > 0) g_cache.emplace(path, std::make_shared<const Json>(j));
   return j;
 }
 

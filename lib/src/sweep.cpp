@@ -76,6 +76,25 @@ std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes)
   return grid;
 }
 
+size_t gridSize(const std::vector<SweepAxis>& axes) {
+  double total = 1;
+  for (const auto& a : axes) total *= static_cast<double>(a.values.size());
+  if (total > 1e9) throw InputError("--sweep", "", "the grid has " + fmtNum(total) + " scenarios; at most 10^9 in one run (use --shard)");
+  size_t n = 1;
+  for (const auto& a : axes) n *= a.values.size();
+  return n;
+}
+
+std::vector<Override> gridPoint(const std::vector<SweepAxis>& axes, size_t i) {
+  std::vector<Override> p(axes.size());
+  for (size_t k = axes.size(); k-- > 0;) {  // the last axis varies fastest
+    const size_t n = axes[k].values.size();
+    p[k] = {axes[k].key, axes[k].values[i % n]};
+    i /= n;
+  }
+  return p;
+}
+
 Shard parseShard(const std::string& text) {
   Shard s;
   auto slash = text.find('/');

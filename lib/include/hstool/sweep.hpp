@@ -20,6 +20,11 @@ SweepAxis parseSweep(const std::string& text);
 /// The grid of all combinations, first axis slowest (row-major), as override lists.
 std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes);
 
+/// The number of grid points (the product of the axes' sizes; 1 without axes), and point i of the
+/// grid in sweepGrid's order, made on demand (a streamed sweep never holds the whole grid).
+size_t gridSize(const std::vector<SweepAxis>& axes);
+std::vector<Override> gridPoint(const std::vector<SweepAxis>& axes, size_t i);
+
 /// A slice of a sweep: --shard K/N (1 <= K <= N).
 struct Shard {
   int k = 1, n = 1;
