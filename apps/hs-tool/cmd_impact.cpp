@@ -161,6 +161,18 @@ Command registerImpact(CLI::App& app) {
                 if (!o->plot.empty()) writeText(impactPlotSvg(results[0]), o->plot);
               }
             }
+            if (csv && !header_done && !o->no_header) {  // an empty slice still carries the header
+              Scenario sc;
+              ImpactOptions op;
+              load(std::min(first, grid_n - 1), sc, op);
+              ImpactResult r;
+              for (const auto& J : sc.robot.joints) r.joints.push_back({J.name, "", J.type == JointType::Revolute, 0, 0});
+              Table t;
+              for (const auto& a : axes) t.header.push_back(a.key);
+              auto h = impactCsvHeader(r);
+              t.header.insert(t.header.end(), h.begin(), h.end());
+              out.write(toCsvText(t, true));
+            }
             if (progress) std::cerr << "\n";
             if (!csv && !axes.empty()) out.write("]\n");
             out.close();

@@ -94,6 +94,8 @@ hs_cli_same(impact.jobs-deterministic-json
 # 23 scenarios in 4 slices (uneven sizes 5, 6, 6, 6) and in 23 slices of one
 hs_cli_shards(impact.shards-4 4 ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.2:0.05 --jobs 2)
 hs_cli_shards(impact.shards-23 23 ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.2:0.05)
+# more slices than scenarios: the first slices are empty (the first one still prints the header)
+hs_cli_shards(impact.shards-empty 9 ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.2,0.4,0.6,0.8)
 hs_cli_test(bad.impact.shard ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1,0.2 --shard 3/2 EXIT 3
             STDERR_HAS "--shard: expected K/N with 1 <= K <= N")
 hs_cli_test(bad.impact.shard-json ARGS impact --config ${S000} --sweep impact.human.speed=0.1,0.2 --shard 1/2 EXIT 3
@@ -192,7 +194,7 @@ hs_cli_test(bad.impact.no-inertia ARGS impact --config tests/cli/data/no-inertia
 hs_cli_test(bad.impact.max-step ARGS impact --config configs/scenarios/seed000-link3-hybrid.json --set impact.max_step=1e-300 EXIT 3
             STDERR_HAS "/impact/max_step: must be 0 (automatic) or >= 1e-7 s")
 hs_cli_test(bad.sweep.grid-too-large ARGS impact --config configs/scenarios/seed000-link3-hybrid.json
-            --sweep impact.human.speed=1:9999999:1 --sweep impact.human.mass=1:9999999:1 EXIT 3 STDERR_HAS "at most 10^7")
+            --sweep impact.human.speed=1:40000:1 --sweep impact.human.mass=1:40000:1 EXIT 3 STDERR_HAS "at most 10^9 in one run")
 hs_cli_test(bad.passive-select.impact-type ARGS passive-select --config configs/scenarios/seed000-passive-select.json
             --set impact.contact.distance="\"0.5\"" EXIT 3 STDERR_HAS "/impact/contact/distance: expected a number, got a string")
 
