@@ -105,6 +105,13 @@ echo "sweep: $N1 scenarios, jobs 1 $T1 s (cpu $C1 s), jobs 2 $T2 s (cpu $C2 s), 
 printf '{"n": %s, "jobs1_s": %s, "jobs2_s": %s, "jobs1_cpu_s": %s, "jobs2_cpu_s": %s, "identical": "%s", "sweep": "%s"}\n' \
   "$N1" "$T1" "$T2" "$C1" "$C2" "$IDENT" "$SWEEP" > "$OUT/sweep.json"
 
+echo "== (b') 1,000-scenario sweep on the Simbody path (impact.integrator=simbody), --jobs 1 and --jobs 2" >&2
+SWEEP_S="impact.human.speed=0.001:1.0:0.001"
+read -r S1 SC1 < <(timed "$OUT/sweep-simbody-j1.csv" "$HS" impact --config "$SC" --set impact.integrator=simbody --sweep "$SWEEP_S" --format csv -q --jobs 1)
+read -r S2 SC2 < <(timed "$OUT/sweep-simbody-j2.csv" "$HS" impact --config "$SC" --set impact.integrator=simbody --sweep "$SWEEP_S" --format csv -q --jobs 2)
+if cmp -s "$OUT/sweep-simbody-j1.csv" "$OUT/sweep-simbody-j2.csv"; then SIDENT=yes; else SIDENT=no; fi
+printf '{"n": 1000, "jobs1_s": %s, "jobs2_s": %s, "identical": "%s"}\n' "$S1" "$S2" "$SIDENT" > "$OUT/sweep-simbody.json"
+
 echo "== (e) peak memory of streamed sweeps: 1,000 and 100,000 scenarios (--jobs 2, CSV to /dev/null)" >&2
 rss() {  # rss N: peak RSS (kB) of a sweep of N scenarios
   local step; step=$("$PY" -c "print(1.0 / $1)")
@@ -193,6 +200,9 @@ row(f"(b) sweep {sw['n']} scenarios, --jobs 2", f"{sw['jobs2_s']:.2f} s", f"{sw[
 row("(b) speed-up 1 -> 2 threads (wall)", f"{speedup:.2f}x", f"outputs byte-identical: {sw['identical']}")
 row("(b) CPU time (user+sys) jobs 1 / jobs 2", f"{sw['jobs1_cpu_s']:.2f} / {sw['jobs2_cpu_s']:.2f} s",
     f"parallel efficiency: jobs-2 CPU/wall = {sw['jobs2_cpu_s']/sw['jobs2_s']:.2f} cores busy")
+ss = J("sweep-simbody.json")
+row("(b') sweep 1,000 scenarios, Simbody path, --jobs 1 / 2", f"{ss['jobs1_s']:.2f} / {ss['jobs2_s']:.2f} s",
+    f"speed-up {ss['jobs1_s']/ss['jobs2_s']:.2f}x, outputs byte-identical: {ss['identical']}")
 rs = J("rss.json")
 row("(e) peak RSS, 1,000-scenario sweep (streamed)", f"{rs['rss_1e3_kB']/1024:.1f} MB", f"{rs['wall_1e3_s']} s")
 row("(e) peak RSS, 100,000-scenario sweep (streamed)", f"{rs['rss_1e5_kB']/1024:.1f} MB", f"{rs['wall_1e5_s']} s")
@@ -215,8 +225,10 @@ targets = [
     ("impact >= 20x faster than scipy (in-process) at <= 0.1 % peak-force agreement",
      ratio >= 20 and agree <= 0.1, f"{ratio:.2f}x, {agree:.4f} %"),
     ("10,000-scenario impact sweep <= 20 s on 2 cores", sw["jobs2_s"] <= 20 and sw["n"] == 10000, f"{sw['jobs2_s']:.2f} s (n = {sw['n']})"),
-    ("sweep speed-up 1 -> 2 threads >= 1.8x (identical output)",
+    ("sweep speed-up 1 -> 2 threads >= 1.8x, reduced path (identical output)",
      speedup >= 1.8 and sw["identical"] == "yes", f"{speedup:.2f}x, identical {sw['identical']}, n = {sw['n']}"),
+    ("sweep speed-up 1 -> 2 threads >= 1.8x, Simbody path (identical output)",
+     ss["jobs1_s"] / ss["jobs2_s"] >= 1.8 and ss["identical"] == "yes", f"{ss['jobs1_s']/ss['jobs2_s']:.2f}x, identical {ss['identical']}, n = 1000"),
     ("manipulability >= 100k configurations/s per core (BM_ManipulabilityCore)",
      1e6 / us("BM_ManipulabilityCore") >= 1e5, f"{1e6 / us('BM_ManipulabilityCore'):,.0f} /s"),
     ("sweep memory does not grow with the number of scenarios (1e3 vs 1e5)",
