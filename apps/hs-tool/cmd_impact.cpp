@@ -73,18 +73,20 @@ Command registerImpact(CLI::App& app) {
             };
             // Validate every grid point of the slice first (in order), so an input error is reported
             // before any simulation and names the swept key; nothing is kept.
-            if (last - first > 1)  // on the threads; parallelFor rethrows the lowest failing index's error
-              parallelFor(last - first, o->jobs, [&](size_t i) {
-                Scenario sc;
-                ImpactOptions op;
-                load(first + i, sc, op);
-              });
+            // (on the threads, a block at a time; parallelFor rethrows the lowest failing index's error)
+            if (last - first > 1)
+              for (size_t b0 = first; b0 < last; b0 += 4096)
+                parallelFor(std::min(last, b0 + 4096) - b0, o->jobs, [&](size_t i) {
+                  Scenario sc;
+                  ImpactOptions op;
+                  load(b0 + i, sc, op);
+                });
             TextSink out(o->c.output);
             const bool csv = o->c.format == "csv";
             const bool progress = last - first > 1 && isatty(STDERR_FILENO) && !o->quiet;
             bool any_fail = false, header_done = false;
             // Stream: chunks of scenarios run on the threads, their rows written in grid order.
-            const size_t chunk = std::max<size_t>(64, 32 * static_cast<size_t>(o->jobs));
+            const size_t chunk = 128;  // fixed, so that even a failing sweep writes the same rows for any --jobs
             std::vector<Scenario> scs;
             std::vector<ImpactOptions> opts;
             std::vector<ImpactResult> results;
@@ -99,7 +101,15 @@ Command registerImpact(CLI::App& app) {
               for (const auto& a : axes) csv_header.push_back(a.key);
               parallelFor(m, o->jobs, [&](size_t i) {
                 load(c0 + i, scs[i], opts[i]);
-                results[i] = analyseImpact(scs[i].robot, scs[i].state, opts[i]);
+                try {
+                  results[i] = analyseImpact(scs[i].robot, scs[i].state, opts[i]);
+                } catch (const InputError& e) {
+                  if (grid_n == 1) throw;
+                  throw InputError(e.file(), e.pointer(), e.message() + " (sweep point " + std::to_string(c0 + i + 1) + ")");
+                } catch (const AnalysisError& e) {
+                  if (grid_n == 1) throw;
+                  throw AnalysisError(std::string(e.what()) + " (sweep point " + std::to_string(c0 + i + 1) + ")");
+                }
                 const size_t gi = c0 + i;
                 if (csv) {
                   Table t;

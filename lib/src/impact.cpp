@@ -253,14 +253,15 @@ struct ContactGeometry {
   st::Vec3 station;
   st::MobilizedBody human;  // invalid handle for a barrier
   bool barrier = false;
-  st::Vec3 n0, h0;
+  st::Vec3 n0, h0, c0;  // h0 = c0 + thickness n0: the person touches the cover at t = 0
   double thickness = 0;
   void eval(const st::State& s, double& delta, double& delta_dot) const {
     st::Vec3 c = link.findStationLocationInGround(s, station);
     st::Vec3 cd = link.findStationVelocityInGround(s, station);
     st::Vec3 h = barrier ? h0 : human.getBodyOriginLocation(s);
     st::Vec3 hd = barrier ? st::Vec3(0) : human.getBodyOriginVelocity(s);
-    delta = thickness - st::dot(h - c, n0);
+    // thickness - (h - c) . n0, written so that it is exactly 0 at first touch (no rounding residue)
+    delta = st::dot(c - c0, n0) - st::dot(h - h0, n0);
     delta_dot = -st::dot(hd - cd, n0);
   }
   /// d^2 delta / dt^2 (needs the state realized through accelerations).
@@ -367,6 +368,21 @@ std::pair<double, double> refinedMaximum(const std::vector<double>& T, const std
   return best;
 }
 
+/// The end of a contact: force and compression at zero for settle_time after the contact began.
+struct SeparationWatch {
+  bool started = false;
+  double zero_since = -1;
+  bool separated(double F, double d, double t, double settle) {
+    if (F > 0) started = true;
+    if (started && F == 0 && d <= 0) {
+      if (zero_since < 0) zero_since = t;
+      return t - zero_since >= settle - 1e-12;
+    }
+    zero_since = -1;
+    return false;
+  }
+};
+
 // ---------------------------------------------------------------- reduced contact-phase integrator
 // When the robot has at most one free joint during the hit (the released revolute joint; every other
 // joint held or blocked, the base braked or fixed, nothing moving at touch but that joint) and the
@@ -413,7 +429,8 @@ ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, cons
     const double qd = state.qdot[static_cast<Eigen::Index>(j)];
     if (qd != 0 && !(static_cast<int>(j) == rel && t_rel == 0)) return no("joint '" + robot.joints[j].name + "' moves at touch");
   }
-  if (rel >= 0 && robot.joints[static_cast<size_t>(rel)].type != JointType::Revolute) return no("a prismatic released joint");
+  for (size_t j = 0; j < nj; ++j)
+    if (robot.joints[j].type != JointType::Revolute) return no("a prismatic joint ('" + robot.joints[j].name + "')");
   M.rel = rel;
   M.p0.resize(nj);
   M.a0.resize(nj);
@@ -583,8 +600,10 @@ void runReduced(const RobotModel& robot, const RobotState& state, const ImpactOp
         q[j] += s.th;  // the angle about the joint's own (world) axis
         qd[j] = free ? s.w : 0;
       }
-      peak_tau[j] = std::max(peak_tau[j], std::abs(tau[j]));
-      if (e.F > 0) excursion[j] = std::max(excursion[j], std::abs(q[j] - q0[static_cast<Eigen::Index>(j)]));
+      if (e.F > 0) {  // the impact's loads: while in contact (after separation gravity alone acts)
+        peak_tau[j] = std::max(peak_tau[j], std::abs(tau[j]));
+        excursion[j] = std::max(excursion[j], std::abs(q[j] - q0[static_cast<Eigen::Index>(j)]));
+      }
     }
     res.series.t.push_back(t);
     res.series.force.push_back(e.F);
@@ -611,8 +630,8 @@ void runReduced(const RobotModel& robot, const RobotState& state, const ImpactOp
   const std::array<double, 4> scale{len / std::max(1e-3, (M.c0 - M.O).norm()), vel / std::max(1e-3, (M.c0 - M.O).norm()), len, vel};
   double t = 0, hs = std::min(h, 1e-4);
   sample(0, y, released);
-  bool started = res.series.force.back() > 0;
-  double zero_since = -1;
+  SeparationWatch sep;
+  sep.started = res.series.force.back() > 0;
   res.ended_by = "duration";
   while (t < o.duration - 1e-15) {
     const bool free = released;
@@ -636,7 +655,10 @@ void runReduced(const RobotModel& robot, const RobotState& state, const ImpactOp
         err = std::max(err, std::abs(ei) / sc);
       }
       if (!std::isfinite(err)) throw AnalysisError("the reduced impact integrator failed at t = " + fmtNum(t) + " s");
-      if (err <= 1 || hh < 1e-12) {
+      if (err > 1 && hh < 1e-12)
+        throw AnalysisError("the reduced impact integrator cannot meet accuracy " + fmtNum(o.accuracy) + " at t = " + fmtNum(t) +
+                            " s (step below 1e-12 s): raise impact.accuracy or use impact.integrator = simbody");
+      if (err <= 1) {
         t += hh;
         if (limit - t < 1e-13) t = limit;
         y = yn;
@@ -654,14 +676,7 @@ void runReduced(const RobotModel& robot, const RobotState& state, const ImpactOp
     } else {
       sample(t, y, released);
     }
-    double F = res.series.force.back(), d = res.series.compression.back();
-    if (F > 0) started = true;
-    if (started && F == 0 && d <= 0) {
-      if (zero_since < 0) zero_since = t;
-      if (t - zero_since >= o.settle_time - 1e-12) { res.ended_by = "separation"; break; }
-    } else {
-      zero_since = -1;
-    }
+    if (sep.separated(res.series.force.back(), res.series.compression.back(), t, o.settle_time)) { res.ended_by = "separation"; break; }
   }
   t_end = t;
 }
@@ -786,6 +801,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   geo.station = toSim(o.point_link);
   geo.n0 = toSim(n0);
   geo.h0 = toSim(Eigen::Vector3d(c0 + o.cover_thickness * n0));
+  geo.c0 = toSim(c0);
   geo.thickness = o.cover_thickness;
   geo.barrier = o.barrier;
   Multibody sim(robot, [&](MultibodyImpl& m) {
@@ -881,8 +897,10 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
       if (m.joints[j].isLocked(s)) tau = mf[m.joints[j].getFirstUIndex(s)];
       else if (role[j] == "compliant") tau = J.stiffness * (q[j] - state.q[static_cast<Eigen::Index>(j)]) + J.damping * qd[j];
       else tau = J.damping * qd[j];
-      peak_tau[j] = std::max(peak_tau[j], std::abs(tau));
-      if (F > 0) excursion[j] = std::max(excursion[j], std::abs(q[j] - state.q[static_cast<Eigen::Index>(j)]));
+      if (F > 0) {  // the impact's loads: while in contact (after separation gravity alone acts)
+        peak_tau[j] = std::max(peak_tau[j], std::abs(tau));
+        excursion[j] = std::max(excursion[j], std::abs(q[j] - state.q[static_cast<Eigen::Index>(j)]));
+      }
     }
     res.series.t.push_back(s.getTime());
     res.series.force.push_back(F);
@@ -891,8 +909,8 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     res.series.qdot.push_back(std::move(qd));
   };
   sample(integ.getState());
-  bool started = res.series.force.back() > 0;
-  double zero_since = -1;
+  SeparationWatch sep;
+  sep.started = res.series.force.back() > 0;
   res.ended_by = "duration";
   try {
   while (t < o.duration - 1e-15) {
@@ -913,14 +931,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     } else {
       sample(integ.getState());
     }
-    double F = res.series.force.back(), d = res.series.compression.back();
-    if (F > 0) started = true;
-    if (started && F == 0 && d <= 0) {
-      if (zero_since < 0) zero_since = t;
-      if (t - zero_since >= o.settle_time - 1e-12) { res.ended_by = "separation"; break; }
-    } else {
-      zero_since = -1;
-    }
+    if (sep.separated(res.series.force.back(), res.series.compression.back(), t, o.settle_time)) { res.ended_by = "separation"; break; }
   }
   } catch (const AnalysisError&) {
     throw;

@@ -146,20 +146,13 @@ struct Controller {
   std::vector<int> rows;  // task rows of [v; w]
   Eigen::MatrixXd K;
   std::vector<int> arm_u, base_u;
-  mutable double t_cache = -1;
-  mutable st::Vector q_cache, u_cache;
+  mutable StateKey key;
   mutable Eigen::VectorXd tau_arm, base_udot, null_speed;
   mutable Eigen::MatrixXd Lambda, D;
   mutable std::string fault;  ///< the first singular configuration met (reported after the step)
 
   void compute(const st::State& s) const {
-    auto same = [](const st::Vector& a, const st::Vector& b) {
-      if (a.size() != b.size()) return false;
-      for (int i = 0; i < a.size(); ++i)
-        if (a[i] != b[i]) return false;
-      return true;
-    };
-    if (s.getTime() == t_cache && same(s.getQ(), q_cache) && same(s.getU(), u_cache)) return;
+    if (key.matches(s)) return;
     const st::SimbodyMatterSubsystem& matter = m->matter;
     const int nu = s.getNU();
     st::Matrix JF;
@@ -196,7 +189,7 @@ struct Controller {
         tau_arm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm_u.size()));
         null_speed = tau_arm;
         base_udot = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(base_u.size()));
-        t_cache = -1;
+        key.clear();
         return;
       }
     }
@@ -257,9 +250,7 @@ struct Controller {
         base_udot[2] = sn * abx + c * aby + wz * vx;
       }
     }
-    t_cache = s.getTime();
-    q_cache = s.getQ();
-    u_cache = s.getU();
+    key.set(s);
   }
 };
 
@@ -439,7 +430,7 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
     st::State s = integ.getState();
     m.system.realize(s, st::Stage::Velocity);
     ctl->fault.clear();  // a rejected trial step may have met it; the accepted state decides
-    ctl->t_cache = -1;
+    ctl->key.clear();
     ctl->compute(s);
     if (!ctl->fault.empty()) throw AnalysisError(ctl->fault + " (a smaller step or another configuration keeps the arm away from it)");
     const Eigen::Vector3d x = toEigen(ctl->body.findStationLocationInGround(s, ctl->station));

@@ -19,6 +19,27 @@ Eigen::MatrixXd toEigen(const SimTK::Matrix& M);
 SimTK::Vector_<SimTK::SpatialVec> gravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
                                                     const SimTK::Vec3& g);
 
+/// The (time, q, u) a cached per-state computation was made for (Motion/Force implementations that
+/// Simbody calls several times per evaluation).
+struct StateKey {
+  double t = -1;
+  SimTK::Vector q, u;
+  bool matches(const SimTK::State& s) const {
+    if (s.getTime() != t || s.getQ().size() != q.size() || s.getU().size() != u.size()) return false;
+    for (int i = 0; i < q.size(); ++i)
+      if (s.getQ()[i] != q[i]) return false;
+    for (int i = 0; i < u.size(); ++i)
+      if (s.getU()[i] != u[i]) return false;
+    return true;
+  }
+  void set(const SimTK::State& s) {
+    t = s.getTime();
+    q = s.getQ();
+    u = s.getU();
+  }
+  void clear() { t = -1; }
+};
+
 struct MultibodyImpl {
   const RobotModel& model;
   SimTK::MultibodySystem system;

@@ -332,19 +332,12 @@ struct Drivers {
   st::MobilizedBody Obody;
   st::Vec3 Ostation;
   // last result
-  mutable double t_cache = -1;
-  mutable st::Vector q_cache, u_cache;
+  mutable StateKey key;
   mutable Eigen::Vector3d base_udot = Eigen::Vector3d::Zero();
   mutable Eigen::VectorXd joint_udot;
 
   void compute(const st::State& s) const {
-    auto same = [](const st::Vector& a, const st::Vector& b) {
-      if (a.size() != b.size()) return false;
-      for (int i = 0; i < a.size(); ++i)
-        if (a[i] != b[i]) return false;
-      return true;
-    };
-    if (s.getTime() == t_cache && same(s.getQ(), q_cache) && same(s.getU(), u_cache)) return;
+    if (key.matches(s)) return;
     const st::SimbodyMatterSubsystem& matter = m->matter;
     const Vector2d O = xy(toEigen(Obody.findStationLocationInGround(s, Ostation)));
     const Vector2d Od = xy(toEigen(Obody.findStationVelocityInGround(s, Ostation)));
@@ -396,9 +389,7 @@ struct Drivers {
       base_udot[1] = vdot * std::cos(phi) - v * w * std::sin(phi) + kv * vlat * std::sin(phi);
       base_udot[2] = vdot * std::sin(phi) + v * w * std::cos(phi) - kv * vlat * std::cos(phi);
     }
-    t_cache = s.getTime();
-    q_cache = s.getQ();
-    u_cache = s.getU();
+    key.set(s);
   }
 };
 

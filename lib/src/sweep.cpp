@@ -79,7 +79,7 @@ std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes)
 size_t gridSize(const std::vector<SweepAxis>& axes) {
   double total = 1;
   for (const auto& a : axes) total *= static_cast<double>(a.values.size());
-  if (total > 1e9) throw InputError("--sweep", "", "the grid has " + fmtNum(total) + " scenarios; at most 10^9 in one run (use --shard)");
+  if (total > 1e9) throw InputError("--sweep", "", "the grid has " + fmtNum(total) + " scenarios; at most 10^9 in one grid (split it over several runs)");
   size_t n = 1;
   for (const auto& a : axes) n *= a.values.size();
   return n;

@@ -91,6 +91,19 @@ hs_cli_same(impact.jobs-deterministic-4
 hs_cli_same(impact.jobs-deterministic-json
             ARGS1 impact --config ${S000} --sweep impact.human.speed=0.2,0.4,0.6 --jobs 1
             ARGS2 impact --config ${S000} --sweep impact.human.speed=0.2,0.4,0.6 --jobs 4)
+# more than one chunk (128 scenarios): 201 points, 1 vs 3 threads, CSV and JSON, and the Simbody path
+hs_cli_same(impact.jobs-deterministic-chunks
+            ARGS1 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.1:0.005 --jobs 1
+            ARGS2 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.1:0.005 --jobs 3)
+hs_cli_same(impact.jobs-deterministic-chunks-json
+            ARGS1 impact --config ${S000} --sweep impact.human.speed=0.1:1.1:0.005 --jobs 1
+            ARGS2 impact --config ${S000} --sweep impact.human.speed=0.1:1.1:0.005 --jobs 3)
+hs_cli_same(impact.jobs-deterministic-simbody
+            ARGS1 impact --config ${S000} --set impact.integrator=simbody --format csv --sweep impact.human.speed=0.1:1.0:0.1 --jobs 1
+            ARGS2 impact --config ${S000} --set impact.integrator=simbody --format csv --sweep impact.human.speed=0.1:1.0:0.1 --jobs 2)
+hs_cli_shards(impact.shards-chunks 3 ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.1:0.005 --jobs 2)
+hs_cli_test(bad.impact.sweep-point-named ARGS impact --config ${S000} --set impact.integrator=reduced --format csv
+            --sweep impact.human.speed=0.2,0.4 --sweep robot.joints.0.type=revolute,prismatic EXIT 3 STDERR_HAS "(sweep point 2)")
 # 23 scenarios in 4 slices (uneven sizes 5, 6, 6, 6) and in 23 slices of one
 hs_cli_shards(impact.shards-4 4 ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.2:0.05 --jobs 2)
 hs_cli_shards(impact.shards-23 23 ARGS impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.2:0.05)
@@ -194,7 +207,7 @@ hs_cli_test(bad.impact.no-inertia ARGS impact --config tests/cli/data/no-inertia
 hs_cli_test(bad.impact.max-step ARGS impact --config configs/scenarios/seed000-link3-hybrid.json --set impact.max_step=1e-300 EXIT 3
             STDERR_HAS "/impact/max_step: must be 0 (automatic) or >= 1e-7 s")
 hs_cli_test(bad.sweep.grid-too-large ARGS impact --config configs/scenarios/seed000-link3-hybrid.json
-            --sweep impact.human.speed=1:40000:1 --sweep impact.human.mass=1:40000:1 EXIT 3 STDERR_HAS "at most 10^9 in one run")
+            --sweep impact.human.speed=1:40000:1 --sweep impact.human.mass=1:40000:1 EXIT 3 STDERR_HAS "at most 10^9 in one grid")
 hs_cli_test(bad.passive-select.impact-type ARGS passive-select --config configs/scenarios/seed000-passive-select.json
             --set impact.contact.distance="\"0.5\"" EXIT 3 STDERR_HAS "/impact/contact/distance: expected a number, got a string")
 

@@ -60,6 +60,28 @@ TEST(ImpactReduced, GravityInThePlaneAndTheExperimentArm) {
   compare("seed000-experiment.json", {{"impact.strategy", "instant"}}, "experiment, instant");
 }
 
+TEST(ImpactReduced, TorquePeaksAreThoseOfTheContact) {
+  // a released link that keeps swinging under gravity after the person has gone: the held joints'
+  // peak torques are counted while in contact, so they do not grow with the settle time
+  std::vector<Override> ov{{"robot.gravity.1", "-9.81"}, {"impact.strategy", "instant"}, {"q_deg.1", "30"}, {"q_deg.2", "-60"}};
+  std::vector<double> peaks;
+  for (const char* settle : {"0", "0.3"}) {
+    auto o2 = ov;
+    o2.push_back({"impact.settle_time", settle});
+    Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json", o2);
+    peaks.push_back(analyseImpact(sc.robot, sc.state, parseImpactOptions(sc)).joints[1].peak_torque);
+  }
+  EXPECT_NEAR(peaks[0], peaks[1], 1e-9 * peaks[0]);
+  compare("seed000-link3-hybrid.json", ov, "gravity against the swing");
+}
+
+TEST(ImpactReduced, PrismaticJointsTakeTheSimbodyPath) {
+  // a prismatic held joint carries force, not torque: not represented on the reduced path
+  Scenario s = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json",
+                          {{"robot.joints.0.type", "prismatic"}, {"robot.joints.0.axis.1", "1"}, {"robot.joints.0.axis.2", "0"}});
+  EXPECT_EQ(analyseImpact(s.robot, s.state, parseImpactOptions(s)).integrator.find("reduced"), std::string::npos);
+}
+
 TEST(ImpactReduced, AutoChoosesItOnlyWhereItApplies) {
   Scenario s = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json");
   EXPECT_NE(analyseImpact(s.robot, s.state, parseImpactOptions(s)).integrator.find("reduced"), std::string::npos);
