@@ -102,15 +102,7 @@ AdmittanceInput readAdmittanceCsv(const std::string& path, bool velocity) {
                                                  : std::vector<std::string>{"Fx_N", "Fy_N", "Fz_N"};
   std::string line;
   if (!std::getline(f, line)) throw InputError(path + ":1", "", "empty file; expected a header t_s," + want[0] + "," + want[1] + "," + want[2]);
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) {
-      while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
-      header.push_back(c);
-    }
-  }
+  const std::vector<std::string> header = splitCsvLine(line, /*trim=*/true);
   int tc = -1;
   std::array<int, 3> vc{-1, -1, -1};
   for (size_t c = 0; c < header.size(); ++c) {
@@ -132,20 +124,14 @@ AdmittanceInput readAdmittanceCsv(const std::string& path, bool velocity) {
     ++lineno;
     if (line.find_first_not_of(" \r") == std::string::npos) continue;
     const std::string where = path + ":" + std::to_string(lineno);
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
+    const std::vector<std::string> cells = splitCsvLine(line, /*trim=*/false);
     if (cells.size() != header.size())
       throw InputError(where, "", "expected " + std::to_string(header.size()) + " values, got " + std::to_string(cells.size()));
     auto num = [&](int col) {
       const std::string& s = cells[static_cast<size_t>(col)];
-      char* end = nullptr;
-      double x = std::strtod(s.c_str(), &end);
-      while (end && (*end == ' ' || *end == '\r')) ++end;
-      if (end == s.c_str() || *end != '\0' || !std::isfinite(x))
-        throw InputError(where, "", "column " + header[static_cast<size_t>(col)] + ": '" + s + "' is not a finite number");
-      return x;
+      auto x = parseCsvNumber(s);
+      if (!x) throw InputError(where, "", "column " + header[static_cast<size_t>(col)] + ": '" + s + "' is not a finite number");
+      return *x;
     };
     const double t = num(tc);
     if (!in.t.empty() && !(t > in.t.back())) throw InputError(where, "", "t_s must increase (" + fmtNum(t) + " after " + fmtNum(in.t.back()) + ")");

@@ -139,7 +139,10 @@ Eigen::Vector3d rotationVector(const Eigen::Matrix3d& R) {
 struct Controller {
   const MultibodyImpl* m = nullptr;
   const ImpedanceOptions* o = nullptr;
-  st::MobilizedBody body;
+  // by index: a MobilizedBody handle shares ownership of its body, and the platform Motion (owned by
+  // the base body) holds this controller
+  st::MobilizedBodyIndex body_index;
+  const st::MobilizedBody& body() const { return m->matter.getMobilizedBody(body_index); }
   st::Vec3 station;
   Eigen::Vector3d xd = Eigen::Vector3d::Zero();
   Eigen::Matrix3d Rd = Eigen::Matrix3d::Identity();
@@ -156,7 +159,7 @@ struct Controller {
     const st::SimbodyMatterSubsystem& matter = m->matter;
     const int nu = s.getNU();
     st::Matrix JF;
-    matter.calcFrameJacobian(s, body.getMobilizedBodyIndex(), station, JF);  // 6 x nu, rows [w; v]
+    matter.calcFrameJacobian(s, body_index, station, JF);  // 6 x nu, rows [w; v]
     Eigen::MatrixXd J6(6, nu);
     for (int c = 0; c < nu; ++c)
       for (int r = 0; r < 3; ++r) {
@@ -197,10 +200,10 @@ struct Controller {
     Lambda = 0.5 * (Lambda + Lambda.transpose());
     D = doubleDiagonalize(Lambda, K, o->zeta).D;  // D(q): the damping ratio holds along the motion
     // the task error and velocity
-    const Eigen::Vector3d x = toEigen(body.findStationLocationInGround(s, station));
-    const Eigen::Vector3d v = toEigen(body.findStationVelocityInGround(s, station));
-    const Eigen::Vector3d w = toEigen(body.getBodyAngularVelocity(s));
-    SimTK::Rotation Rs = body.getBodyRotation(s);
+    const Eigen::Vector3d x = toEigen(body().findStationLocationInGround(s, station));
+    const Eigen::Vector3d v = toEigen(body().findStationVelocityInGround(s, station));
+    const Eigen::Vector3d w = toEigen(body().getBodyAngularVelocity(s));
+    SimTK::Rotation Rs = body().getBodyRotation(s);
     Eigen::Matrix3d R;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) R(a, b) = Rs[a][b];
@@ -319,7 +322,7 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
   });
   MultibodyImpl& m = sim.impl();
   ctl->m = &m;
-  ctl->body = m.body(o.link);
+  ctl->body_index = m.body(o.link).getMobilizedBodyIndex();
   ctl->station = m.stationOnBody(o.link, o.point);
   for (size_t j = 0; j < robot.dof(); ++j) {
     ctl->arm_u.push_back(sim.jointU(static_cast<int>(j)));
@@ -334,8 +337,8 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
   if (robot.base.moving() && !o.platform) m.baseBody.lock(s0, st::Motion::Position);
   for (auto& w : m.wheels) w.lock(s0, st::Motion::Position);
   m.system.realize(s0, st::Stage::Position);
-  const Eigen::Vector3d x0 = toEigen(ctl->body.findStationLocationInGround(s0, ctl->station));
-  SimTK::Rotation R0s = ctl->body.getBodyRotation(s0);
+  const Eigen::Vector3d x0 = toEigen(ctl->body().findStationLocationInGround(s0, ctl->station));
+  SimTK::Rotation R0s = ctl->body().getBodyRotation(s0);
   Eigen::Matrix3d R0;
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) R0(a, b) = R0s[a][b];
@@ -433,8 +436,8 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
     ctl->key.clear();
     ctl->compute(s);
     if (!ctl->fault.empty()) throw AnalysisError(ctl->fault + " (a smaller step or another configuration keeps the arm away from it)");
-    const Eigen::Vector3d x = toEigen(ctl->body.findStationLocationInGround(s, ctl->station));
-    SimTK::Rotation Rs = ctl->body.getBodyRotation(s);
+    const Eigen::Vector3d x = toEigen(ctl->body().findStationLocationInGround(s, ctl->station));
+    SimTK::Rotation Rs = ctl->body().getBodyRotation(s);
     Eigen::Matrix3d R;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) R(a, b) = Rs[a][b];
@@ -500,7 +503,7 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
     Eigen::MatrixXd Ja(nt, static_cast<Eigen::Index>(robot.dof()));
     m.system.realize(s, st::Stage::Position);
     st::Matrix JF;
-    m.matter.calcFrameJacobian(s, ctl->body.getMobilizedBodyIndex(), ctl->station, JF);
+    m.matter.calcFrameJacobian(s, ctl->body_index, ctl->station, JF);
     for (Eigen::Index r = 0; r < nt; ++r) {
       const int row = ctl->rows[static_cast<size_t>(r)];
       for (size_t j = 0; j < robot.dof(); ++j) Ja(r, static_cast<Eigen::Index>(j)) = JF(row < 3 ? 3 + row : row - 3, ctl->arm_u[j]);

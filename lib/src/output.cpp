@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "hstool/error.hpp"
 
@@ -120,6 +121,26 @@ std::string toCsvText(const Table& t, bool with_header) {
 
 OJson optJson(const std::optional<double>& v) { return v ? OJson(*v) : OJson(nullptr); }
 Table::Cell optCell(const std::optional<double>& v) { return v ? Table::Cell(*v) : Table::Cell(""); }
+
+std::vector<std::string> splitCsvLine(const std::string& line, bool trim) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  std::string c;
+  while (std::getline(ss, c, ',')) {
+    if (trim)
+      while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
+    cells.push_back(c);
+  }
+  return cells;
+}
+
+std::optional<double> parseCsvNumber(const std::string& cell) {
+  char* end = nullptr;
+  const double x = std::strtod(cell.c_str(), &end);
+  while (end && (*end == ' ' || *end == '\r')) ++end;
+  if (end == cell.c_str() || *end != '\0' || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
 
 std::string toJsonArrayElementText(const OJson& e, size_t index) {
   std::string out = "  ";

@@ -329,7 +329,10 @@ struct Drivers {
   double K = 0, kp = 0, kv = 0;
   bool base = false;
   std::vector<int> active;
-  st::MobilizedBody Obody;
+  // The body by index, not by handle: a MobilizedBody handle shares ownership of the body, and this
+  // object is owned (through the Motions) by the bodies themselves: a handle here would be a cycle.
+  st::MobilizedBodyIndex Oindex;
+  const st::MobilizedBody& Obody() const { return m->matter.getMobilizedBody(Oindex); }
   st::Vec3 Ostation;
   // last result
   mutable StateKey key;
@@ -339,13 +342,13 @@ struct Drivers {
   void compute(const st::State& s) const {
     if (key.matches(s)) return;
     const st::SimbodyMatterSubsystem& matter = m->matter;
-    const Vector2d O = xy(toEigen(Obody.findStationLocationInGround(s, Ostation)));
-    const Vector2d Od = xy(toEigen(Obody.findStationVelocityInGround(s, Ostation)));
+    const Vector2d O = xy(toEigen(Obody().findStationLocationInGround(s, Ostation)));
+    const Vector2d Od = xy(toEigen(Obody().findStationVelocityInGround(s, Ostation)));
     RecoveryReference ref = recoveryReference(*plan, K, s.getTime());
     const Vector2d astar = ref.Odd + kv * (ref.Od - Od) + kp * (ref.O - O);
     st::Matrix Js;
-    matter.calcStationJacobian(s, Obody.getMobilizedBodyIndex(), Ostation, Js);
-    const st::Vec3 bias = matter.calcBiasForStationJacobian(s, Obody.getMobilizedBodyIndex(), Ostation);
+    matter.calcStationJacobian(s, Oindex, Ostation, Js);
+    const st::Vec3 bias = matter.calcBiasForStationJacobian(s, Oindex, Ostation);
     const int na = static_cast<int>(active.size()), nw = na + (base ? 2 : 0);
     Eigen::MatrixXd A(2, nw);
     Vector2d b(bias[0], bias[1]);
@@ -777,7 +780,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
   });
   MultibodyImpl& m = sim.impl();
   drv->m = &m;
-  drv->Obody = m.body(Olink);
+  drv->Oindex = m.body(Olink).getMobilizedBodyIndex();
   drv->Ostation = m.stationOnBody(Olink, Opt);
   sim.setState(state);
   st::State s0 = m.state;
@@ -829,8 +832,8 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     smp.t = s.getTime();
     RecoveryReference ref = recoveryReference(res.phases, K, smp.t);
     smp.phase = ref.phase;
-    const Vector2d O = xy(toEigen(drv->Obody.findStationLocationInGround(s, drv->Ostation)));
-    const Vector2d aO = xy(toEigen(drv->Obody.findStationAccelerationInGround(s, drv->Ostation)));
+    const Vector2d O = xy(toEigen(drv->Obody().findStationLocationInGround(s, drv->Ostation)));
+    const Vector2d aO = xy(toEigen(drv->Obody().findStationAccelerationInGround(s, drv->Ostation)));
     const st::Vec3 gw = pbody.getBodyRotation(s) * g_link;  // the line O -> G, fixed in the passive link
     const double a = std::atan2(gw[1], gw[0]) - off;
     unwrapped += wrapPi(a - angle_prev);

@@ -180,15 +180,7 @@ std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotMo
   if (!f) throw InputError(path, "", "cannot open file for reading");
   std::string line;
   if (!std::getline(f, line)) throw InputError(path, "", "empty file; expected a header row q_<joint>,...");
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) {
-      while (!c.empty() && (c.back() == '\r' || c.back() == ' ')) c.pop_back();
-      header.push_back(c);
-    }
-  }
+  const std::vector<std::string> header = splitCsvLine(line, /*trim=*/true);
   const size_t n = robot.joints.size();
   std::vector<int> qcol(n, -1), qdcol(n, -1);
   for (size_t c = 0; c < header.size(); ++c) {
@@ -211,19 +203,13 @@ std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotMo
   while (std::getline(f, line)) {
     ++lineno;
     if (line.find_first_not_of(" \r") == std::string::npos) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
+    const std::vector<std::string> cells = splitCsvLine(line, /*trim=*/false);
     if (cells.size() != header.size())
       throw InputError(path, "", "line " + std::to_string(lineno) + ": expected " + std::to_string(header.size()) + " values, got " + std::to_string(cells.size()));
     auto num = [&](int col) {
-      char* end = nullptr;
-      double x = std::strtod(cells[static_cast<size_t>(col)].c_str(), &end);
-      while (end && (*end == ' ' || *end == '\r')) ++end;
-      if (end == cells[static_cast<size_t>(col)].c_str() || *end != '\0' || !std::isfinite(x))
-        throw InputError(path, "", "line " + std::to_string(lineno) + ", column " + header[static_cast<size_t>(col)] + ": not a finite number");
-      return x;
+      auto x = parseCsvNumber(cells[static_cast<size_t>(col)]);
+      if (!x) throw InputError(path, "", "line " + std::to_string(lineno) + ", column " + header[static_cast<size_t>(col)] + ": not a finite number");
+      return *x;
     };
     RobotState s = base;
     for (size_t j = 0; j < n; ++j) {

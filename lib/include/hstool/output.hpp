@@ -41,6 +41,12 @@ struct Table {
 };
 std::string toCsvText(const Table& t, bool with_header = true);
 
+/// Reading CSV inputs (trajectories, force profiles): one line split at commas (no quoting), with
+/// trailing '\r' and spaces trimmed from every cell when `trim` (header rows).
+std::vector<std::string> splitCsvLine(const std::string& line, bool trim);
+/// A CSV cell as a finite number (trailing spaces and '\r' allowed); nullopt when it is not one.
+std::optional<double> parseCsvNumber(const std::string& cell);
+
 /// An optional number as JSON (null when absent) or as a CSV cell (empty when absent).
 OJson optJson(const std::optional<double>& v);
 Table::Cell optCell(const std::optional<double>& v);
