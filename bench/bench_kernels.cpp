@@ -8,11 +8,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "hstool/config.hpp"
-#include "hstool/impact.hpp"
-#include "hstool/info.hpp"
-#include "hstool/manipulability.hpp"
-#include "hstool/multibody.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/analyses/impact.hpp"
+#include "hstool/analyses/info.hpp"
+#include "hstool/analyses/manipulability.hpp"
+#include "hstool/multibody/multibody.hpp"
 
 using namespace hstool;
 

@@ -18,6 +18,7 @@ add_executable(hstool_unit
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(hstool_unit PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # tests of internal pieces (lib/src/*/…hpp)
 target_compile_options(hstool_unit PRIVATE ${HSTOOL_WARNINGS})
 gtest_discover_tests(hstool_unit TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 

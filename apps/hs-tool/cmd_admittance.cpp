@@ -3,8 +3,8 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "hstool/admittance.hpp"
-#include "hstool/error.hpp"
+#include "hstool/analyses/admittance.hpp"
+#include "hstool/core/error.hpp"
 
 namespace hstool::cli {
 

@@ -2,8 +2,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "hstool/cover.hpp"
-#include "hstool/error.hpp"
+#include "hstool/analyses/cover.hpp"
+#include "hstool/core/error.hpp"
 
 namespace hstool::cli {
 

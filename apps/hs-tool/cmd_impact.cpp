@@ -4,9 +4,9 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "hstool/error.hpp"
-#include "hstool/impact.hpp"
-#include "hstool/sweep.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/impact.hpp"
+#include "hstool/io/sweep.hpp"
 
 namespace hstool::cli {
 

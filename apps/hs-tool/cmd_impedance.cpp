@@ -1,7 +1,7 @@
 // hs-tool impedance: seed 002's Cartesian impedance: double-diagonalization damping and a simulated set-point step.
 #include "commands.hpp"
-#include "hstool/error.hpp"
-#include "hstool/impedance.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/impedance.hpp"
 
 namespace hstool::cli {
 

@@ -1,7 +1,7 @@
 // hs-tool info: the model in words and numbers at a configuration.
 #include "commands.hpp"
-#include "hstool/error.hpp"
-#include "hstool/info.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/info.hpp"
 
 namespace hstool::cli {
 

@@ -1,8 +1,8 @@
 // hs-tool limits: the body-model table hs-tool assumes (ISO/TS 15066 Annex A) and the named limit sets.
 #include "commands.hpp"
-#include "hstool/error.hpp"
-#include "hstool/iso15066.hpp"
-#include "hstool/output.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/iso15066.hpp"
+#include "hstool/io/output.hpp"
 
 namespace hstool::cli {
 

@@ -2,11 +2,11 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "hstool/error.hpp"
-#include "hstool/manipulability.hpp"
-#include "hstool/multibody.hpp"
-#include "hstool/speed_limit.hpp"
-#include "hstool/sweep.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/manipulability.hpp"
+#include "hstool/multibody/multibody.hpp"
+#include "hstool/analyses/speed_limit.hpp"
+#include "hstool/io/sweep.hpp"
 
 namespace hstool::cli {
 

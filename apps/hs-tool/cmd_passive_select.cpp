@@ -1,7 +1,7 @@
 // hs-tool passive-select: which joint should go passive, ranked by every criterion of seeds 000 and 004.
 #include "commands.hpp"
-#include "hstool/error.hpp"
-#include "hstool/passive_select.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/passive_select.hpp"
 
 namespace hstool::cli {
 

@@ -1,8 +1,8 @@
 // hs-tool recovery-plan: get the end effector back on task after a collision released a hybrid joint
 // (seed 000 sec. 3.2, 4.4-4.5).
 #include "commands.hpp"
-#include "hstool/error.hpp"
-#include "hstool/recovery.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/recovery.hpp"
 
 namespace hstool::cli {
 

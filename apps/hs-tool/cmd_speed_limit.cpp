@@ -3,10 +3,10 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "hstool/error.hpp"
-#include "hstool/iso15066.hpp"
-#include "hstool/output.hpp"
-#include "hstool/speed_limit.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/iso15066.hpp"
+#include "hstool/io/output.hpp"
+#include "hstool/analyses/speed_limit.hpp"
 
 namespace hstool::cli {
 

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "hstool/error.hpp"
+#include "hstool/core/error.hpp"
 
 namespace hstool::cli {
 

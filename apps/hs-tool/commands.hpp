@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "hstool/config.hpp"
+#include "hstool/model/config.hpp"
 
 namespace hstool::cli {
 

@@ -1,7 +1,7 @@
 #include <cmath>
 
 #include "commands.hpp"
-#include "hstool/error.hpp"
+#include "hstool/core/error.hpp"
 
 namespace hstool::cli {
 

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "hstool/error.hpp"
+#include "hstool/core/error.hpp"
 
 int main(int argc, char** argv) {
   using namespace hstool;

@@ -10,17 +10,17 @@
 #include <iostream>
 #include <typeinfo>
 
-#include "hstool/admittance.hpp"
-#include "hstool/config.hpp"
-#include "hstool/cover.hpp"
-#include "hstool/error.hpp"
-#include "hstool/impact.hpp"
-#include "hstool/impedance.hpp"
-#include "hstool/info.hpp"
-#include "hstool/manipulability.hpp"
-#include "hstool/passive_select.hpp"
-#include "hstool/recovery.hpp"
-#include "hstool/speed_limit.hpp"
+#include "hstool/analyses/admittance.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/analyses/cover.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/impact.hpp"
+#include "hstool/analyses/impedance.hpp"
+#include "hstool/analyses/info.hpp"
+#include "hstool/analyses/manipulability.hpp"
+#include "hstool/analyses/passive_select.hpp"
+#include "hstool/analyses/recovery.hpp"
+#include "hstool/analyses/speed_limit.hpp"
 
 #ifndef HSTOOL_SOURCE_DIR
 #error "HSTOOL_SOURCE_DIR must name the source tree (for configs/robots)"

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "hstool/admittance.hpp"
-#include "hstool/error.hpp"
-#include "hstool/output.hpp"
+#include "hstool/analyses/admittance.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/io/output.hpp"
 
 using namespace hstool;
 

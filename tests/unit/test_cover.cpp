@@ -3,11 +3,11 @@
 
 #include <cmath>
 
-#include "hstool/config.hpp"
-#include "hstool/cover.hpp"
-#include "hstool/error.hpp"
-#include "hstool/geometry.hpp"
-#include "hstool/impact.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/analyses/cover.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/geometry/geometry.hpp"
+#include "hstool/analyses/impact.hpp"
 
 using namespace hstool;
 

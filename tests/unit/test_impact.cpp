@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
-#include "hstool/impact.hpp"
-#include "hstool/sweep.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/impact.hpp"
+#include "hstool/io/sweep.hpp"
 
 using namespace hstool;
 

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
-#include "hstool/impact.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/impact.hpp"
 
 using namespace hstool;
 

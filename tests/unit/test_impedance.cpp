@@ -6,10 +6,10 @@
 
 #include <Eigen/Dense>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
-#include "hstool/impedance.hpp"
-#include "../../lib/src/simbody_reason.hpp"  // internal, header-only
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/impedance.hpp"
+#include "multibody/simbody_reason.hpp"  // internal, header-only
 
 using namespace hstool;
 

@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
-#include "hstool/impact.hpp"
-#include "hstool/iso15066.hpp"
-#include "hstool/multibody.hpp"
-#include "hstool/speed_limit.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/impact.hpp"
+#include "hstool/model/iso15066.hpp"
+#include "hstool/multibody/multibody.hpp"
+#include "hstool/analyses/speed_limit.hpp"
 
 using namespace hstool;
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
 
 using namespace hstool;
 

@@ -5,9 +5,9 @@
 
 #include <Eigen/Dense>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
-#include "hstool/manipulability.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/manipulability.hpp"
 
 using namespace hstool;
 
@@ -140,7 +140,7 @@ TEST(Manipulability, BadInput) {
   EXPECT_THROW(parseManipulabilityOptions(sc), InputError);
 }
 
-#include "hstool/speed_limit.hpp"
+#include "hstool/analyses/speed_limit.hpp"
 
 TEST(Manipulability, EffectiveMassEqualsSpeedLimitsForTheSamePointAndDirection) {
   // issue 4 acceptance: the effective mass speed-limit uses equals manipulability's for the same point

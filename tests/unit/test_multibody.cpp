@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "hstool/config.hpp"
-#include "hstool/multibody.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/multibody/multibody.hpp"
 
 using namespace hstool;
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "hstool/error.hpp"
-#include "hstool/output.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/io/output.hpp"
 
 using namespace hstool;
 

@@ -6,10 +6,10 @@
 
 #include <Eigen/Dense>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
-#include "hstool/impact.hpp"
-#include "hstool/passive_select.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/analyses/impact.hpp"
+#include "hstool/analyses/passive_select.hpp"
 
 using namespace hstool;
 

@@ -4,12 +4,12 @@
 
 #include <gtest/gtest.h>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
-#include "hstool/json_reader.hpp"
-#include "hstool/multibody.hpp"
-#include "hstool/output.hpp"
-#include "hstool/recovery.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/json_reader.hpp"
+#include "hstool/multibody/multibody.hpp"
+#include "hstool/io/output.hpp"
+#include "hstool/analyses/recovery.hpp"
 
 using namespace hstool;
 

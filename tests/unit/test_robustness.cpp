@@ -12,10 +12,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "hstool/config.hpp"
-#include "hstool/error.hpp"
-#include "hstool/output.hpp"
-#include "hstool/sweep.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/io/output.hpp"
+#include "hstool/io/sweep.hpp"
 
 using namespace hstool;
 

@@ -1,0 +1,141 @@
+// `hs-tool impact`: a person (or a fixed barrier) hits a covered link; hybrid joints may release.
+// Seed 000 sec. 2.2 (switching logic, contact model eq. 4-5), 4.2-4.3; seed 001 (moving base into a barrier).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hstool/model/config.hpp"
+#include "hstool/analyses/contact.hpp"
+#include "hstool/io/output.hpp"
+
+namespace hstool {
+
+enum class ImpactStrategy { Hybrid, Instant, Rigid };
+enum class BaseMode { Braked, Driven, Free };
+const char* toString(ImpactStrategy s);
+const char* toString(BaseMode m);
+
+struct ImpactOptions {
+  // where
+  std::string link;                                       ///< contact link
+  Eigen::Vector3d point_link = Eigen::Vector3d::Zero();   ///< contact point on the link's core, link frame
+  Eigen::Vector3d normal_link = Eigen::Vector3d::UnitY(); ///< outward surface normal at the point, link frame
+  std::optional<Eigen::Vector3d> normal_world;            ///< the same in the world at first touch (overrides normal_link)
+  double distance = -1;                                   ///< distance along the link (m), when given that way
+  // contact
+  double cover_thickness = 0;  ///< m
+  ContactLaw law;              ///< cover law; for Kelvin-Voigt the stiffness is the series stiffness
+  double cover_stiffness = 0;  ///< N/m, the cover alone
+  double body_stiffness = 0;   ///< N/m, body region in series (0 = rigid body)
+  // other party
+  bool barrier = false;
+  double human_mass = 0;   ///< kg
+  double human_speed = 0;  ///< m/s toward the link
+  std::string body_region;    ///< ISO/TS 15066 region id ("" = none)
+  std::string body_area;      ///< specific area for the pressure check
+  double contact_area_cm2 = 0;  ///< > 0 enables the pressure check
+  double pressure_limit = 0;    ///< N/cm^2, transient, of body_area (0 = none)
+  bool contact_not_permitted = false;  ///< the region permits no transient contact (skull, face)
+  // what the robot does
+  ImpactStrategy strategy = ImpactStrategy::Rigid;
+  int release_joint = -1;       ///< joint index that the clutch opens (strategy hybrid/instant)
+  double detection_delay = 0;   ///< s from first touch to the release command
+  BaseMode base_mode = BaseMode::Braked;
+  bool gravity_compensation = true;  ///< compliant joints' servos cancel g(q) (they hold their set-point)
+  // verdict
+  double force_limit = 50;
+  std::string force_limit_source = "seed000-pain";
+  /// ISO/TS 15066 quasi-static force limit F_QS of the region named by force_limit
+  /// "iso15066:<region>" against a barrier (0 = none): a push against a fixed barrier is quasi-static
+  /// contact, so the force after the first transient is held to F_QS and the first peak to the
+  /// transient limit (force_limit).
+  double quasi_static_limit = 0;
+  // integration
+  double duration = 3.0;      ///< s, upper bound on the simulated time
+  double settle_time = 0.1;   ///< s of zero force after separation that ends the run
+  double accuracy = 1e-7;     ///< integrator relative accuracy
+  double max_step = 0;        ///< s, largest integrator step (= sample spacing); 0 = automatic
+  /// "auto": the reduced 2-DOF integrator when the hit allows it (at most the released revolute joint
+  /// free, base braked or fixed, a person, nothing else moving at touch), else Simbody; "simbody",
+  /// "reduced" force one (reduced refuses a scenario it cannot represent).
+  std::string integrator = "auto";
+  std::string source_file;  ///< the scenario file (for messages)
+};
+
+/// Reads the scenario's "impact" block (errors name the scenario file and /impact/...).
+ImpactOptions parseImpactOptions(const Scenario& sc);
+
+struct JointImpact {
+  std::string name;
+  std::string role;    ///< held, blocked, released, passive, compliant
+  bool revolute = true;
+  double peak_torque = 0;  ///< |tau| max over the run, N m (or N)
+  double max_excursion = 0;  ///< max |q - q0| while in contact, rad (or m)
+};
+
+struct ImpactSeries {
+  std::vector<double> t, force, compression;
+  std::vector<std::vector<double>> q, qdot;  ///< per sample, per arm joint
+};
+
+/// Written in place of an effective (or, against a barrier, reduced) mass or energy when the robot
+/// cannot move along the contact normal: the mass is unbounded (docs/formats.md).
+extern const char* const kArmDoesNotYield;
+
+struct ImpactResult {
+  std::string link, strategy, law, released_joint;
+  double contact_distance_m = -1;
+  /// The first local maximum of the contact force (seed 001's "impulse force"), refined between samples.
+  double first_peak_N = 0, time_of_first_peak_s = 0;
+  /// The largest force in the run; at the end of the window when the run ended by `duration` while
+  /// the force was still rising (peak_at_end_of_window): then it bounds nothing.
+  double peak_force_N = 0, time_of_peak_s = 0;
+  bool peak_at_end_of_window = false;
+  bool force_rising_at_end = false;  ///< the run ended by `duration` with the force still rising
+  double mean_force_N = 0;           ///< impulse / contact duration (seed 001's "average contact force")
+  double impulse_Ns = 0, contact_duration_s = 0;
+  /// Against a barrier (quasi-static contact): the largest force after the first transient, i.e.
+  /// from the first local minimum after the first peak to the end (the end value if the force never
+  /// falls again). nullopt for a person (transient contact).
+  std::optional<double> quasi_static_force_N;
+  double quasi_static_limit_N = 0;  ///< F_QS when the verdict uses it (0: not used)
+  std::string contact_type;         ///< "transient" (a person) or "quasi-static" (a barrier)
+  std::string verdict_basis;        ///< what the verdict compared, in words
+  double max_compression_m = 0, cover_thickness_m = 0;
+  bool bottomed_out = false;
+  double time_above_limit_s = 0, force_limit_N = 0;
+  std::string force_limit_source;
+  bool contact_permitted = true;
+  std::string body_region, body_area;
+  double body_stiffness_N_per_m = 0, contact_area_cm2 = 0, peak_pressure_N_per_cm2 = 0, pressure_limit_N_per_cm2 = 0;
+  bool pass = true;
+  double approach_speed_m_per_s = 0;
+  // The approach's masses and energies, twice: with the joints as they are at first touch (a hybrid
+  // joint still held: what the person meets first; ISO/TS 15066 comparisons use these) and after the
+  // release (the released joint free; the same as at touch when nothing is released or the release is
+  // instant). Reduced mass mu = m_H m_e / (m_H + m_e) (a barrier: m_e); energy mu v^2 / 2 with v the
+  // approach speed. nullopt: the robot does not yield along the normal (unbounded; against a barrier
+  // the reduced mass and energy too).
+  std::optional<double> effective_mass_at_touch_kg, reduced_mass_at_touch_kg, energy_at_touch_J;
+  std::optional<double> effective_mass_after_release_kg, reduced_mass_after_release_kg, energy_after_release_J;
+  double release_time_s = -1;  ///< when the clutch opened (-1: never)
+  std::vector<JointImpact> joints;
+  std::string integrator, ended_by;
+  double accuracy = 0, max_step_s = 0, end_time_s = 0;
+  long steps = 0;
+  ImpactSeries series;
+  std::vector<std::string> warnings;  ///< for stderr: model limits that the run came close to
+};
+
+ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o);
+
+OJson impactToJson(const ImpactResult& r);
+std::vector<std::string> impactCsvHeader(const ImpactResult& r);
+std::vector<Table::Cell> impactCsvRow(const ImpactResult& r);
+std::string impactSeriesCsv(const RobotModel& robot, const ImpactResult& r);
+std::string impactPlotSvg(const ImpactResult& r);
+
+}  // namespace hstool

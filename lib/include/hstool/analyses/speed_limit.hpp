@@ -1,0 +1,114 @@
+// `hs-tool speed-limit`: the highest permissible relative speed at robot points per body region
+// (ISO/TS 15066 Annex A.3: v_max = F_max / sqrt(mu k), mu = (1/m_H + 1/m_R)^-1).
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hstool/model/config.hpp"
+#include "hstool/model/iso15066.hpp"
+#include "hstool/io/output.hpp"
+
+namespace hstool {
+
+class Multibody;
+
+struct SpeedPoint {
+  std::string name, link;
+  Eigen::Vector3d point_link = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> normal_world;  ///< contact normal u; default: direction of the point's velocity
+  bool use_cover = true;
+};
+
+struct SpeedLimitOptions {
+  std::string file;  ///< the scenario, for messages
+  std::vector<SpeedPoint> points;
+  std::vector<const BodyRegion*> regions;  ///< default: all 12
+  double contact_area_cm2 = 0;             ///< > 0: pressure-based limit too
+  double payload_kg = 0;                   ///< m_L: added to both robot-mass estimates
+  std::vector<int> locked_joints;          ///< held joints (not moving in the contact)
+  bool base_free = false;                  ///< base mobilities take part in the effective mass
+  bool points_given = false;               ///< "points" in the scenario (else the default tool point)
+};
+
+/// Reads the scenario's "speed_limit" block (or defaults: the tool point, every region).
+SpeedLimitOptions parseSpeedLimitOptions(const Scenario& sc);
+
+struct SpeedLimitRow {
+  int sample = 0;  ///< trajectory row (0 for a single configuration)
+  std::string point, region;
+  double m_R_kg = 0, m_R_simple_kg = 0, m_H_kg = 0, mu_kg = 0;
+  double k_body_N_per_m = 0;
+  std::optional<double> k_covered_N_per_m;
+  std::optional<double> f_transient_N;                 ///< none: no transient contact permitted
+  std::optional<double> v_max_bare, v_max_covered;     ///< force-based, m/s
+  std::optional<double> v_max_pressure;                ///< pressure-based (covered when covered), m/s
+  std::string covered_limited_by;                      ///< which bound sets v_max_covered
+  std::optional<double> v_max;                         ///< governing limit, m/s
+  std::optional<double> energy_limit_J;                ///< F^2 / (2k) at the governing stiffness
+  double speed_m_per_s = 0;                            ///< current speed of the point along u
+  double energy_J = 0;                                 ///< mu v^2 / 2 at the current speed
+  std::string verdict;                                 ///< pass | fail | not-permitted
+};
+
+struct SpeedLimitResult {
+  std::vector<SpeedLimitRow> rows;
+  bool any_fail = false;
+};
+
+/// The analysis one configuration at a time, so that a trajectory streams through it (memory does
+/// not grow with its length). Holds one Multibody of the robot.
+class SpeedLimitAnalysis {
+ public:
+  SpeedLimitAnalysis(const RobotModel& robot, const SpeedLimitOptions& o);
+  ~SpeedLimitAnalysis();
+  SpeedLimitAnalysis(const SpeedLimitAnalysis&) = delete;
+  SpeedLimitAnalysis& operator=(const SpeedLimitAnalysis&) = delete;
+  /// The rows (points x regions) of configuration `sample`; `in_trajectory` names the row in messages.
+  std::vector<SpeedLimitRow> rows(const RobotState& s, int sample, bool in_trajectory);
+
+ private:
+  const RobotModel& robot_;
+  const SpeedLimitOptions& o_;
+  std::unique_ptr<Multibody> mb_;
+  double moving_mass_ = 0;
+};
+
+/// One configuration (the scenario's state) or each of `trajectory` (rows of q, optional qdot).
+SpeedLimitResult analyseSpeedLimit(const RobotModel& robot, const std::vector<RobotState>& states, const SpeedLimitOptions& o);
+
+/// A CSV trajectory read a row at a time (CsvReader: bounded, strict): columns q_<joint> (rad, or m
+/// for prismatic; all joints required), optional qdot_<joint> and t_s (non-decreasing); every row
+/// within the joint limits. InputError with file and line.
+class TrajectoryReader {
+ public:
+  TrajectoryReader(const std::string& path, const RobotModel& robot, const RobotState& base);
+  ~TrajectoryReader();
+  TrajectoryReader(const TrajectoryReader&) = delete;
+  TrajectoryReader& operator=(const TrajectoryReader&) = delete;
+  /// The next configuration; false after the last (InputError if there was none at all).
+  bool next(RobotState& s);
+
+ private:
+  const RobotModel& robot_;
+  RobotState base_;
+  std::unique_ptr<CsvReader> csv_;
+  std::vector<int> qcol_, qdcol_;
+  int tcol_ = -1;
+  double t_prev_;
+  size_t rows_ = 0;
+  std::vector<std::string> cells_;
+};
+/// The whole trajectory (for short ones; speed-limit streams it through TrajectoryReader).
+std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotModel& robot, const RobotState& base);
+
+OJson speedLimitRowToJson(const SpeedLimitRow& x);
+std::vector<std::string> speedLimitCsvHeader();
+std::vector<Table::Cell> speedLimitCsvRow(const SpeedLimitRow& x);
+OJson speedLimitToJson(const SpeedLimitResult& r);
+Table speedLimitToTable(const SpeedLimitResult& r);
+
+}  // namespace hstool

@@ -1,0 +1,135 @@
+#include "hstool/model/model.hpp"
+
+#include <cmath>
+
+namespace hstool {
+
+Transform Transform::fromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
+  // URDF: fixed-axis roll (x), pitch (y), yaw (z): R = Rz(yaw) * Ry(pitch) * Rx(roll).
+  Transform t;
+  t.R = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+  t.p = xyz;
+  return t;
+}
+
+Eigen::Matrix3d Inertia::matrix() const {
+  Eigen::Matrix3d I;
+  I << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+  return I;
+}
+
+Inertia Shape::inertiaAboutCentroid(double m) const {
+  Inertia I;
+  switch (type) {
+    case ShapeType::None: break;
+    case ShapeType::Rod:  // thin rod along x
+      I.iyy = I.izz = m * length * length / 12.0;
+      break;
+    case ShapeType::Cylinder:  // solid cylinder along x
+      I.ixx = m * radius * radius / 2.0;
+      I.iyy = I.izz = m * (3 * radius * radius + length * length) / 12.0;
+      break;
+    case ShapeType::HollowCylinder: {  // thick-walled tube along x
+      double r2 = radius * radius + inner_radius * inner_radius;
+      I.ixx = m * r2 / 2.0;
+      I.iyy = I.izz = m * (3 * r2 + length * length) / 12.0;
+      break;
+    }
+    case ShapeType::Box:
+      I.ixx = m * (size.y() * size.y() + size.z() * size.z()) / 12.0;
+      I.iyy = m * (size.x() * size.x() + size.z() * size.z()) / 12.0;
+      I.izz = m * (size.x() * size.x() + size.y() * size.y()) / 12.0;
+      break;
+    case ShapeType::Sphere:
+      I.ixx = I.iyy = I.izz = 0.4 * m * radius * radius;
+      break;
+  }
+  return I;
+}
+
+Eigen::Vector3d Shape::centroid() const {
+  switch (type) {
+    case ShapeType::Rod:
+    case ShapeType::Cylinder:
+    case ShapeType::HollowCylinder: return Eigen::Vector3d(length / 2.0, 0, 0);
+    default: return Eigen::Vector3d::Zero();
+  }
+}
+
+double Shape::extentX() const {
+  switch (type) {
+    case ShapeType::Rod:
+    case ShapeType::Cylinder:
+    case ShapeType::HollowCylinder: return length;
+    case ShapeType::Box: return size.x();
+    default: return 0;
+  }
+}
+
+const char* toString(JointType t) { return t == JointType::Revolute ? "revolute" : "prismatic"; }
+
+const char* toString(JointMode m) {
+  switch (m) {
+    case JointMode::Active: return "active";
+    case JointMode::Hybrid: return "hybrid";
+    case JointMode::Passive: return "passive";
+    case JointMode::Compliant: return "compliant";
+  }
+  return "?";
+}
+
+const char* toString(BaseType t) {
+  switch (t) {
+    case BaseType::Fixed: return "fixed";
+    case BaseType::DiffDrive: return "diff-drive";
+    case BaseType::Omni: return "omni";
+    case BaseType::PlanarFree: return "planar-free";
+    case BaseType::Slider: return "slider";
+    case BaseType::FreeFloating: return "free-floating";
+  }
+  return "?";
+}
+
+int RobotModel::linkIndex(const std::string& n) const {
+  for (size_t i = 0; i < links.size(); ++i)
+    if (links[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::jointIndex(const std::string& n) const {
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::jointOfChild(const std::string& link) const {
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].child == link) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<std::string> RobotModel::linkNames() const {
+  std::vector<std::string> n;
+  for (const auto& l : links) n.push_back(l.name);
+  return n;
+}
+
+std::vector<std::string> RobotModel::jointNames() const {
+  std::vector<std::string> n;
+  for (const auto& j : joints) n.push_back(j.name);
+  return n;
+}
+
+double RobotModel::totalMass() const {
+  double m = 0;
+  for (const auto& l : links) m += l.mass;
+  if (base.moving()) {
+    m += base.mass;
+    for (const auto& w : base.reaction_wheels) m += w.mass;
+  }
+  return m;
+}
+
+}  // namespace hstool
