@@ -1,5 +1,5 @@
-# One folder per layer (docs/architecture.md): core -> model -> multibody, geometry, numerics ->
-# analyses -> io. A layer includes only the layers before it.
+# One folder per layer (docs/architecture.md): core -> model -> {multibody, geometry, numerics, io}
+# -> analyses. A layer includes only the layers before it (scripts/check-layers.sh).
 add_library(hstool
   src/core/error.cpp
   src/model/json_reader.cpp
