@@ -5,12 +5,12 @@ add_library(hstool
   src/model/json_reader.cpp
   src/model/model.cpp
   src/model/config.cpp
-  src/model/iso15066.cpp
   src/multibody/multibody.cpp
   src/geometry/geometry.cpp
   src/io/output.cpp
   src/io/sweep.cpp
   src/analyses/contact.cpp
+  src/analyses/limits/iso15066.cpp
   src/analyses/info/info.cpp
   src/analyses/impact/impact.cpp
   src/analyses/speed_limit/speed_limit.cpp

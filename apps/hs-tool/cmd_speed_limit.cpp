@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #include "hstool/core/error.hpp"
-#include "hstool/model/iso15066.hpp"
+#include "hstool/analyses/iso15066.hpp"
 #include "hstool/io/output.hpp"
 #include "hstool/analyses/speed_limit.hpp"
 

@@ -6,7 +6,7 @@
 #include "hstool/model/config.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/analyses/impact.hpp"
-#include "hstool/model/iso15066.hpp"
+#include "hstool/analyses/iso15066.hpp"
 #include "hstool/multibody/multibody.hpp"
 #include "hstool/analyses/speed_limit.hpp"
 

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "hstool/model/config.hpp"
-#include "hstool/model/iso15066.hpp"
+#include "hstool/analyses/iso15066.hpp"
 #include "hstool/io/output.hpp"
 
 namespace hstool {

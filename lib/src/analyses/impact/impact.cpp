@@ -13,7 +13,7 @@
 #include <Eigen/Dense>
 
 #include "hstool/core/error.hpp"
-#include "hstool/model/iso15066.hpp"
+#include "hstool/analyses/iso15066.hpp"
 #include "hstool/multibody/multibody.hpp"
 #include "multibody/multibody_impl.hpp"
 

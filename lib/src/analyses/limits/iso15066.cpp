@@ -1,4 +1,4 @@
-#include "hstool/model/iso15066.hpp"
+#include "hstool/analyses/iso15066.hpp"
 
 #include <algorithm>
 
