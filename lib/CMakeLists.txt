@@ -7,6 +7,8 @@ add_library(hstool
   src/model/config.cpp
   src/multibody/multibody.cpp
   src/geometry/geometry.cpp
+  src/numerics/peaks.cpp
+  src/numerics/second_order.cpp
   src/io/output.cpp
   src/io/sweep.cpp
   src/analyses/contact.cpp

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "hstool/model/config.hpp"
+#include "hstool/numerics/second_order.hpp"
 #include "hstool/io/output.hpp"
 
 namespace hstool {
@@ -26,9 +27,7 @@ struct DoubleDiagonalization {
 /// Lambda symmetric positive definite, K symmetric positive definite, zeta > 0.
 DoubleDiagonalization doubleDiagonalize(const Eigen::MatrixXd& Lambda, const Eigen::MatrixXd& K, double zeta);
 
-/// Time at which the unit step response of x'' + 2 zeta w x' + w^2 x = w^2 first reaches `level`.
-double secondOrderCrossing(double omega, double zeta, double level);
-
+// secondOrderCrossing (the 1-DOF prediction's time constant) is in hstool/numerics/second_order.hpp.
 /// Limits (docs/formats.md "Limits"). The output samples: duration_s / sample_s <= kImpedanceMaxSamples.
 /// The integrator's budget, in steps attempted (accepted or rejected, deterministic): the integrator's
 /// largest step is sample_s and an explicit Runge-Kutta step is stable only for h |lambda| < ~3, so a

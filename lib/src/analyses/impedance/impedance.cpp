@@ -14,6 +14,7 @@
 #include "hstool/core/error.hpp"
 #include "hstool/model/json_reader.hpp"
 #include "hstool/multibody/multibody.hpp"
+#include "hstool/numerics/second_order.hpp"
 #include "multibody/multibody_impl.hpp"
 #include "multibody/simbody_reason.hpp"
 
@@ -66,27 +67,6 @@ DoubleDiagonalization doubleDiagonalize(const Eigen::MatrixXd& Lambda, const Eig
     throw AnalysisError("double diagonalization: the damping 2 zeta sqrt(k0) is not finite (zeta = " + fmtNum(zeta) + ", k0 up to " + fmtNum(d.k0.maxCoeff()) +
                         " 1/s^2)");
   return d;
-}
-
-double secondOrderCrossing(double w, double z, double level) {
-  auto y = [&](double t) {
-    if (z < 1) {
-      const double wd = w * std::sqrt(1 - z * z);
-      return 1 - std::exp(-z * w * t) * (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t));
-    }
-    if (z == 1) return 1 - std::exp(-w * t) * (1 + w * t);
-    const double r = std::sqrt(z * z - 1), s1 = -w * (z - r), s2 = -w * (z + r);
-    return 1 + (s2 * std::exp(s1 * t) - s1 * std::exp(s2 * t)) / (s1 - s2);
-  };
-  // the response rises monotonically to its first peak (or forever when z >= 1): bisection there
-  double hi = z < 1 ? M_PI / (w * std::sqrt(1 - z * z)) : std::max(50.0, 20 * z) / w;
-  if (y(hi) < level) return -1;
-  double lo = 0;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (y(mid) < level ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
 }
 
 ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
@@ -445,16 +425,8 @@ ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotSt
   res.predicted_overshoot_percent = o.zeta < 1 ? 100 * std::exp(-M_PI * o.zeta / std::sqrt(1 - o.zeta * o.zeta)) : 0;
   {  // the linearized task dynamics at q (base held): each mode a damped oscillator from its share of -step
     const Eigen::VectorXd y0 = res.dd.Q * (-amp * e);
-    auto h = [&](double wi, double t) {
-      const double z = o.zeta;
-      if (z < 1) {
-        const double wd = wi * std::sqrt(1 - z * z);
-        return std::exp(-z * wi * t) * (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t));
-      }
-      if (z == 1) return std::exp(-wi * t) * (1 + wi * t);
-      const double r = std::sqrt(z * z - 1), s1 = -wi * (z - r), s2 = -wi * (z + r);
-      return (s2 * std::exp(s1 * t) - s1 * std::exp(s2 * t)) / (s2 - s1);
-    };
+    const double z = o.zeta;
+    auto h = [z](double wi, double t) { return secondOrderOffsetDecay(wi, z, t); };
     res.linear_progress = [=](double t) {
       Eigen::VectorXd x = Eigen::VectorXd::Zero(y0.size());
       for (Eigen::Index i = 0; i < y0.size(); ++i) x += res.dd.modes.col(i) * y0[i] * h(res.dd.omega[i], t);
