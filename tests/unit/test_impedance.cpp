@@ -9,7 +9,6 @@
 #include "hstool/model/config.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/analyses/impedance.hpp"
-#include "multibody/simbody_reason.hpp"  // internal, header-only
 
 using namespace hstool;
 
@@ -237,11 +236,11 @@ TEST(Impedance, SimbodyReasonKeepsOnlyTheInnermostCause) {
       "SimTK Exception thrown at AbstractIntegratorRep.cpp:546:\n"
       "  Error detected by Simbody method AbstractIntegrator::takeOneStep(): Unable to advance time past 0.\n"
       "  (Required condition 't1 > t0' was not met.)\n";
-  EXPECT_EQ(simbodyReason(nested), "Unable to advance time past 0.");
+  EXPECT_EQ(libraryReason(nested), "Unable to advance time past 0.");
   const std::string inertia =
       "SimTK Exception thrown at MassProperties.h:542:\n"
       "  Error detected by Simbody method Inertia::operator-=(): Diagonals of an Inertia matrix must satisfy the triangle inequality; got 3.40808,0,0.\n"
       "  (Required condition 'Ixx+Iyy+Slop>=Izz && Ixx+Izz+Slop>=Iyy && Iyy+Izz+Slop>=Ixx' was not met.)\n";
-  EXPECT_EQ(simbodyReason(inertia), "Diagonals of an Inertia matrix must satisfy the triangle inequality; got 3.40808,0,0.");
-  EXPECT_EQ(simbodyReason("plain text"), "plain text");
+  EXPECT_EQ(libraryReason(inertia), "Diagonals of an Inertia matrix must satisfy the triangle inequality; got 3.40808,0,0.");
+  EXPECT_EQ(libraryReason("plain text"), "plain text");
 }

@@ -92,7 +92,9 @@ TEST(Recovery, ReferenceIsConsistentAndEndsAtTheGoal) {
       EXPECT_NEAR((c.theta - a.theta) / (2 * h) - b.thetad, 0, 1e-6);
       Eigen::Vector2d tl(std::cos(b.theta), std::sin(b.theta));
       EXPECT_NEAR(tl.x() * b.Pdd.y() - tl.y() * b.Pdd.x(), 0, 1e-9);
-      if (ph.name == "rotate") EXPECT_NEAR((b.P - ph.P_from).norm(), 0, 1e-12);
+      if (ph.name == "rotate") {
+        EXPECT_NEAR((b.P - ph.P_from).norm(), 0, 1e-12);
+      }
     }
   }
   RecoveryReference end_stop = recoveryReference(r.phases, K, r.phases[0].duration_s - 1e-12);

@@ -34,22 +34,32 @@ std::string fmtNum(double v) {
 }
 
 std::string libraryReason(const std::string& what) {
-  std::string out;
-  std::istringstream in(what);
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto b = line.find_first_not_of(" \t");
-    if (b == std::string::npos) continue;
-    line = line.substr(b);
-    if (line.rfind("SimTK Exception thrown at", 0) == 0 || line.rfind("(Required condition", 0) == 0) continue;
-    const auto e = line.find("Error detected by ");
-    if (e != std::string::npos) {
-      const auto colon = line.find(": ", e);
-      line = colon == std::string::npos ? "" : line.substr(colon + 2);
+  // Simbody reports its failures as SimTK::Exception (a std::exception) whose text is a chain of
+  // "SimTK Exception thrown at FILE:LINE:" headers, "... apparently because:" and "Error detected by
+  // Simbody method NAME(): " prefixes and "(Required condition '...' was not met.)": keep the
+  // innermost reason only.
+  std::string msg = what;
+  const std::string because = "because:";
+  if (auto pos = msg.rfind(because); pos != std::string::npos) msg = msg.substr(pos + because.size());
+  for (const std::string head : {"SimTK Exception thrown at", "Error detected by Simbody method", "Error detected by "}) {
+    for (auto pos = msg.find(head); pos != std::string::npos; pos = msg.find(head)) {
+      auto end = msg.find(": ", pos + head.size());  // FILE:LINE: or NAME(): up to the colon and space
+      if (auto nl = msg.find('\n', pos); nl != std::string::npos && (end == std::string::npos || nl < end)) end = nl;
+      msg.erase(pos, end == std::string::npos ? std::string::npos : end + 1 - pos);
     }
-    if (!line.empty()) out += (out.empty() ? "" : " ") + line;
   }
-  if (out.empty()) out = "the simulation library reported an error";
+  const std::string cond = "(Required condition", met = "was not met.)";
+  for (auto pos = msg.find(cond); pos != std::string::npos; pos = msg.find(cond)) {
+    const auto end = msg.find(met, pos);
+    msg.erase(pos, end == std::string::npos ? std::string::npos : end + met.size() - pos);
+  }
+  std::string out;
+  for (char c : msg) {
+    if (c == '\n' || c == '\t' || c == '\r') c = ' ';
+    if (!(c == ' ' && (out.empty() || out.back() == ' '))) out += c;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  if (out.empty()) out = "an internal error of the multibody engine";
   if (out.size() > 240) out = out.substr(0, 237) + "...";
   return out;
 }

@@ -28,6 +28,13 @@ SimTK::Transform toSim(const hstool::Transform& X) {
   return out;
 }
 
+Eigen::Matrix3d toEigen(const SimTK::Rotation& R) {
+  Eigen::Matrix3d out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out(i, j) = R.asMat33()(i, j);
+  return out;
+}
+
 Eigen::MatrixXd toEigen(const SimTK::Matrix& M) {
   Eigen::MatrixXd out(M.nrow(), M.ncol());
   for (int i = 0; i < M.nrow(); ++i)
@@ -218,10 +225,7 @@ Eigen::Matrix3d Multibody::linkRotation(const std::string& link) const {
   const MultibodyImpl& m = *impl_;
   SimTK::Rotation R = m.body(link).getBodyRotation(m.state);
   if (link == "base") R = R * m.X_base_mount.R();
-  Eigen::Matrix3d out;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) out(i, j) = R.asMat33()(i, j);
-  return out;
+  return toEigen(R);
 }
 
 Eigen::Vector3d Multibody::worldToArmBase(const Eigen::Vector3d& pw) const {
@@ -248,14 +252,21 @@ std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::Matri
 
 bool Multibody::baseHasNoSlip() const { return impl_->model.base.type == BaseType::DiffDrive; }
 
+Eigen::Matrix<double, 3, 2> diffDriveMap(double yaw) {
+  Eigen::Matrix<double, 3, 2> P = Eigen::Matrix<double, 3, 2>::Zero();  // rows [yaw, x, y], columns (v, omega)
+  P(1, 0) = std::cos(yaw);
+  P(2, 0) = std::sin(yaw);
+  P(0, 1) = 1;
+  return P;
+}
+
 Eigen::MatrixXd Multibody::diffDriveBasis() const {
   const MultibodyImpl& m = *impl_;
   if (!baseHasNoSlip()) throw AnalysisError("diffDriveBasis: the base is not a diff-drive base");
   const double yaw = m.baseBody.getOneQ(m.state, 0);  // Simbody Planar: q = [yaw, x, y], u = q'
+  const Eigen::Matrix<double, 3, 2> P = diffDriveMap(yaw);
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(m.state.getNU(), 2);
-  B(m.baseU[1], 0) = std::cos(yaw);
-  B(m.baseU[2], 0) = std::sin(yaw);
-  B(m.baseU[0], 1) = 1;
+  for (int k = 0; k < 3; ++k) B.row(m.baseU[static_cast<size_t>(k)]) = P.row(k);
   return B;
 }
 
@@ -322,8 +333,12 @@ Eigen::MatrixXd Multibody::stationJacobian(const std::string& link, const Eigen:
 
 Eigen::MatrixXd Multibody::frameJacobian(const std::string& link, const Eigen::Vector3d& p) const {
   const MultibodyImpl& m = *impl_;
+  return frameJacobianVW(m.matter, m.state, m.body(link).getMobilizedBodyIndex(), m.stationOnBody(link, p));
+}
+
+Eigen::MatrixXd frameJacobianVW(const st::SimbodyMatterSubsystem& matter, const st::State& s, st::MobilizedBodyIndex b, const st::Vec3& station) {
   st::Matrix JF;
-  m.matter.calcFrameJacobian(m.state, m.body(link).getMobilizedBodyIndex(), m.stationOnBody(link, p), JF);
+  matter.calcFrameJacobian(s, b, station, JF);
   Eigen::MatrixXd j = toEigen(JF);  // rows [w; v]
   Eigen::MatrixXd out(6, j.cols());
   out.topRows(3) = j.bottomRows(3);

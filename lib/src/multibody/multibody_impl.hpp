@@ -15,6 +15,11 @@ inline Eigen::Vector3d toEigen(const SimTK::Vec3& v) { return Eigen::Vector3d(v[
 SimTK::Rotation toSim(const Eigen::Matrix3d& R);
 SimTK::Transform toSim(const Transform& X);
 Eigen::MatrixXd toEigen(const SimTK::Matrix& M);
+Eigen::Matrix3d toEigen(const SimTK::Rotation& R);
+/// The frame Jacobian of `station` (body frame) on body b at state s: 6 x nu, rows [v; w] in the
+/// world frame. Simbody's native rows are [w; v]; this is the one place that reorders them.
+Eigen::MatrixXd frameJacobianVW(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s, SimTK::MobilizedBodyIndex b,
+                                const SimTK::Vec3& station);
 /// Gravity on every body as spatial forces [moment about the body origin; force], ground frame.
 SimTK::Vector_<SimTK::SpatialVec> gravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
                                                     const SimTK::Vec3& g);

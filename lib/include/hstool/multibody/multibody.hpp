@@ -32,6 +32,12 @@ struct MultibodyImpl;  // Simbody objects; see lib/src/multibody_impl.hpp
 std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u,
                                     const Eigen::MatrixXd& N);
 
+/// The diff-drive base's allowed velocities (seed 000 eq. 6-7, seed 003 eq. 2) in the planar
+/// base mobilities [yaw, x, y] (Simbody's Planar order): columns (v, omega), v the forward speed of
+/// the axle midpoint along the heading (cos yaw, sin yaw), omega the yaw rate. The one definition:
+/// Multibody::diffDriveBasis, recovery-plan's and impedance's platforms use it.
+Eigen::Matrix<double, 3, 2> diffDriveMap(double yaw);
+
 class Multibody {
  public:
   /// Builds the Simbody system. `extend` (internal use by analyses in lib/src) may add bodies and

@@ -13,7 +13,6 @@
 #include "hstool/core/error.hpp"
 #include "hstool/model/json_reader.hpp"
 #include "hstool/multibody/multibody.hpp"
-#include "multibody/simbody_reason.hpp"
 
 namespace hstool {
 
@@ -315,7 +314,7 @@ FeedForwardModel feedForwardModel(const RobotModel& robot, const RobotState& sta
     throw;
   } catch (const std::exception& e) {
     throw AnalysisError("method IV's feed-forward: the Jacobian and mass matrix of robot '" + robot.name + "' at the scenario's q could not be computed: " +
-                        simbodyReason(e.what()));
+                        libraryReason(e.what()));
   }
   const auto n = static_cast<Eigen::Index>(robot.dof());
   f.Jv.resize(3, n);

@@ -16,7 +16,6 @@
 #include "hstool/multibody/multibody.hpp"
 #include "hstool/numerics/second_order.hpp"
 #include "multibody/multibody_impl.hpp"
-#include "multibody/simbody_reason.hpp"
 
 namespace hstool {
 namespace st = SimTK;
@@ -515,8 +514,8 @@ ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotSt
       if (ctl->fault_diverged)  // a trial step of the integrator exploded: not a singularity of the arm
         throw AnalysisError("the impedance simulation diverged near t = " + fmtShort(integ.getTime()) +
                             " s (the integrator's trial states ran to joint positions beyond 1e4 rad): the closed loop is unstable or too stiff "
-                            "(a very high platform damping or null-space damping, a tiny platform mass); " + simbodyReason(ex.what()));
-      throw AnalysisError("the impedance simulation failed near t = " + fmtNum(integ.getTime()) + " s: " + simbodyReason(ex.what()) +
+                            "(a very high platform damping or null-space damping, a tiny platform mass); " + libraryReason(ex.what()));
+      throw AnalysisError("the impedance simulation failed near t = " + fmtNum(integ.getTime()) + " s: " + libraryReason(ex.what()) +
                           " (a smaller step, a stiffer platform or another configuration keeps the arm away from it)");
     }
     st::State s = integ.getState();
@@ -625,7 +624,7 @@ ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& stat
     throw AnalysisError("the impedance simulation of robot '" + robot.name + "' ran out of memory");
   } catch (const std::exception& e) {
     throw AnalysisError("the impedance simulation of robot '" + robot.name + "' (a step of the set-point at the '" + o.link +
-                        "' point, axes " + o.axes + ") failed: " + simbodyReason(e.what()));
+                        "' point, axes " + o.axes + ") failed: " + libraryReason(e.what()));
   }
 }
 
