@@ -195,8 +195,8 @@ Command registerImpact(CLI::App& app) {
             out.close();
             if (any_fail) {
               std::cerr << "hs-tool: " << (grid_n > 1 ? "some scenarios fail" : "verdict fail")
-                        << " (the force exceeds the force limit, the cover bottomed out, or the run ended while the force was still rising: see "
-                           "verdict_basis and the warnings)\n";
+                        << " (the force exceeds the force limit, the cover bottomed out, the run ended still in contact, or a drive pushes on "
+                           "into the contact: see verdict_basis and the warnings)\n";
               if (o->check) return static_cast<int>(kExitLimitExceeded);
             }
             return 0;

@@ -223,10 +223,13 @@ ImpactOptions parseImpactOptions(const Scenario& sc) {
 
   // --- limit: a number, "seed000-pain", or "iso15066:<region>"; a body region gives its own by default
   if (auto fl = v.get("force_limit")) {
-    ForceLimit f = parseForceLimit(*fl);
+    // against a barrier the contact is quasi-static (clamping): a region without a transient limit
+    // (skull/forehead, face) is accepted there, its F_QS holding the whole contact
+    ForceLimit f = parseForceLimit(*fl, o.barrier);
     o.force_limit = f.value_N;
     o.force_limit_source = f.source;
     if (o.barrier && f.region) o.quasi_static_limit = f.region->f_qs_N;  // ISO/TS 15066 Table A.2
+    o.quasi_static_only = f.quasi_static_only;
   } else if (region) {
     if (region->transientPermitted()) {
       o.force_limit = *region->f_transient_N;
@@ -778,6 +781,23 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     // allowedVelocities applies a diff-drive base's no-slip constraint when the base is free
     res.effective_mass_at_touch_kg = effectiveMass(M, J, n0, probe.allowedVelocities(free_touch));
     res.effective_mass_after_release_kg = effectiveMass(M, J, n0, probe.allowedVelocities(free_after));
+    // The motions that are velocity-servoed for the whole run (review of issue 14, finding 1): a driven
+    // base and the held joints that move at touch. Their share of the contact point's velocity along
+    // the normal is sustained whatever the contact force: when it closes the gap, nothing bounds the
+    // force (a barrier, or a person who cannot give way) and no window of the run can show a bound.
+    {
+      const st::Vector& u = probe.impl().state.getU();
+      Eigen::VectorXd ud = Eigen::VectorXd::Zero(u.size());
+      if (robot.base.moving() && o.base_mode == BaseMode::Driven)
+        for (int k : probe.baseU()) ud[k] = u[k];
+      for (size_t j = 0; j < nj; ++j)
+        if (role[j] == "held" && state.qdot[static_cast<Eigen::Index>(j)] != 0) {
+          const int k = probe.jointU(static_cast<int>(j));
+          ud[k] = u[k];
+        }
+      res.drive_approach_speed_m_per_s = n0.dot(J * ud);
+      res.driven_into_contact = res.drive_approach_speed_m_per_s > 1e-9;
+    }
     // Stiffness check (issue 15): each free joint's damper c and spring k act on at most the inverse
     // inertia (N (N^T M N)^-1 N^T)_uu of its mobility, so c (M^-1)_uu and sqrt(k (M^-1)_uu) are lower
     // bounds of the system's fastest rates; an explicit integrator needs more than duration * rate / 3
@@ -826,6 +846,20 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     h = std::clamp(tc / 20, 1e-6, 1e-2);
   }
   res.max_step_s = h;
+  // Half a period of the contact oscillation (the quasi-static window below): pi sqrt(mu / k) for the
+  // linear law (undamped: shorter than the damped one, so more of the force counts as quasi-static);
+  // for Hunt-Crossley the duration of a free Hertz-type impact, about 3 d_max / v.
+  double half_period = 0;
+  {
+    const double mu = std::min(mu_touch, mu_after);
+    if (o.law.type == ContactLawType::KelvinVoigt) {
+      half_period = M_PI * std::sqrt(mu / o.law.stiffness);
+    } else {
+      const double n = o.law.exponent;
+      const double dmax = std::pow((n + 1) * mu * approach * approach / (2 * o.law.stiffness), 1 / (n + 1));
+      half_period = 3 * dmax / approach;
+    }
+  }
   if (o.law.type == ContactLawType::KelvinVoigt) {
     const double mu = std::min(mu_touch, mu_after);
     for (double r : {std::sqrt(o.law.stiffness / mu), o.law.damping / mu})
@@ -1016,6 +1050,10 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   // the first transient peak (seed 001's "impulse force"): the first local maximum after touch
   const size_t k_first = firstLocalMaximum(Fv);
   std::tie(res.time_of_first_peak_s, res.first_peak_N) = refinedMaximumAt(T, Fv, dF, t_kink, k_first);
+  // With Kelvin-Voigt damping the force jumps to c v at touch; when c^2 > k mu it falls from there
+  // (dF/dt(0) = v (k - c^2 / mu) < 0), so the first local maximum is that jump, not an inertial peak
+  res.first_peak_at_touch = k_first == 0 && Fv.size() > 1 && Fv[0] > 0;
+  res.in_contact_at_end = !Fv.empty() && Fv.back() > 0;
   // a run cut by `duration` while the force still rises bounds nothing: its peak is the window's end
   res.force_rising_at_end = res.ended_by == "duration" && !Fv.empty() && Fv.back() > 0 && dF.back() > 0;
   res.peak_at_end_of_window = res.force_rising_at_end && static_cast<size_t>(std::max_element(Fv.begin(), Fv.end()) - Fv.begin()) + 1 == Fv.size();
@@ -1045,16 +1083,42 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   // peak against its transient limit and the force after that transient against F_QS)
   res.contact_type = o.barrier ? "quasi-static" : "transient";
   if (o.barrier) {
-    size_t k_min = Fv.size();
+    // The transient window: from the first peak to the first local minimum after it or half a contact
+    // period later (pi sqrt(mu / k)), whichever comes first. Everything after it is quasi-static: the
+    // largest force there (at the window's end, interpolated, or any later maximum) is held to F_QS;
+    // 0 when the contact was over within the window.
+    double t_qs = res.time_of_first_peak_s + half_period;
     for (size_t k = k_first + 1; k + 1 < Fv.size(); ++k)
-      if (Fv[k] <= Fv[k - 1] && Fv[k] < Fv[k + 1]) { k_min = k; break; }
-    if (k_min >= Fv.size()) res.quasi_static_force_N = Fv.empty() ? 0.0 : Fv.back();  // the force never rose again
-    else {
-      const size_t k_qs = static_cast<size_t>(std::max_element(Fv.begin() + static_cast<std::ptrdiff_t>(k_min), Fv.end()) - Fv.begin());
-      res.quasi_static_force_N = refinedMaximumAt(T, Fv, dF, t_kink, k_qs).second;
+      if (Fv[k] <= Fv[k - 1] && Fv[k] < Fv[k + 1]) {
+        t_qs = std::min(t_qs, T[k]);
+        break;
+      }
+    res.quasi_static_from_s = t_qs;
+    double fqs = 0;
+    size_t kb = static_cast<size_t>(std::lower_bound(T.begin(), T.end(), t_qs) - T.begin());
+    if (kb < T.size()) {
+      if (kb > 0 && T[kb] > t_qs) {  // the force at t_qs, inside the step [kb - 1, kb]
+        const size_t a = kb - 1;
+        const double hh = T[kb] - T[a], x = (t_qs - T[a]) / hh;
+        double f = (1 - x) * Fv[a] + x * Fv[kb];
+        if (Fv[a] > 0 && Fv[kb] > 0 && !(t_kink >= T[a] && t_kink <= T[kb])) {  // cubic Hermite with the sampled rates
+          const double x2 = x * x, x3 = x2 * x;
+          f = (2 * x3 - 3 * x2 + 1) * Fv[a] + (x3 - 2 * x2 + x) * hh * dF[a] + (-2 * x3 + 3 * x2) * Fv[kb] + (x3 - x2) * hh * dF[kb];
+        }
+        fqs = std::max(0.0, f);
+      }
+      const size_t k_qs = static_cast<size_t>(std::max_element(Fv.begin() + static_cast<std::ptrdiff_t>(kb), Fv.end()) - Fv.begin());
+      fqs = std::max(fqs, Fv[k_qs]);
+      if (k_qs > kb) fqs = std::max(fqs, refinedMaximumAt(T, Fv, dF, t_kink, k_qs).second);
     }
+    res.quasi_static_force_N = fqs;
   }
-  if (o.barrier && o.quasi_static_limit > 0) {
+  if (o.barrier && o.quasi_static_only) {
+    res.quasi_static_limit_N = o.quasi_static_limit;
+    res.pass = res.peak_force_N <= o.quasi_static_limit;
+    res.verdict_basis = "quasi-static contact (barrier) of a body region with no transient contact permitted, ISO/TS 15066: the whole "
+                        "contact, its first peak included, held to F_QS (peak_force_N <= quasi_static_limit_N)";
+  } else if (o.barrier && o.quasi_static_limit > 0) {
     res.quasi_static_limit_N = o.quasi_static_limit;
     res.pass = res.first_peak_N <= o.force_limit && *res.quasi_static_force_N <= o.quasi_static_limit;
     res.verdict_basis = "quasi-static contact (barrier), ISO/TS 15066: first_peak_N <= force_limit_N (transient) and quasi_static_force_N <= quasi_static_limit_N";
@@ -1063,14 +1127,31 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
     res.verdict_basis = o.contact_not_permitted ? "no transient contact permitted for the body region"
                                                 : "peak_force_N <= force_limit_N (the largest force of the run)";
   }
+  const std::string other = o.barrier ? "the barrier" : "the person";
+  if (res.driven_into_contact) {
+    // the drive keeps closing the gap: the contact force has no upper bound, whatever this window shows
+    res.pass = false;
+    res.verdict_basis = "unbounded: a drive (driven base or moving held joint) pushes the contact point on into " + other +
+                        " at " + fmtNum(res.drive_approach_speed_m_per_s) + " m/s; the force grows without bound (" + res.verdict_basis + ")";
+    res.warnings.push_back(std::string("a drive (") + (o.base_mode == BaseMode::Driven ? "the driven base" : "a held joint's set rate") +
+                           ") keeps moving the contact point toward " + other + " at " + fmtNum(res.drive_approach_speed_m_per_s) +
+                           " m/s whatever the force (driven_into_contact): the contact force has no upper bound" +
+                           (o.barrier ? "" : " once the person cannot give way (clamping)") +
+                           "; peak_force_N, mean_force_N and quasi_static_force_N depend on impact.duration and bound nothing; verdict fail");
+  }
   if (res.force_rising_at_end) {
     res.pass = false;
     res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration) + " s with the contact force still rising (" + fmtNum(Fv.back()) +
                            " N): the force is not bounded by this window" + (res.peak_at_end_of_window ? " (peak_force_N is its end value)" : "") +
                            "; verdict fail (lengthen impact.duration; a base driven into a barrier pushes on without end)");
-  } else if (res.ended_by == "duration" && !Fv.empty() && Fv.back() > 0) {
+  } else if (res.ended_by == "duration" && res.in_contact_at_end) {
+    res.pass = false;
     res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration) + " s still in contact (" + fmtNum(Fv.back()) +
-                           " N, falling): peak_force_N and mean_force_N cover this window only");
+                           " N, falling; in_contact_at_end): the force after the window is unknown, and peak_force_N and mean_force_N cover "
+                           "this window only; verdict fail (lengthen impact.duration)");
+  } else if (res.ended_by == "duration") {
+    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration) + " s out of contact but less than settle_time = " +
+                           fmtNum(o.settle_time) + " s after the contact was lost: a later contact is not covered");
   }
   if (res.bottomed_out) {
     // Past its thickness the cover no longer acts: the link itself hits and the force law is void.
@@ -1113,6 +1194,10 @@ OJson impactToJson(const ImpactResult& r) {
   j["time_of_peak_s"] = r.time_of_peak_s;
   j["peak_at_end_of_window"] = r.peak_at_end_of_window;
   j["force_rising_at_end"] = r.force_rising_at_end;
+  j["first_peak_at_touch"] = r.first_peak_at_touch;
+  j["in_contact_at_end"] = r.in_contact_at_end;
+  j["driven_into_contact"] = r.driven_into_contact;
+  j["drive_approach_speed_m_per_s"] = r.drive_approach_speed_m_per_s;
   j["mean_force_N"] = r.mean_force_N;
   j["impulse_Ns"] = r.impulse_Ns;
   j["contact_duration_s"] = r.contact_duration_s;
@@ -1134,6 +1219,7 @@ OJson impactToJson(const ImpactResult& r) {
   j["contact_type"] = r.contact_type;
   if (r.quasi_static_force_N) {
     j["quasi_static_force_N"] = *r.quasi_static_force_N;
+    j["quasi_static_from_s"] = r.quasi_static_from_s;
     j["quasi_static_limit_N"] = r.quasi_static_limit_N > 0 ? OJson(r.quasi_static_limit_N) : OJson(nullptr);
   }
   j["time_above_limit_s"] = r.time_above_limit_s;
@@ -1154,13 +1240,14 @@ OJson impactToJson(const ImpactResult& r) {
   j["joints"] = joints;
   j["integrator"] = OJson{{"method", r.integrator}, {"accuracy", r.accuracy}, {"max_step_s", r.max_step_s},
                           {"steps", r.steps}, {"end_time_s", r.end_time_s}, {"ended_by", r.ended_by}};
+  j["warnings"] = r.warnings;
   return j;
 }
 
 std::vector<std::string> impactCsvHeader(const ImpactResult& r) {
   std::vector<std::string> h = {"link", "contact_distance_m", "strategy", "released_joint", "release_time_s", "first_peak_N",
                                 "time_of_first_peak_s", "peak_force_N", "time_of_peak_s", "peak_at_end_of_window", "force_rising_at_end",
-                                "mean_force_N", "impulse_Ns", "contact_duration_s", "max_compression_m", "cover_thickness_m", "bottomed_out",
+                                "first_peak_at_touch", "in_contact_at_end", "driven_into_contact", "mean_force_N", "impulse_Ns", "contact_duration_s", "max_compression_m", "cover_thickness_m", "bottomed_out",
                                 "force_limit_N", "contact_type", "quasi_static_force_N", "quasi_static_limit_N", "time_above_limit_s", "verdict",
                                 "approach_speed_m_per_s", "effective_mass_at_touch_kg", "reduced_mass_at_touch_kg", "energy_at_touch_J",
                                 "effective_mass_after_release_kg", "reduced_mass_after_release_kg", "energy_after_release_J"};
@@ -1180,6 +1267,9 @@ std::vector<Table::Cell> impactCsvRow(const ImpactResult& r) {
   for (double x : {r.first_peak_N, r.time_of_first_peak_s, r.peak_force_N, r.time_of_peak_s}) c.emplace_back(x);
   c.push_back(flag(r.peak_at_end_of_window));
   c.push_back(flag(r.force_rising_at_end));
+  c.push_back(flag(r.first_peak_at_touch));
+  c.push_back(flag(r.in_contact_at_end));
+  c.push_back(flag(r.driven_into_contact));
   for (double x : {r.mean_force_N, r.impulse_Ns, r.contact_duration_s, r.max_compression_m, r.cover_thickness_m}) c.emplace_back(x);
   c.push_back(flag(r.bottomed_out));
   c.emplace_back(r.contact_permitted ? Table::Cell(r.force_limit_N) : Table::Cell(""));

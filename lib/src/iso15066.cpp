@@ -65,7 +65,7 @@ std::vector<std::string> bodyRegionIds() {
   return ids;
 }
 
-ForceLimit parseForceLimit(const JsonView& v) {
+ForceLimit parseForceLimit(const JsonView& v, bool quasi_static_contact) {
   ForceLimit fl;
   if (!v.isString()) {
     fl.value_N = v.number(Check::Positive);
@@ -79,8 +79,17 @@ ForceLimit parseForceLimit(const JsonView& v) {
     std::string id = s.substr(prefix.size());
     const BodyRegion* r = findBodyRegion(id);
     if (!r) v.fail(unknownName("body region", id, bodyRegionIds()));
-    if (!r->transientPermitted())
-      v.fail("ISO/TS 15066 permits no transient contact for '" + r->id + "': there is no force limit to check against");
+    fl.region = r;
+    if (!r->transientPermitted()) {
+      if (!quasi_static_contact)
+        v.fail("ISO/TS 15066 permits no transient contact for '" + r->id + "': there is no force limit to check against");
+      // quasi-static contact (clamping against a barrier): Table A.2's F_QS holds, and with no
+      // transient allowance it holds the whole contact, the first peak included
+      fl.value_N = r->f_qs_N;
+      fl.source = s + " (quasi-static only: no transient contact permitted, F_QS holds the whole contact)";
+      fl.quasi_static_only = true;
+      return fl;
+    }
     fl.value_N = *r->f_transient_N;
     fl.source = s;
     fl.region = r;

@@ -90,6 +90,12 @@ hs_cli_test(impact.seed000.diffdrive-free-sideways.json
 # issue 14: a driven push into a barrier cut by duration says so, and fails
 hs_cli_test(impact.seed001.rising-at-end ARGS impact --config configs/scenarios/seed001-config1-solid.json
             STDERR_HAS "with the contact force still rising" "verdict fail")
+# review of issue 14, finding 1: a base driven into the barrier fails however the window ends (here the
+# arm has bounced off at 0.05 s: main passed it without a warning); the warnings are in the JSON too
+hs_cli_test(impact.seed001.driven.json ARGS impact --config configs/scenarios/seed001-config1-solid.json --set impact.duration=0.05
+            EXPECTED tests/cli/expected/impact-seed001-driven.json STDERR_HAS "driven_into_contact")
+hs_cli_test(impact.seed001.driven-check ARGS impact --config configs/scenarios/seed001-config1-solid.json
+            --set impact.force_limit=iso15066:hand-fingers --set impact.settle_time=0.005 --check EXIT 4 STDERR_HAS "driven_into_contact")
 hs_cli_test(impact.check-fails ARGS impact --config ${S000} --check EXIT 4 STDERR_HAS "exceeds the force limit")
 hs_cli_test(impact.check-passes ARGS impact --config ${S000} --set impact.strategy=instant --check EXIT 0)
 hs_cli_test(impact.series-plot ARGS impact --config ${S000} --series ${CLI_OUT}/impact-series.csv --plot ${CLI_OUT}/impact.svg)

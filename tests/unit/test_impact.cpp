@@ -339,6 +339,70 @@ TEST(Impact, FreeDiffDriveBaseRollsForwardWithItsWholeMass) {
   EXPECT_NEAR(r.peak_force_N, Fmax, 1e-3 * Fmax);
 }
 
+TEST(Impact, FreeDiffDriveBaseKeepsItsNoSlipAxisInTheBaseFrameAtAnyHeadingPositionAndMount) {
+  // Review of issue 14, finding 4: the no-slip constraint was tested at yaw 0 only (a world-fixed axis
+  // passed every test). Hand derivation in the base frame (x forward, y left, origin the axle
+  // midpoint): the whole robot is one rigid body (joints held) that rolls forward (v) and yaws (w); a
+  // body point r moves at v x + w (-r_y, r_x). Kinetic energy 1/2 [v w] M_b [v w]^T with
+  //   M_b = [[M, -S], [-S, I_O]],  M = 31 kg,  S = sum m_i y_i,  I_O = sum (I_zz,i + m_i |r_i|^2),
+  // and the contact point c moves along u (base-frame components) with j = [u_x, -c_y u_x + c_x u_y]:
+  // m_e = 1 / (j^T M_b^-1 j). None of it depends on the heading or the base position; the world
+  // normal does (it is the base-frame direction turned by yaw). The simulated peak is the
+  // reduced-mass oscillator's (closed form) with mu = 50 m_e / (50 + m_e).
+  struct Mount { double x, y; };
+  for (Mount mt : {Mount{0, 0}, Mount{0.3, 0.1}}) {
+    // base 20 kg box 0.5 x 0.4 at the origin; rods (m, L) with their centres at mount + (x_c, 0)
+    const double ms[3] = {3, 3, 5}, Ls[3] = {1.5, 1, 1}, xc[3] = {0.75, 2.0, 3.0};
+    double S = 0, IO = 20 * (0.25 + 0.16) / 12;
+    for (int i = 0; i < 3; ++i) {
+      const double x = mt.x + xc[i], y = mt.y;
+      S += ms[i] * y;
+      IO += ms[i] * Ls[i] * Ls[i] / 12 + ms[i] * (x * x + y * y);
+    }
+    Eigen::Matrix2d Mb;
+    Mb << 31, -S, -S, IO;
+    const double cx = mt.x + 0.1, cy = mt.y;  // link 1 at 0.1 m
+    auto me = [&](double ux, double uy) {
+      const Eigen::Vector2d j(ux, -cy * ux + cx * uy);
+      return 1 / j.dot(Mb.inverse() * j);
+    };
+    struct Dir { const char* name; double ux, uy; };
+    for (double yaw_deg : {90.0, -135.0})
+      for (Dir d : {Dir{"sideways", 0, 1}, Dir{"forward", 1, 0}, Dir{"diagonal", M_SQRT1_2, M_SQRT1_2}}) {
+        Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json",
+                                 {{"robot", "../robots/seed000-planar3-diffdrive.json"}, {"impact.base", "free"}, {"impact.strategy", "rigid"},
+                                  {"impact.contact.link", "link1"}, {"impact.contact.distance", "0.1"},
+                                  {"robot.base.mount.xyz.0", std::to_string(mt.x)}, {"robot.base.mount.xyz.1", std::to_string(mt.y)}});
+        sc.blocks["impact"]["cover"] = {{"thickness", 0.3}};
+        const double psi = yaw_deg * M_PI / 180;
+        sc.state.base_x = 2;
+        sc.state.base_y = -1;
+        sc.state.base_yaw = psi;
+        const double nx = std::cos(psi) * d.ux - std::sin(psi) * d.uy, ny = std::sin(psi) * d.ux + std::cos(psi) * d.uy;
+        sc.blocks["impact"]["contact"]["normal_world"] = {nx, ny, 0};
+        ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+        const std::string what = std::string(d.name) + " at yaw " + std::to_string(yaw_deg) + ", mount (" + std::to_string(mt.x) + ", " + std::to_string(mt.y) + ")";
+        const double m_e = me(d.ux, d.uy), mu = 50 * m_e / (50 + m_e);
+        ASSERT_TRUE(r.effective_mass_at_touch_kg.has_value()) << what;
+        EXPECT_NEAR(*r.effective_mass_at_touch_kg, m_e, 1e-9 * m_e) << what;
+        double Fmax, smax;
+        closedFormPeaks(mu, 800, 100, 0.5, Fmax, smax);
+        EXPECT_NEAR(r.peak_force_N, Fmax, 1e-3 * Fmax) << what;
+      }
+    // the reviewer's hand values: identity mount 6060 / 31 / 61.684 kg; mount (0.3, 0.1) 472.57 /
+    // 30.947 / 59.265 kg
+    if (mt.x == 0) {
+      EXPECT_NEAR(me(0, 1), 6060, 1e-6);
+      EXPECT_NEAR(me(1, 0), 31, 1e-9);
+      EXPECT_NEAR(me(M_SQRT1_2, M_SQRT1_2), 61.684, 5e-4);
+    } else {
+      EXPECT_NEAR(me(0, 1), 472.57, 5e-3);
+      EXPECT_NEAR(me(1, 0), 30.947, 5e-4);
+      EXPECT_NEAR(me(M_SQRT1_2, M_SQRT1_2), 59.265, 5e-4);
+    }
+  }
+}
+
 TEST(Impact, DiffDriveBaseThatSlidesSidewaysIsAnInputError) {
   Scenario sc = seed000DiffDrive("free", "link1", 0.1);
   sc.state.base_vy = 0.1;  // sideways at yaw 0
@@ -416,10 +480,14 @@ TEST(Impact, DrivenPushIntoABarrierReportsFirstPeakMeanAndARisingEnd) {
     EXPECT_EQ(r.contact_type, "quasi-static");
   }
   // (b) the window ends at 0.1 s on a falling slope after the second peak: the largest force is that
-  //     peak; the mean over the contact is the closed-form impulse / T (the force never drops to 0)
+  //     peak; the mean over the contact is the closed-form impulse / T (the force never drops to 0).
+  //     The verdict is fail (review of issue 14, finding 1; main passed it): the driven base keeps
+  //     closing the gap at V (the closed form's a V t term grows without bound), and the run ended by
+  //     duration still in contact (F(T) > 0 in the closed form).
   {
     const double T = 0.1;
     ASSERT_LT(p.dF(V, T), 0);
+    ASSERT_GT(p.F(V, T), 0);
     Scenario sc = pushScenario(p, V, T, 1000);
     ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
     EXPECT_FALSE(r.force_rising_at_end);
@@ -429,7 +497,86 @@ TEST(Impact, DrivenPushIntoABarrierReportsFirstPeakMeanAndARisingEnd) {
     EXPECT_NEAR(r.first_peak_N, p.F(V, p.tPeak(0)), 1e-4 * p.F(V, p.tPeak(0)));
     EXPECT_NEAR(r.contact_duration_s, T, 1e-6);
     EXPECT_NEAR(r.mean_force_N, p.impulse(V, T) / T, 1e-3 * p.impulse(V, T) / T);
-    EXPECT_TRUE(r.pass);
+    EXPECT_TRUE(r.in_contact_at_end);
+    EXPECT_TRUE(r.driven_into_contact);
+    EXPECT_NEAR(r.drive_approach_speed_m_per_s, V, 1e-12);  // the slider base at V along the normal (1, 0, 0)
+    EXPECT_FALSE(r.pass);
+    EXPECT_EQ(r.verdict_basis.rfind("unbounded", 0), 0u) << r.verdict_basis;
+  }
+}
+
+TEST(Impact, DrivenPushFailsHoweverTheRunEnds) {
+  // Review of issue 14, finding 1: a base driven toward the barrier pushes on without end, so the
+  // verdict is fail whether the window ends on a falling ripple, while the carriage has bounced off
+  // (force 0 at the end, no warning on main), or by "separation" before the base pushes back in.
+  // Closed form of Push with a = k_j / (k_j + k_c) = 0.1 < 0.175: the first trough of
+  // a t + (1 - a) sin(w t) / w goes below 0, so the carriage leaves the barrier at t_s, the first
+  // root after the first peak (found here by bisection on the closed form).
+  Push p;
+  p.kj = p.kc / 9;  // a = 0.1
+  const double V = 0.2;
+  auto g = [&](double t) { return p.a() * t + (1 - p.a()) * std::sin(p.w() * t) / p.w(); };
+  double lo = p.tPeak(0), hi = 2 * M_PI / p.w();
+  ASSERT_LT(g(1.5 * M_PI / p.w()), 0);  // the trough is below zero: a bounce
+  for (int it = 0; it < 200; ++it) (g(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+  const double t_s = lo;  // 0.0617 s
+  // (i) ended by separation (settle_time 1 ms after t_s): main said pass, without a warning
+  {
+    Scenario sc = pushScenario(p, V, 1.0, 1000);
+    sc.blocks["impact"]["settle_time"] = 0.001;
+    ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+    EXPECT_EQ(r.ended_by, "separation");
+    EXPECT_NEAR(r.contact_duration_s, t_s, 2e-3 * t_s);
+    EXPECT_NEAR(r.first_peak_N, p.F(V, p.tPeak(0)), 1e-4 * p.F(V, p.tPeak(0)));
+    EXPECT_FALSE(r.in_contact_at_end);
+    EXPECT_TRUE(r.driven_into_contact);
+    EXPECT_FALSE(r.pass);
+    OJson j = impactToJson(r);
+    ASSERT_TRUE(j["warnings"].is_array());
+    bool said = false;
+    for (const auto& w : j["warnings"]) said = said || w.get<std::string>().find("driven_into_contact") != std::string::npos;
+    EXPECT_TRUE(said) << j["warnings"].dump();
+    EXPECT_EQ(j["driven_into_contact"], true);
+    EXPECT_EQ(j["in_contact_at_end"], false);
+  }
+  // (ii) the window ends while the carriage is off the barrier (force 0 at the end, t_s + 2 ms)
+  {
+    Scenario sc = pushScenario(p, V, t_s + 0.002, 1000);
+    ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+    EXPECT_EQ(r.ended_by, "duration");
+    EXPECT_EQ(r.series.force.back(), 0.0);
+    EXPECT_FALSE(r.in_contact_at_end);
+    EXPECT_FALSE(r.pass);
+  }
+  // (iii) the base moving away from the barrier is no drive into it (drive speed -V along the normal)
+  {
+    Scenario sc = pushScenario(p, V, 0.05, 1000);
+    sc.blocks["impact"]["contact"]["normal_world"] = {-1, 0, 0};
+    sc.state.qdot[0] = -2 * V;  // the carriage, on its compliant joint, still approaches at V
+    ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+    EXPECT_NEAR(r.drive_approach_speed_m_per_s, -V, 1e-12);
+    EXPECT_FALSE(r.driven_into_contact);
+  }
+}
+
+TEST(Impact, ARunEndedByDurationStillInContactFails) {
+  // Review of issue 14, finding 1: never pass a run that ended by duration while still in contact.
+  // The rigid arm against the 50 kg person (closed form above): the loaded phase lasts 0.6807 s and
+  // peaks at 81.07 N at 0.21 s. Against a 100 N limit: a 0.5 s window ends in contact (main: pass,
+  // a warning only) -> fail; a 1 s window ends by separation -> pass.
+  const double k = 800, c = 100, m = 50;
+  const double wn = std::sqrt(k / m), z = c / (2 * std::sqrt(k * m)), sg = z * wn, wd = wn * std::sqrt(1 - z * z);
+  const double t_end = (M_PI - std::atan(c * wd / (k - c * sg))) / wd;
+  for (double T : {0.5, 1.0}) {
+    Scenario sc = singleLink(5, 1, k, c, "active", impactBlock(0.6, m, 0.5, "rigid"));
+    sc.blocks["impact"]["cover"] = {{"thickness", 0.2}};
+    sc.blocks["impact"]["force_limit"] = 100;
+    sc.blocks["impact"]["duration"] = T;
+    ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+    EXPECT_FALSE(r.driven_into_contact);
+    EXPECT_EQ(r.in_contact_at_end, T < t_end) << T;
+    EXPECT_EQ(r.pass, T > t_end) << T;
+    EXPECT_EQ(r.ended_by, T < t_end ? "duration" : "separation") << T;
   }
 }
 
@@ -437,8 +584,12 @@ TEST(Impact, BarrierPushVerdictUsesTheIsoQuasiStaticLimitAfterTheFirstPeak) {
   // Issue 14 item 2: a push against a barrier is ISO/TS 15066 quasi-static contact. With
   // force_limit iso15066:hand-fingers (Table A.2: F_QS = 140 N, transient 280 N) the first peak is held
   // to 280 N and the force after that transient (here the second peak of the closed form) to 140 N.
+  // The transient window ends at the first local minimum of the closed form, w t = 2 pi - acos(-a / (1 - a))
+  // (43.6 ms), before the half period pi sqrt(m / k_c) after the first peak (25.2 + 44.4 ms).
   const Push p;
   const double T = 0.1;
+  const double t_min = (2 * M_PI - std::acos(-p.a() / (1 - p.a()))) / p.w();
+  ASSERT_LT(t_min, p.tPeak(0) + M_PI * std::sqrt(p.m / p.kc));
   // V = 0.4 m/s: first peak 59.9 N, second 170 N: below the transient limit, above F_QS -> fail
   {
     const double V = 0.4;
@@ -450,16 +601,188 @@ TEST(Impact, BarrierPushVerdictUsesTheIsoQuasiStaticLimitAfterTheFirstPeak) {
     EXPECT_LT(r.peak_force_N, 280);
     EXPECT_EQ(r.quasi_static_limit_N, 140);
     EXPECT_EQ(r.force_limit_N, 280);
+    EXPECT_NEAR(r.quasi_static_from_s, t_min, r.max_step_s);  // the sampled minimum (not refined between samples)
     EXPECT_FALSE(r.pass);
   }
-  // V = 0.3 m/s: second peak 127.5 N < 140 N, first 44.9 N < 280 N -> pass
+  // V = 0.3 m/s: second peak 127.5 N < 140 N, first 44.9 N < 280 N: the ISO comparison alone would
+  // pass, but the base is driven into the barrier (finding 1 of the review): fail, verdict "unbounded"
+  // (the passing quasi-static verdict is tested on a base that is not driven, below)
   {
     const double V = 0.3;
     Scenario sc = pushScenario(p, V, T, "iso15066:hand-fingers");
     ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
     EXPECT_NEAR(*r.quasi_static_force_N, p.F(V, p.tPeak(1)), 1e-4 * p.F(V, p.tPeak(1)));
-    EXPECT_TRUE(r.pass);
+    EXPECT_LT(*r.quasi_static_force_N, 140);
+    EXPECT_TRUE(r.driven_into_contact);
+    EXPECT_FALSE(r.pass);
   }
+}
+
+namespace {
+// A free (not driven) slider base of mass Mb carries a carriage m on a compliant prismatic joint
+// (k_j, c_j); both move at V when the carriage touches a barrier (k_c, no damping). The reference is
+// written here from the physics, independent of hs-tool: while in contact
+//   Mb y1'' = -F_j,  m y2'' = F_j - k_c y2,  F_j = k_j (y1 - y2) + c_j (y1' - y2'),
+// y1 the base's travel, y2 the carriage's (= the compression), integrated by classical RK4 with a
+// 1e-5 s step (the fastest rate, sqrt(k_c / m) = 447 rad/s, times the step is 0.0045), until F = 0.
+// With c_j near 2 sqrt(k_c m) the carriage settles onto the barrier without ringing: the force rises
+// to one slow hump (the heavy base compressing the joint) and falls to separation, with no local
+// minimum after its peak.
+struct FreePush {
+  double Mb = 200, m = 0.5, kc = 1e5, kj = 5000, cj = 447;
+  std::vector<double> t, F;
+  void run(double V) {
+    double y[4] = {0, V, 0, V};  // y1, y1', y2, y2'
+    auto f = [&](const double* s, double* d) {
+      const double Fj = kj * (s[0] - s[2]) + cj * (s[1] - s[3]), Fc = std::max(0.0, kc * s[2]);
+      d[0] = s[1];
+      d[1] = -Fj / Mb;
+      d[2] = s[3];
+      d[3] = (Fj - Fc) / m;
+    };
+    const double h = 1e-5;
+    t = {0};
+    F = {0};
+    for (int n = 1; n < 1000000; ++n) {
+      double k1[4], k2[4], k3[4], k4[4], tmp[4];
+      f(y, k1);
+      for (int i = 0; i < 4; ++i) tmp[i] = y[i] + h / 2 * k1[i];
+      f(tmp, k2);
+      for (int i = 0; i < 4; ++i) tmp[i] = y[i] + h / 2 * k2[i];
+      f(tmp, k3);
+      for (int i = 0; i < 4; ++i) tmp[i] = y[i] + h * k3[i];
+      f(tmp, k4);
+      for (int i = 0; i < 4; ++i) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+      t.push_back(n * h);
+      F.push_back(std::max(0.0, kc * y[2]));
+      if (F.back() == 0) break;
+    }
+  }
+  size_t peak() const { return static_cast<size_t>(std::max_element(F.begin(), F.end()) - F.begin()); }
+  double at(double tt) const {  // linear interpolation on the 1e-5 s grid
+    const size_t k = std::min(F.size() - 1, static_cast<size_t>(tt / 1e-5));
+    if (k + 1 >= F.size()) return F.back();
+    const double x = (tt - t[k]) / 1e-5;
+    return (1 - x) * F[k] + x * F[k + 1];
+  }
+};
+
+Scenario freePushScenario(const FreePush& p, double V, const Json& force_limit) {
+  Json robot = Json::parse(R"({"format": "hs-tool/robot/1", "name": "free-push",
+    "base": {"type": "slider", "axis": [1, 0, 0], "mass": 1, "inertia": {"ixx": 1, "iyy": 1, "izz": 1}},
+    "links": [{"name": "carriage", "mass": 1, "inertia": {"ixx": 0.01, "iyy": 0.01, "izz": 0.01}}],
+    "joints": [{"name": "j1", "type": "prismatic", "parent": "base", "child": "carriage", "axis": [1, 0, 0],
+                "mode": "compliant", "stiffness": 1, "damping": 0}]})");
+  robot["base"]["mass"] = p.Mb;
+  robot["links"][0]["mass"] = p.m;
+  robot["joints"][0]["stiffness"] = p.kj;
+  robot["joints"][0]["damping"] = p.cj;
+  Scenario sc;
+  sc.file = "free-push.json";
+  sc.robot = parseRobot(robot, "free-push-robot.json");
+  sc.state.q = Eigen::VectorXd::Zero(1);
+  sc.state.qdot = Eigen::VectorXd::Zero(1);
+  sc.state.base_vx = V;
+  sc.blocks["impact"] = Json{{"contact", {{"link", "carriage"}, {"xyz", {0, 0, 0}}, {"normal_world", {1, 0, 0}}}},
+                             {"barrier", Json::object()},
+                             {"cover", {{"thickness", 0.5}, {"stiffness", p.kc}, {"damping", 0}}},
+                             {"base", "free"},
+                             {"settle_time", 0.01},
+                             {"force_limit", force_limit}};
+  return sc;
+}
+}  // namespace
+
+TEST(Impact, BarrierQuasiStaticForceIsTheLargestAfterTheTransientWindowEvenWithoutAMinimum) {
+  // Review of issue 14, finding 7: with no local minimum after the first peak, main took the force at
+  // the end of the run (0 once the contact is over) as the quasi-static force, so a slow push that
+  // decays from below 2 F_QS was never compared with F_QS. Now the transient window ends half a
+  // contact period after the first peak, pi sqrt(m_e / k_c) with m_e = m = 0.5 kg (hand: the carriage
+  // alone, its compliant joint free; springs do not enter an effective mass), and the largest force
+  // after it, here the force at its end (the hump falls from its peak on), is the quasi-static force.
+  // iso15066:hand-fingers: F_QS = 140 N, transient 280 N (Table A.2).
+  FreePush p;
+  const double V = 0.3;
+  p.run(V);
+  const size_t kp = p.peak();
+  for (size_t k = kp + 1; k + 1 < p.F.size(); ++k)
+    ASSERT_FALSE(p.F[k] <= p.F[k - 1] && p.F[k] < p.F[k + 1]) << "a local minimum at " << p.t[k];
+  const double t_qs = p.t[kp] + M_PI * std::sqrt(p.m / p.kc);
+  const double f_qs = p.at(t_qs);  // 242.6 N: above F_QS; the peak 242.8 N is below the transient limit
+  ASSERT_GT(f_qs, 140);
+  ASSERT_LT(p.F[kp], 280);
+  Scenario sc = freePushScenario(p, V, "iso15066:hand-fingers");
+  ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  ASSERT_TRUE(r.effective_mass_at_touch_kg.has_value());
+  EXPECT_NEAR(*r.effective_mass_at_touch_kg, p.m, 1e-9);
+  EXPECT_FALSE(r.driven_into_contact);
+  EXPECT_EQ(r.ended_by, "separation");
+  EXPECT_NEAR(r.contact_duration_s, p.t.back(), 1e-3 * p.t.back());
+  EXPECT_NEAR(r.first_peak_N, p.F[kp], 1e-3 * p.F[kp]);
+  EXPECT_NEAR(r.time_of_first_peak_s, p.t[kp], 2e-3 * p.t[kp]);
+  EXPECT_NEAR(r.quasi_static_from_s, t_qs, 2e-3 * t_qs);
+  ASSERT_TRUE(r.quasi_static_force_N.has_value());
+  EXPECT_NEAR(*r.quasi_static_force_N, f_qs, 2e-3 * f_qs);
+  EXPECT_FALSE(r.pass);  // main: quasi_static_force_N 0, pass
+  // half the speed: a linear system, every force halves: 121.4 N peak, 121.3 N after the window -> pass
+  FreePush q;
+  q.run(V / 2);
+  const double fq = q.at(q.t[q.peak()] + M_PI * std::sqrt(q.m / q.kc));
+  ASSERT_LT(fq, 140);
+  sc = freePushScenario(q, V / 2, "iso15066:hand-fingers");
+  r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  EXPECT_NEAR(*r.quasi_static_force_N, fq, 2e-3 * fq);
+  EXPECT_TRUE(r.pass);
+}
+
+TEST(Impact, SkullOrFaceAgainstABarrierIsHeldToFqsOverTheWholeContact) {
+  // Review of issue 14, finding 7: ISO/TS 15066 Table A.2 gives skull/forehead F_QS = 130 N and face
+  // 65 N with no transient contact permitted. Against a barrier (clamping, quasi-static contact) the
+  // limit is accepted (main refused it) and F_QS holds the whole contact, the first peak included.
+  // The FreePush reference: peak 243 N at 0.3 m/s, 121 N at 0.15 m/s.
+  for (double V : {0.3, 0.15}) {
+    FreePush p;
+    p.run(V);
+    const double peak = p.F[p.peak()];
+    Scenario sc = freePushScenario(p, V, "iso15066:skull-forehead");
+    ImpactOptions o = parseImpactOptions(sc);
+    EXPECT_EQ(o.force_limit, 130);
+    EXPECT_EQ(o.quasi_static_limit, 130);
+    ImpactResult r = analyseImpact(sc.robot, sc.state, o);
+    EXPECT_NEAR(r.peak_force_N, peak, 1e-3 * peak);
+    EXPECT_EQ(r.quasi_static_limit_N, 130);
+    EXPECT_EQ(r.pass, peak <= 130) << V;
+  }
+  // a person: transient contact with the skull is still refused
+  Scenario sc = singleLink(5, 1, 800, 100, "hybrid", impactBlock(0.5, 50, 0.5, "instant"));
+  sc.blocks["impact"]["force_limit"] = "iso15066:skull-forehead";
+  EXPECT_THROW(parseImpactOptions(sc), InputError);
+}
+
+TEST(Impact, FirstPeakAtTouchWhenTheDampingJumpIsTheFirstMaximum) {
+  // Review of issue 14, finding 8. Closed form of the reduced-mass oscillator: F(0) = c v and
+  // dF/dt(0) = k v + c s''(0) = v (k - c^2 / mu), so the first local maximum is the damping jump at
+  // t = 0 exactly when c^2 > k mu. Seed 000 link 3, instant release, k = 800, c = 100:
+  // at 0.5 m mu = 5.882 kg, k mu = 4706 < c^2 = 1e4: at touch (50 N at t = 0);
+  // at 0.3 m mu = 13.51 kg, k mu = 10811 > 1e4: a later peak (50.14 N at 9.75 ms).
+  Scenario base = loadConfig(kSrc + "/configs/robots/seed000-planar3-fixed.json");
+  for (double l : {0.5, 0.3}) {
+    Scenario sc = base;
+    sc.blocks["impact"] = impactBlock(l, 50, 0.5, "instant");
+    sc.blocks["impact"]["contact"]["link"] = "link3";
+    ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+    const double me = (5.0 / 3) / (l * l), mu = 50 * me / (50 + me);
+    EXPECT_EQ(r.first_peak_at_touch, 100.0 * 100.0 > 800 * mu) << l;
+    if (r.first_peak_at_touch) EXPECT_EQ(r.time_of_first_peak_s, 0.0);
+    else EXPECT_GT(r.time_of_first_peak_s, 0.0);
+    EXPECT_EQ(impactToJson(r)["first_peak_at_touch"], r.first_peak_at_touch);
+  }
+  // Hunt-Crossley has no jump at touch: F(0) = 0
+  Scenario sc = singleLink(5, 1, 800, 0, "passive", impactBlock(0.5, 50, 0.5, "rigid"));
+  sc.blocks["impact"]["law"] = "hunt-crossley";
+  sc.blocks["impact"]["hc_stiffness"] = 2e5;
+  sc.blocks["impact"]["hc_damping"] = 0.5;
+  EXPECT_FALSE(analyseImpact(sc.robot, sc.state, parseImpactOptions(sc)).first_peak_at_touch);
 }
 
 TEST(Impact, HybridHitReportsTheEnergyAtTouchWithTheHeldArm) {

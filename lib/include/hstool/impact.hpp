@@ -53,6 +53,9 @@ struct ImpactOptions {
   /// contact, so the force after the first transient is held to F_QS and the first peak to the
   /// transient limit (force_limit).
   double quasi_static_limit = 0;
+  /// the region of force_limit permits no transient contact (skull/forehead, face) and the other party
+  /// is a barrier: force_limit = quasi_static_limit = F_QS holds the whole contact
+  bool quasi_static_only = false;
   // integration
   double duration = 3.0;      ///< s, upper bound on the simulated time
   double settle_time = 0.1;   ///< s of zero force after separation that ends the run
@@ -95,12 +98,25 @@ struct ImpactResult {
   double peak_force_N = 0, time_of_peak_s = 0;
   bool peak_at_end_of_window = false;
   bool force_rising_at_end = false;  ///< the run ended by `duration` with the force still rising
-  double mean_force_N = 0;           ///< impulse / contact duration (seed 001's "average contact force")
+  /// the first local maximum is the Kelvin-Voigt damping jump c v at t = 0 (when c^2 > k mu the force
+  /// falls from touch on), not an inertial impulse peak like seed 001's
+  bool first_peak_at_touch = false;
+  bool in_contact_at_end = false;    ///< the force is > 0 at the last sample (with ended_by "duration": verdict fail)
+  /// The approach speed along the normal that velocity-servoed motions sustain for the whole run (a
+  /// driven base, held joints moving at touch; m/s); driven_into_contact when it is > 0: the drive
+  /// keeps closing the gap, the force has no upper bound and the verdict is fail however the run ended.
+  double drive_approach_speed_m_per_s = 0;
+  bool driven_into_contact = false;
+  /// impulse / contact duration (seed 001's "average contact force"); for a driven push it depends on
+  /// the window (duration)
+  double mean_force_N = 0;
   double impulse_Ns = 0, contact_duration_s = 0;
-  /// Against a barrier (quasi-static contact): the largest force after the first transient, i.e.
-  /// from the first local minimum after the first peak to the end (the end value if the force never
-  /// falls again). nullopt for a person (transient contact).
+  /// Against a barrier (quasi-static contact): the largest force after the transient window, which
+  /// runs from the first peak to the first local minimum after it or half a contact period later
+  /// (pi sqrt(mu / k); Hunt-Crossley: 3 d_max / v), whichever comes first (quasi_static_from_s);
+  /// 0 when the contact is over by then. nullopt for a person (transient contact).
   std::optional<double> quasi_static_force_N;
+  double quasi_static_from_s = -1;  ///< the end of the transient window (barrier only)
   double quasi_static_limit_N = 0;  ///< F_QS when the verdict uses it (0: not used)
   std::string contact_type;         ///< "transient" (a person) or "quasi-static" (a barrier)
   std::string verdict_basis;        ///< what the verdict compared, in words
@@ -127,7 +143,7 @@ struct ImpactResult {
   double accuracy = 0, max_step_s = 0, end_time_s = 0;
   long steps = 0;
   ImpactSeries series;
-  std::vector<std::string> warnings;  ///< for stderr: model limits that the run came close to
+  std::vector<std::string> warnings;  ///< in the JSON output ("warnings") and on stderr: model limits the run came close to
 };
 
 ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o);

@@ -44,10 +44,14 @@ struct ForceLimit {
   double value_N = 50;
   std::string source = "seed000-pain";
   const BodyRegion* region = nullptr;  ///< for iso15066:<region>
+  /// a region with no transient limit (skull/forehead, face) read for quasi-static contact: value_N is
+  /// its F_QS, which holds the whole contact
+  bool quasi_static_only = false;
 };
-/// Reads a force_limit value at `v` (InputError with the path on an unknown set or region, and for a
-/// region where no transient contact is permitted).
-ForceLimit parseForceLimit(const JsonView& v);
+/// Reads a force_limit value at `v` (InputError with the path on an unknown set or region). A region
+/// where no transient contact is permitted is refused, except for quasi-static contact (a barrier:
+/// clamping), where its F_QS is returned with quasi_static_only.
+ForceLimit parseForceLimit(const JsonView& v, bool quasi_static_contact = false);
 
 /// The table as hs-tool assumes it: JSON (regions with their areas, and the named limit sets) or CSV
 /// (one row per specific area).

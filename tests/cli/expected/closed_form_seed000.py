@@ -78,7 +78,7 @@ here = os.path.dirname(os.path.abspath(__file__))
 rows = []
 header = ("impact.contact.distance,impact.strategy,link,contact_distance_m,strategy,released_joint,release_time_s,"
           "first_peak_N,time_of_first_peak_s,peak_force_N,time_of_peak_s,peak_at_end_of_window,force_rising_at_end,"
-          "mean_force_N,impulse_Ns,contact_duration_s,max_compression_m,cover_thickness_m,bottomed_out,"
+          "first_peak_at_touch,in_contact_at_end,driven_into_contact,mean_force_N,impulse_Ns,contact_duration_s,max_compression_m,cover_thickness_m,bottomed_out,"
           "force_limit_N,contact_type,quasi_static_force_N,quasi_static_limit_N,time_above_limit_s,verdict,approach_speed_m_per_s,"
           "effective_mass_at_touch_kg,reduced_mass_at_touch_kg,energy_at_touch_J,"
           "effective_mass_after_release_kg,reduced_mass_after_release_kg,energy_after_release_J,"
@@ -96,8 +96,12 @@ for l in (0.3, 0.5, 0.7):
             return [g(me), g(mu), g(0.5 * mu * v * v)] if free else [HELD, g(m), g(0.5 * m * v * v)]
         # the force has one hump (a loaded phase that ends in separation): its first local maximum is
         # its maximum, and the run ends by separation, not at the end of the window
+        # the mass the person meets at touch: mu (instant release) or m (the arm held); F(0) = c v and
+        # dF/dt(0) = v (k - c^2 / mu_touch): the first maximum is the damping jump at touch iff c^2 > k mu_touch.
+        # Not in contact at the end (separation), and nothing drives the fixed arm into the person.
+        at_touch = "true" if c * c > k * (mu if st == "instant" else m) else "false"
         rows.append(",".join([g(l), st, "link3", g(l), st, rel, trs, g(Fm), g(tF), g(Fm), g(tF), "false", "false",
-                              "*", "*", "*", g(Sm), "0.06",
+                              at_touch, "false", "false", "*", "*", "*", g(Sm), "0.06",
                               "true" if Sm >= 0.06 else "false", "50", "transient", "", "", "*",
                               "pass" if Fm <= 50 and Sm < 0.06 else "fail", "0.5"] +
                              masses(st == "instant") + masses(st != "rigid") +
