@@ -169,7 +169,8 @@ WrenchSet worstCaseWrenches(const RobotModel& robot, const RobotState& state, co
     return ws;
   }
   // planar? every revolute axis parallel to one n (world, at this configuration), prismatic axes
-  // across it, the wheels' axes along it, gravity zero or across it
+  // across it, gravity zero or across it. The reaction wheels do not enter: they decide which
+  // components of the reaction are resisted, not the directions the arm can be loaded in.
   Multibody mb(robot);
   RobotState s = state;
   mb.setState(s);
@@ -193,14 +194,6 @@ WrenchSet worstCaseWrenches(const RobotModel& robot, const RobotState& state, co
         why_not = "the prismatic joint '" + J.name + "' moves out of the plane of the revolute joints";
         break;
       }
-  if (why_not.empty() && robot.base.type == BaseType::FreeFloating) {
-    const Eigen::Matrix3d Rb = baseRotation(mb, robot);
-    for (const auto& w : robot.base.reaction_wheels)
-      if ((Rb * w.axis).cross(*n).norm() > 1e-9) {
-        why_not = "the reaction wheel '" + w.name + "' turns about an axis across the joints'";
-        break;
-      }
-  }
   if (why_not.empty() && std::abs(robot.gravity.dot(*n)) > 1e-9 * std::max(1.0, robot.gravity.norm()))
     why_not = "gravity has a component along the joint axes";
   if (!why_not.empty()) {
@@ -231,8 +224,7 @@ WrenchSet worstCaseWrenches(const RobotModel& robot, const RobotState& state, co
     else u.w.tail<3>() = d;
     ws.wrenches.push_back(u);
   }
-  ws.reason = "planar robot: every revolute joint axis" + std::string(robot.base.reaction_wheels.empty() ? "" : " and every reaction wheel axis") +
-              " along " + axisName("", nn) + (robot.gravity.norm() > 0 ? ", gravity in the plane" : ", no gravity") +
+  ws.reason = "planar robot: every revolute joint axis along " + axisName("", nn) + (robot.gravity.norm() > 0 ? ", gravity in the plane" : ", no gravity") +
               ": the plane's two unit forces and the unit moment about its normal (seed 004 sec. 4.1)";
   return ws;
 }
@@ -250,13 +242,56 @@ std::vector<int> chainToBase(const RobotModel& r, int j) {
   return c;
 }
 
-void rank(std::vector<PassiveCandidate>& cs, const std::function<std::optional<double>(const PassiveCandidate&)>& key,
-          int PassiveCandidate::*field) {
+/// A ranking key: compared component by component (lexicographic), two components equal when they
+/// agree within a relative 1e-9 (kTieRel).
+using RankKey = std::vector<double>;
+constexpr double kTieRel = 1e-9;
+bool sameValue(double a, double b) { return std::abs(a - b) <= kTieRel * std::max(std::abs(a), std::abs(b)); }
+/// -1, 0, 1: a before b, tied, a after b
+int compareKeys(const RankKey& a, const RankKey& b) {
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+    if (!sameValue(a[i], b[i])) return a[i] < b[i] ? -1 : 1;
+  return 0;
+}
+
+/// Ranks the candidates (the baseline, index 0, is a reference, not a choice) by the key, lower first;
+/// ties keep the candidates' order and are recorded in `tied` (the other candidates with the same key).
+/// Returns the tie groups' names ("j1 = j2"), for a warning.
+std::vector<std::string> rank(std::vector<PassiveCandidate>& cs, const std::function<std::optional<RankKey>(const PassiveCandidate&)>& key,
+                              int PassiveCandidate::*field, std::vector<std::string> PassiveCandidate::*tied) {
   std::vector<size_t> idx;
-  for (size_t i = 1; i < cs.size(); ++i)  // the baseline (index 0) is a reference, not a choice
-    if (key(cs[i])) idx.push_back(i);
-  std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return *key(cs[a]) < *key(cs[b]); });
+  std::vector<RankKey> keys(cs.size());
+  for (size_t i = 1; i < cs.size(); ++i)
+    if (auto k = key(cs[i])) {
+      keys[i] = *k;
+      idx.push_back(i);
+    }
+  std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return compareKeys(keys[a], keys[b]) < 0; });
   for (size_t k = 0; k < idx.size(); ++k) cs[idx[k]].*field = static_cast<int>(k + 1);
+  std::vector<std::string> groups;
+  for (size_t a = 0; a < idx.size();) {
+    size_t b = a + 1;
+    while (b < idx.size() && compareKeys(keys[idx[a]], keys[idx[b]]) == 0) ++b;
+    if (b - a > 1) {
+      std::string g;
+      for (size_t x = a; x < b; ++x) {
+        g += (x > a ? " = " : "") + cs[idx[x]].name;
+        for (size_t y = a; y < b; ++y)
+          if (y != x) (cs[idx[x]].*tied).push_back(cs[idx[y]].name);
+      }
+      groups.push_back(g + " (ranks " + std::to_string(a + 1) + "-" + std::to_string(b) + ")");
+    }
+    a = b;
+  }
+  return groups;
+}
+
+void warnTies(std::vector<std::string>& warnings, const std::vector<std::string>& groups, const std::string& criterion) {
+  if (groups.empty()) return;
+  std::string g;
+  for (const auto& x : groups) g += (g.empty() ? "" : "; ") + x;
+  warnings.push_back("tied on the " + criterion + " ranking (equal within a relative 1e-9): " + g +
+                     "; their order (the candidates' order) is arbitrary: see each candidate's \"" + criterion + "_tied_with\"");
 }
 
 }  // namespace
@@ -373,7 +408,10 @@ PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelect
     }
     if (all_sat) c.reaction_worst_normalized = norm_worst;
     for (int k = 0; k < 3; ++k)
-      if (unres[k] > tol) c.unresisted.push_back({kComponent[3 + k], unres[k]});
+      if (unres[k] > tol) {
+        c.unresisted.push_back({kComponent[3 + k], unres[k]});
+        c.unresisted_worst = std::max(c.unresisted_worst, unres[k]);
+      }
     if (o.wrench) {
       WrenchResponse wr = wrenchResponse(robot, sc.state, set, *o.wrench);
       c.reaction_for_wrench = wr.base_torque.norm();
@@ -405,33 +443,76 @@ PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelect
     res.candidates.push_back(c);
   }
   // ranks: simulated by peak force, then by the torque reaching the proximal joints
-  rank(res.candidates, [](const PassiveCandidate& c) -> std::optional<double> {
+  warnTies(res.warnings, rank(res.candidates, [](const PassiveCandidate& c) -> std::optional<RankKey> {
     if (!c.peak_force_N) return std::nullopt;
-    return *c.peak_force_N + 1e-9 * c.proximal_torque_Nm.value_or(0);
-  }, &PassiveCandidate::rank_simulated);
-  // the reaction: for the given wrench, or the worst case normalized by the saturations (seed 004
-  // eq. 23), or, without saturations, the resisted part in N m per unit (the unresisted part is
-  // reported, not ranked: no passive joint choice helps an actuator that does not exist)
+    return RankKey{*c.peak_force_N, c.proximal_torque_Nm.value_or(0)};
+  }, &PassiveCandidate::rank_simulated, &PassiveCandidate::tied_simulated), "rank_simulated");
+  // The reaction (review of issue 14, finding 3): first the worst unresisted component (a torque no
+  // actuator holds: a safety ranking must not hide it, and the passive joint choice changes it), then
+  // the resisted part: for the given wrench its whole reaction (unresisted part included); else over the
+  // worst case normalized by the wheels' saturations (seed 004 eq. 23), or without saturations the
+  // resisted part in N m per unit.
   const bool by_resisted = floating && !robot.base.reaction_wheels.empty();
-  res.reaction_ranked_by = o.wrench ? "reaction_for_wrench_Nm"
-                           : all_sat ? "reaction_worst_normalized"
-                           : by_resisted ? "reaction_worst_resisted_Nm_per_unit"
-                                         : "reaction_worst_Nm_per_unit";
-  rank(res.candidates, [&](const PassiveCandidate& c) -> std::optional<double> {
+  bool any_unresisted = false;
+  for (const auto& c : res.candidates) any_unresisted = any_unresisted || !c.unresisted.empty();
+  const std::string second = o.wrench ? "reaction_for_wrench_Nm"
+                             : all_sat ? "reaction_worst_normalized"
+                             : by_resisted ? "reaction_worst_resisted_Nm_per_unit"
+                                           : "reaction_worst_Nm_per_unit";
+  const bool unresisted_first = !o.wrench && by_resisted && any_unresisted;
+  auto secondKey = [&](const PassiveCandidate& c) -> std::optional<double> {
     if (o.wrench) return c.reaction_for_wrench;
     if (all_sat) return c.reaction_worst_normalized;
     return by_resisted ? c.reaction_worst_resisted : c.reaction_worst;
-  }, &PassiveCandidate::rank_reaction);
+  };
+  res.reaction_ranked_by = unresisted_first ? "unresisted_worst_Nm_per_unit, then " + second : second;
+  if (o.wrench)
+    res.reaction_ranking_reason = "the given wrench: its whole base reaction (resisted and unresisted parts)";
+  else if (unresisted_first)
+    res.reaction_ranking_reason = "a component of the base reaction is unresisted (no reaction wheel about it) for some candidate: the "
+                                  "largest unresisted torque decides first (lower is better: no actuator holds it), then " + second;
+  else if (by_resisted)
+    res.reaction_ranking_reason = "every component of the reaction is resisted by the reaction wheels: " + second;
+  else if (floating)
+    res.reaction_ranking_reason = "no reaction wheels: the whole reaction, all of it unresisted";
+  else
+    res.reaction_ranking_reason = "a held base: the mount resists every component";
+  warnTies(res.warnings, rank(res.candidates, [&](const PassiveCandidate& c) -> std::optional<RankKey> {
+    auto k2 = secondKey(c);
+    if (!k2) return std::nullopt;
+    return unresisted_first ? RankKey{c.unresisted_worst, *k2} : RankKey{*k2};
+  }, &PassiveCandidate::rank_reaction, &PassiveCandidate::tied_reaction), "rank_reaction");
+  if (unresisted_first) {
+    // the order of the resisted part alone: say where it would choose differently
+    std::vector<PassiveCandidate> alt = res.candidates;
+    for (auto& c : alt) c.tied_reaction.clear();
+    rank(alt, [&](const PassiveCandidate& c) -> std::optional<RankKey> {
+      auto k2 = secondKey(c);
+      return k2 ? std::optional<RankKey>(RankKey{*k2}) : std::nullopt;
+    }, &PassiveCandidate::rank_reaction, &PassiveCandidate::tied_reaction);
+    std::string first_now, first_alt;
+    bool differ = false;
+    for (size_t i = 0; i < alt.size(); ++i) {
+      differ = differ || alt[i].rank_reaction != res.candidates[i].rank_reaction;
+      if (res.candidates[i].rank_reaction == 1) first_now = res.candidates[i].name;
+      if (alt[i].rank_reaction == 1) first_alt = alt[i].name;
+    }
+    if (differ)
+      res.warnings.push_back("the reaction ranking puts the unresisted torque first (selected: " + first_now + "); ranked by " + second +
+                             " alone the order differs" + (first_alt != first_now ? " and would select " + first_alt : "") +
+                             ": that candidate leaves more torque that no actuator holds (see \"unresisted\")");
+  }
   {
     bool any = false;
     for (const auto& c : res.candidates) any = any || !c.unresisted.empty();
     if (any)
       res.warnings.push_back("a component of the base reaction is unresisted for some wrench of the worst case (see each candidate's "
-                             "\"unresisted\"): no actuator holds the attitude about it; it is reported, not ranked");
+                             "\"unresisted\"): no actuator holds the attitude about it" +
+                             std::string(unresisted_first ? "; the reaction rank puts it first" : ""));
   }
-  rank(res.candidates, [&](const PassiveCandidate& c) -> std::optional<double> {
-    return o.wrench ? c.deformation_for_wrench : std::optional<double>(c.deformation_worst);
-  }, &PassiveCandidate::rank_deformation);
+  warnTies(res.warnings, rank(res.candidates, [&](const PassiveCandidate& c) -> std::optional<RankKey> {
+    return RankKey{o.wrench ? *c.deformation_for_wrench : c.deformation_worst};
+  }, &PassiveCandidate::rank_deformation, &PassiveCandidate::tied_deformation), "rank_deformation");
   for (const auto& c : res.candidates) {
     if (c.distance_rule) res.selected_distance_rule = c.name;
     if (c.rank_simulated == 1) res.selected_simulated = c.name;
@@ -454,6 +535,7 @@ OJson passiveSelectToJson(const PassiveSelectResult& r) {
   out["worst_case_wrenches"] = ws;
   out["worst_case_wrenches_from"] = r.wrench_set.reason;
   out["reaction_ranked_by"] = r.reaction_ranked_by;
+  out["reaction_ranking_reason"] = r.reaction_ranking_reason;
   OJson sel;
   sel["distance_rule"] = r.selected_distance_rule.empty() ? OJson(nullptr) : OJson(r.selected_distance_rule);
   sel["simulated_peak_force"] = r.selected_simulated.empty() ? OJson(nullptr) : OJson(r.selected_simulated);
@@ -469,15 +551,19 @@ OJson passiveSelectToJson(const PassiveSelectResult& r) {
                          {"peak_force_N", optJson(c.peak_force_N)},
                          {"proximal_torque_Nm", optJson(c.proximal_torque_Nm)},
                          {"rank_simulated", optRank(c.rank_simulated)},
+                         {"rank_simulated_tied_with", c.tied_simulated},
                          {"reaction_worst_Nm_per_unit", c.reaction_worst},
                          {"reaction_worst_resisted_Nm_per_unit", c.reaction_worst_resisted},
                          {"reaction_worst_normalized", optJson(c.reaction_worst_normalized)},
                          {"unresisted", un},
+                         {"unresisted_worst_Nm_per_unit", c.unresisted_worst},
                          {"reaction_for_wrench_Nm", optJson(c.reaction_for_wrench)},
                          {"rank_reaction", optRank(c.rank_reaction)},
+                         {"rank_reaction_tied_with", c.tied_reaction},
                          {"deformation_worst_m_per_s2_per_unit", c.deformation_worst},
                          {"deformation_for_wrench_m_per_s2", optJson(c.deformation_for_wrench)},
-                         {"rank_deformation", optRank(c.rank_deformation)}});
+                         {"rank_deformation", optRank(c.rank_deformation)},
+                         {"rank_deformation_tied_with", c.tied_deformation}});
   }
   out["candidates"] = rows;
   out["warnings"] = r.warnings;
@@ -486,17 +572,24 @@ OJson passiveSelectToJson(const PassiveSelectResult& r) {
 
 Table passiveSelectToTable(const PassiveSelectResult& r) {
   Table t;
-  t.header = {"passive", "distance_rule", "peak_force_N", "proximal_torque_Nm", "rank_simulated", "reaction_worst_Nm_per_unit",
-              "reaction_worst_resisted_Nm_per_unit", "reaction_worst_normalized", "unresisted", "reaction_for_wrench_Nm", "rank_reaction", "deformation_worst_m_per_s2_per_unit",
-              "deformation_for_wrench_m_per_s2", "rank_deformation"};
+  t.header = {"passive", "distance_rule", "peak_force_N", "proximal_torque_Nm", "rank_simulated", "rank_simulated_tied_with",
+              "reaction_worst_Nm_per_unit", "reaction_worst_resisted_Nm_per_unit", "reaction_worst_normalized", "unresisted",
+              "unresisted_worst_Nm_per_unit", "reaction_for_wrench_Nm", "rank_reaction", "rank_reaction_tied_with",
+              "deformation_worst_m_per_s2_per_unit", "deformation_for_wrench_m_per_s2", "rank_deformation", "rank_deformation_tied_with"};
+  auto names = [](const std::vector<std::string>& v) {
+    std::string x;
+    for (const auto& n : v) x += (x.empty() ? "" : ";") + n;
+    return Table::Cell(x);
+  };
   auto rk = [](int x) { return x > 0 ? Table::Cell(static_cast<double>(x)) : Table::Cell(""); };
   for (const auto& c : r.candidates) {
     std::string un;  // "My:3.5;Mx:0.1" (N m per unit)
     for (const auto& u : c.unresisted) un += (un.empty() ? "" : ";") + u.component + ":" + fmtNum(u.worst_Nm_per_unit);
     t.rows.push_back({c.name, c.distance_rule ? "true" : "false", optCell(c.peak_force_N), optCell(c.proximal_torque_Nm),
-                      rk(c.rank_simulated), c.reaction_worst, c.reaction_worst_resisted, optCell(c.reaction_worst_normalized), un,
-                      optCell(c.reaction_for_wrench),
-                      rk(c.rank_reaction), c.deformation_worst, optCell(c.deformation_for_wrench), rk(c.rank_deformation)});
+                      rk(c.rank_simulated), names(c.tied_simulated), c.reaction_worst, c.reaction_worst_resisted,
+                      optCell(c.reaction_worst_normalized), un, c.unresisted_worst, optCell(c.reaction_for_wrench), rk(c.rank_reaction),
+                      names(c.tied_reaction), c.deformation_worst, optCell(c.deformation_for_wrench), rk(c.rank_deformation),
+                      names(c.tied_deformation)});
   }
   return t;
 }

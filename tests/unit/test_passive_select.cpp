@@ -20,7 +20,7 @@ namespace {
 // reaction wheel (1 kg at the base centre, spin inertia 0.1); links 10 kg, Izz 1.05 kg m^2 about
 // their centres, 1 m, mounted at (0.5, 0). M = sum m Jv^T Jv + I Jw^T Jw; partition: theta and the
 // active joints have zero acceleration, x, y and the passive joint are free.
-double planarReactionTorque(const std::vector<int>& passive, double fx, double fy, double tz) {
+double planarReactionTorque(const std::vector<int>& passive, double fx, double fy, double tz, double m_base = 501, double I_base = 100.1) {
   auto perp = [](Eigen::Vector2d v) { return Eigen::Vector2d(-v.y(), v.x()); };
   const Eigen::Vector2d joint[3] = {{0.5, 0}, {1.5, 0}, {2.5, 0}};
   auto Jv = [&](Eigen::Vector2d p, int upto) {  // point on link `upto` (-1: base)
@@ -37,7 +37,7 @@ double planarReactionTorque(const std::vector<int>& passive, double fx, double f
     for (int j = 0; j <= upto; ++j) J(3 + j) = 1;
     return J;
   };
-  Eigen::Matrix<double, 6, 6> M = 501 * Jv({0, 0}, -1).transpose() * Jv({0, 0}, -1) + 100.1 * Jw(-1).transpose() * Jw(-1);
+  Eigen::Matrix<double, 6, 6> M = m_base * Jv({0, 0}, -1).transpose() * Jv({0, 0}, -1) + I_base * Jw(-1).transpose() * Jw(-1);
   for (int i = 0; i < 3; ++i) {
     Eigen::Vector2d c(1.0 + i, 0);
     M += 10 * Jv(c, i).transpose() * Jv(c, i) + 1.05 * Jw(i).transpose() * Jw(i);
@@ -243,4 +243,109 @@ TEST(PassiveSelect, TheWrenchSetFollowsTheModel) {
   EXPECT_EQ(worstCaseWrenches(s4.robot, s4.state, PassiveSelectOptions{}).wrenches.size(), 6u);
   s4.robot.gravity = Eigen::Vector3d(0, -9.81, 0);  // in the plane: still planar
   EXPECT_EQ(worstCaseWrenches(s4.robot, s4.state, PassiveSelectOptions{}).wrenches.size(), 3u);
+}
+
+TEST(PassiveSelect, PlanarDependsOnTheJointAxesAndGravityNotOnTheWheels) {
+  // Review of issue 14, finding 2: seed 004's planar arm on a base with reaction wheels about x, y and
+  // z was classed "spatial" (six wrenches, the out-of-plane Fz tying the candidates again). The plane
+  // comes from the joint axes (all about z) and gravity (zero): the loads are Fx, Fy, Mz, every
+  // reaction is about z, and the ranks are the hand-written planar solve's (j1, j2, j3). The two added
+  // wheels (copies of rw_z: 1 kg at the base centre, transverse inertia 0.05 kg m^2 about z each) make
+  // the planar solve's base 503 kg and 100.2 kg m^2.
+  Scenario sc = seed004();
+  sc.blocks["passive_select"].erase("wrench");
+  for (const char* ax : {"x", "y"}) {
+    ReactionWheel w = sc.robot.base.reaction_wheels[0];
+    w.name = std::string("rw_") + ax;
+    w.axis = ax[0] == 'x' ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    sc.robot.base.reaction_wheels.push_back(w);
+  }
+  PassiveSelectResult r = analysePassiveSelect(sc, parsePassiveSelectOptions(sc));
+  ASSERT_EQ(r.wrench_set.wrenches.size(), 3u);
+  EXPECT_EQ(r.wrench_set.reason.rfind("planar robot", 0), 0u) << r.wrench_set.reason;
+  const std::vector<std::vector<int>> sets = {{}, {0}, {1}, {2}};
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const double w = std::max({std::abs(planarReactionTorque(sets[i], 1, 0, 0, 503, 100.2)), std::abs(planarReactionTorque(sets[i], 0, 1, 0, 503, 100.2)),
+                               std::abs(planarReactionTorque(sets[i], 0, 0, 1, 503, 100.2))});
+    EXPECT_NEAR(r.candidates[i].reaction_worst_resisted, w, 1e-9) << r.candidates[i].name;
+    EXPECT_TRUE(r.candidates[i].unresisted.empty());
+  }
+  EXPECT_EQ(r.candidates[1].rank_reaction, 1);
+  EXPECT_EQ(r.candidates[2].rank_reaction, 2);
+  EXPECT_EQ(r.candidates[3].rank_reaction, 3);
+  EXPECT_EQ(r.selected_reaction, "j1");
+  for (const auto& c : r.candidates) EXPECT_TRUE(c.tied_reaction.empty()) << c.name;
+}
+
+TEST(PassiveSelect, TiedRanksAreFlaggedAndWarned) {
+  // Review of issue 14, finding 2: the same three-wheel robot loaded by all six unit wrenches. Every
+  // component is resisted; a unit Fz at the tool needs 3.5 - 60/533 m = 3.387 N m about y for j1 and
+  // for j2 passive (their axes are about z: the arm takes Fz as a rigid body, closed form as in the
+  // saturation test above, with the two added 1 kg wheels), more than their planar worst cases
+  // (0.24, 1.08), so j1 and j2 tie; j3's planar 3.42 N m is larger: rank 3.
+  Scenario sc = seed004();
+  sc.blocks["passive_select"].erase("wrench");
+  sc.blocks["passive_select"]["worst_case_wrenches"] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
+  for (const char* ax : {"x", "y"}) {
+    ReactionWheel w = sc.robot.base.reaction_wheels[0];
+    w.name = std::string("rw_") + ax;
+    w.axis = ax[0] == 'x' ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    sc.robot.base.reaction_wheels.push_back(w);
+  }
+  PassiveSelectResult r = analysePassiveSelect(sc, parsePassiveSelectOptions(sc));
+  const double lever = 3.5 - 60.0 / 533.0;
+  EXPECT_NEAR(r.candidates[1].reaction_worst_resisted, lever, 1e-9);
+  EXPECT_NEAR(r.candidates[2].reaction_worst_resisted, lever, 1e-9);
+  EXPECT_NEAR(r.candidates[3].reaction_worst_resisted, std::abs(planarReactionTorque({2}, 0, 0, 1, 503, 100.2)), 1e-9);
+  ASSERT_EQ(r.candidates[1].tied_reaction, std::vector<std::string>{"j2"});
+  ASSERT_EQ(r.candidates[2].tied_reaction, std::vector<std::string>{"j1"});
+  EXPECT_TRUE(r.candidates[3].tied_reaction.empty());
+  EXPECT_EQ(r.candidates[3].rank_reaction, 3);
+  bool warned = false;
+  for (const auto& w : r.warnings) warned = warned || w.find("tied on the rank_reaction ranking") != std::string::npos;
+  EXPECT_TRUE(warned);
+  OJson j = passiveSelectToJson(r);
+  EXPECT_EQ(j["candidates"][1]["rank_reaction_tied_with"], OJson::array({"j2"}));
+}
+
+TEST(PassiveSelect, TheUnresistedTorqueRanksFirst) {
+  // Review of issue 14, finding 3: seed 004 with joint 2 turned about y (z wheel only; no longer
+  // planar: six wrenches). A unit moment My at the tool, or a unit Fz, loads the base attitude about y,
+  // which no wheel resists. Hand derivation for j2 passive (Lagrange, small motions from rest, the
+  // attitude held, the base translation free): the proximal body (base 500 + wheel 1 + link 1 10 kg =
+  // 511 kg, its first mass moment about the origin 10 kg x 1 m) translates along z (z), the outboard
+  // body B (links 2 and 3, 20 kg, centre at x = 2.5 m, I_yy about its centre 2 x 1.041667 + 2 x 10 x
+  // 0.5^2) turns about j2 at x = 1.5 m (theta, about y: a point d beyond j2 moves by -theta d along z).
+  //   [[531, -20], [-20, 20 + I_B]] [z'', theta''] = [Q_z, Q_theta]
+  // unit My at the tool: Q = (0, 1); unit Fz: Q = (1, -2). The attitude torque about y from the
+  // angular momentum balance about the origin: T_y + M_ext = -10 z'' - 2.5 * 20 (z'' - theta'') + I_B theta''
+  // with M_ext = 1 (My) or -3.5 (Fz at x = 3.5 m). For j1 (and j3, and all active) passive about z,
+  // Fz meets a rigid body: 3.5 - 60/531 = 3.387 N m about y. So the unresisted worst is 1.082 N m for j2
+  // and 3.387 for j1: j2 ranks first, although j1's resisted reaction is lower.
+  Scenario sc = seed004();
+  sc.blocks["passive_select"].erase("wrench");
+  sc.robot.joints[1].axis = Eigen::Vector3d::UnitY();
+  const double IB = 2 * 1.041667 + 2 * 10 * 0.25;
+  Eigen::Matrix2d A;
+  A << 531, -20, -20, 20 + IB;
+  auto Ty = [&](double Qz, double Qt, double Mext) {
+    const Eigen::Vector2d a = A.inverse() * Eigen::Vector2d(Qz, Qt);
+    return -10 * a[0] - 50 * (a[0] - a[1]) + IB * a[1] - Mext;
+  };
+  const double j2_worst = std::max(std::abs(Ty(0, 1, 1)), std::abs(Ty(1, -2, -3.5)));  // 1.082 (My)
+  PassiveSelectResult r = analysePassiveSelect(sc, parsePassiveSelectOptions(sc));
+  ASSERT_EQ(r.wrench_set.wrenches.size(), 6u);
+  const PassiveCandidate& j1 = r.candidates[1];
+  const PassiveCandidate& j2 = r.candidates[2];
+  EXPECT_NEAR(j1.unresisted_worst, 3.5 - 60.0 / 531.0, 1e-9);
+  EXPECT_NEAR(j2.unresisted_worst, j2_worst, 1e-6);
+  EXPECT_NEAR(j2_worst, 1.082, 5e-4);
+  EXPECT_LT(j1.reaction_worst_resisted, j2.reaction_worst_resisted);  // the resisted part alone would pick j1
+  EXPECT_EQ(r.selected_reaction, "j2");
+  EXPECT_EQ(j2.rank_reaction, 1);
+  EXPECT_EQ(r.reaction_ranked_by, "unresisted_worst_Nm_per_unit, then reaction_worst_resisted_Nm_per_unit");
+  EXPECT_NE(r.reaction_ranking_reason.find("unresisted"), std::string::npos);
+  bool warned = false;
+  for (const auto& w : r.warnings) warned = warned || w.find("would select j1") != std::string::npos;
+  EXPECT_TRUE(warned);
 }

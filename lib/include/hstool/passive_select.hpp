@@ -47,8 +47,9 @@ struct UnitWrench {
   Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
 };
 /// The wrench directions the robot can be loaded in (issue 14 item 3): a planar robot (every
-/// revolute joint axis parallel to one axis n at this configuration, prismatic joints across it, the
-/// reaction wheels' axes along n, gravity zero or across n) is loaded by the two forces in its plane
+/// revolute joint axis parallel to one axis n at this configuration, prismatic joints across it,
+/// gravity zero or across n; the reaction wheels do not enter, they only decide which components of
+/// the reaction are resisted) is loaded by the two forces in its plane
 /// and the moment about n (seed 004 sec. 4.1: "unit forces along X and Y ... and a unit torque along
 /// Z"); any other robot by all six. An explicit list (o.worst_case_wrenches) wins.
 struct WrenchSet {
@@ -77,10 +78,13 @@ struct PassiveCandidate {
   /// none without reaction wheels or when a wheel has no max_torque
   std::optional<double> reaction_worst_normalized;
   std::vector<UnresistedComponent> unresisted;  ///< empty: every component is resisted
+  double unresisted_worst = 0;  ///< the largest of `unresisted` (N m per unit; 0: none): the reaction rank's first key
   std::optional<double> reaction_for_wrench;
   double deformation_worst = 0;          ///< max over the unit wrenches of |tool acceleration| (m/s^2 per unit)
   std::optional<double> deformation_for_wrench;
   int rank_simulated = 0, rank_reaction = 0, rank_deformation = 0;  ///< 0: not ranked
+  /// the other candidates whose ranking key equals this one's within a relative 1e-9 (their order is arbitrary)
+  std::vector<std::string> tied_simulated, tied_reaction, tied_deformation;
 };
 
 struct PassiveSelectResult {
@@ -89,7 +93,8 @@ struct PassiveSelectResult {
   std::string reaction_kind;  ///< "attitude torque (free-floating base)" or "mount torque"
   WrenchSet wrench_set;       ///< the unit wrenches of the worst case
   std::string reaction_resisted_by;  ///< what resists the base reaction (wheels and their saturations, or the mount)
-  std::string reaction_ranked_by;    ///< the field the reaction rank uses
+  std::string reaction_ranked_by;    ///< the fields the reaction rank uses, in order ("unresisted_worst_Nm_per_unit, then ...")
+  std::string reaction_ranking_reason;  ///< why that ranking
   std::vector<std::string> warnings;
 };
 
