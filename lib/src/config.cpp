@@ -15,6 +15,32 @@ namespace hstool {
 
 namespace fs = std::filesystem;
 
+// ---------------------------------------------------------------- the formats' top-level keys
+
+// The one table of the keys each format accepts at its top level: the validators below allow exactly
+// these (a key outside them is "unknown"), and --set creates a missing key on the way only if it is
+// one of them (else it is taken for a typo).
+const std::vector<std::string>& robotTopLevelKeys() {
+  static const std::vector<std::string> keys = {"format", "name", "source", "description", "$schema", "notes",
+                                                "gravity", "base", "links", "joints", "dh", "tool"};
+  return keys;
+}
+
+const std::vector<std::string>& knownScenarioBlocks() {
+  static const std::vector<std::string> blocks = {"impact", "speed_limit", "cover_thickness", "passive_select", "manipulability", "recovery", "admittance", "impedance"};
+  return blocks;
+}
+
+const std::vector<std::string>& scenarioTopLevelKeys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = {"format", "robot", "name", "description", "source", "$schema", "notes",
+                                  "q", "q_deg", "qdot", "qdot_deg", "base"};
+    for (const auto& b : knownScenarioBlocks()) k.push_back(b);
+    return k;
+  }();
+  return keys;
+}
+
 // ---------------------------------------------------------------- overrides
 
 Override parseOverride(const std::string& text) {
@@ -36,6 +62,14 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
   Json* cur = &doc;
   std::string ptr;
   auto isIndex = [](const std::string& k) { return !k.empty() && k.find_first_not_of("0123456789") == std::string::npos; };
+  // the keys the format accepts at a level, where they are known: a document's top level (a scenario's
+  // or a robot's, by its "format"; a robot file's may omit it) and a scenario's inline robot
+  const bool scenario_doc = doc.is_object() && doc.contains("format") && doc["format"] == kScenarioFormat;
+  auto formatKeys = [&](const std::string& at) -> const std::vector<std::string>* {
+    if (at.empty()) return scenario_doc ? &scenarioTopLevelKeys() : &robotTopLevelKeys();
+    if (at == "/robot" && scenario_doc && doc["robot"].is_object()) return &robotTopLevelKeys();
+    return nullptr;
+  };
   for (size_t i = 0; i < parts.size(); ++i) {
     const std::string& k = parts[i];
     bool last = i + 1 == parts.size();
@@ -43,23 +77,38 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
     if (cur->is_array()) {
       char* end = nullptr;
       long idx = std::strtol(k.c_str(), &end, 10);
-      // the last segment may add the next element (index = size), so an array can be built in order
-      const bool append = last && *end == '\0' && idx >= 0 && static_cast<size_t>(idx) == cur->size();
+      // the next element (index = size) may be added, so that an array is built in order: as the value
+      // when this is the last segment, else as an object (the next segment a key) or an array (an index)
+      const bool append = *end == '\0' && idx >= 0 && static_cast<size_t>(idx) == cur->size();
       if (!append && (*end != '\0' || idx < 0 || static_cast<size_t>(idx) >= cur->size()))
         throw InputError(file, ptr, shown + ": '" + k + "' is not an index of this array of " + std::to_string(cur->size()) +
-                                        (last && *end == '\0' ? " (elements are added in order: the next is " + std::to_string(cur->size()) + ")" : ""));
-      if (append) cur->push_back(nullptr);
+                                        (*end == '\0' ? " (elements are added in order: the next is " + std::to_string(cur->size()) + ")" : ""));
+      if (append) cur->push_back(last ? Json(nullptr) : isIndex(parts[i + 1]) ? Json::array() : Json::object());
       cur = &(*cur)[static_cast<size_t>(idx)];
     } else if (cur->is_object()) {
       if (!cur->contains(k) && !last) {
         // A missing key on the way is created (an object, or an array when the next segment is an
         // index), so that a block or an array the file does not have can be given by --set; the
-        // document is validated afterwards like a written one (unknown keys are errors there). A
-        // key close to an existing one is taken for a typo instead.
-        std::vector<std::string> keys;
-        for (auto it = cur->begin(); it != cur->end(); ++it) keys.push_back(it.key());
-        std::string near = closest(k, keys);
-        if (!near.empty()) throw InputError(file, ptr, shown + ": no key '" + k + "' here; did you mean '" + near + "'?");
+        // document is validated afterwards like a written one (unknown keys are errors there).
+        // Where the format's keys at this level are known, a key outside them is a typo (with the
+        // nearest of them); elsewhere a key close to an existing one is taken for a typo.
+        if (const std::vector<std::string>* fk = formatKeys(ptr)) {
+          if (std::find(fk->begin(), fk->end(), k) == fk->end()) {
+            std::string near = closest(k, *fk);
+            std::string msg = shown + ": no key '" + k + "' here";
+            if (!near.empty()) msg += "; did you mean '" + near + "'?";
+            else {
+              msg += "; expected one of:";
+              for (const auto& x : *fk) msg += " " + x;
+            }
+            throw InputError(file, ptr, msg);
+          }
+        } else {
+          std::vector<std::string> keys;
+          for (auto it = cur->begin(); it != cur->end(); ++it) keys.push_back(it.key());
+          std::string near = closest(k, keys);
+          if (!near.empty()) throw InputError(file, ptr, shown + ": no key '" + k + "' here; did you mean '" + near + "'?");
+        }
         (*cur)[k] = isIndex(parts[i + 1]) ? Json::array() : Json::object();
       }
       cur = &(*cur)[k];
@@ -405,7 +454,7 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
   if (fmt != kRobotFormat) v.failKey("format", "expected \"" + std::string(kRobotFormat) + "\", got \"" + fmt + "\"");
   r.name = v.string("name");
   r.source = v.string("source", "");
-  v.allow({"description", "$schema", "notes"});
+  v.allow(robotTopLevelKeys());  // the one table of the format's top-level keys (each is read below)
   r.gravity = rangedVec3(v, "gravity", Eigen::Vector3d::Zero(), kGravityR);
   if (auto b = v.get("base")) r.base = readBase(*b);
 
@@ -495,11 +544,6 @@ RobotModel loadRobot(const std::string& path, const std::vector<Override>& overr
 }
 
 // ---------------------------------------------------------------- scenario
-
-const std::vector<std::string>& knownScenarioBlocks() {
-  static const std::vector<std::string> blocks = {"impact", "speed_limit", "cover_thickness", "passive_select", "manipulability", "recovery", "admittance", "impedance"};
-  return blocks;
-}
 
 namespace {
 
@@ -628,7 +672,7 @@ Scenario loadConfig(const std::string& path, const std::vector<Override>& overri
   v.string("format");
   v.at("robot");
   sc.name = v.string("name", sc.robot.name);
-  v.allow({"description", "source", "$schema", "notes"});
+  v.allow(scenarioTopLevelKeys());  // the one table of the format's top-level keys (each is read here)
   sc.state = readState(v, sc.robot);
   for (const auto& b : knownScenarioBlocks())
     if (v.has(b)) sc.blocks[b] = doc[b];

@@ -79,6 +79,10 @@ void JsonView::allow(std::initializer_list<const char*> keys) const {
   for (const char* k : keys) asked_->insert(k);
 }
 
+void JsonView::allow(const std::vector<std::string>& keys) const {
+  for (const auto& k : keys) asked_->insert(k);
+}
+
 void JsonView::finish() const {
   requireObject();
   std::vector<std::string> known(asked_->begin(), asked_->end());

@@ -8,6 +8,13 @@ hs_cli_test(info.ur3e.q1 ARGS info --config configs/robots/ur3e.json --q-deg 0,-
 hs_cli_test(info.set-robot-switches ARGS info --config configs/scenarios/seed000-link3-hybrid.json
             --set robot=../robots/seed000-planar3-diffdrive.json
             EXPECTED tests/cli/expected/info-set-robot.json REL 1e-12 ABS 1e-12)
+# review of issue 14, finding 5: "base" is a scenario key, so --set creates it (main: "did you mean 'name'?")
+hs_cli_test(info.set-creates-base ARGS info --config configs/scenarios/seed000-link3-hybrid.json
+            --set robot=../robots/seed000-planar3-diffdrive.json --set base.yaw_deg=30 EXIT 0)
+hs_cli_test(bad.set-base-on-fixed-robot ARGS info --config configs/scenarios/seed000-link3-hybrid.json --set base.yaw_deg=30 EXIT 3
+            STDERR_HAS "seed000-link3-hybrid.json: /base: the robot's base is fixed")
+hs_cli_test(bad.set-top-level-typo ARGS info --config configs/scenarios/seed000-link3-hybrid.json --set bsae.yaw_deg=30 EXIT 3
+            STDERR_HAS "--set bsae.yaw_deg: no key 'bsae' here; did you mean 'base'?")
 hs_cli_test(info.two-link.csv ARGS info --config tests/cli/data/two-link-scenario.json --format csv
             EXPECTED tests/cli/expected/info-two-link.csv REL 1e-9 ABS 1e-12)
 

@@ -1,6 +1,7 @@
 // Loader: every bad input is an InputError naming the file and the JSON path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hstool/config.hpp"
@@ -124,4 +125,69 @@ TEST(Loader, EditDistanceSuggestions) {
   EXPECT_EQ(editDistance("mass", "mas"), 1u);
   EXPECT_EQ(closest("stifness", {"stiffness", "damping"}), "stiffness");
   EXPECT_EQ(closest("zzzzzz", {"mass"}), "");
+}
+
+TEST(Loader, SetCreatesAKeyTheFormatAcceptsAndRefusesOneItDoesNot) {
+  // Review of issue 14, finding 5: `--set base.yaw_deg=30` on a scenario without "base" was taken for
+  // a typo of "name" (main: "no key 'base' here; did you mean 'name'?"). "base" is a key of the
+  // scenario format (its base pose and velocity), so it is created; a key no format level accepts is
+  // still a typo, named with the nearest accepted key.
+  const std::string S = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-link3-hybrid.json";
+  Scenario sc = loadConfig(S, {{"robot", "../robots/seed000-planar3-diffdrive.json"}, {"base.yaw_deg", "30"}, {"base.x", "2"}});
+  EXPECT_NEAR(sc.state.base_yaw, M_PI / 6, 1e-12);
+  EXPECT_EQ(sc.state.base_x, 2);
+  // on the fixed-base robot the base is created and then validated like a written one
+  try {
+    loadConfig(S, {{"base.yaw_deg", "30"}});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/base: the robot's base is fixed"), std::string::npos) << e.what();
+  }
+  try {
+    loadConfig(S, {{"bsae.yaw_deg", "30"}});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no key 'bsae' here; did you mean 'base'?"), std::string::npos) << e.what();
+  }
+  // a robot file's top level: "tool" and "base" are robot keys, "toll" is not
+  Json d = Json::parse(kBase);
+  applyOverride(d, {"tool.link", "l2"}, "r.json");
+  EXPECT_EQ(d["tool"]["link"], "l2");
+  applyOverride(d, {"base.mass", "3"}, "r.json");
+  EXPECT_EQ(d["base"]["mass"], 3);
+  try {
+    applyOverride(d, {"toll.link", "l2"}, "r.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "r.json: --set toll.link: no key 'toll' here; did you mean 'tool'?");
+  }
+  // the table is the validator's: a key outside it is unknown, with the nearest key of the table
+  Json r = Json::parse(kBase);
+  r["toll"] = 1;
+  EXPECT_NE(errorOf(r).find("/toll: unknown key 'toll'; did you mean 'tool'?"), std::string::npos) << errorOf(r);
+}
+
+TEST(Loader, SetBuildsArrayElementsThatAreObjects) {
+  // Review of issue 14, finding 5: `--set speed_limit.points.0.link=...` could not build an array
+  // element that is an object. The next index of an array (= its size) now appends an object when a
+  // key follows it (an array when an index follows); later --set of the same element fill it in.
+  const std::string S = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-link3-hybrid.json";
+  Scenario sc = loadConfig(S, {{"speed_limit.points.0.link", "link3"}, {"speed_limit.points.0.distance", "0.5"},
+                               {"speed_limit.points.0.normal_world.0", "0"}, {"speed_limit.points.0.normal_world.1", "1"},
+                               {"speed_limit.points.0.normal_world.2", "0"}, {"speed_limit.points.1.link", "link2"},
+                               {"speed_limit.points.1.xyz.0", "0.2"}, {"speed_limit.points.1.xyz.1", "0"}, {"speed_limit.points.1.xyz.2", "0"}});
+  const Json& pts = sc.blocks.at("speed_limit")["points"];
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_EQ(pts[0]["link"], "link3");
+  EXPECT_EQ(pts[0]["distance"], 0.5);
+  EXPECT_EQ(pts[0]["normal_world"], Json::array({0, 1, 0}));
+  EXPECT_EQ(pts[1]["xyz"], Json::array({0.2, 0, 0}));
+  // out of order is still refused, and says which index comes next
+  try {
+    loadConfig(S, {{"speed_limit.points.1.link", "link3"}});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'1' is not an index of this array of 0 (elements are added in order: the next is 0)"), std::string::npos)
+        << e.what();
+  }
 }

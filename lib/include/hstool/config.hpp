@@ -24,8 +24,11 @@ struct Override {
 /// Parses "a.b.c=value"; InputError (file "--set") when malformed.
 Override parseOverride(const std::string& text);
 /// Applies one override to a JSON document. Missing keys on the way are created (objects, or arrays
-/// when the next segment is an index) unless they look like a typo of an existing key; the last
-/// segment of an array may be its next index (appends). docs/formats.md, "Overrides".
+/// when the next segment is an index) unless they are typos: at a document's top level (and a
+/// scenario's inline robot) a key the format does not accept (scenarioTopLevelKeys,
+/// robotTopLevelKeys), deeper a key close to an existing one. An array's next index (= its size)
+/// appends an element: the value, or an object / array when a key / an index follows.
+/// docs/formats.md, "Overrides".
 void applyOverride(Json& doc, const Override& o, const std::string& file, const std::string& what = "--set");
 
 /// Builds and validates a RobotModel from a parsed robot document.
@@ -57,6 +60,10 @@ void checkStateWithinLimits(const Scenario& sc);
 
 /// Names of the analysis blocks a scenario may contain.
 const std::vector<std::string>& knownScenarioBlocks();
+/// The keys each format accepts at its top level (the scenario's include the analysis blocks): the one
+/// table the validators and --set use.
+const std::vector<std::string>& scenarioTopLevelKeys();
+const std::vector<std::string>& robotTopLevelKeys();
 
 /// Loads a robot or scenario file (told apart by "format"), applying overrides first.
 /// Overrides whose path starts with "robot." go to the robot document when a scenario names it by path.

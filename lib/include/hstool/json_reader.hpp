@@ -42,6 +42,7 @@ class JsonView {
   std::optional<JsonView> get(const std::string& key) const;  ///< optional member
   /// Marks keys as known without reading them (e.g. documentation fields like "source").
   void allow(std::initializer_list<const char*> keys) const;
+  void allow(const std::vector<std::string>& keys) const;
   /// Unknown keys (never asked for) are errors, with a did-you-mean from the keys that were asked for.
   void finish() const;
 
