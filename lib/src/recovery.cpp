@@ -24,6 +24,7 @@ namespace {
 constexpr double kMaxRecoveryPhaseS = 3600;
 constexpr double kMaxRecoverySamples = 1e6;
 constexpr long kRecoveryStepBudget = 500000;
+constexpr double kRecoveryMaxStepS = 0.01;  // the limits are checked at every internal step, at most this far apart
 }  // namespace
 namespace st = SimTK;
 using Eigen::Vector2d;
@@ -695,30 +696,36 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     if (std::abs(vlat) > 1e-9) throw AnalysisError("the base's initial velocity slides sideways (" + fmtNum(vlat) + " m/s): a differential-drive base cannot");
   }
   // the limits this plan is held to (issue 14 item 4); a limit that is not given is listed, not assumed
+  // (in_plan: checked along the plan itself, which --plan-only runs; the rest only in the simulation)
   struct Limit {
     std::string name;
     double value;
+    bool in_plan;
   };
   std::vector<Limit> limits;
   for (int j : roles.active) {
     const Joint& J = robot.joints[static_cast<size_t>(j)];
-    limits.push_back({"joint '" + J.name + "' limits.velocity", J.limits.velocity});
-    limits.push_back({"joint '" + J.name + "' limits." + (J.type == JointType::Revolute ? "torque" : "force"), J.limits.torque});
+    limits.push_back({"joint '" + J.name + "' limits.velocity", J.limits.velocity, res.kind == RecoveryCase::ArmOnly});
+    limits.push_back({"joint '" + J.name + "' limits." + (J.type == JointType::Revolute ? "torque" : "force"), J.limits.torque, false});
   }
   if (res.base_drives) {
     const BaseLimits& B = robot.base.limits;
-    limits.push_back({"base.limits.speed_m_per_s", B.speed});
-    limits.push_back({"base.limits.acceleration_m_per_s2", B.acceleration});
-    limits.push_back({"base.limits.yaw_rate_rad_per_s", B.yaw_rate});
-    limits.push_back({"base.limits.wheel_speed_rad_per_s", B.wheel_speed});
-    limits.push_back({"base.limits.wheel_torque_Nm", B.wheel_torque});
+    limits.push_back({"base.limits.speed_m_per_s", B.speed, false});
+    limits.push_back({"base.limits.acceleration_m_per_s2", B.acceleration, false});
+    limits.push_back({"base.limits.yaw_rate_rad_per_s", B.yaw_rate, false});
+    limits.push_back({"base.limits.wheel_speed_rad_per_s", B.wheel_speed, false});
+    limits.push_back({"base.limits.wheel_torque_Nm", B.wheel_torque, false});
   }
-  for (const auto& l : limits) (l.value > 0 ? res.limits_checked : res.limits_unchecked).push_back(l.name);
-  if (!res.limits_unchecked.empty()) {
-    std::string names;
-    for (const auto& n : res.limits_unchecked) names += (names.empty() ? "" : ", ") + n;
-    res.warnings.push_back("not given in the robot, so not checked: " + names);
+  std::string not_given, sim_only;
+  for (const auto& l : limits) {
+    const bool checked = l.value > 0 && (o.simulate || l.in_plan);
+    (checked ? res.limits_checked : res.limits_unchecked).push_back(l.name);
+    if (!(l.value > 0)) not_given += (not_given.empty() ? "" : ", ") + l.name;
+    else if (!checked) sim_only += (sim_only.empty() ? "" : ", ") + l.name;
   }
+  if (!not_given.empty()) res.warnings.push_back("not given in the robot, so not checked: " + not_given);
+  if (!sim_only.empty())
+    res.warnings.push_back("plan only: checked in the simulation alone, which did not run, so not checked: " + sim_only + " (see limits_unchecked)");
   if (PJ.damping > 0)
     res.warnings.push_back("joint '" + PJ.name + "' has damping " + fmtNum(PJ.damping) +
                            " N m s/rad: the plan assumes a frictionless passive joint (De Luca & Oriolo 2000); the simulation includes the damping, which the open-loop passive angle does not correct");
@@ -856,8 +863,8 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
   }
   if (!o.simulate) {
     res.verdict = "planned (not simulated)";
-    res.warnings.push_back(std::string("plan only: ") + (res.kind == RecoveryCase::ArmOnly ? "the joint positions and velocities were checked along the plan; " : "") +
-                           "torques" + (res.base_drives ? ", the base's and the wheels' limits" : "") + " are checked in the simulation, which did not run");
+    // the limits left to the simulation are named in the warning above (limits_unchecked)
+    if (res.kind == RecoveryCase::ArmOnly) res.warnings.push_back("plan only: the joint positions and velocities were checked along the plan");
     return res;
   }
 
@@ -906,7 +913,10 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
 
   st::RungeKuttaMersonIntegrator integ(m.system);
   integ.setAccuracy(o.accuracy);
-  integ.setMaximumStepSize(o.sample_s);
+  // every internal step is returned, so that the limits are checked at each (and the steps are at
+  // most 10 ms apart whatever sample_s: the output samples are not the checks' grid)
+  integ.setMaximumStepSize(std::min(o.sample_s, kRecoveryMaxStepS));
+  integ.setReturnEveryInternalStep(true);
   integ.setFinalTime(T_end);
   integ.initialize(s0);
   const st::MobilizedBody& pbody = m.body(PJ.child);
@@ -947,6 +957,68 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     }
     return m;
   };
+  // The limits and peaks at one state (review of issue 14, finding 6: at every integrator step, not
+  // only at the output samples); with `smp`, the sample's joint and base values too.
+  auto limitsAt = [&](const st::State& s, RecoverySample* smp) {
+    const double t = s.getTime();
+    m.matter.findMotionForces(s, mf);
+    for (size_t k = 0; k < roles.active.size(); ++k) {
+      const auto& mob = m.joints[static_cast<size_t>(roles.active[k])];
+      const double tau = -mf[mob.getFirstUIndex(s)];  // findMotionForces: M u' + f_m = f, the actuator applies -f_m
+      if (smp) {
+        smp->q_active.push_back(mob.getOneQ(s, 0));
+        smp->tau_active.push_back(tau);
+      }
+      res.peak_torque[k] = std::max(res.peak_torque[k], std::abs(tau));
+      const Joint& J = robot.joints[static_cast<size_t>(roles.active[k])];
+      const bool rev = J.type == JointType::Revolute;
+      const double rate = mob.getOneU(s, 0);
+      res.peak_speed[k] = std::max(res.peak_speed[k], std::abs(rate));
+      check(rate, J.limits.velocity, "the speed of joint '" + J.name + "'", rev ? "rad/s" : "m/s", "joint '" + J.name + "' limits.velocity", t);
+      check(tau, J.limits.torque, std::string("the ") + (rev ? "torque" : "force") + " of joint '" + J.name + "'", rev ? "N m" : "N",
+            "joint '" + J.name + "' limits." + (rev ? "torque" : "force"), t);
+    }
+    if (smp && robot.base.moving()) {
+      smp->base_yaw = m.baseBody.getOneQ(s, 0);
+      smp->base_x = m.baseBody.getOneQ(s, 1);
+      smp->base_y = m.baseBody.getOneQ(s, 2);
+    }
+    if (res.base_drives) {
+      const double phi = m.baseBody.getOneQ(s, 0);
+      const int u0 = m.baseBody.getFirstUIndex(s);
+      const double F = -(mf[u0 + 1] * std::cos(phi) + mf[u0 + 2] * std::sin(phi)), Tz = -mf[u0];
+      const double ux = m.baseBody.getOneU(s, 1), uy = m.baseBody.getOneU(s, 2);
+      const double v = ux * std::cos(phi) + uy * std::sin(phi), omega = m.baseBody.getOneU(s, 0);
+      // dv/dt of v = ux cos(phi) + uy sin(phi)
+      const double vdot = m.baseBody.getOneUDot(s, 1) * std::cos(phi) + m.baseBody.getOneUDot(s, 2) * std::sin(phi) +
+                          omega * (-ux * std::sin(phi) + uy * std::cos(phi));
+      if (smp) {
+        smp->v = v;
+        smp->omega = omega;
+      }
+      res.peak_base_speed_m_s = std::max(res.peak_base_speed_m_s, std::abs(v));
+      res.peak_yaw_rate_rad_s = std::max(res.peak_yaw_rate_rad_s, std::abs(omega));
+      res.peak_base_acceleration_m_s2 = std::max(res.peak_base_acceleration_m_s2, std::abs(vdot));
+      const BaseLimits& BL = robot.base.limits;
+      check(v, BL.speed, "the base speed", "m/s", "base.limits.speed_m_per_s", t);
+      check(vdot, BL.acceleration, "the base acceleration", "m/s^2", "base.limits.acceleration_m_per_s2", t);
+      check(omega, BL.yaw_rate, "the base yaw rate", "rad/s", "base.limits.yaw_rate_rad_per_s", t);
+      if (wr > 0 && track > 0) {
+        const double tL = wr * (F / 2 - Tz / track), tR = wr * (F / 2 + Tz / track);
+        const double wl = (v - omega * track / 2) / wr, wrr = (v + omega * track / 2) / wr;
+        if (smp) {
+          smp->wheel_torque_L = tL;
+          smp->wheel_torque_R = tR;
+        }
+        res.peak_wheel_torque_Nm = std::max({res.peak_wheel_torque_Nm, std::abs(tL), std::abs(tR)});
+        res.peak_wheel_speed_rad_s = std::max({res.peak_wheel_speed_rad_s, std::abs(wl), std::abs(wrr)});
+        check(wl, BL.wheel_speed, "the left wheel speed", "rad/s", "base.limits.wheel_speed_rad_per_s", t);
+        check(wrr, BL.wheel_speed, "the right wheel speed", "rad/s", "base.limits.wheel_speed_rad_per_s", t);
+        check(tL, BL.wheel_torque, "the left wheel torque", "N m", "base.limits.wheel_torque_Nm", t);
+        check(tR, BL.wheel_torque, "the right wheel torque", "N m", "base.limits.wheel_torque_Nm", t);
+      }
+    }
+  };
   for (double t : times) {
     try {
       while (t > integ.getTime() + 1e-13) {
@@ -955,6 +1027,11 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
         if (integ.getNumStepsTaken() > kRecoveryStepBudget)  // deterministic: steps, not seconds
           throw AnalysisError("more than " + fmtNum(kRecoveryStepBudget) + " integrator steps by t = " + num4(integ.getTime()) +
                               " s (the motion is too fast or too stiff to follow: check the target, the phase times and the gains)");
+        if (integ.getTime() < t - 1e-13) {  // an internal step: the limits there too (the sample at t follows)
+          s = integ.getState();
+          m.system.realize(s, st::Stage::Acceleration);
+          limitsAt(s, nullptr);
+        }
       }
       s = integ.getState();
       m.system.realize(s, st::Stage::Acceleration);
@@ -998,55 +1075,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     } else {
       smp.tool = O;
     }
-    m.matter.findMotionForces(s, mf);
-    for (size_t k = 0; k < roles.active.size(); ++k) {
-      const auto& mob = m.joints[static_cast<size_t>(roles.active[k])];
-      smp.q_active.push_back(mob.getOneQ(s, 0));
-      const double tau = -mf[mob.getFirstUIndex(s)];  // findMotionForces: M u' + f_m = f, the actuator applies -f_m
-      smp.tau_active.push_back(tau);
-      res.peak_torque[k] = std::max(res.peak_torque[k], std::abs(tau));
-      const Joint& J = robot.joints[static_cast<size_t>(roles.active[k])];
-      const bool rev = J.type == JointType::Revolute;
-      const double rate = mob.getOneU(s, 0);
-      res.peak_speed[k] = std::max(res.peak_speed[k], std::abs(rate));
-      check(rate, J.limits.velocity, "the speed of joint '" + J.name + "'", rev ? "rad/s" : "m/s", "joint '" + J.name + "' limits.velocity", smp.t);
-      check(tau, J.limits.torque, std::string("the ") + (rev ? "torque" : "force") + " of joint '" + J.name + "'", rev ? "N m" : "N",
-            "joint '" + J.name + "' limits." + (rev ? "torque" : "force"), smp.t);
-    }
-    if (robot.base.moving()) {
-      smp.base_yaw = m.baseBody.getOneQ(s, 0);
-      smp.base_x = m.baseBody.getOneQ(s, 1);
-      smp.base_y = m.baseBody.getOneQ(s, 2);
-    }
-    if (res.base_drives) {
-      const double phi = smp.base_yaw;
-      const int u0 = m.baseBody.getFirstUIndex(s);
-      const double F = -(mf[u0 + 1] * std::cos(phi) + mf[u0 + 2] * std::sin(phi)), Tz = -mf[u0];
-      const double ux = m.baseBody.getOneU(s, 1), uy = m.baseBody.getOneU(s, 2);
-      smp.v = ux * std::cos(phi) + uy * std::sin(phi);
-      smp.omega = m.baseBody.getOneU(s, 0);
-      // dv/dt of v = ux cos(phi) + uy sin(phi)
-      const double vdot = m.baseBody.getOneUDot(s, 1) * std::cos(phi) + m.baseBody.getOneUDot(s, 2) * std::sin(phi) +
-                          smp.omega * (-ux * std::sin(phi) + uy * std::cos(phi));
-      res.peak_base_speed_m_s = std::max(res.peak_base_speed_m_s, std::abs(smp.v));
-      res.peak_yaw_rate_rad_s = std::max(res.peak_yaw_rate_rad_s, std::abs(smp.omega));
-      res.peak_base_acceleration_m_s2 = std::max(res.peak_base_acceleration_m_s2, std::abs(vdot));
-      const BaseLimits& BL = robot.base.limits;
-      check(smp.v, BL.speed, "the base speed", "m/s", "base.limits.speed_m_per_s", smp.t);
-      check(vdot, BL.acceleration, "the base acceleration", "m/s^2", "base.limits.acceleration_m_per_s2", smp.t);
-      check(smp.omega, BL.yaw_rate, "the base yaw rate", "rad/s", "base.limits.yaw_rate_rad_per_s", smp.t);
-      if (wr > 0 && track > 0) {
-        smp.wheel_torque_L = wr * (F / 2 - Tz / track);
-        smp.wheel_torque_R = wr * (F / 2 + Tz / track);
-        const double wl = (smp.v - smp.omega * track / 2) / wr, wrr = (smp.v + smp.omega * track / 2) / wr;
-        res.peak_wheel_torque_Nm = std::max({res.peak_wheel_torque_Nm, std::abs(smp.wheel_torque_L), std::abs(smp.wheel_torque_R)});
-        res.peak_wheel_speed_rad_s = std::max({res.peak_wheel_speed_rad_s, std::abs(wl), std::abs(wrr)});
-        check(wl, BL.wheel_speed, "the left wheel speed", "rad/s", "base.limits.wheel_speed_rad_per_s", smp.t);
-        check(wrr, BL.wheel_speed, "the right wheel speed", "rad/s", "base.limits.wheel_speed_rad_per_s", smp.t);
-        check(smp.wheel_torque_L, BL.wheel_torque, "the left wheel torque", "N m", "base.limits.wheel_torque_Nm", smp.t);
-        check(smp.wheel_torque_R, BL.wheel_torque, "the right wheel torque", "N m", "base.limits.wheel_torque_Nm", smp.t);
-      }
-    }
+    limitsAt(s, &smp);
     res.series.push_back(std::move(smp));
   }
   if (!exceeded.empty()) throw AnalysisError(exceededText());

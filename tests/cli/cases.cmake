@@ -284,12 +284,13 @@ hs_cli_test(bad.recovery.unreachable ARGS recovery-plan --config tests/cli/data/
 # failure is an analysis error without Simbody's text
 hs_cli_test(bad.recovery.base-limits ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json EXIT 1
             STDERR_HAS "infeasible: the recovery exceeds 5 limits of configs/robots/seed000-planar3-diffdrive.json"
-            "the base speed exceeds base.limits.speed_m_per_s = 1 m/s first at t = 0.15 s in the stop phase (0 to 2 s)" "peak 4.02 m/s")
+            "the base speed exceeds base.limits.speed_m_per_s = 1 m/s first at t = 0.1465 s in the stop phase (0 to 2 s)" "peak 4.02 m/s"
+            "the base acceleration exceeds base.limits.acceleration_m_per_s2 = 1 m/s^2 first at t = 0.007222 s")
 hs_cli_test(bad.recovery.base-limits-stop5 ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.times_s.stop=5
             EXIT 1 STDERR_HAS "infeasible: the recovery exceeds" "(then the recovery simulation failed while simulating the stop phase (0 to 5 s) at t = 2.856 s"
             STDERR_NOT "SimTK" "Unable to advance")
 hs_cli_test(bad.recovery.integrator ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.times_s.stop=5
-            --set robot.base.limits.speed_m_per_s=1e9 --set robot.base.limits.acceleration_m_per_s2=1e12
+            --set robot.base.limits.speed_m_per_s=1e9 --set robot.base.limits.acceleration_m_per_s2=1e21
             --set robot.base.limits.yaw_rate_rad_per_s=1e9 --set robot.base.limits.wheel_speed_rad_per_s=1e9
             EXIT 1 STDERR_HAS "analysis failed: the recovery simulation failed while simulating the stop phase (0 to 5 s) at t = 2.856 s: the integrator could not"
             STDERR_NOT "SimTK" "Unable to advance" ".cpp")

@@ -1,5 +1,6 @@
 // recovery-plan: the lumped passive body (seed 000 eq. 9-10), the plan's reference, and the simulated
 // recovery of seed 000 sec. 4.4 Simulation I (arm only) and sec. 4.5's experiment (base assisted).
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -292,6 +293,40 @@ TEST(Recovery, BaseAssistedRecoveryOverTheBaseLimitsIsInfeasible) {
     EXPECT_NE(m.find("base.limits.wheel_speed_rad_per_s = 10 rad/s"), std::string::npos) << m;
     EXPECT_NE(m.find("base.limits.acceleration_m_per_s2 = 1 m/s^2"), std::string::npos) << m;
   }
+}
+
+TEST(Recovery, LimitsAreCheckedBetweenSamplesAndPlanOnlyDoesNotClaimThem) {
+  // Review of issue 14, finding 6. (a) The first crossing of the base-speed limit must not depend on
+  // the output grid: with 0.5 s samples it is found at the same instant as with 10 ms samples, and no
+  // later than the crossing the finite differences of the 10 ms path put it at (the test above).
+  // (b) --plan-only (simulate = false) runs no simulation, so the base's limits, which only the
+  // simulation checks, are listed as unchecked, with a warning that names them.
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/recovery-base-assisted.json");
+  auto crossing = [&](double sample_s) {
+    RecoveryOptions o = parseRecoveryOptions(sc);
+    o.sample_s = sample_s;
+    try {
+      planRecovery(sc.robot, sc.state, o);
+    } catch (const AnalysisError& e) {
+      const std::string m = e.what(), key = "the base speed exceeds base.limits.speed_m_per_s = 1 m/s first at t = ";
+      const auto at = m.find(key);
+      if (at != std::string::npos) return std::stod(m.substr(at + key.size()));
+    }
+    return -1.0;
+  };
+  const double fine = crossing(0.01), coarse = crossing(0.5);
+  ASSERT_GT(fine, 0);
+  EXPECT_NEAR(coarse, fine, 0.011);  // at most one 10 ms internal step apart
+  EXPECT_LT(coarse, 0.5);            // on main: the first 0.5 s sample
+  RecoveryOptions po = parseRecoveryOptions(sc);
+  po.simulate = false;
+  RecoveryResult p = planRecovery(sc.robot, sc.state, po);
+  EXPECT_FALSE(p.simulated);
+  for (const auto& n : p.limits_checked) EXPECT_EQ(n.find("base.limits."), std::string::npos) << n << " listed as checked by a plan that ran no simulation";
+  EXPECT_EQ(std::count_if(p.limits_unchecked.begin(), p.limits_unchecked.end(), [](const std::string& n) { return n.rfind("base.limits.", 0) == 0; }), 5);
+  bool warned = false;
+  for (const auto& w : p.warnings) warned = warned || w.find("checked in the simulation alone, which did not run, so not checked: base.limits.speed_m_per_s") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(Recovery, JointVelocityAndTorqueLimitsAreChecked) {
