@@ -21,11 +21,12 @@ Command registerRecoveryPlan(CLI::App& app) {
       "  hs-tool recovery-plan --config s.json --set recovery.times_s.rotate=8 --check\n"
       "The plan works in the horizontal x-y plane: the passive body's centre of percussion P is held still while the body\n"
       "turns (rotate) or moved along the body's line with seed 000's eq. 27 (translate). Exit 1 (with the reason) when the\n"
-      "recovery is infeasible; exit 4 with --check when the simulated recovery misses its tolerance or a torque limit.");
+      "recovery is infeasible, a joint or base limit exceeded included; exit 4 with --check when the simulated recovery ends\n"
+      "outside its tolerance (recovery.tolerance_m, recovery.tolerance_rad).");
   addConfigOptions(sub, o->c);
   sub->add_option("--series", o->series, "write the simulated time series (tool, passive joint, P, angles, joints, torques, base) as CSV to FILE");
   sub->add_option("--plot", o->plot, "write an SVG of the tool, passive-joint and base paths in the plane to FILE");
-  sub->add_flag("--check", o->check, "exit 4 when the simulated recovery is not within tolerance or exceeds a torque limit");
+  sub->add_flag("--check", o->check, "exit 4 when the simulated recovery ends outside its tolerance (a limit exceeded is exit 1 whatever --check)");
   sub->add_flag("--plan-only", o->plan_only, "plan without the verifying simulation");
   return {sub, [o]() {
             Scenario sc = loadChecked(o->c);

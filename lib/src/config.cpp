@@ -594,6 +594,13 @@ RobotState readState(const JsonView& v, const RobotModel& r) {
     b->finish();
     if (!r.base.moving() && (s.base_x != 0 || s.base_y != 0 || s.base_yaw != 0 || s.base_vx != 0 || s.base_vy != 0 || s.base_wz != 0))
       b->fail("the robot's base is fixed; a base pose or velocity needs a moving base type");
+    if (r.base.type == BaseType::DiffDrive) {
+      // the no-slip constraint (seed 000 eq. 6-7, seed 003 eq. 2): no velocity along the axle at its midpoint
+      const double lateral = -s.base_vx * std::sin(s.base_yaw) + s.base_vy * std::cos(s.base_yaw);
+      if (std::abs(lateral) > 1e-9 * (1 + std::hypot(s.base_vx, s.base_vy)))
+        b->fail("a differential-drive base cannot slide sideways: (vx, vy) = (" + fmtNum(s.base_vx) + ", " + fmtNum(s.base_vy) + ") m/s has " +
+                fmtNum(lateral) + " m/s along the axle at yaw " + fmtNum(s.base_yaw) + " rad; give a velocity along the heading (cos yaw, sin yaw)");
+    }
   }
   return s;
 }

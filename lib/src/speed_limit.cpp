@@ -116,8 +116,9 @@ SpeedLimitAnalysis::SpeedLimitAnalysis(const RobotModel& robot, const SpeedLimit
       const std::string& parent = robot.joints[static_cast<size_t>(j)].parent;
       j = parent == "base" ? -1 : robot.jointOfChild(parent);
     }
-    if (moves) moving_mass_ += l.mass;
+    if (moves || o.base_free) moving_mass_ += l.mass;  // a free base carries every link
   }
+  if (o.base_free) moving_mass_ += robot.base.mass;  // and itself (review of issue 14, finding 9)
 }
 
 SpeedLimitAnalysis::~SpeedLimitAnalysis() = default;
@@ -142,7 +143,8 @@ std::vector<SpeedLimitRow> SpeedLimitAnalysis::rows(const RobotState& state, int
       throw InputError(o.file, "", "the tool point (the default speed-limit point) is at rest" + row_text +
                                        ": give the robot a velocity (qdot) or a scenario with \"speed_limit\": {\"points\": [{\"normal_world\": [x, y, z]}]}");
     std::optional<double> mR = mb.effectiveMassAt(p.link, p.point_link, u, o.locked_joints, o.base_free);
-    if (!mR) throw AnalysisError("point '" + p.name + "' cannot move along the contact direction" + row_text + ": every joint that could move it is locked (no effective mass)");
+    // !mR: no joint can move the point along u; the robot is a wall there and the person's mass
+    // alone is the reduced mass (review of issue 14, finding 9: was an error)
     const Link& link = robot.links[static_cast<size_t>(robot.linkIndex(p.link))];
     const std::optional<Cover>& cover = p.use_cover ? link.cover : std::nullopt;
     for (const BodyRegion* b : o.regions) {
@@ -150,10 +152,10 @@ std::vector<SpeedLimitRow> SpeedLimitAnalysis::rows(const RobotState& state, int
       row.sample = si;
       row.point = p.name;
       row.region = b->id;
-      row.m_R_kg = *mR + o.payload_kg;
+      if (mR) row.m_R_kg = *mR + o.payload_kg;
       row.m_R_simple_kg = moving_mass_ / 2 + o.payload_kg;
       row.m_H_kg = b->m_H_kg;
-      row.mu_kg = 1.0 / (1.0 / b->m_H_kg + 1.0 / row.m_R_kg);  // A.3 reduced mass
+      row.mu_kg = row.m_R_kg ? 1.0 / (1.0 / b->m_H_kg + 1.0 / *row.m_R_kg) : b->m_H_kg;  // A.3 reduced mass
       row.k_body_N_per_m = b->kNperM();
       if (cover) row.k_covered_N_per_m = seriesStiffness(cover->stiffness, row.k_body_N_per_m);
       const double k_gov = row.k_covered_N_per_m.value_or(row.k_body_N_per_m);
@@ -265,7 +267,7 @@ OJson speedLimitRowToJson(const SpeedLimitRow& x) {
   j["sample"] = x.sample;
   j["point"] = x.point;
   j["region"] = x.region;
-  j["m_R_kg"] = x.m_R_kg;
+  j["m_R_kg"] = optJson(x.m_R_kg);
   j["m_R_simple_kg"] = x.m_R_simple_kg;
   j["m_H_kg"] = x.m_H_kg;
   j["mu_kg"] = x.mu_kg;
@@ -282,6 +284,7 @@ OJson speedLimitRowToJson(const SpeedLimitRow& x) {
   j["energy_J"] = x.energy_J;
   j["verdict"] = x.verdict;
   if (x.verdict == "not-permitted" || !x.f_transient_N) j["note"] = "no transient contact permitted (ISO/TS 15066 Table A.2)";
+  else if (!x.m_R_kg) j["note"] = "no joint can move the point along the contact direction: m_R infinite (null), mu = m_H";
   return j;
 }
 
@@ -301,7 +304,7 @@ std::vector<std::string> speedLimitCsvHeader() {
 }
 
 std::vector<Table::Cell> speedLimitCsvRow(const SpeedLimitRow& x) {
-  return {static_cast<double>(x.sample), x.point, x.region, x.m_R_kg, x.m_R_simple_kg, x.m_H_kg, x.mu_kg,
+  return {static_cast<double>(x.sample), x.point, x.region, optCell(x.m_R_kg), x.m_R_simple_kg, x.m_H_kg, x.mu_kg,
           x.k_body_N_per_m, optCell(x.k_covered_N_per_m), optCell(x.f_transient_N), optCell(x.v_max_bare),
           optCell(x.v_max_covered), optCell(x.v_max_pressure), optCell(x.v_max), optCell(x.energy_limit_J),
           x.speed_m_per_s, x.energy_J, x.verdict};

@@ -96,7 +96,7 @@ TEST(SpeedLimit, HandCheckAndTwoMoreRegions) {
   Scenario sc = sliderScenario(block({"hand-fingers", "chest", "lower-arm-wrist"}, false));
   SpeedLimitResult r = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
   ASSERT_EQ(r.rows.size(), 3u);
-  EXPECT_NEAR(r.rows[0].m_R_kg, 10.0, 1e-12);
+  EXPECT_NEAR(*r.rows[0].m_R_kg, 10.0, 1e-12);
   EXPECT_NEAR(r.rows[0].mu_kg, 0.5660, 5e-5);
   EXPECT_NEAR(*r.rows[0].v_max, 1.359, 5e-4);
   EXPECT_NEAR(r.rows[1].mu_kg, 8.0, 1e-12);
@@ -119,7 +119,7 @@ TEST(SpeedLimit, EffectiveMassIsTheMultibodyOneAtAnArmPoint) {
   Eigen::MatrixXd J = mb.stationJacobian("link6", Eigen::Vector3d::Zero());
   Eigen::Vector3d u(0, 0, -1);
   double inv = (u.transpose() * J * M.inverse() * J.transpose() * u)(0, 0);
-  EXPECT_NEAR(r.rows[0].m_R_kg, 1.0 / inv, 1e-9 / inv);
+  EXPECT_NEAR(*r.rows[0].m_R_kg, 1.0 / inv, 1e-9 / inv);
 }
 
 TEST(SpeedLimit, CoverRaisesEveryLimitAndEnergyMatchesFSquaredOver2k) {
@@ -234,6 +234,35 @@ TEST(SpeedLimit, FreeDiffDriveBaseKeepsItsNoSlipConstraint) {
   SpeedLimitResult r = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
   ASSERT_EQ(r.rows.size(), 2u);
   const double Iyaw = 20 * (0.25 + 0.16) / 12 + 3 * 2.25 / 3 + (3.0 / 12 + 3 * 4) + (5.0 / 12 + 5 * 9);
-  EXPECT_NEAR(r.rows[0].m_R_kg, Iyaw / 0.01, 1e-9 * Iyaw / 0.01);
-  EXPECT_NEAR(r.rows[1].m_R_kg, 31.0, 1e-9 * 31);
+  EXPECT_NEAR(*r.rows[0].m_R_kg, Iyaw / 0.01, 1e-9 * Iyaw / 0.01);
+  EXPECT_NEAR(*r.rows[1].m_R_kg, 31.0, 1e-9 * 31);
+  // review of issue 14, finding 9: with the base free the simple estimate M/2 counts the base and every
+  // link (box 20 + rods 3 + 3 + 5 kg = 31 kg: 15.5 kg), not only the links behind an unlocked joint (0)
+  EXPECT_NEAR(r.rows[0].m_R_simple_kg, 31.0 / 2, 1e-12);
+}
+
+TEST(SpeedLimit, ADirectionNoJointCanMoveIsAWallAndMuIsThePersonsMass) {
+  // Review of issue 14, finding 9 (was an analysis error): the planar robot cannot move link 1 along z,
+  // so m_R is infinite there (null in the output) and mu = m_H (chest 40 kg, ISO/TS 15066 Table A.3);
+  // bare v_max = F / sqrt(mu k) = 280 / sqrt(40 * 25000) = 0.28 m/s (eq. A.6, hand calculation).
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/seed000-planar3-diffdrive.json");
+  sc.blocks["speed_limit"] = Json{{"points", Json::array({Json{{"name", "up"}, {"link", "link1"}, {"distance", 0.1}, {"normal_world", {0, 0, 1}}}})},
+                                  {"regions", {"chest"}}};
+  SpeedLimitResult r = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_FALSE(r.rows[0].m_R_kg.has_value());
+  EXPECT_DOUBLE_EQ(r.rows[0].mu_kg, 40.0);
+  ASSERT_TRUE(r.rows[0].v_max_bare.has_value());
+  EXPECT_NEAR(*r.rows[0].v_max_bare, 0.28, 1e-12);
+  EXPECT_TRUE(speedLimitToJson(r)["rows"][0]["m_R_kg"].is_null());
+}
+
+TEST(Config, ADiffDriveBaseVelocityAlongTheAxleIsRefused) {
+  // Review of issue 14, finding 9: the no-slip constraint (seed 000 eq. 6-7) holds for the initial
+  // velocity too: at yaw 90 deg the heading is +y, so vx = 0.3 m/s is all along the axle; vy is allowed.
+  const std::string f = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-link3-hybrid.json";
+  const Override robot{"robot", "../robots/seed000-planar3-diffdrive.json"};
+  EXPECT_THROW(loadConfig(f, {robot, {"base.yaw_deg", "90"}, {"base.vx", "0.3"}}), InputError);
+  EXPECT_THROW(loadConfig(f, {robot, {"base.vy", "0.3"}}), InputError);
+  EXPECT_NO_THROW(loadConfig(f, {robot, {"base.yaw_deg", "90"}, {"base.vy", "0.3"}}));
 }

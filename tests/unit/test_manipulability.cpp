@@ -151,7 +151,7 @@ TEST(Manipulability, EffectiveMassEqualsSpeedLimitsForTheSamePointAndDirection) 
   ManipulabilityResult m = analyseManipulability(sc.robot, sc.state, parseManipulabilityOptions(sc));
   SpeedLimitResult s = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
   ASSERT_TRUE(m.effective_masses[0].second.has_value());
-  EXPECT_DOUBLE_EQ(*m.effective_masses[0].second, s.rows[0].m_R_kg);
+  EXPECT_DOUBLE_EQ(*m.effective_masses[0].second, *s.rows[0].m_R_kg);
 }
 
 TEST(Manipulability, OptimizerHoldsThePoseRaisesFAndLowersGravityTorques) {

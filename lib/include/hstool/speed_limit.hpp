@@ -40,7 +40,10 @@ SpeedLimitOptions parseSpeedLimitOptions(const Scenario& sc);
 struct SpeedLimitRow {
   int sample = 0;  ///< trajectory row (0 for a single configuration)
   std::string point, region;
-  double m_R_kg = 0, m_R_simple_kg = 0, m_H_kg = 0, mu_kg = 0;
+  /// none: no joint can move the point along u (an immovable robot there: infinite, and mu = m_H,
+  /// the person's own mass, the safe side)
+  std::optional<double> m_R_kg;
+  double m_R_simple_kg = 0, m_H_kg = 0, mu_kg = 0;
   double k_body_N_per_m = 0;
   std::optional<double> k_covered_N_per_m;
   std::optional<double> f_transient_N;                 ///< none: no transient contact permitted
