@@ -8,6 +8,13 @@ hs_cli_test(info.ur3e.q1 ARGS info --config configs/robots/ur3e.json --q-deg 0,-
 hs_cli_test(info.set-robot-switches ARGS info --config configs/scenarios/seed000-link3-hybrid.json
             --set robot=../robots/seed000-planar3-diffdrive.json
             EXPECTED tests/cli/expected/info-set-robot.json REL 1e-12 ABS 1e-12)
+# review of issue 14, finding 5: "base" is a scenario key, so --set creates it (main: "did you mean 'name'?")
+hs_cli_test(info.set-creates-base ARGS info --config configs/scenarios/seed000-link3-hybrid.json
+            --set robot=../robots/seed000-planar3-diffdrive.json --set base.yaw_deg=30 EXIT 0)
+hs_cli_test(bad.set-base-on-fixed-robot ARGS info --config configs/scenarios/seed000-link3-hybrid.json --set base.yaw_deg=30 EXIT 3
+            STDERR_HAS "seed000-link3-hybrid.json: /base: the robot's base is fixed")
+hs_cli_test(bad.set-top-level-typo ARGS info --config configs/scenarios/seed000-link3-hybrid.json --set bsae.yaw_deg=30 EXIT 3
+            STDERR_HAS "--set bsae.yaw_deg: no key 'bsae' here; did you mean 'base'?")
 hs_cli_test(info.two-link.csv ARGS info --config tests/cli/data/two-link-scenario.json --format csv
             EXPECTED tests/cli/expected/info-two-link.csv REL 1e-9 ABS 1e-12)
 
@@ -90,6 +97,12 @@ hs_cli_test(impact.seed000.diffdrive-free-sideways.json
 # issue 14: a driven push into a barrier cut by duration says so, and fails
 hs_cli_test(impact.seed001.rising-at-end ARGS impact --config configs/scenarios/seed001-config1-solid.json
             STDERR_HAS "with the contact force still rising" "verdict fail")
+# review of issue 14, finding 1: a base driven into the barrier fails however the window ends (here the
+# arm has bounced off at 0.05 s: main passed it without a warning); the warnings are in the JSON too
+hs_cli_test(impact.seed001.driven.json ARGS impact --config configs/scenarios/seed001-config1-solid.json --set impact.duration=0.05
+            EXPECTED tests/cli/expected/impact-seed001-driven.json STDERR_HAS "driven_into_contact")
+hs_cli_test(impact.seed001.driven-check ARGS impact --config configs/scenarios/seed001-config1-solid.json
+            --set impact.force_limit=iso15066:hand-fingers --set impact.settle_time=0.005 --check EXIT 4 STDERR_HAS "driven_into_contact")
 hs_cli_test(impact.check-fails ARGS impact --config ${S000} --check EXIT 4 STDERR_HAS "exceeds the force limit")
 hs_cli_test(impact.check-passes ARGS impact --config ${S000} --set impact.strategy=instant --check EXIT 0)
 hs_cli_test(impact.series-plot ARGS impact --config ${S000} --series ${CLI_OUT}/impact-series.csv --plot ${CLI_OUT}/impact.svg)
@@ -271,12 +284,13 @@ hs_cli_test(bad.recovery.unreachable ARGS recovery-plan --config tests/cli/data/
 # failure is an analysis error without Simbody's text
 hs_cli_test(bad.recovery.base-limits ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json EXIT 1
             STDERR_HAS "infeasible: the recovery exceeds 5 limits of configs/robots/seed000-planar3-diffdrive.json"
-            "the base speed exceeds base.limits.speed_m_per_s = 1 m/s first at t = 0.15 s in the stop phase (0 to 2 s)" "peak 4.02 m/s")
+            "the base speed exceeds base.limits.speed_m_per_s = 1 m/s first at t = 0.1465 s in the stop phase (0 to 2 s)" "peak 4.02 m/s"
+            "the base acceleration exceeds base.limits.acceleration_m_per_s2 = 1 m/s^2 first at t = 0.007222 s")
 hs_cli_test(bad.recovery.base-limits-stop5 ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.times_s.stop=5
             EXIT 1 STDERR_HAS "infeasible: the recovery exceeds" "(then the recovery simulation failed while simulating the stop phase (0 to 5 s) at t = 2.856 s"
             STDERR_NOT "SimTK" "Unable to advance")
 hs_cli_test(bad.recovery.integrator ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.times_s.stop=5
-            --set robot.base.limits.speed_m_per_s=1e9 --set robot.base.limits.acceleration_m_per_s2=1e12
+            --set robot.base.limits.speed_m_per_s=1e9 --set robot.base.limits.acceleration_m_per_s2=1e21
             --set robot.base.limits.yaw_rate_rad_per_s=1e9 --set robot.base.limits.wheel_speed_rad_per_s=1e9
             EXIT 1 STDERR_HAS "analysis failed: the recovery simulation failed while simulating the stop phase (0 to 5 s) at t = 2.856 s: the integrator could not"
             STDERR_NOT "SimTK" "Unable to advance" ".cpp")
