@@ -17,7 +17,10 @@ add_library(hstool
   src/analyses/info/info.cpp
   src/analyses/impact/impact.cpp
   src/analyses/speed_limit/speed_limit.cpp
+  src/analyses/cover/options.cpp
   src/analyses/cover/cover.cpp
+  src/analyses/cover/clearance.cpp
+  src/analyses/cover/writers.cpp
   src/analyses/passive_select/passive_select.cpp
   src/analyses/manipulability/manipulability.cpp
   src/analyses/recovery/recovery.cpp

@@ -29,8 +29,8 @@ Command registerCoverThickness(CLI::App& app) {
   sub->add_flag("--check", o->check, "exit 4 when any link fails");
   return {sub, [o]() {
             Scenario sc = loadChecked(o->c);
-            CoverThicknessOptions opts = parseCoverThicknessOptions(sc);
-            CoverThicknessResult r = analyseCoverThickness(sc, opts, o->jobs);
+            CoverThicknessOptions opts = parseCoverThicknessOptions(sc, o->jobs);
+            CoverThicknessResult r = analyseCoverThickness(sc.robot, sc.state, opts);
             writeText(o->c.format == "csv" ? toCsvText(coverToTable(r)) : toJsonText(coverToJson(r)), o->c.output);
             if (!o->series.empty()) writeText(coverSeriesCsv(r), o->series);
             if (!o->plot.empty()) writeText(coverPlotSvg(r), o->plot);

@@ -25,7 +25,7 @@ Scenario seed000(const Json& cover_block) {
 TEST(CoverThickness, KinematicBoundIsReleaseTimesSpeed) {
   // seed 000 sec. 4.1: 0.045 s x 0.5 m/s = 0.0225 m exactly
   Scenario sc = seed000(Json{{"links", {"link3"}}, {"speeds", {0.5}}, {"distances", {0.5}}, {"clearance", false}});
-  CoverThicknessResult r = analyseCoverThickness(sc, parseCoverThicknessOptions(sc));
+  CoverThicknessResult r = analyseCoverThickness(sc.robot, sc.state, parseCoverThicknessOptions(sc));
   ASSERT_EQ(r.links.size(), 1u);
   ASSERT_TRUE(r.links[0].kinematic_thickness_m.has_value());
   EXPECT_DOUBLE_EQ(*r.links[0].kinematic_thickness_m, 0.0225);
@@ -37,7 +37,7 @@ TEST(CoverThickness, DynamicCompressionIsTheImpactOneAndTheClosedForm) {
   // max compression 11.679 mm (closed form, tests/cli/expected/closed_form_seed000.py); the simulation
   // keeps the link's finite rotation, within 0.1 %.
   Scenario sc = seed000(Json{{"links", {"link3"}}, {"speeds", {0.5}}, {"distances", {0.7}}, {"strategies", {"instant"}}, {"clearance", false}});
-  CoverThicknessResult r = analyseCoverThickness(sc, parseCoverThicknessOptions(sc));
+  CoverThicknessResult r = analyseCoverThickness(sc.robot, sc.state, parseCoverThicknessOptions(sc));
   const CoverLinkResult& l = r.links[0];
   Scenario si = sc;
   si.blocks["impact"]["contact"]["distance"] = 0.7;

@@ -7,10 +7,25 @@
 
 #include <Eigen/Core>
 
+#include "hstool/analyses/impact.hpp"
 #include "hstool/model/config.hpp"
 #include "hstool/io/output.hpp"
 
 namespace hstool {
+
+struct CoverCase {
+  double speed = 0, distance = 0, mass = 0;
+  std::string strategy;
+  double max_compression_m = 0, peak_force_N = 0, force_limit_N = 0, approach_speed = 0, damping = 0;
+};
+
+/// One simulated hit of the grid: the link it sizes (index into CoverThicknessOptions::links), its
+/// case (speed, distance, mass, strategy) and its impact options.
+struct CoverHit {
+  size_t link = 0;
+  CoverCase c;
+  ImpactOptions io;
+};
 
 struct CoverThicknessOptions {
   std::vector<std::string> links;      ///< covered links to size (default: every covered link)
@@ -18,21 +33,18 @@ struct CoverThicknessOptions {
   std::vector<double> distances;       ///< contact points along each link, m (default: 1/4, 1/2, 3/4, 1 of its length)
   std::vector<std::string> strategies; ///< default: the impact block's (or automatic)
   std::vector<double> masses;          ///< person masses, kg (default: the impact block's)
-  double stop_time = 0;                ///< s, emergency stop added to the kinematic bound
+  double stop_time_s = 0;              ///< emergency stop added to the kinematic bound
   double usable_ratio = 0.7;           ///< fraction of the thickness a foam compresses before it bottoms out
-  double margin = 0;                   ///< m added to the recommendation
+  double margin_m = 0;                 ///< added to the recommendation
   bool clearance = true;
   std::vector<Eigen::VectorXd> configurations;  ///< for the clearance check (default: the scenario's q)
+  int jobs = 1;                        ///< threads for the hits (the output does not depend on it)
+  std::vector<CoverHit> hits;          ///< the grid, built and validated at parse time
 };
 
-/// Reads "cover_thickness" (and needs an "impact" block as the template of the simulated hits).
-CoverThicknessOptions parseCoverThicknessOptions(const Scenario& sc);
-
-struct CoverCase {
-  double speed = 0, distance = 0, mass = 0;
-  std::string strategy;
-  double max_compression_m = 0, peak_force_N = 0, force_limit_N = 0, approach_speed = 0, damping = 0;
-};
+/// Reads "cover_thickness" (and needs an "impact" block as the template of the simulated hits, each
+/// validated here); `jobs` threads run them.
+CoverThicknessOptions parseCoverThicknessOptions(const Scenario& sc, int jobs = 1);
 
 struct CoverLinkResult {
   std::string link;
@@ -58,7 +70,7 @@ struct CoverThicknessResult {
   double usable_ratio = 0, margin = 0;
 };
 
-CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThicknessOptions& o, int jobs = 1);
+CoverThicknessResult analyseCoverThickness(const RobotModel& robot, const RobotState& state, const CoverThicknessOptions& o);
 
 OJson coverToJson(const CoverThicknessResult& r);
 Table coverToTable(const CoverThicknessResult& r);
