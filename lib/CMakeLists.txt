@@ -11,6 +11,7 @@ add_library(hstool
   src/numerics/second_order.cpp
   src/io/output.cpp
   src/io/sweep.cpp
+  src/io/sweep_runner.cpp
   src/io/svg.cpp
   src/analyses/contact.cpp
   src/analyses/limits/iso15066.cpp

@@ -16,6 +16,7 @@ add_executable(hstool_unit
   unit/test_impact_reduced.cpp
   unit/test_robustness.cpp
   unit/test_numerics.cpp
+  unit/test_sweep_runner.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
