@@ -20,7 +20,11 @@ add_library(hstool
   src/analyses/cover/cover.cpp
   src/analyses/passive_select/passive_select.cpp
   src/analyses/manipulability/manipulability.cpp
+  src/analyses/recovery/options.cpp
+  src/analyses/recovery/reference.cpp
   src/analyses/recovery/recovery.cpp
+  src/analyses/recovery/simulate.cpp
+  src/analyses/recovery/writers.cpp
   src/analyses/admittance/admittance.cpp
   src/analyses/impedance/impedance.cpp
 )

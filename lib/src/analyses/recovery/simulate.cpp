@@ -1,0 +1,488 @@
+// recovery-plan: verification by simulation (seed 000 eq. 18). The drivers are prescribed as Simbody
+// Motions (resolved-acceleration control of the passive joint's position O), the passive joint is
+// free (with its damping), every other joint is locked; the limits are checked at every internal
+// integrator step (review of issue 14, finding 6), the output sampled every sample_s.
+//
+// The step loop is its own (advanceTo below), not GuardedStepper: its messages differ and the CLI
+// tests check them. A failure names the phase and the time with num4 ("at t = 2.856 s"), says the
+// integrator's step-size collapse in words (shortReason, "the integrator could not take a step ..."),
+// adds the drivers' near-singular Jacobian, and comes after the limits already exceeded; the step
+// budget's message is recovery's own. GuardedStepper would write "<what> failed at t = <fmtNum>: <the
+// library's reason>" and its own budget text.
+#include <Simbody.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "analyses/recovery/recovery_internal.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/multibody/multibody.hpp"
+#include "multibody/multibody_impl.hpp"
+
+namespace hstool::recovery {
+
+namespace {
+namespace st = SimTK;
+
+/// A short reason from a library exception's text: Simbody's "SimTK Exception thrown at FILE:LINE:"
+/// lines, "Error detected by Simbody method ...:" prefixes and "(Required condition ...)" notes are
+/// dropped; the integrator's step-size collapse is said in words.
+std::string shortReason(const std::string& what) {
+  if (what.find("Unable to advance time") != std::string::npos || what.find("Integrator step failed") != std::string::npos)
+    return "the integrator could not take a step at the required accuracy (the step size collapsed: the commanded motion "
+           "changes too abruptly, typically because the drivers approach a singular configuration)";
+  return libraryReason(what);
+}
+
+// ---- the simulation's drivers ---------------------------------------------------------------------
+// Resolved-acceleration (computed-torque) control of the passive joint's position O: the drivers
+// (active joints and, when it assists, the base through its differential-drive velocities v, omega)
+// get the accelerations w' = A^+ (a* - bias), a* = O_d'' + kv (O_d' - O') + kp (O_d - O), plus null-space
+// damping when they are redundant. Prescribed as Simbody Motions, so the joint torques are Simbody's
+// motion forces: eq. 18 with the exact M and C of the model (eq. 17-18 with the references
+// differentiated analytically instead of by differences; for two active joints, A is square and this
+// is the same law written in the task coordinates).
+struct Drivers {
+  const MultibodyImpl* m = nullptr;
+  const std::vector<RecoveryPhase>* plan = nullptr;
+  double K = 0, kp = 0, kv = 0;
+  bool base = false;
+  std::vector<int> active;
+  // The body by index, not by handle: a MobilizedBody handle shares ownership of the body, and this
+  // object is owned (through the Motions) by the bodies themselves: a handle here would be a cycle.
+  st::MobilizedBodyIndex Oindex;
+  const st::MobilizedBody& Obody() const { return m->matter.getMobilizedBody(Oindex); }
+  st::Vec3 Ostation;
+  // last result
+  mutable StateKey key;
+  mutable Eigen::Vector3d base_udot = Eigen::Vector3d::Zero();
+  mutable Eigen::VectorXd joint_udot;
+  mutable double worst_ratio = 1, worst_t = 0;  ///< the smallest sigma_min / sigma_max of A seen, and when
+
+  /// O's task at a state: a* (the PD law on the reference), A (O'' = A w' + b in the drivers' rates
+  /// w: v, omega of the base when it drives, then the active joints), b, the current w.
+  struct Task {
+    Vector2d astar, b;
+    Eigen::MatrixXd A;
+    Eigen::VectorXd wcur;
+    double phi = 0, v = 0, w = 0;  ///< the base's yaw, forward speed and yaw rate (when it drives)
+  };
+  Task task(const st::State& s) const {
+    Task tk;
+    const st::SimbodyMatterSubsystem& matter = m->matter;
+    const Vector2d O = xy(toEigen(Obody().findStationLocationInGround(s, Ostation)));
+    const Vector2d Od = xy(toEigen(Obody().findStationVelocityInGround(s, Ostation)));
+    RecoveryReference ref = recoveryReference(*plan, K, s.getTime());
+    tk.astar = ref.Odd + kv * (ref.Od - Od) + kp * (ref.O - O);
+    st::Matrix Js;
+    matter.calcStationJacobian(s, Oindex, Ostation, Js);
+    const st::Vec3 bias = matter.calcBiasForStationJacobian(s, Oindex, Ostation);
+    const int na = static_cast<int>(active.size()), nw = na + (base ? 2 : 0);
+    Eigen::MatrixXd& A = tk.A;
+    A.resize(2, nw);
+    Vector2d& b = tk.b;
+    b = Vector2d(bias[0], bias[1]);
+    double &phi = tk.phi, &v = tk.v, &w = tk.w;
+    Eigen::VectorXd& wcur = tk.wcur;
+    wcur.resize(nw);
+    int c = 0;
+    if (base) {
+      const auto& bu = m->baseU;  // Simbody Planar: yaw, x, y
+      phi = m->baseBody.getOneQ(s, 0);
+      const double vx = m->baseBody.getOneU(s, 1), vy = m->baseBody.getOneU(s, 2);
+      w = m->baseBody.getOneU(s, 0);
+      v = vx * std::cos(phi) + vy * std::sin(phi);
+      for (int r = 0; r < 2; ++r) {
+        A(r, 0) = Js(r, bu[1]) * std::cos(phi) + Js(r, bu[2]) * std::sin(phi);  // v
+        A(r, 1) = Js(r, bu[0]);                                                // omega
+        b[r] += Js(r, bu[1]) * (-std::sin(phi) * w * v) + Js(r, bu[2]) * (std::cos(phi) * w * v);
+      }
+      wcur[0] = v;
+      wcur[1] = w;
+      c = 2;
+    }
+    for (int k = 0; k < na; ++k) {
+      const int ui = m->jointU[static_cast<size_t>(active[static_cast<size_t>(k)])];
+      A(0, c + k) = Js(0, ui);
+      A(1, c + k) = Js(1, ui);
+      wcur[c + k] = s.getU()[ui];
+    }
+    return tk;
+  }
+
+  void compute(const st::State& s) const {
+    if (key.matches(s)) return;
+    const Task tk = task(s);
+    const Eigen::MatrixXd& A = tk.A;
+    const int na = static_cast<int>(active.size()), nw = static_cast<int>(A.cols());
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    svd.setThreshold(1e-9);
+    {
+      const auto& sv = svd.singularValues();
+      const double ratio = sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0;
+      if (ratio < worst_ratio) worst_ratio = ratio, worst_t = s.getTime();
+    }
+    Eigen::VectorXd wd = svd.solve(tk.astar - tk.b);
+    if (nw > 2) {  // null-space damping of the redundant drivers
+      Eigen::MatrixXd Ap = svd.solve(Eigen::MatrixXd::Identity(2, 2));
+      Eigen::MatrixXd N = Eigen::MatrixXd::Identity(nw, nw) - Ap * A;
+      wd += N * (-kv * tk.wcur);
+    }
+    joint_udot = wd.tail(na);
+    if (base) {  // (v', omega') -> the Planar mobilizer's (yaw'', x'', y''), the sideways speed damped
+      const double phi = tk.phi, v = tk.v, w = tk.w;
+      const double vlat = -m->baseBody.getOneU(s, 1) * std::sin(phi) + m->baseBody.getOneU(s, 2) * std::cos(phi);
+      const double vdot = wd[0], wdot = wd[1];
+      base_udot[0] = wdot;
+      base_udot[1] = vdot * std::cos(phi) - v * w * std::sin(phi) + kv * vlat * std::sin(phi);
+      base_udot[2] = vdot * std::sin(phi) + v * w * std::cos(phi) - kv * vlat * std::cos(phi);
+    }
+    key.set(s);
+  }
+};
+
+class DriverMotion : public st::Motion::Custom::Implementation {
+ public:
+  DriverMotion(std::shared_ptr<Drivers> d, int slot) : d_(std::move(d)), slot_(slot) {}
+  st::Motion::Level getLevel(const st::State&) const override { return st::Motion::Acceleration; }
+  void calcPrescribedAcceleration(const st::State& s, int nu, st::Real* udot) const override {
+    d_->compute(s);
+    if (slot_ < 0) {
+      for (int k = 0; k < nu && k < 3; ++k) udot[k] = d_->base_udot[k];
+    } else {
+      udot[0] = d_->joint_udot[slot_];
+    }
+  }
+
+ private:
+  std::shared_ptr<Drivers> d_;
+  int slot_;  // -1: the base; k: the k-th active joint
+};
+
+/// The model's extension for the simulation: the drivers' Motions and the passive joint's damping.
+struct AddDrivers {
+  std::shared_ptr<Drivers> drv;
+  const std::vector<int>& active;
+  bool base_drives;
+  int p;
+  double damping;
+  void operator()(MultibodyImpl& m) const {
+    for (size_t k = 0; k < active.size(); ++k)
+      st::Motion::Custom(m.joints[static_cast<size_t>(active[k])], new DriverMotion(drv, static_cast<int>(k)));
+    if (base_drives) st::Motion::Custom(m.baseBody, new DriverMotion(drv, -1));
+    if (damping > 0) st::Force::MobilityLinearDamper(m.forces, m.joints[static_cast<size_t>(p)], st::MobilizerUIndex(0), damping);
+  }
+};
+
+std::string phaseAt(const std::vector<RecoveryPhase>& phases, double K, double t) {
+  return phaseText(phases, recoveryReference(phases, K, t).phase);
+}
+
+// ---- limits -----------------------------------------------------------------------------------------
+// Over a limit: infeasible. Every exceeded limit is recorded (its first time and phase, its peak)
+// and the simulation goes on, so that the error lists them all (a later integrator failure too).
+class ExceededLimits {
+ public:
+  void check(double value, double limit, const std::string& what, const std::string& unit, const std::string& key, double t) {
+    const double a = std::abs(value);
+    if (!(limit > 0) || !(a > limit * (1 + 1e-9))) return;
+    for (auto& x : exceeded_)
+      if (x.what == what) {
+        if (a > x.peak) x.peak = a, x.peak_t = t;
+        return;
+      }
+    exceeded_.push_back({what, unit, key, limit, t, a, a, t});
+  }
+  bool empty() const { return exceeded_.empty(); }
+  std::string text(const std::string& robot_file, const std::vector<RecoveryPhase>& phases, double K) const {
+    std::string m = "infeasible: the recovery exceeds " + std::string(exceeded_.size() == 1 ? "a limit" : std::to_string(exceeded_.size()) + " limits") +
+                    " of " + robot_file + ":";
+    for (size_t i = 0; i < exceeded_.size(); ++i) {
+      const auto& x = exceeded_[i];
+      m += std::string(i ? ";" : "") + " " + x.what + " exceeds " + x.key + " = " + num4(x.limit) + " " + x.unit + " first at t = " + num4(x.first_t) +
+           " s in the " + phaseAt(phases, K, x.first_t) + " with " + num4(x.first_value) + " " + x.unit + ", peak " + num4(x.peak) + " " + x.unit +
+           " at t = " + num4(x.peak_t) + " s";
+    }
+    return m;
+  }
+
+ private:
+  struct Exceeded {
+    std::string what, unit, key;
+    double limit = 0, first_t = 0, first_value = 0, peak = 0, peak_t = 0;
+  };
+  std::vector<Exceeded> exceeded_;
+};
+
+// ---- the simulation -----------------------------------------------------------------------------------
+class RecoverySimulation {
+ public:
+  RecoverySimulation(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles, const PassiveFrame& f,
+                     RecoveryResult& res)
+      : robot_(robot), o_(o), roles_(roles), f_(f), res_(res), drv_(makeDrivers()),
+        sim_(robot, AddDrivers{drv_, roles.active, res.base_drives, f.p, robot.joints[static_cast<size_t>(f.p)].damping}),
+        m_(sim_.impl()), pbody_(m_.body(robot.joints[static_cast<size_t>(f.p)].child)) {
+    drv_->m = &m_;
+    drv_->Oindex = m_.body(f.Olink).getMobilizedBodyIndex();
+    drv_->Ostation = m_.stationOnBody(f.Olink, f.Opt);
+    sim_.setState(state);
+    lockTheRest();
+  }
+
+  /// Steps through the sample times, one sample at each; throws with every exceeded limit.
+  void run() {
+    const std::vector<double> times = sampleTimes();
+    startIntegrator();
+    for (double t : times) {
+      advanceTo(t);
+      res_.series.push_back(sampleAt(s_));
+    }
+    if (!limits_.empty()) throw AnalysisError(limits_.text(robot_.file, res_.phases, f_.K));
+    res_.simulated = true;
+  }
+
+ private:
+  std::shared_ptr<Drivers> makeDrivers() const {
+    auto drv = std::make_shared<Drivers>();
+    drv->plan = &res_.phases;
+    drv->K = f_.K;
+    drv->kp = o_.kp;
+    drv->kv = o_.kv;
+    drv->base = res_.base_drives;
+    drv->active = roles_.active;
+    return drv;
+  }
+
+  /// Every joint but the drivers and the passive one locked; the base too when it does not drive.
+  void lockTheRest() {
+    s0_ = m_.state;
+    for (size_t j = 0; j < robot_.dof(); ++j) {
+      bool driver = std::find(roles_.active.begin(), roles_.active.end(), static_cast<int>(j)) != roles_.active.end();
+      if (!driver && static_cast<int>(j) != f_.p) m_.joints[j].lock(s0_, st::Motion::Position);
+    }
+    if (robot_.base.moving() && !res_.base_drives) m_.baseBody.lock(s0_, st::Motion::Position);
+    m_.system.realize(s0_, st::Stage::Acceleration);
+  }
+
+  /// The output samples (every sample_s to the plan's end plus the settle time) and the phase
+  /// boundaries (and a translation's switch of eq. 27), sorted, without duplicates.
+  std::vector<double> sampleTimes() const {
+    std::vector<double> times;
+    const double T_end = res_.plan_time_s + o_.settle_time_s;
+    for (long k = 0;; ++k) {
+      double t = k * o_.sample_s;
+      if (t > T_end + 1e-12) break;
+      times.push_back(std::min(t, T_end));
+    }
+    for (const auto& ph : res_.phases) {
+      times.push_back(ph.start_s);
+      times.push_back(ph.start_s + ph.duration_s);
+      if (ph.name == "translate") times.push_back(ph.start_s + ph.duration_s / 2);
+    }
+    times.push_back(T_end);
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end(), [](double a, double b) { return std::abs(a - b) < 1e-12; }), times.end());
+    return times;
+  }
+
+  void startIntegrator() {
+    const double T_end = res_.plan_time_s + o_.settle_time_s;
+    integ_ = std::make_unique<st::RungeKuttaMersonIntegrator>(m_.system);
+    integ_->setAccuracy(o_.accuracy);
+    // every internal step is returned, so that the limits are checked at each (and the steps are at
+    // most 10 ms apart whatever sample_s: the output samples are not the checks' grid)
+    integ_->setMaximumStepSize(std::min(o_.sample_s, kRecoveryMaxStepS));
+    integ_->setReturnEveryInternalStep(true);
+    integ_->setFinalTime(T_end);
+    integ_->initialize(s0_);
+    res_.peak_torque.assign(roles_.active.size(), 0.0);
+    for (int j : roles_.active) res_.torque_limit.push_back(robot_.joints[static_cast<size_t>(j)].limits.torque);
+    angle_prev_ = unwrapped_ = res_.angle0;
+    g_link_ = ~pbody_.getBodyRotation(s0_) * st::Vec3(res_.body.com_m.x() - f_.O0.x(), res_.body.com_m.y() - f_.O0.y(), 0);
+    res_.peak_speed.assign(roles_.active.size(), 0.0);
+  }
+
+  /// Steps to t (the limits at every internal step); s_ the state at t, realized to accelerations.
+  /// A failure (Simbody's integrator, the drivers, the step budget) names the phase and the time.
+  void advanceTo(double t) {
+    st::Integrator& integ = *integ_;
+    try {
+      while (t > integ.getTime() + 1e-13) {
+        auto status = integ.stepTo(t, t);
+        if (status == st::Integrator::EndOfSimulation) throw AnalysisError("the integrator stopped early");
+        if (integ.getNumStepsTaken() > kRecoveryStepBudget)  // deterministic: steps, not seconds
+          throw AnalysisError("more than " + fmtNum(kRecoveryStepBudget) + " integrator steps by t = " + num4(integ.getTime()) +
+                              " s (the motion is too fast or too stiff to follow: check the target, the phase times and the gains)");
+        if (integ.getTime() < t - 1e-13) {  // an internal step: the limits there too (the sample at t follows)
+          s_ = integ.getState();
+          m_.system.realize(s_, st::Stage::Acceleration);
+          limitsAt(s_, nullptr);
+        }
+      }
+      s_ = integ.getState();
+      m_.system.realize(s_, st::Stage::Acceleration);
+    } catch (const std::exception& e) {  // Simbody's integrator or the drivers: say what was simulated, not the library's text
+      fail(e);
+    }
+  }
+
+  [[noreturn]] void fail(const std::exception& e) const {
+    const double tf = integ_->getTime();
+    std::string why = dynamic_cast<const AnalysisError*>(&e) ? std::string(e.what()) : shortReason(e.what());
+    if (drv_->worst_ratio < 1e-3)
+      why += "; the drivers' task Jacobian was nearly singular (smallest/largest singular value " + num4(drv_->worst_ratio) + " at t = " +
+             num4(drv_->worst_t) + " s)";
+    const std::string failed =
+        "the recovery simulation failed while simulating the " + phaseAt(res_.phases, f_.K, tf) + " at t = " + num4(tf) + " s: " + why;
+    if (!limits_.empty()) throw AnalysisError(limits_.text(robot_.file, res_.phases, f_.K) + " (then " + failed + ")");
+    throw AnalysisError(failed);
+  }
+
+  /// The output sample at s: O, P = O + K t(theta) (eq. 11), the passive angle (unwrapped) against
+  /// the plan's, the flatness deviation (P'' along the line O -> G), the tool; the limits.
+  RecoverySample sampleAt(const st::State& s) {
+    const double K = f_.K, off = f_.off;
+    RecoverySample smp;
+    smp.t = s.getTime();
+    RecoveryReference ref = recoveryReference(res_.phases, K, smp.t);
+    smp.phase = ref.phase;
+    const Vector2d O = xy(toEigen(drv_->Obody().findStationLocationInGround(s, drv_->Ostation)));
+    const Vector2d aO = xy(toEigen(drv_->Obody().findStationAccelerationInGround(s, drv_->Ostation)));
+    const st::Vec3 gw = pbody_.getBodyRotation(s) * g_link_;  // the line O -> G, fixed in the passive link
+    const double a = std::atan2(gw[1], gw[0]) - off;
+    unwrapped_ += wrapPi(a - angle_prev_);
+    angle_prev_ = a;
+    smp.angle = unwrapped_;
+    smp.angle_plan = ref.theta - off;
+    smp.rate = pbody_.getBodyAngularVelocity(s)[2];
+    const double thdd = pbody_.getBodyAngularAcceleration(s)[2];
+    const double th = unwrapped_ + off;
+    smp.O = O;
+    smp.P = O + K * tvec(th);
+    const Vector2d Pdd = aO + K * thdd * nvec(th) - K * smp.rate * smp.rate * tvec(th);
+    smp.flat_dev = -1;
+    if (ref.Pdd.norm() > 1e-3 && Pdd.norm() > 1e-6) {
+      smp.flat_dev = std::asin(std::min(1.0, std::abs(cross2(tvec(th), Pdd)) / Pdd.norm()));
+      res_.max_flatness_deviation_rad = std::max(res_.max_flatness_deviation_rad, smp.flat_dev);
+    }
+    res_.max_angle_tracking_error_rad = std::max(res_.max_angle_tracking_error_rad, std::abs(smp.angle - smp.angle_plan));
+    if (res_.has_tool) {
+      const st::MobilizedBody& tb = m_.body(robot_.tool->link);
+      smp.tool = xy(toEigen(tb.findStationLocationInGround(s, m_.stationOnBody(robot_.tool->link, robot_.tool->offset.p))));
+    } else {
+      smp.tool = O;
+    }
+    limitsAt(s, &smp);
+    return smp;
+  }
+
+  /// The limits and peaks at one state (review of issue 14, finding 6: at every integrator step, not
+  /// only at the output samples); with `smp`, the sample's joint and base values too.
+  void limitsAt(const st::State& s, RecoverySample* smp) {
+    m_.matter.findMotionForces(s, mf_);
+    jointLimitsAt(s, smp);
+    if (smp && robot_.base.moving()) {
+      smp->base_yaw = m_.baseBody.getOneQ(s, 0);
+      smp->base_x = m_.baseBody.getOneQ(s, 1);
+      smp->base_y = m_.baseBody.getOneQ(s, 2);
+    }
+    if (res_.base_drives) baseLimitsAt(s, smp);
+  }
+
+  /// The active joints' torques (eq. 18: Simbody's motion forces) and rates against their limits.
+  void jointLimitsAt(const st::State& s, RecoverySample* smp) {
+    const double t = s.getTime();
+    for (size_t k = 0; k < roles_.active.size(); ++k) {
+      const auto& mob = m_.joints[static_cast<size_t>(roles_.active[k])];
+      const double tau = -mf_[mob.getFirstUIndex(s)];  // findMotionForces: M u' + f_m = f, the actuator applies -f_m
+      if (smp) {
+        smp->q_active.push_back(mob.getOneQ(s, 0));
+        smp->tau_active.push_back(tau);
+      }
+      res_.peak_torque[k] = std::max(res_.peak_torque[k], std::abs(tau));
+      const Joint& J = robot_.joints[static_cast<size_t>(roles_.active[k])];
+      const bool rev = J.type == JointType::Revolute;
+      const double rate = mob.getOneU(s, 0);
+      res_.peak_speed[k] = std::max(res_.peak_speed[k], std::abs(rate));
+      limits_.check(rate, J.limits.velocity, "the speed of joint '" + J.name + "'", rev ? "rad/s" : "m/s", "joint '" + J.name + "' limits.velocity", t);
+      limits_.check(tau, J.limits.torque, std::string("the ") + (rev ? "torque" : "force") + " of joint '" + J.name + "'", rev ? "N m" : "N",
+                    "joint '" + J.name + "' limits." + (rev ? "torque" : "force"), t);
+    }
+  }
+
+  /// The differential-drive base (eq. 19-20): its speed v, acceleration, yaw rate omega, and the
+  /// wheels' speeds and torques from the motion forces (forward force F, yaw moment Tz).
+  void baseLimitsAt(const st::State& s, RecoverySample* smp) {
+    const double t = s.getTime();
+    const double phi = m_.baseBody.getOneQ(s, 0);
+    const int u0 = m_.baseBody.getFirstUIndex(s);
+    const double F = -(mf_[u0 + 1] * std::cos(phi) + mf_[u0 + 2] * std::sin(phi)), Tz = -mf_[u0];
+    const double ux = m_.baseBody.getOneU(s, 1), uy = m_.baseBody.getOneU(s, 2);
+    const double v = ux * std::cos(phi) + uy * std::sin(phi), omega = m_.baseBody.getOneU(s, 0);
+    // dv/dt of v = ux cos(phi) + uy sin(phi)
+    const double vdot = m_.baseBody.getOneUDot(s, 1) * std::cos(phi) + m_.baseBody.getOneUDot(s, 2) * std::sin(phi) +
+                        omega * (-ux * std::sin(phi) + uy * std::cos(phi));
+    if (smp) {
+      smp->v = v;
+      smp->omega = omega;
+    }
+    res_.peak_base_speed_m_s = std::max(res_.peak_base_speed_m_s, std::abs(v));
+    res_.peak_yaw_rate_rad_s = std::max(res_.peak_yaw_rate_rad_s, std::abs(omega));
+    res_.peak_base_acceleration_m_s2 = std::max(res_.peak_base_acceleration_m_s2, std::abs(vdot));
+    const BaseLimits& BL = robot_.base.limits;
+    limits_.check(v, BL.speed, "the base speed", "m/s", "base.limits.speed_m_per_s", t);
+    limits_.check(vdot, BL.acceleration, "the base acceleration", "m/s^2", "base.limits.acceleration_m_per_s2", t);
+    limits_.check(omega, BL.yaw_rate, "the base yaw rate", "rad/s", "base.limits.yaw_rate_rad_per_s", t);
+    const double wr = robot_.base.wheel_radius, track = robot_.base.track;
+    if (wr > 0 && track > 0) wheelLimitsAt(v, omega, F, Tz, t, smp);
+  }
+
+  /// Each wheel's torque wr (F/2 -+ Tz/track) and speed (v -+ omega track/2) / wr against the limits.
+  void wheelLimitsAt(double v, double omega, double F, double Tz, double t, RecoverySample* smp) {
+    const double wr = robot_.base.wheel_radius, track = robot_.base.track;
+    const BaseLimits& BL = robot_.base.limits;
+    const double tL = wr * (F / 2 - Tz / track), tR = wr * (F / 2 + Tz / track);
+    const double wl = (v - omega * track / 2) / wr, wrr = (v + omega * track / 2) / wr;
+    if (smp) {
+      smp->wheel_torque_L = tL;
+      smp->wheel_torque_R = tR;
+    }
+    res_.peak_wheel_torque_Nm = std::max({res_.peak_wheel_torque_Nm, std::abs(tL), std::abs(tR)});
+    res_.peak_wheel_speed_rad_s = std::max({res_.peak_wheel_speed_rad_s, std::abs(wl), std::abs(wrr)});
+    limits_.check(wl, BL.wheel_speed, "the left wheel speed", "rad/s", "base.limits.wheel_speed_rad_per_s", t);
+    limits_.check(wrr, BL.wheel_speed, "the right wheel speed", "rad/s", "base.limits.wheel_speed_rad_per_s", t);
+    limits_.check(tL, BL.wheel_torque, "the left wheel torque", "N m", "base.limits.wheel_torque_Nm", t);
+    limits_.check(tR, BL.wheel_torque, "the right wheel torque", "N m", "base.limits.wheel_torque_Nm", t);
+  }
+
+  const RobotModel& robot_;
+  const RecoveryOptions& o_;
+  const Roles& roles_;
+  const PassiveFrame& f_;
+  RecoveryResult& res_;
+  std::shared_ptr<Drivers> drv_;
+  Multibody sim_;
+  MultibodyImpl& m_;
+  const st::MobilizedBody& pbody_;
+  st::State s0_, s_;
+  std::unique_ptr<st::RungeKuttaMersonIntegrator> integ_;
+  st::Vector mf_;
+  st::Vec3 g_link_;
+  double angle_prev_ = 0, unwrapped_ = 0;
+  ExceededLimits limits_;
+};
+
+}  // namespace
+
+void simulateRecovery(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles, const PassiveFrame& f,
+                      RecoveryResult& res) {
+  RecoverySimulation sim(robot, state, o, roles, f, res);
+  sim.run();
+}
+
+}  // namespace hstool::recovery
