@@ -34,19 +34,16 @@ Command registerRecoveryPlan(CLI::App& app) {
             if (o->plan_only) opts.simulate = false;
             if (!opts.simulate && (!o->series.empty() || !o->plot.empty() || o->check))
               throw InputError("--series/--plot/--check", "", "need the simulation (drop --plan-only or recovery.simulate = false)");
-            RobotState start = opts.start == "impact" ? stateAfterImpact(sc) : sc.state;
+            RobotState start = opts.start == RecoveryStart::Impact ? stateAfterImpact(sc) : sc.state;
             RecoveryResult r = planRecovery(sc.robot, start, opts);
             r.scenario = sc.name;
             if (o->c.format == "csv") {
-              Table t;
-              t.header = recoveryCsvHeader();
-              t.rows.push_back(recoveryCsvRow(r));
-              writeText(toCsvText(t), o->c.output);
+              writeText(toCsvText(toTable(r)), o->c.output);
             } else {
-              writeText(toJsonText(recoveryToJson(r)), o->c.output);
+              writeText(toJsonText(toJson(r)), o->c.output);
             }
-            if (!o->series.empty()) writeText(recoverySeriesCsv(r), o->series);
-            if (!o->plot.empty()) writeText(recoveryPlotSvg(r), o->plot);
+            if (!o->series.empty()) writeText(seriesCsv(r), o->series);
+            if (!o->plot.empty()) writeText(plotSvg(r), o->plot);
             if (o->check && !r.recovered) return static_cast<int>(kExitLimitExceeded);
             return 0;
           }};

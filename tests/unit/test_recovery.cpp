@@ -81,19 +81,19 @@ TEST(Recovery, ReferenceIsConsistentAndEndsAtTheGoal) {
   o.simulate = false;
   RecoveryResult r = planRecovery(sc.robot, sc.state, o);
   ASSERT_EQ(r.phases.size(), 4u);
-  EXPECT_EQ(r.phases[0].name, "stop");
+  EXPECT_EQ(r.phases[0].kind, RecoveryPhaseKind::Stop);
   const double K = r.body.K_m, h = 1e-4;
   for (const auto& ph : r.phases) {
     for (double f : {0.13, 0.37, 0.61, 0.89}) {
       double t = ph.start_s + f * ph.duration_s;
       RecoveryReference a = recoveryReference(r.phases, K, t - h), b = recoveryReference(r.phases, K, t),
                         c = recoveryReference(r.phases, K, t + h);
-      EXPECT_NEAR(((c.O - a.O) / (2 * h) - b.Od).norm(), 0, 1e-6) << ph.name << " t " << t;
-      EXPECT_NEAR(((c.O - 2 * b.O + a.O) / (h * h) - b.Odd).norm(), 0, 2e-4) << ph.name << " t " << t;
+      EXPECT_NEAR(((c.O - a.O) / (2 * h) - b.Od).norm(), 0, 1e-6) << toString(ph.kind) << " t " << t;
+      EXPECT_NEAR(((c.O - 2 * b.O + a.O) / (h * h) - b.Odd).norm(), 0, 2e-4) << toString(ph.kind) << " t " << t;
       EXPECT_NEAR((c.theta - a.theta) / (2 * h) - b.thetad, 0, 1e-6);
       Eigen::Vector2d tl(std::cos(b.theta), std::sin(b.theta));
       EXPECT_NEAR(tl.x() * b.Pdd.y() - tl.y() * b.Pdd.x(), 0, 1e-9);
-      if (ph.name == "rotate") {
+      if (ph.kind == RecoveryPhaseKind::Rotate) {
         EXPECT_NEAR((b.P - ph.P_from).norm(), 0, 1e-12);
       }
     }
@@ -228,7 +228,7 @@ TEST(Recovery, WheelsPushForwardWhileTheBaseSpeedsUp) {
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   int checked = 0;
   for (const auto& x : r.series) {
-    if (x.phase < 0 || r.phases[static_cast<size_t>(x.phase)].name != "translate") continue;
+    if (x.phase < 0 || r.phases[static_cast<size_t>(x.phase)].kind != RecoveryPhaseKind::Translate) continue;
     const auto& ph = r.phases[static_cast<size_t>(x.phase)];
     const double f = (x.t - ph.start_s) / ph.duration_s;
     if (f < 0.1 || f > 0.4) continue;
@@ -243,7 +243,7 @@ TEST(Recovery, TargetEqualToTheStartHolds) {
                            {{"qdot_deg.2", "0"}, {"recovery.target.q_deg.2", "-101"}});
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   ASSERT_EQ(r.phases.size(), 1u);
-  EXPECT_EQ(r.phases[0].name, "hold");
+  EXPECT_EQ(r.phases[0].kind, RecoveryPhaseKind::Hold);
   EXPECT_TRUE(r.recovered);
   EXPECT_LT(r.final_tool_error_m, 1e-9);
 }

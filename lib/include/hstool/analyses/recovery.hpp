@@ -47,8 +47,11 @@ LumpedBody lumpPassiveBody(const Multibody& mb, int passive_joint);
 /// "rotate": turn the body about its fixed centre of percussion P (P'' = 0, O on a circle of radius K
 /// about P); "translate": P and O move along the body's line O -> G with the rest-to-rest profile of
 /// eq. 27 (theta constant, P'' along the line).
+enum class RecoveryPhaseKind { Stop, Rotate, Translate, Hold };
+const char* toString(RecoveryPhaseKind k);  ///< "stop", "rotate", "translate", "hold" (the outputs' phase names)
+
 struct RecoveryPhase {
-  std::string name;
+  RecoveryPhaseKind kind = RecoveryPhaseKind::Rotate;
   double start_s = 0, duration_s = 0;
   double theta_from_rad = 0, theta_to_rad = 0;  ///< the lumped body's angle theta_G
   Eigen::Vector2d P_from = Eigen::Vector2d::Zero(), P_to = Eigen::Vector2d::Zero();
@@ -71,10 +74,14 @@ struct RecoveryReference {
 enum class RecoveryCase { ArmOnly, BaseAssisted };
 const char* toString(RecoveryCase c);
 
+/// Where the recovery starts: the scenario's state is the state after the hit, or the impact
+/// simulation's last sample (the scenario's "impact" block).
+enum class RecoveryStart { Scenario, Impact };
+
 struct RecoveryOptions {
   std::string collision_link;
   int passive_joint = -1;
-  std::string start = "scenario";  ///< "scenario" (the scenario's state is the state after the hit) or "impact"
+  RecoveryStart start = RecoveryStart::Scenario;  ///< JSON "start": "scenario" or "impact"
   // the target: exactly one of the three
   std::optional<Eigen::VectorXd> target_q;    ///< the pre-hit configuration
   std::optional<Eigen::Vector2d> target_tool;  ///< tool position (world x, y)
@@ -146,10 +153,9 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state, co
 /// The reference of a plan at time t (exposed for tests).
 RecoveryReference recoveryReference(const std::vector<RecoveryPhase>& phases, double K, double t);
 
-OJson recoveryToJson(const RecoveryResult& r);
-std::vector<std::string> recoveryCsvHeader();
-std::vector<Table::Cell> recoveryCsvRow(const RecoveryResult& r);
-std::string recoverySeriesCsv(const RecoveryResult& r);
-std::string recoveryPlotSvg(const RecoveryResult& r);
+OJson toJson(const RecoveryResult& r);
+Table toTable(const RecoveryResult& r);       ///< the CSV summary: a header and one row
+std::string seriesCsv(const RecoveryResult& r);  ///< --series: one row per output sample
+std::string plotSvg(const RecoveryResult& r);    ///< --plot: the tool, passive-joint and base paths in the plane
 
 }  // namespace hstool

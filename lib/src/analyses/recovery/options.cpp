@@ -104,7 +104,7 @@ RecoveryOptions parseRecoveryOptions(const Scenario& sc) {
   JsonView v(it->second, sc.file, "/recovery");
   v.requireObject();
   v.allow({"source", "notes"});
-  o.start = v.choice("start", {"scenario", "impact"}, "scenario");
+  o.start = v.choice("start", {"scenario", "impact"}, "scenario") == "impact" ? RecoveryStart::Impact : RecoveryStart::Scenario;
   parsePassiveJoint(sc, v, o);
   parseTarget(sc.robot, v.at("target"), o);
   if (auto t = v.get("times_s")) parseTimes(*t, o);

@@ -66,7 +66,7 @@ std::string num4(double v) {  // a measured value in a message: 4 significant di
 std::string phaseText(const std::vector<RecoveryPhase>& phases, int i) {
   if (i < 0 || static_cast<size_t>(i) >= phases.size()) return "settle phase (holding the goal after the plan)";
   const auto& ph = phases[static_cast<size_t>(i)];
-  return ph.name + " phase (" + fmtNum(ph.start_s) + " to " + fmtNum(ph.start_s + ph.duration_s) + " s)";
+  return std::string(toString(ph.kind)) + " phase (" + fmtNum(ph.start_s) + " to " + fmtNum(ph.start_s + ph.duration_s) + " s)";
 }
 
 }  // namespace recovery
@@ -387,6 +387,15 @@ void summarise(const RecoveryOptions& o, RecoveryResult& res) {
 }  // namespace
 
 const char* toString(RecoveryCase c) { return c == RecoveryCase::ArmOnly ? "arm-only" : "base-assisted"; }
+const char* toString(RecoveryPhaseKind k) {
+  switch (k) {
+    case RecoveryPhaseKind::Stop: return "stop";
+    case RecoveryPhaseKind::Rotate: return "rotate";
+    case RecoveryPhaseKind::Translate: return "translate";
+    case RecoveryPhaseKind::Hold: return "hold";
+  }
+  return "?";
+}
 
 LumpedBody lumpPassiveBody(const Multibody& mb, int p) {
   const RobotModel& robot = mb.model();

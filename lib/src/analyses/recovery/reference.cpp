@@ -137,7 +137,7 @@ Eigen::VectorXd stopCoefficients(const std::vector<StopGrid>& g, const Vector2d&
 
 RecoveryPhase makeStop(const Vector2d& O0, const Vector2d& Od0, double theta0, double w0, double K, double T) {
   RecoveryPhase ph;
-  ph.name = "stop";
+  ph.kind = RecoveryPhaseKind::Stop;
   ph.duration_s = T;
   ph.theta_from_rad = theta0;
   ph.theta_to_rad = theta0 + w0 * T / 2;
@@ -217,9 +217,9 @@ void evalTranslate(const RecoveryPhase& ph, double tau, RecoveryReference& r) {
 RecoveryReference evalPhase(const RecoveryPhase& ph, double K, double tau, int index) {
   RecoveryReference r{};
   r.phase = index;
-  if (ph.name == "stop") {
+  if (ph.kind == RecoveryPhaseKind::Stop) {
     evalStop(ph, K, tau, r);
-  } else if (ph.name == "rotate" || ph.name == "hold") {
+  } else if (ph.kind == RecoveryPhaseKind::Rotate || ph.kind == RecoveryPhaseKind::Hold) {
     evalRotate(ph, K, tau, r);
   } else {
     evalTranslate(ph, tau, r);
@@ -243,7 +243,7 @@ class PlanBuilder {
   }
   void rotate(double to) {
     RecoveryPhase ph;
-    ph.name = "rotate";
+    ph.kind = RecoveryPhaseKind::Rotate;
     ph.duration_s = o_.rotate_time_s;
     ph.theta_from_rad = th_;
     ph.theta_to_rad = to;
@@ -256,7 +256,7 @@ class PlanBuilder {
   }
   void translate(double dist) {
     RecoveryPhase tr;
-    tr.name = "translate";
+    tr.kind = RecoveryPhaseKind::Translate;
     tr.duration_s = o_.translate_time_s;
     tr.theta_from_rad = tr.theta_to_rad = th_;
     tr.distance_m = dist;
@@ -308,7 +308,7 @@ std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, do
   std::vector<RecoveryPhase>& plan = b.plan();
   if (plan.empty()) {  // already at the goal: hold it
     b.rotate(b.theta());
-    plan.back().name = "hold";
+    plan.back().kind = RecoveryPhaseKind::Hold;
   }
   double t = 0;
   for (auto& ph : plan) {

@@ -282,7 +282,7 @@ class RecoverySimulation {
     for (const auto& ph : res_.phases) {
       times.push_back(ph.start_s);
       times.push_back(ph.start_s + ph.duration_s);
-      if (ph.name == "translate") times.push_back(ph.start_s + ph.duration_s / 2);
+      if (ph.kind == RecoveryPhaseKind::Translate) times.push_back(ph.start_s + ph.duration_s / 2);
     }
     times.push_back(T_end);
     std::sort(times.begin(), times.end());

@@ -2,6 +2,7 @@
 // (docs/formats.md, "recovery-plan").
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analyses/recovery/recovery_internal.hpp"
@@ -61,7 +62,7 @@ OJson phasesJson(const RecoveryResult& r) {
   OJson ph = OJson::array();
   for (const auto& p : r.phases) {
     OJson x;
-    x["name"] = p.name;
+    x["name"] = toString(p.kind);
     x["start_s"] = p.start_s;
     x["duration_s"] = p.duration_s;
     x["passive_angle_from_rad"] = p.theta_from_rad - r.body.offset_rad;
@@ -70,7 +71,7 @@ OJson phasesJson(const RecoveryResult& r) {
     x["P_to_m"] = xyJson(p.P_to);
     x["joint_from_m"] = xyJson(p.O_from);
     x["joint_to_m"] = xyJson(p.O_to);
-    if (p.name == "translate") x["distance_m"] = p.distance_m;
+    if (p.kind == RecoveryPhaseKind::Translate) x["distance_m"] = p.distance_m;
     ph.push_back(x);
   }
   return ph;
@@ -138,7 +139,7 @@ void pathLine(Svg& svg, const PlaneMap& pm, const std::vector<RecoverySample>& s
 
 }  // namespace
 
-OJson recoveryToJson(const RecoveryResult& r) {
+OJson toJson(const RecoveryResult& r) {
   OJson j;
   j["robot"] = r.robot;
   j["analysis"] = "recovery-plan";
@@ -163,11 +164,10 @@ OJson recoveryToJson(const RecoveryResult& r) {
   return j;
 }
 
-std::vector<std::string> recoveryCsvHeader() {
-  return {"case", "passive_joint", "mass_kg", "G_distance_m", "K_m", "plan_time_s", "final_tool_error_m", "final_angle_error_rad",
-          "settle_time_s", "max_flatness_deviation_rad", "recovered"};
-}
-std::vector<Table::Cell> recoveryCsvRow(const RecoveryResult& r) {
+Table toTable(const RecoveryResult& r) {
+  Table t;
+  t.header = {"case", "passive_joint", "mass_kg", "G_distance_m", "K_m", "plan_time_s", "final_tool_error_m", "final_angle_error_rad",
+              "settle_time_s", "max_flatness_deviation_rad", "recovered"};
   std::vector<Table::Cell> c{toString(r.kind), r.passive_joint, r.body.mass_kg, r.body.G_distance_m, r.body.K_m, r.plan_time_s};
   if (r.simulated) {
     c.push_back(r.has_tool ? r.final_tool_error_m : r.final_joint_error_m);
@@ -178,10 +178,11 @@ std::vector<Table::Cell> recoveryCsvRow(const RecoveryResult& r) {
     for (int k = 0; k < 4; ++k) c.push_back("");
   }
   c.push_back(r.recovered ? "true" : "false");
-  return c;
+  t.rows.push_back(std::move(c));
+  return t;
 }
 
-std::string recoverySeriesCsv(const RecoveryResult& r) {
+std::string seriesCsv(const RecoveryResult& r) {
   Table t;
   t.header = {"t_s", "phase", "tool_x_m", "tool_y_m", "joint_x_m", "joint_y_m", "P_x_m", "P_y_m", "passive_angle_rad", "passive_angle_plan_rad",
               "passive_rate_rad_s", "flatness_deviation_rad"};
@@ -193,7 +194,7 @@ std::string recoverySeriesCsv(const RecoveryResult& r) {
     if (r.base_drives) for (const char* h : {"v_m_s", "omega_rad_s", "wheel_torque_L_Nm", "wheel_torque_R_Nm"}) t.header.push_back(h);
   }
   for (const auto& x : r.series) {
-    std::vector<Table::Cell> row{x.t, x.phase >= 0 ? r.phases[static_cast<size_t>(x.phase)].name : std::string("hold"), x.tool.x(), x.tool.y(),
+    std::vector<Table::Cell> row{x.t, x.phase >= 0 ? std::string(toString(r.phases[static_cast<size_t>(x.phase)].kind)) : std::string("hold"), x.tool.x(), x.tool.y(),
                                  x.O.x(), x.O.y(), x.P.x(), x.P.y(), x.angle, x.angle_plan, x.rate};
     row.push_back(x.flat_dev >= 0 ? Table::Cell(x.flat_dev) : Table::Cell(""));
     for (double q : x.q_active) row.push_back(q);
@@ -207,7 +208,7 @@ std::string recoverySeriesCsv(const RecoveryResult& r) {
   return toCsvText(t);
 }
 
-std::string recoveryPlotSvg(const RecoveryResult& r) {
+std::string plotSvg(const RecoveryResult& r) {
   // The paths in the plane, equal axis scales: tool (red), passive joint (blue), base (black).
   const std::vector<Vector2d> pts = plotPoints(r);
   Vector2d lo = pts.front(), hi = pts.front();
