@@ -116,9 +116,9 @@ void selectCase(const RobotModel& robot, const Multibody& probe, const Roles& ro
     res.base_drives = true;
     Eigen::MatrixXd A(2, 2 + Ja.cols());
     const auto bu = probe.baseU();
-    const double phi = state.base_yaw;
-    A.col(0) = J0.block(0, bu[1], 2, 1) * std::cos(phi) + J0.block(0, bu[2], 2, 1) * std::sin(phi);
-    A.col(1) = J0.block(0, bu[0], 2, 1);
+    Eigen::Matrix<double, 2, 3> Jb;  // O's Jacobian in the base's [yaw, x, y] rates
+    for (int k = 0; k < 3; ++k) Jb.col(k) = J0.block(0, bu[static_cast<size_t>(k)], 2, 1);
+    A.leftCols<2>() = Jb * diffDriveMap(state.base_yaw);  // columns (v, omega), eq. 19-20
     A.rightCols(Ja.cols()) = Ja;
     if (Eigen::JacobiSVD<Eigen::MatrixXd>(A).setThreshold(1e-6).rank() < 2)
       throw AnalysisError("infeasible: with " + std::to_string(roles.active.size()) + " active joint(s) and the differential-drive base, the passive joint '" +

@@ -97,11 +97,11 @@ struct Drivers {
       const double vx = m->baseBody.getOneU(s, 1), vy = m->baseBody.getOneU(s, 2);
       w = m->baseBody.getOneU(s, 0);
       v = vx * std::cos(phi) + vy * std::sin(phi);
-      for (int r = 0; r < 2; ++r) {
-        A(r, 0) = Js(r, bu[1]) * std::cos(phi) + Js(r, bu[2]) * std::sin(phi);  // v
-        A(r, 1) = Js(r, bu[0]);                                                // omega
-        b[r] += Js(r, bu[1]) * (-std::sin(phi) * w * v) + Js(r, bu[2]) * (std::cos(phi) * w * v);
-      }
+      Eigen::Matrix<double, 2, 3> Jb;  // O's Jacobian in the base's [yaw, x, y] rates
+      for (int r = 0; r < 2; ++r)
+        for (int k = 0; k < 3; ++k) Jb(r, k) = Js(r, bu[static_cast<size_t>(k)]);
+      A.leftCols<2>() = Jb * diffDriveMap(phi);  // columns (v, omega), eq. 19-20
+      for (int r = 0; r < 2; ++r) b[r] += Js(r, bu[1]) * (-std::sin(phi) * w * v) + Js(r, bu[2]) * (std::cos(phi) * w * v);
       wcur[0] = v;
       wcur[1] = w;
       c = 2;
