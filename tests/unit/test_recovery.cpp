@@ -145,6 +145,35 @@ TEST(Recovery, SimulationOneArmOnlyReturnsTheToolAndFollowsTheFlatOutput) {
   EXPECT_LT(r.max_angle_tracking_error_rad, 1e-3);
 }
 
+TEST(Recovery, PlanOnlyPassiveJointLimitsMatchTheSimulatedPassiveAngle) {
+  // The plan-only check of the passive joint's limits along the plan measured its angle from the
+  // parent link's rotation at the goal instead of the start (found in the issue-16 review), so its
+  // predicted angle was off by the parent's turn. Reference: the simulated passive joint angle of
+  // Simulation I, q3 = theta_link3 - (q1 + q2) + const for this planar arm (all axes +z), the constant
+  // from t = 0 (independent of the plan's prediction). Limits just outside its simulated range pass
+  // the plan-only check; an upper limit 0.05 rad inside it is refused.
+  const std::string f = kSrc + "/configs/scenarios/seed000-simulation1-recovery.json";
+  Scenario sc = loadConfig(f);
+  RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  ASSERT_TRUE(r.simulated);
+  const double c = sc.state.q[2] - (r.series[0].angle - r.series[0].q_active[0] - r.series[0].q_active[1]);
+  double lo = 1e9, hi = -1e9;
+  for (const auto& x : r.series) {
+    const double q3 = x.angle - x.q_active[0] - x.q_active[1] + c;
+    lo = std::min(lo, q3);
+    hi = std::max(hi, q3);
+  }
+  ASSERT_GT(hi - lo, 0.1);  // the passive joint does swing
+  auto planOnly = [&](double lower, double upper) {
+    Scenario s = loadConfig(f, {{"robot.joints.2.limits.lower", fmtNum(lower)}, {"robot.joints.2.limits.upper", fmtNum(upper)}});
+    RecoveryOptions o = parseRecoveryOptions(s);
+    o.simulate = false;
+    planRecovery(s.robot, s.state, o);
+  };
+  EXPECT_NO_THROW(planOnly(lo - 0.02, hi + 0.02));
+  EXPECT_THROW(planOnly(lo - 0.02, hi - 0.05), AnalysisError);
+}
+
 TEST(Recovery, ExperimentBaseAssistedEndsWithinOneCentimetreAndOneHundredthRadian) {
   // seed 000 sec. 4.5: the free link 0.1351 rad -> 0, then a 0.40 m translation (issue: 1 cm, 0.01 rad)
   Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json");

@@ -325,11 +325,14 @@ void checkArmPlan(const RobotModel& robot, const RobotState& state, const Roles&
                   const RecoveryOptions& o, RecoveryResult& res) {
   const int p = f.p;
   const Joint& PJ = robot.joints[static_cast<size_t>(p)];
+  // the parent's rotation and the axis sign at the start (the passive angle below is measured from
+  // there; read after the goal solve, the probe would be at the goal and the angle off by the parent's turn)
+  probe.setArmQ(state.q);
+  const Eigen::Matrix3d Rparent0 = probe.linkRotation(PJ.parent);
+  const double axis_sign = (probe.linkRotation(PJ.child) * (PJ.post.R.transpose() * PJ.axis)).z() > 0 ? 1.0 : -1.0;
   ArmIk ik(probe, f, roles.active, state.q);
   Eigen::VectorXd& q = ik.q;
   checkGoalReachable(ik, o, PJ, res);
-  const Eigen::Matrix3d Rparent0 = probe.linkRotation(PJ.parent);
-  const double axis_sign = (probe.linkRotation(PJ.child) * (PJ.post.R.transpose() * PJ.axis)).z() > 0 ? 1.0 : -1.0;
   const double dt = 0.01;
   const long nsteps = static_cast<long>(std::floor(res.plan_time_s / dt + 1e-9));
   Eigen::VectorXd q_prev = q;
