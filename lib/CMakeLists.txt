@@ -19,7 +19,14 @@ add_library(hstool
   src/analyses/speed_limit/speed_limit.cpp
   src/analyses/cover/cover.cpp
   src/analyses/passive_select/passive_select.cpp
+  src/analyses/passive_select/options.cpp
+  src/analyses/passive_select/response.cpp
+  src/analyses/passive_select/ranking.cpp
+  src/analyses/passive_select/writers.cpp
   src/analyses/manipulability/manipulability.cpp
+  src/analyses/manipulability/options.cpp
+  src/analyses/manipulability/optimize.cpp
+  src/analyses/manipulability/writers.cpp
   src/analyses/recovery/recovery.cpp
   src/analyses/admittance/admittance.cpp
   src/analyses/impedance/impedance.cpp

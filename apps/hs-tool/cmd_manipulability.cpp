@@ -48,11 +48,11 @@ Command registerManipulability(CLI::App& app) {
               std::string link = o->point.substr(0, colon);
               if (sc.robot.linkIndex(link) < 0) throw InputError("--point", "", unknownName("link", link, sc.robot.linkNames()));
               opts.link = link;
-              opts.point_link = Eigen::Vector3d::Zero();
+              opts.point_link_m = Eigen::Vector3d::Zero();
               if (colon != std::string::npos) {
                 auto p = parseNumberList(o->point.substr(colon + 1), "--point");
                 if (p.size() != 3) throw InputError("--point", "", "expected LINK:x,y,z");
-                opts.point_link = Eigen::Vector3d(p[0], p[1], p[2]);
+                opts.point_link_m = Eigen::Vector3d(p[0], p[1], p[2]);
               }
             }
             if (!o->direction.empty()) {

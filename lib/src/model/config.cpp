@@ -6,6 +6,7 @@
 #include <functional>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -50,6 +51,78 @@ Override parseOverride(const std::string& text) {
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
+namespace {
+
+/// Where an override walks: the document's file, the pointer so far and the path as the user typed it.
+struct OverrideWalk {
+  const std::string& file;
+  std::string ptr;
+  const std::string& shown;
+  const std::vector<std::string>& parts;
+};
+
+bool isIndex(const std::string& k) { return !k.empty() && k.find_first_not_of("0123456789") == std::string::npos; }
+
+/// One step into an array: an existing index, or the next element (index = size), added so that an
+/// array is built in order: as the value when this is the last segment, else as an object (the next
+/// segment a key) or an array (an index).
+Json* stepIntoArray(Json* cur, const OverrideWalk& w, size_t i) {
+  const std::string& k = w.parts[i];
+  const bool last = i + 1 == w.parts.size();
+  char* end = nullptr;
+  long idx = std::strtol(k.c_str(), &end, 10);
+  const bool append = *end == '\0' && idx >= 0 && static_cast<size_t>(idx) == cur->size();
+  if (!append && (*end != '\0' || idx < 0 || static_cast<size_t>(idx) >= cur->size()))
+    throw InputError(w.file, w.ptr, w.shown + ": '" + k + "' is not an index of this array of " + std::to_string(cur->size()) +
+                                        (*end == '\0' ? " (elements are added in order: the next is " + std::to_string(cur->size()) + ")" : ""));
+  if (append) cur->push_back(last ? Json(nullptr) : isIndex(w.parts[i + 1]) ? Json::array() : Json::object());
+  return &(*cur)[static_cast<size_t>(idx)];
+}
+
+/// A missing key on the way may be created only if it is not a typo: where the format's keys at this
+/// level are known (fk), a key outside them is a typo (with the nearest of them); elsewhere a key close
+/// to an existing one is taken for a typo.
+void refuseTypo(const Json& cur, const OverrideWalk& w, const std::string& k, const std::vector<std::string>* fk) {
+  if (fk) {
+    if (std::find(fk->begin(), fk->end(), k) == fk->end()) {
+      std::string near = closest(k, *fk);
+      std::string msg = w.shown + ": no key '" + k + "' here";
+      if (!near.empty()) msg += "; did you mean '" + near + "'?";
+      else {
+        msg += "; expected one of:";
+        for (const auto& x : *fk) msg += " " + x;
+      }
+      throw InputError(w.file, w.ptr, msg);
+    }
+  } else {
+    std::vector<std::string> keys;
+    for (auto it = cur.begin(); it != cur.end(); ++it) keys.push_back(it.key());
+    std::string near = closest(k, keys);
+    if (!near.empty()) throw InputError(w.file, w.ptr, w.shown + ": no key '" + k + "' here; did you mean '" + near + "'?");
+  }
+}
+
+/// The value of an override: JSON when it parses (duplicate keys and deep nesting refused), else a
+/// bare word as a string; a number that overflows is refused.
+Json overrideValue(const Override& o, const OverrideWalk& w) {
+  Json v;
+  if (Json::accept(o.value)) {
+    v = parseJsonChecked(o.value, w.file, w.ptr);  // duplicate keys and deep nesting refused here too
+  } else {
+    try {
+      const Json probe = Json::parse(o.value);  // not accepted: only an overflow gets this far
+      v = probe.is_string() ? probe : Json(o.value);
+    } catch (const Json::parse_error&) {
+      v = o.value;  // a bare word: a string
+    } catch (const Json::exception&) {  // e.g. 1e999: number overflow
+      throw InputError(w.file, w.ptr, w.shown + ": '" + o.value + "' must be a finite number");
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
 void applyOverride(Json& doc, const Override& o, const std::string& file, const std::string& what) {
   // Messages show the path as the user typed it (with a "robot." prefix that was stripped).
   const std::string shown = what.size() > 6 && what.compare(what.size() - 6, 6, "robot.") == 0 ? what + o.path : what + " " + o.path;
@@ -60,8 +133,7 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
   if (parts.empty() || o.path.back() == '.')
     throw InputError(file, "", shown + ": empty key");
   Json* cur = &doc;
-  std::string ptr;
-  auto isIndex = [](const std::string& k) { return !k.empty() && k.find_first_not_of("0123456789") == std::string::npos; };
+  OverrideWalk w{file, "", shown, parts};
   // the keys the format accepts at a level, where they are known: a document's top level (a scenario's
   // or a robot's, by its "format"; a robot file's may omit it) and a scenario's inline robot
   const bool scenario_doc = doc.is_object() && doc.contains("format") && doc["format"] == kScenarioFormat;
@@ -73,66 +145,26 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
   for (size_t i = 0; i < parts.size(); ++i) {
     const std::string& k = parts[i];
     bool last = i + 1 == parts.size();
-    if (k.empty()) throw InputError(file, ptr, shown + ": empty key segment");
+    if (k.empty()) throw InputError(file, w.ptr, shown + ": empty key segment");
     if (cur->is_array()) {
-      char* end = nullptr;
-      long idx = std::strtol(k.c_str(), &end, 10);
-      // the next element (index = size) may be added, so that an array is built in order: as the value
-      // when this is the last segment, else as an object (the next segment a key) or an array (an index)
-      const bool append = *end == '\0' && idx >= 0 && static_cast<size_t>(idx) == cur->size();
-      if (!append && (*end != '\0' || idx < 0 || static_cast<size_t>(idx) >= cur->size()))
-        throw InputError(file, ptr, shown + ": '" + k + "' is not an index of this array of " + std::to_string(cur->size()) +
-                                        (*end == '\0' ? " (elements are added in order: the next is " + std::to_string(cur->size()) + ")" : ""));
-      if (append) cur->push_back(last ? Json(nullptr) : isIndex(parts[i + 1]) ? Json::array() : Json::object());
-      cur = &(*cur)[static_cast<size_t>(idx)];
+      cur = stepIntoArray(cur, w, i);
     } else if (cur->is_object()) {
       if (!cur->contains(k) && !last) {
         // A missing key on the way is created (an object, or an array when the next segment is an
         // index), so that a block or an array the file does not have can be given by --set; the
         // document is validated afterwards like a written one (unknown keys are errors there).
-        // Where the format's keys at this level are known, a key outside them is a typo (with the
-        // nearest of them); elsewhere a key close to an existing one is taken for a typo.
-        if (const std::vector<std::string>* fk = formatKeys(ptr)) {
-          if (std::find(fk->begin(), fk->end(), k) == fk->end()) {
-            std::string near = closest(k, *fk);
-            std::string msg = shown + ": no key '" + k + "' here";
-            if (!near.empty()) msg += "; did you mean '" + near + "'?";
-            else {
-              msg += "; expected one of:";
-              for (const auto& x : *fk) msg += " " + x;
-            }
-            throw InputError(file, ptr, msg);
-          }
-        } else {
-          std::vector<std::string> keys;
-          for (auto it = cur->begin(); it != cur->end(); ++it) keys.push_back(it.key());
-          std::string near = closest(k, keys);
-          if (!near.empty()) throw InputError(file, ptr, shown + ": no key '" + k + "' here; did you mean '" + near + "'?");
-        }
+        refuseTypo(*cur, w, k, formatKeys(w.ptr));
         (*cur)[k] = isIndex(parts[i + 1]) ? Json::array() : Json::object();
       }
       cur = &(*cur)[k];
     } else {
-      throw InputError(file, ptr, shown + ": '" + k + "' cannot be looked up in " + jsonTypeName(*cur));
+      throw InputError(file, w.ptr, shown + ": '" + k + "' cannot be looked up in " + jsonTypeName(*cur));
     }
-    ptr += "/" + k;
+    w.ptr += "/" + k;
   }
   if (cur->is_object() || cur->is_array())
-    throw InputError(file, ptr, shown + ": only scalars can be set (this is " + jsonTypeName(*cur) + ")");
-  Json v;
-  if (Json::accept(o.value)) {
-    v = parseJsonChecked(o.value, file, ptr);  // duplicate keys and deep nesting refused here too
-  } else {
-    try {
-      const Json probe = Json::parse(o.value);  // not accepted: only an overflow gets this far
-      v = probe.is_string() ? probe : Json(o.value);
-    } catch (const Json::parse_error&) {
-      v = o.value;  // a bare word: a string
-    } catch (const Json::exception&) {  // e.g. 1e999: number overflow
-      throw InputError(file, ptr, shown + ": '" + o.value + "' must be a finite number");
-    }
-  }
-  *cur = v;
+    throw InputError(file, w.ptr, shown + ": only scalars can be set (this is " + jsonTypeName(*cur) + ")");
+  *cur = overrideValue(o, w);
 }
 
 // ---------------------------------------------------------------- robot
@@ -443,24 +475,12 @@ void applyDh(const JsonView& v, RobotModel& r) {
   }
 }
 
-}  // namespace
-
-RobotModel parseRobot(const Json& doc, const std::string& file) {
-  JsonView v(doc, file);
-  v.requireObject();
-  RobotModel r;
-  r.file = file;
-  std::string fmt = v.string("format", kRobotFormat);
-  if (fmt != kRobotFormat) v.failKey("format", "expected \"" + std::string(kRobotFormat) + "\", got \"" + fmt + "\"");
-  r.name = v.string("name");
-  r.source = v.string("source", "");
-  v.allow(robotTopLevelKeys());  // the one table of the format's top-level keys (each is read below)
-  r.gravity = rangedVec3(v, "gravity", Eigen::Vector3d::Zero(), kGravityR);
-  if (auto b = v.get("base")) r.base = readBase(*b);
-
+/// The links (at least one; unique names, "base" reserved) with their mass properties and covers;
+/// `names` gets every link's name ("base" included).
+std::vector<Link> readLinks(const JsonView& v, std::set<std::string>& names) {
+  std::vector<Link> out;
   JsonView links = v.at("links");
   if (links.size() == 0) links.fail("a robot needs at least one link");
-  std::set<std::string> names{"base"};
   for (size_t i = 0; i < links.size(); ++i) {
     JsonView l = links[i];
     l.requireObject();
@@ -472,10 +492,13 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
     if (auto c = l.get("cover")) link.cover = readCover(*c);
     l.allow({"description"});
     l.finish();
-    r.links.push_back(link);
+    out.push_back(link);
   }
+  return out;
+}
 
-  bool dh = v.has("dh");
+/// The joints as written (unique names; parent and child among the links; one parent joint per link).
+std::vector<Joint> readJoints(const JsonView& v, bool dh, const std::set<std::string>& names) {
   JsonView joints = v.at("joints");
   std::vector<Joint> js;
   std::set<std::string> jnames;
@@ -493,7 +516,11 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
     child_of[j.child] = i;
     js.push_back(j);
   }
-  // Topological order from the base; links not reached form a cycle or are disconnected.
+  return js;
+}
+
+/// r.joints in topological order from the base; links not reached form a cycle or are disconnected.
+void orderJointsFromBase(const std::vector<Joint>& js, RobotModel& r, const std::string& file) {
   std::set<std::string> reached{"base"};
   std::vector<bool> placed(js.size(), false);
   bool progress = true;
@@ -514,6 +541,41 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
   for (size_t i = 0; i < r.links.size(); ++i)
     if (!reached.count(r.links[i].name))
       throw InputError(file, "/links/" + std::to_string(i), "link '" + r.links[i].name + "' has no joint connecting it to the base");
+}
+
+/// The tool point: a link and an offset (xyz, rpy) in its frame.
+Tool readTool(const JsonView& t, const RobotModel& r) {
+  t.requireObject();
+  Tool tool;
+  tool.link = t.string("link");
+  if (r.linkIndex(tool.link) < 0) t.failKey("link", unknownName("link", tool.link, r.linkNames()));
+  Eigen::Vector3d xyz = rangedVec3(t, "xyz", Eigen::Vector3d::Zero(), kLengthR);
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
+  if (auto rr = t.numbers("rpy", 3, true)) rpy = Eigen::Vector3d((*rr)[0], (*rr)[1], (*rr)[2]);
+  tool.offset = Transform::fromXyzRpy(xyz, rpy);
+  t.finish();
+  return tool;
+}
+
+}  // namespace
+
+RobotModel parseRobot(const Json& doc, const std::string& file) {
+  JsonView v(doc, file);
+  v.requireObject();
+  RobotModel r;
+  r.file = file;
+  std::string fmt = v.string("format", kRobotFormat);
+  if (fmt != kRobotFormat) v.failKey("format", "expected \"" + std::string(kRobotFormat) + "\", got \"" + fmt + "\"");
+  r.name = v.string("name");
+  r.source = v.string("source", "");
+  v.allow(robotTopLevelKeys());  // the one table of the format's top-level keys (each is read below)
+  r.gravity = rangedVec3(v, "gravity", Eigen::Vector3d::Zero(), kGravityR);
+  if (auto b = v.get("base")) r.base = readBase(*b);
+  std::set<std::string> names{"base"};
+  r.links = readLinks(v, names);
+  bool dh = v.has("dh");
+  const std::vector<Joint> js = readJoints(v, dh, names);
+  orderJointsFromBase(js, r, file);
   if (dh) {
     // DH rows follow the joints in the order written; require that order to be the chain order.
     for (size_t i = 0; i < js.size(); ++i)
@@ -521,18 +583,7 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
         throw InputError(file, "/joints/" + std::to_string(i), "with \"dh\", list the joints from the base outwards");
     applyDh(v.at("dh"), r);
   }
-  if (auto t = v.get("tool")) {
-    t->requireObject();
-    Tool tool;
-    tool.link = t->string("link");
-    if (r.linkIndex(tool.link) < 0) t->failKey("link", unknownName("link", tool.link, r.linkNames()));
-    Eigen::Vector3d xyz = rangedVec3(*t, "xyz", Eigen::Vector3d::Zero(), kLengthR);
-    Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
-    if (auto rr = t->numbers("rpy", 3, true)) rpy = Eigen::Vector3d((*rr)[0], (*rr)[1], (*rr)[2]);
-    tool.offset = Transform::fromXyzRpy(xyz, rpy);
-    t->finish();
-    r.tool = tool;
-  }
+  if (auto t = v.get("tool")) r.tool = readTool(*t, r);
   v.finish();
   return r;
 }
@@ -605,17 +656,11 @@ RobotState readState(const JsonView& v, const RobotModel& r) {
   return s;
 }
 
-}  // namespace
+bool isRobotPath(const Override& o) { return o.path.rfind("robot.", 0) == 0; }
 
-Scenario loadConfig(const std::string& path, const std::vector<Override>& overrides) {
-  Json doc = readJsonFile(path);
-  Scenario sc;
-  sc.file = path;
-  if (!doc.is_object()) throw InputError(path, "/", "expected a JSON object, got " + jsonTypeName(doc));
-  auto isRobotPath = [](const Override& o) { return o.path.rfind("robot.", 0) == 0; };
-  const bool scenario_file = doc.contains("format") && doc["format"] == kScenarioFormat;
-  // Overrides of the document itself first (so --set format=..., --set robot=other.json take effect);
-  // "robot." overrides of a scenario go to its robot once that is resolved.
+/// The overrides of the document itself (so --set format=..., --set robot=other.json take effect);
+/// "robot." overrides of a scenario go to its robot once that is resolved (resolveRobot).
+void applyDocumentOverrides(Json& doc, const std::string& path, const std::vector<Override>& overrides, bool scenario_file) {
   for (const auto& o : overrides) {
     if (!scenario_file) {  // a robot file has no analysis blocks: say where such a key goes
       const std::string first = o.path.substr(0, o.path.find('.'));
@@ -626,23 +671,23 @@ Scenario loadConfig(const std::string& path, const std::vector<Override>& overri
     }
     if (!(scenario_file && isRobotPath(o))) applyOverride(doc, o, path);
   }
-  if (!doc.contains("format") || !doc["format"].is_string())
-    throw InputError(path, "/format", std::string("required: \"") + kRobotFormat + "\" or \"" + kScenarioFormat + "\"");
-  std::string fmt = doc["format"].get<std::string>();
-  if (fmt == kRobotFormat) {
-    if (scenario_file) throw InputError(path, "/format", "a scenario cannot be turned into a robot file with --set");
-    sc.robot = parseRobot(doc, path);
-    sc.is_robot_file = true;
-    sc.name = sc.robot.name;
-    sc.state.q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sc.robot.dof()));
-    sc.state.qdot = sc.state.q;
-    sc.doc = doc;
-    return sc;
-  }
-  if (fmt != kScenarioFormat)
-    throw InputError(path, "/format", "expected \"" + std::string(kRobotFormat) + "\" or \"" + kScenarioFormat + "\", got \"" + fmt + "\"");
+}
 
-  // Resolve the robot: a path relative to the scenario, or inline.
+/// A robot file used as the configuration: every joint at q = 0, no analysis blocks.
+Scenario robotFileScenario(Scenario sc, const Json& doc, const std::string& path) {
+  sc.robot = parseRobot(doc, path);
+  sc.is_robot_file = true;
+  sc.name = sc.robot.name;
+  sc.state.q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(sc.robot.dof()));
+  sc.state.qdot = sc.state.q;
+  sc.doc = doc;
+  return sc;
+}
+
+/// A scenario's robot: a path relative to the scenario, or inline, with the "robot." overrides
+/// applied; parsed into sc.robot (an inline robot's errors carry the scenario file and a /robot
+/// prefix). Returns the robot's document.
+Json resolveRobot(Json& doc, const std::string& path, const std::vector<Override>& overrides, Scenario& sc) {
   if (!doc.contains("robot")) throw InputError(path, "/robot", "required key is missing (a path to a robot file, or the robot inline)");
   std::string robot_file = path;
   Json robot_doc;
@@ -675,6 +720,30 @@ Scenario loadConfig(const std::string& path, const std::vector<Override>& overri
       throw InputError(path, "/robot" + (e.pointer() == "/" ? std::string() : e.pointer()), e.message());
     }
   }
+  return robot_doc;
+}
+
+}  // namespace
+
+Scenario loadConfig(const std::string& path, const std::vector<Override>& overrides) {
+  Json doc = readJsonFile(path);
+  Scenario sc;
+  sc.file = path;
+  if (!doc.is_object()) throw InputError(path, "/", "expected a JSON object, got " + jsonTypeName(doc));
+  const bool scenario_file = doc.contains("format") && doc["format"] == kScenarioFormat;
+  applyDocumentOverrides(doc, path, overrides, scenario_file);
+  if (!doc.contains("format") || !doc["format"].is_string())
+    throw InputError(path, "/format", std::string("required: \"") + kRobotFormat + "\" or \"" + kScenarioFormat + "\"");
+  std::string fmt = doc["format"].get<std::string>();
+  if (fmt == kRobotFormat) {
+    if (scenario_file) throw InputError(path, "/format", "a scenario cannot be turned into a robot file with --set");
+    return robotFileScenario(std::move(sc), doc, path);
+  }
+  if (fmt != kScenarioFormat)
+    throw InputError(path, "/format", "expected \"" + std::string(kRobotFormat) + "\" or \"" + kScenarioFormat + "\", got \"" + fmt + "\"");
+
+  // Resolve the robot: a path relative to the scenario, or inline.
+  const Json robot_doc = resolveRobot(doc, path, overrides, sc);
   JsonView v(doc, path);
   v.string("format");
   v.at("robot");

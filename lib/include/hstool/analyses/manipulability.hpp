@@ -15,11 +15,11 @@ namespace hstool {
 struct ManipulabilityOptions {
   std::string axes = "all";  ///< rows of the Jacobian used: all [v; w], trans (v), rot (w), xy (v_x, v_y), planar (v_x, v_y, w_z)
   std::string link;                                ///< the point (default: the tool)
-  Eigen::Vector3d point_link = Eigen::Vector3d::Zero();
+  Eigen::Vector3d point_link_m = Eigen::Vector3d::Zero();  ///< m, link frame
   std::vector<Eigen::Vector3d> directions;         ///< unit directions (world) for effective masses
   std::vector<int> locked_joints;                  ///< held joints for the dynamic indices
   // seed 003 objectives (Table 2 defaults; K_opt and delta are not given by the paper)
-  Eigen::Matrix3d K_opt = Eigen::Matrix3d::Identity();  ///< end-effector stiffness of eq. 35-37 (N/m)
+  Eigen::Matrix3d K_opt_N_per_m = Eigen::Matrix3d::Identity();  ///< end-effector stiffness K_opt of eq. 35-37 (N/m)
   Eigen::Vector3d delta = Eigen::Vector3d::UnitZ();     ///< direction of the force capacity, eq. 36
   /// diag of eq. 30 (default 1/torque limits); none when neither W_lim nor every joint's torque
   /// limit is given: F2 and F are then null (the kinematic and dynamic indices need no limits)
@@ -69,7 +69,7 @@ struct PostureOptimization {
 };
 struct OptimizeOptions {
   int max_iterations = 3000;
-  double max_joint_step = 0.002;  ///< rad per iteration (the null-space step is scaled to it)
+  double max_joint_step_rad = 0.002;  ///< rad per iteration (the null-space step is scaled to it)
   double tolerance = 1e-7;        ///< relative change of F over 100 iterations that stops the search
 };
 PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o,

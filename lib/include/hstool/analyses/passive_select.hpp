@@ -15,8 +15,8 @@ namespace hstool {
 
 struct PassiveSelectOptions {
   std::string contact_link;              ///< for the distance rule and the simulated criterion
-  double contact_distance = -1;          ///< m along the contact link
-  double l_lim = 0;                      ///< m, seed 000 sec. 2.2.3
+  double contact_distance_m = -1;        ///< m along the contact link
+  double l_lim_m = 0;                    ///< m, seed 000 sec. 2.2.3
   std::vector<int> candidates;           ///< joints that may go passive (default: all)
   int max_passive = 1;                   ///< largest set size
   std::optional<Eigen::Matrix<double, 6, 1>> wrench;  ///< [F; T] at the tool, world frame (else the six unit wrenches only)

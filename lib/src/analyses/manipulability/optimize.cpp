@@ -1,0 +1,157 @@
+// manipulability --optimize: seed 003's posture optimizer (eq. 39-47) as named steps: the gradient
+// of F, its projection in the null space of the tool pose task (eq. 40), the pose correction through
+// J+ (eq. 41-45), the joint and torque limits (eq. 38) and a final Gauss-Newton clean-up of the pose.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "hstool/analyses/manipulability.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/multibody/multibody.hpp"
+#include "manipulability_steps.hpp"
+
+namespace hstool {
+
+namespace {
+
+using manipulability::diffDriveColumns;
+
+/// The task Jacobian over the commanded velocities: [base (v, omega) or none; arm joints], rows [v; w].
+Eigen::MatrixXd taskJacobian(const Multibody& mb, const RobotModel& r, const std::string& link,
+                             const Eigen::Vector3d& p, int& nb) {
+  Eigen::MatrixXd Jf = mb.frameJacobian(link, p);
+  const size_t n = r.dof();
+  const bool dd = r.base.type == BaseType::DiffDrive;
+  nb = dd ? 2 : 0;
+  Eigen::MatrixXd J(6, static_cast<Eigen::Index>(n) + nb);
+  if (dd) J.leftCols(2) = diffDriveColumns(mb, Jf);
+  for (size_t j = 0; j < n; ++j) J.col(nb + static_cast<Eigen::Index>(j)) = Jf.col(mb.jointU(static_cast<int>(j)));
+  return J;
+}
+
+double objectiveF(Multibody& mb, const RobotState& s, const ManipulabilityOptions& o) {
+  return *analyseManipulability(mb, s, o).F;  // optimizePosture checks that W_lim is known
+}
+
+/// The tool pose held by the optimizer (the pose at the start).
+struct PoseTarget {
+  Eigen::Vector3d p_d;
+  Eigen::Matrix3d R_d;
+};
+
+/// The pose error at mb's state (eq. 41-45): [p_d - p; the rotation vector of R_d R^T].
+Eigen::Matrix<double, 6, 1> poseError(const Multibody& mb, const PoseTarget& t, const ManipulabilityOptions& o) {
+  Eigen::Vector3d ep = t.p_d - mb.pointInWorld(o.link, o.point_link_m);
+  Eigen::AngleAxisd aa(t.R_d * mb.linkRotation(o.link).transpose());
+  Eigen::Matrix<double, 6, 1> e;
+  e << ep, aa.angle() * aa.axis();
+  return e;
+}
+
+/// The gradient of F with respect to the arm joints (central differences; eq. 39 moves only the
+/// arm), over the task Jacobian's columns (the base's entries zero).
+Eigen::VectorXd gradientF(Multibody& probe, const RobotState& s, const ManipulabilityOptions& o, size_t n, int nb, Eigen::Index cols) {
+  Eigen::VectorXd grad = Eigen::VectorXd::Zero(cols);
+  const double h = 1e-6;
+  for (size_t j = 0; j < n; ++j) {
+    RobotState a = s, b = s;
+    a.q[static_cast<Eigen::Index>(j)] += h;
+    b.q[static_cast<Eigen::Index>(j)] -= h;
+    grad[nb + static_cast<Eigen::Index>(j)] = (objectiveF(probe, a, o) - objectiveF(probe, b, o)) / (2 * h);
+  }
+  return grad;
+}
+
+/// s moved by a step over the task Jacobian's columns: the arm joints (clamped to their limits when
+/// asked), the nonholonomic base integrated over the unit step.
+RobotState applyStep(const RobotModel& robot, const RobotState& s, const Eigen::VectorXd& step, int nb, bool clamp_to_limits) {
+  RobotState next = s;
+  for (size_t j = 0; j < robot.dof(); ++j) {
+    double q = s.q[static_cast<Eigen::Index>(j)] + step[nb + static_cast<Eigen::Index>(j)];
+    const auto& L = robot.joints[j].limits;
+    next.q[static_cast<Eigen::Index>(j)] = clamp_to_limits ? std::clamp(q, L.lower, L.upper) : q;
+  }
+  if (nb == 2) {  // integrate the nonholonomic base over the unit step
+    double v = step[0], w = step[1];
+    next.base_x += v * std::cos(s.base_yaw);
+    next.base_y += v * std::sin(s.base_yaw);
+    next.base_yaw += w;
+  }
+  return next;
+}
+
+/// eq. 38's constraint: a holding torque beyond its joint's torque limit.
+bool overTorqueLimit(const RobotModel& robot, const ManipulabilityResult& mi) {
+  bool over = false;
+  for (size_t j = 0; j < robot.dof(); ++j)
+    over = over || (robot.joints[j].limits.torque > 0 && std::abs(mi.gravity_torques[static_cast<Eigen::Index>(j)]) > robot.joints[j].limits.torque);
+  return over;
+}
+
+/// The final pose clean-up: a few Gauss-Newton steps on the pose error alone.
+RobotState poseCleanup(Multibody& mb, const RobotModel& robot, RobotState s, const PoseTarget& t, const ManipulabilityOptions& o) {
+  for (int k = 0; k < 20; ++k) {
+    mb.setState(s);
+    int nb = 0;
+    Eigen::MatrixXd J = taskJacobian(mb, robot, o.link, o.point_link_m, nb);
+    Eigen::VectorXd step = J.completeOrthogonalDecomposition().solve(poseError(mb, t, o));
+    s = applyStep(robot, s, step, nb, false);
+  }
+  return s;
+}
+
+}  // namespace
+
+PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o,
+                                    const OptimizeOptions& opt) {
+  if (!o.W_lim) throw AnalysisError("the posture optimizer maximizes seed 003's F, which needs " + o.W_lim_missing);
+  PostureOptimization res;
+  res.before = state;
+  Multibody mb(robot);
+  Multibody probe(robot);  // a second system for the objective, so that mb keeps the iterate
+  res.indices_before = analyseManipulability(probe, state, o);
+  RobotState s = state;
+  s.qdot.setZero();
+  mb.setState(s);
+  const PoseTarget target{mb.pointInWorld(o.link, o.point_link_m), mb.linkRotation(o.link)};
+  const size_t n = robot.dof();
+  double F = *res.indices_before.F, F_ref = F;
+  res.history_F.push_back(F);
+  res.stopped_by = "iterations";
+  for (int it = 0; it < opt.max_iterations; ++it) {
+    mb.setState(s);
+    int nb = 0;
+    Eigen::MatrixXd J = taskJacobian(mb, robot, o.link, o.point_link_m, nb);
+    Eigen::VectorXd grad = gradientF(probe, s, o, n, nb, J.cols());
+    Eigen::MatrixXd Jp = J.completeOrthogonalDecomposition().pseudoInverse();
+    Eigen::MatrixXd N = Eigen::MatrixXd::Identity(J.cols(), J.cols()) - Jp * J;  // eq. 40 null-space projector
+    Eigen::VectorXd zn = N * grad;
+    double scale = zn.tail(static_cast<Eigen::Index>(n)).cwiseAbs().maxCoeff();
+    if (!(scale > 1e-14)) { res.stopped_by = "gradient in the null space is zero"; break; }
+    zn *= opt.max_joint_step_rad / scale;
+    // pose correction (eq. 41-45): drive the pose error to zero through J+
+    mb.setState(s);
+    Eigen::VectorXd step = zn + Jp * poseError(mb, target, o);
+    RobotState next = applyStep(robot, s, step, nb, true);
+    ManipulabilityResult mi = analyseManipulability(probe, next, o);
+    if (overTorqueLimit(robot, mi)) { res.stopped_by = "a joint torque limit"; break; }
+    s = next;
+    F = *mi.F;
+    res.history_F.push_back(F);
+    res.iterations = it + 1;
+    if (res.iterations % 100 == 0) {
+      if (std::abs(F - F_ref) <= opt.tolerance * std::max(1.0, std::abs(F))) { res.stopped_by = "converged"; break; }
+      F_ref = F;
+    }
+  }
+  s = poseCleanup(mb, robot, s, target, o);
+  mb.setState(s);
+  res.position_error_m = (target.p_d - mb.pointInWorld(o.link, o.point_link_m)).norm();
+  res.orientation_error_rad = Eigen::AngleAxisd(target.R_d * mb.linkRotation(o.link).transpose()).angle();
+  res.after = s;
+  res.indices_after = analyseManipulability(probe, s, o);
+  return res;
+}
+
+}  // namespace hstool

@@ -1,0 +1,75 @@
+// manipulability: the indices and the posture optimization as JSON and CSV rows (docs/formats.md).
+#include "hstool/analyses/manipulability.hpp"
+
+namespace hstool {
+
+OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& r) {
+  OJson j;
+  j["jacobian_rows"] = r.rows == 6 ? "v_x, v_y, v_z, w_x, w_y, w_z (world)" : (r.rows == 3 ? "3 rows of [v; w] (world)" : "");
+  j["jacobian"] = toJson(r.J);
+  j["singular_values"] = toJson(r.singular_values);
+  j["principal_axes"] = toJson(r.principal_axes);
+  j["yoshikawa"] = r.yoshikawa;
+  j["condition_number"] = optJson(r.condition);
+  j["inverse_condition"] = r.inverse_condition;
+  j["sigma_min"] = r.sigma_min;
+  j["dynamic_manipulability"] = r.dynamic_manipulability;
+  j["lambda"] = r.lambda ? toJson(*r.lambda) : OJson(nullptr);
+  OJson em = OJson::array();
+  for (const auto& [u, m] : r.effective_masses)
+    em.push_back(OJson{{"direction", OJson::array({u.x(), u.y(), u.z()})}, {"effective_mass_kg", optJson(m)}});
+  j["effective_masses"] = em;
+  OJson gt = OJson::object();
+  for (size_t i = 0; i < robot.joints.size(); ++i)
+    gt[robot.joints[i].name] = OJson{{"gravity_torque_Nm", r.gravity_torques[static_cast<Eigen::Index>(i)]},
+                                     {"ratio_to_limit", optJson(r.gravity_ratio[i])}};
+  j["gravity"] = gt;
+  if (r.whole_body_jacobian) {
+    j["whole_body_jacobian"] = toJson(*r.whole_body_jacobian);
+    j["whole_body_columns"] = r.whole_body_columns;
+  }
+  j["gravity_torque_norm_Nm"] = r.gravity_torques.norm();
+  j["seed003"] = OJson{{"F1", r.F1}, {"F2", optJson(r.F2)}, {"F3", r.F3}, {"F", optJson(r.F)}};
+  j["singularity_potential"] = r.singularity_potential;
+  j["notes"] = r.notes;
+  return j;
+}
+
+OJson optimizationToJson(const RobotModel& robot, const PostureOptimization& r) {
+  auto side = [&](const RobotState& s, const ManipulabilityResult& m) {
+    OJson j;
+    j["q_rad"] = toJson(s.q);
+    if (robot.base.moving()) j["base"] = OJson{{"x_m", s.base_x}, {"y_m", s.base_y}, {"yaw_rad", s.base_yaw}};
+    j["F1"] = m.F1;
+    j["F2"] = optJson(m.F2);
+    j["F3"] = m.F3;
+    j["F"] = optJson(m.F);
+    j["gravity_torques_Nm"] = toJson(m.gravity_torques);
+    j["gravity_torque_norm_Nm"] = m.gravity_torques.norm();
+    j["yoshikawa"] = m.yoshikawa;
+    return j;
+  };
+  OJson j;
+  j["before"] = side(r.before, r.indices_before);
+  j["after"] = side(r.after, r.indices_after);
+  j["gravity_torque_norm_change"] = r.indices_before.gravity_torques.norm() > 0
+                                        ? r.indices_after.gravity_torques.norm() / r.indices_before.gravity_torques.norm() - 1
+                                        : 0.0;
+  j["tool_position_error_m"] = r.position_error_m;
+  j["tool_orientation_error_rad"] = r.orientation_error_rad;
+  j["iterations"] = r.iterations;
+  j["stopped_by"] = r.stopped_by;
+  return j;
+}
+
+std::vector<std::string> manipulabilityCsvHeader() {
+  return {"yoshikawa", "condition_number", "inverse_condition", "sigma_min", "dynamic_manipulability", "gravity_torque_norm_Nm",
+          "F1", "F2", "F3", "F", "singularity_potential"};
+}
+
+std::vector<Table::Cell> manipulabilityCsvRow(const ManipulabilityResult& r) {
+  return {r.yoshikawa, optCell(r.condition), r.inverse_condition, r.sigma_min, r.dynamic_manipulability, r.gravity_torques.norm(),
+          r.F1, optCell(r.F2), r.F3, optCell(r.F), r.singularity_potential};
+}
+
+}  // namespace hstool
