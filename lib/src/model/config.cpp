@@ -320,8 +320,14 @@ JointLimits readLimits(const JsonView& v, JointType type) {
   v.requireObject();
   JointLimits L;
   bool rev = type == JointType::Revolute;
-  auto lo = rev ? v.angle("lower") : (v.has("lower") ? std::optional<double>(v.number("lower")) : std::nullopt);
-  auto hi = rev ? v.angle("upper") : (v.has("upper") ? std::optional<double>(v.number("upper")) : std::nullopt);
+  std::optional<double> lo, hi;
+  if (rev) {
+    lo = v.angle("lower");
+    hi = v.angle("upper");
+  } else {
+    if (v.has("lower")) lo = v.number("lower");
+    if (v.has("upper")) hi = v.number("upper");
+  }
   if (lo) L.lower = *lo;
   if (hi) L.upper = *hi;
   if (L.lower > L.upper) v.failKey("upper", "must be >= lower (" + fmtNum(L.lower) + "), got " + fmtNum(L.upper));
