@@ -164,22 +164,35 @@ void simulatedCriterion(PassiveCandidate& c, const RobotModel& robot, const Robo
   c.proximal_torque_Nm = tp;
 }
 
+/// What every candidate is evaluated against (computed once per analysis).
+struct CandidateContext {
+  const RobotModel& robot;
+  const RobotState& state;
+  const PassiveSelectOptions& o;
+  const WrenchSet& wrench_set;
+  const ReactionResistance& rr;
+  int rule_joint;                          ///< the distance rule's joint (-1: none)
+  const std::optional<ImpactOptions>& imp;  ///< the impact template of the simulated criterion (none: not simulated)
+  int contact_joint;                       ///< the joint of the hit link (-1: no contact point)
+};
+
 /// One candidate set through every criterion but the ranks.
-PassiveCandidate evaluateCandidate(const std::vector<int>& set, const RobotModel& robot, const RobotState& state,
-                                   const PassiveSelectOptions& o, const PassiveSelectResult& res, const ReactionResistance& rr,
-                                   int rule_joint, const std::optional<ImpactOptions>& imp, int contact_joint) {
+PassiveCandidate evaluateCandidate(const std::vector<int>& set, const CandidateContext& cx) {
+  const RobotModel& robot = cx.robot;
+  const RobotState& state = cx.state;
+  const PassiveSelectOptions& o = cx.o;
   PassiveCandidate c;
   c.joints = set;
   for (int j : set) c.name += (c.name.empty() ? "" : "+") + robot.joints[static_cast<size_t>(j)].name;
   if (set.empty()) c.name = "none (all active)";
-  c.distance_rule = set.size() == 1 && set[0] == rule_joint;
-  worstCaseResponse(c, robot, state, res.wrench_set, rr);
+  c.distance_rule = set.size() == 1 && set[0] == cx.rule_joint;
+  worstCaseResponse(c, robot, state, cx.wrench_set, cx.rr);
   if (o.wrench) {  // the given wrench (seed 004 sec. 3.1, 3.2)
     WrenchResponse wr = wrenchResponse(robot, state, set, *o.wrench);
     c.reaction_for_wrench = wr.base_torque.norm();
     c.deformation_for_wrench = wr.tool_accel.norm();
   }
-  if (imp && set.size() <= 1) simulatedCriterion(c, robot, state, *imp, contact_joint);
+  if (cx.imp && set.size() <= 1) simulatedCriterion(c, robot, state, *cx.imp, cx.contact_joint);
   return c;
 }
 
@@ -197,7 +210,8 @@ PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelect
   std::optional<ImpactOptions> imp;
   if (o.simulate) imp = parseImpactOptions(sc);
   const int contact_joint = o.contact_link.empty() ? -1 : robot.jointOfChild(o.contact_link);
-  for (const auto& set : sets) res.candidates.push_back(evaluateCandidate(set, robot, sc.state, o, res, rr, rule_joint, imp, contact_joint));
+  const CandidateContext cx{robot, sc.state, o, res.wrench_set, rr, rule_joint, imp, contact_joint};
+  for (const auto& set : sets) res.candidates.push_back(evaluateCandidate(set, cx));
   rankSimulated(res);
   rankReaction(res, o, robot, rr);
   rankDeformation(res, o);
