@@ -28,7 +28,7 @@ Command registerPassiveSelect(CLI::App& app) {
             if (!o->wrench.empty()) w = parseNumberList(o->wrench, "--wrench");
             PassiveSelectOptions opts = parsePassiveSelectOptions(sc, o->max_passive, w);
             PassiveSelectResult r = analysePassiveSelect(sc, opts);
-            writeText(o->c.format == "csv" ? toCsvText(passiveSelectToTable(r)) : toJsonText(passiveSelectToJson(r)), o->c.output);
+            writeText(o->c.format == "csv" ? toCsvText(toTable(r)) : toJsonText(toJson(r)), o->c.output);
             return 0;
           }};
 }

@@ -304,7 +304,7 @@ TEST(PassiveSelect, TiedRanksAreFlaggedAndWarned) {
   bool warned = false;
   for (const auto& w : r.warnings) warned = warned || w.find("tied on the rank_reaction ranking") != std::string::npos;
   EXPECT_TRUE(warned);
-  OJson j = passiveSelectToJson(r);
+  OJson j = toJson(r);
   EXPECT_EQ(j["candidates"][1]["rank_reaction_tied_with"], OJson::array({"j2"}));
 }
 

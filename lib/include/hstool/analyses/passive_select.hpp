@@ -100,7 +100,7 @@ struct PassiveSelectResult {
 
 PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelectOptions& o);
 
-OJson passiveSelectToJson(const PassiveSelectResult& r);
-Table passiveSelectToTable(const PassiveSelectResult& r);
+OJson toJson(const PassiveSelectResult& r);
+Table toTable(const PassiveSelectResult& r);
 
 }  // namespace hstool

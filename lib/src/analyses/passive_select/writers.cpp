@@ -8,7 +8,7 @@ namespace {
 OJson optRank(int r) { return r > 0 ? OJson(r) : OJson(nullptr); }
 }  // namespace
 
-OJson passiveSelectToJson(const PassiveSelectResult& r) {
+OJson toJson(const PassiveSelectResult& r) {
   OJson out;
   out["reaction"] = r.reaction_kind;
   out["reaction_resisted_by"] = r.reaction_resisted_by;
@@ -52,7 +52,7 @@ OJson passiveSelectToJson(const PassiveSelectResult& r) {
   return out;
 }
 
-Table passiveSelectToTable(const PassiveSelectResult& r) {
+Table toTable(const PassiveSelectResult& r) {
   Table t;
   t.header = {"passive", "distance_rule", "peak_force_N", "proximal_torque_Nm", "rank_simulated", "rank_simulated_tied_with",
               "reaction_worst_Nm_per_unit", "reaction_worst_resisted_Nm_per_unit", "reaction_worst_normalized", "unresisted",
