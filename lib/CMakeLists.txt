@@ -23,7 +23,14 @@ add_library(hstool
   src/analyses/cover/clearance.cpp
   src/analyses/cover/writers.cpp
   src/analyses/passive_select/passive_select.cpp
+  src/analyses/passive_select/options.cpp
+  src/analyses/passive_select/response.cpp
+  src/analyses/passive_select/ranking.cpp
+  src/analyses/passive_select/writers.cpp
   src/analyses/manipulability/manipulability.cpp
+  src/analyses/manipulability/options.cpp
+  src/analyses/manipulability/optimize.cpp
+  src/analyses/manipulability/writers.cpp
   src/analyses/recovery/options.cpp
   src/analyses/recovery/reference.cpp
   src/analyses/recovery/recovery.cpp
