@@ -22,7 +22,16 @@ add_library(hstool
   src/analyses/manipulability/manipulability.cpp
   src/analyses/recovery/recovery.cpp
   src/analyses/admittance/admittance.cpp
+  src/analyses/admittance/options.cpp
+  src/analyses/admittance/simulate.cpp
+  src/analyses/admittance/feedforward.cpp
+  src/analyses/admittance/writers.cpp
+  src/analyses/task_axes.cpp
   src/analyses/impedance/impedance.cpp
+  src/analyses/impedance/controller.cpp
+  src/analyses/impedance/simulate.cpp
+  src/analyses/impedance/options.cpp
+  src/analyses/impedance/writers.cpp
 )
 target_include_directories(hstool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(hstool SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})

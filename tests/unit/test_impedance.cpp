@@ -64,7 +64,7 @@ TEST(Impedance, SmallStepOfAPlanarTwoLinkFollowsTheHandDerivedLinearLoop) {
   ImpedanceOptions o;
   o.link = "l2";
   o.point = Eigen::Vector3d(0.6, 0, 0);
-  o.axes = "xy";
+  o.axes = TaskAxes::XY;
   o.step_m = Eigen::Vector3d(0.001, 0, 0);
   o.duration_s = 1;
   o.sample_s = 0.002;
@@ -138,7 +138,7 @@ TEST(Impedance, DynamicallyConsistentNullSpaceDampingDoesNotDisturbTheTask) {
   s.q = Eigen::Vector3d(27.76, 113.24, -120.99) * M_PI / 180;
   s.qdot = Eigen::Vector3d(0.3, -0.5, 0.4);
   ImpedanceOptions o;
-  o.axes = "xy";
+  o.axes = TaskAxes::XY;
   o.link = "link3";
   o.point = Eigen::Vector3d(1, 0, 0);
   o.step_m = Eigen::Vector3d(0.01, 0.005, 0);

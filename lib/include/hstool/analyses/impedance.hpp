@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "hstool/analyses/task_axes.hpp"
 #include "hstool/model/config.hpp"
 #include "hstool/numerics/second_order.hpp"
 #include "hstool/io/output.hpp"
@@ -44,7 +45,7 @@ inline constexpr long kImpedanceStepFloor = 2000;
 struct ImpedanceOptions {
   std::string link;                  ///< the controlled point (default: the tool)
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
-  std::string axes = "trans";        ///< "trans" (3), "all" (6: [v; w]), "xy" (2)
+  TaskAxes axes = TaskAxes::Trans;   ///< "trans" (3), "all" (6: [v; w]), "xy" (2)
   Eigen::Vector3d k_trans = Eigen::Vector3d::Constant(500);  ///< N/m
   Eigen::Vector3d k_rot = Eigen::Vector3d::Constant(100);    ///< N m/rad
   double zeta = 0.7;
@@ -58,7 +59,8 @@ struct ImpedanceOptions {
 ImpedanceOptions parseImpedanceOptions(const Scenario& sc);
 
 struct ImpedanceResult {
-  std::string robot, scenario, link, axes;
+  std::string robot, scenario, link;
+  TaskAxes axes = TaskAxes::Trans;
   std::vector<std::string> task_axes;
   Eigen::MatrixXd Lambda, K, D;
   DoubleDiagonalization dd;

@@ -1,0 +1,215 @@
+// impedance's controller (seed 002 sec. III-A): the Cartesian impedance law tau = J^T (-K e - D x') + g(q)
+// (eq. 3-8) with D(q) from the double diagonalization (footnote 2), the null-space damping projected with
+// N = I - J^T (J^+)^T (eq. 20, 24-25), and the platform admittance M_b v' + D_b v = tau_b (eq. 2).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "analyses/impedance/impedance_impl.hpp"
+#include "hstool/core/error.hpp"
+
+namespace hstool {
+namespace impedance {
+namespace st = SimTK;
+
+std::string fmtShort(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+Eigen::Vector3d rotationVector(const Eigen::Matrix3d& R) {
+  Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+// The base's planar pose [x, y, yaw] in the world: its body origin and heading. A planar mobilizer's
+// q are [yaw, x, y] (its yaw unwrapped); a slider has one q and a free base seven, so for those the
+// pose comes from the body's transform.
+Eigen::Vector3d basePose(const MultibodyImpl& m, const st::State& s) {
+  if (!m.model.base.moving()) return Eigen::Vector3d::Zero();
+  const st::Transform X = m.baseBody.getBodyTransform(s);
+  const BaseType t = m.model.base.type;
+  const double yaw = (t == BaseType::DiffDrive || t == BaseType::Omni || t == BaseType::PlanarFree) ? m.baseBody.getOneQ(s, 0)
+                                                                                                   : std::atan2(X.R()[1][0], X.R()[0][0]);
+  return Eigen::Vector3d(X.p()[0], X.p()[1], yaw);
+}
+
+Eigen::MatrixXd armMassMatrix(const st::SimbodyMatterSubsystem& matter, const st::State& s, const std::vector<int>& arm_u) {
+  st::Matrix Ms;
+  matter.calcM(s, Ms);
+  const auto na = static_cast<Eigen::Index>(arm_u.size());
+  Eigen::MatrixXd Ma(na, na);
+  for (Eigen::Index a = 0; a < na; ++a)
+    for (Eigen::Index b = 0; b < na; ++b) Ma(a, b) = Ms(arm_u[static_cast<size_t>(a)], arm_u[static_cast<size_t>(b)]);
+  return Ma;
+}
+
+void Controller::compute(const st::State& s) const {
+  if (key.matches(s)) return;
+  const TaskJacobians tj = taskJacobians(s);
+  if (singular(s, tj.Ja)) return;
+  Lambda = tj.Li.inverse();  // eq. 4: Lambda = (J M^-1 J^T)^-1
+  Lambda = 0.5 * (Lambda + Lambda.transpose());
+  D = doubleDiagonalize(Lambda, K, o->zeta).D;  // D(q): the damping ratio holds along the motion
+  const Eigen::VectorXd F = taskForce(s);
+  armTorques(s, tj, F);
+  platformAdmittance(s, tj.J, F);
+  key.set(s);
+}
+
+Controller::TaskJacobians Controller::taskJacobians(const st::State& s) const {
+  const Eigen::MatrixXd J6 = frameJacobianVW(m->matter, s, body_index, station);  // 6 x nu, rows [v; w]
+  const auto nt = static_cast<Eigen::Index>(rows.size());
+  const auto na = static_cast<Eigen::Index>(arm_u.size());
+  TaskJacobians tj;
+  tj.J.resize(nt, J6.cols());
+  tj.Ja.resize(nt, na);
+  for (Eigen::Index r = 0; r < nt; ++r) tj.J.row(r) = J6.row(rows[static_cast<size_t>(r)]);
+  for (Eigen::Index c = 0; c < na; ++c) tj.Ja.col(c) = tj.J.col(arm_u[static_cast<size_t>(c)]);
+  const Eigen::MatrixXd Ma = armMassMatrix(m->matter, s, arm_u);
+  Eigen::LDLT<Eigen::MatrixXd> Ml(Ma);
+  tj.MiJt = Ml.solve(tj.Ja.transpose());
+  tj.Li = tj.Ja * tj.MiJt;
+  return tj;
+}
+
+bool Controller::singular(const st::State& s, const Eigen::MatrixXd& Ja) const {
+  Eigen::JacobiSVD<Eigen::MatrixXd> js(Ja);
+  const auto& sv = js.singularValues();
+  if (sv[sv.size() - 1] > 1e-2 * sv[0]) return false;
+  std::string q;
+  bool wild = false;
+  for (size_t a = 0; a < arm_u.size(); ++a) wild = wild || !(std::abs(m->joints[a].getOneQ(s, 0)) < 1e4);
+  for (size_t a = 0; a < arm_u.size(); ++a) q += (a ? ", " : "") + fmtNum(std::round(m->joints[a].getOneQ(s, 0) * 1e4) / 1e4);  // q, not u, indices
+  // recorded, not thrown: the integrator would swallow an exception from inside a step
+  if (fault.empty()) {
+    fault = "the arm reached a singular configuration for the task axes at t = " + fmtNum(std::round(s.getTime() * 1e4) / 1e4) + " s (q = [" + q +
+            "] rad, task Jacobian condition > 100)";
+    fault_q = "[" + q + "]";
+    fault_diverged = wild;
+  }
+  tau_arm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm_u.size()));
+  null_speed = tau_arm;
+  base_udot = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(base_u.size()));
+  key.clear();
+  return true;
+}
+
+Eigen::VectorXd Controller::taskForce(const st::State& s) const {
+  // the task error and velocity
+  const Eigen::Vector3d x = toEigen(body().findStationLocationInGround(s, station));
+  const Eigen::Vector3d v = toEigen(body().findStationVelocityInGround(s, station));
+  const Eigen::Vector3d w = toEigen(body().getBodyAngularVelocity(s));
+  const Eigen::Matrix3d R = toEigen(body().getBodyRotation(s));
+  Eigen::Matrix<double, 6, 1> e6, v6;
+  e6.head<3>() = x - xd;
+  e6.tail<3>() = rotationVector(R * Rd.transpose());
+  v6.head<3>() = v;
+  v6.tail<3>() = w;
+  const auto nt = static_cast<Eigen::Index>(rows.size());
+  Eigen::VectorXd e(nt), xdot(nt);
+  for (Eigen::Index r = 0; r < nt; ++r) {
+    e[r] = e6[rows[static_cast<size_t>(r)]];
+    xdot[r] = v6[rows[static_cast<size_t>(r)]];
+  }
+  const Eigen::VectorXd F = -K * e - D * xdot;  // eq. 5-6
+  return F;
+}
+
+void Controller::armTorques(const st::State& s, const TaskJacobians& tj, const Eigen::VectorXd& F) const {
+  // the arm: J^T F (eq. 8), null-space damping projected with N = I - J^T (J^+)^T, J^+ = M^-1 J^T Lambda (eq. 24-25)
+  const auto nt = static_cast<Eigen::Index>(rows.size());
+  const auto na = static_cast<Eigen::Index>(arm_u.size());
+  const Eigen::MatrixXd& Ja = tj.Ja;
+  Eigen::VectorXd qd(na);
+  for (Eigen::Index a = 0; a < na; ++a) qd[a] = s.getU()[arm_u[static_cast<size_t>(a)]];
+  if (na > nt) {
+    const Eigen::MatrixXd Jpinv = tj.MiJt * Lambda;
+    const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - Ja.transpose() * Jpinv.transpose();
+    tau_arm = Ja.transpose() * F + N * (-o->null_damping * qd);
+    null_speed = (Eigen::MatrixXd::Identity(na, na) - Jpinv * Ja) * qd;
+  } else {  // not redundant: J is square and invertible here, N = 0 exactly (not its rounding residue)
+    tau_arm = Ja.transpose() * F;
+    null_speed = Eigen::VectorXd::Zero(na);
+  }
+}
+
+void Controller::platformAdmittance(const st::State& s, const Eigen::MatrixXd& J, const Eigen::VectorXd& F) const {
+  // the platform (eq. 2): M_b v' + D_b v = tau_b, tau_b the base's share of J^T F
+  base_udot = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(base_u.size()));
+  if (!o->platform) return;
+  Eigen::VectorXd tb(3);
+  for (int k = 0; k < 3; ++k) tb[k] = J.col(base_u[static_cast<size_t>(k)]).dot(F);  // Simbody Planar: yaw, x, y
+  const double phi = m->baseBody.getOneQ(s, 0), wz = m->baseBody.getOneU(s, 0);
+  const double vx = m->baseBody.getOneU(s, 1), vy = m->baseBody.getOneU(s, 2);
+  if (m->model.base.type == BaseType::DiffDrive) {
+    const double c = std::cos(phi), sn = std::sin(phi);
+    const double v_f = vx * c + vy * sn;
+    const double tv = tb[1] * c + tb[2] * sn, tw = tb[0];
+    const double vdot = (tv - o->Db[0] * v_f) / o->Mb[0], wdot = (tw - o->Db[2] * wz) / o->Mb[2];
+    const double vlat = -vx * sn + vy * c;
+    base_udot[0] = wdot;
+    base_udot[1] = vdot * c - v_f * wz * sn + 10 * vlat * sn;  // keep the no-slip constraint (drift damped)
+    base_udot[2] = vdot * sn + v_f * wz * c - 10 * vlat * c;
+  } else {
+    // eq. 2 in the base's axes: v_b = R^T v, tau_b = R^T tau; the world acceleration is
+    // R a_b + w x (R v_b)
+    const double c = std::cos(phi), sn = std::sin(phi);
+    const double vbx = c * vx + sn * vy, vby = -sn * vx + c * vy;
+    const double tbx = c * tb[1] + sn * tb[2], tby = -sn * tb[1] + c * tb[2];
+    const double abx = (tbx - o->Db[0] * vbx) / o->Mb[0], aby = (tby - o->Db[1] * vby) / o->Mb[1];
+    base_udot[0] = (tb[0] - o->Db[2] * wz) / o->Mb[2];
+    base_udot[1] = c * abx - sn * aby - wz * vy;
+    base_udot[2] = sn * abx + c * aby + wz * vx;
+  }
+}
+
+namespace {
+
+class ImpedanceForce : public st::Force::Custom::Implementation {
+ public:
+  ImpedanceForce(std::shared_ptr<Controller> c, const st::SimbodyMatterSubsystem& matter, st::Vec3 g)
+      : c_(std::move(c)), matter_(matter), g_(g) {}
+  void calcForce(const st::State& s, st::Vector_<st::SpatialVec>&, st::Vector_<st::Vec3>&, st::Vector& mobilityForces) const override {
+    c_->compute(s);
+    st::Vector gen;  // gravity compensation g(q) of the arm (eq. 3, 8)
+    matter_.multiplyBySystemJacobianTranspose(s, gravityBodyForces(matter_, s, g_), gen);
+    for (size_t a = 0; a < c_->arm_u.size(); ++a) {
+      const int u = c_->arm_u[a];
+      mobilityForces[u] += c_->tau_arm[static_cast<Eigen::Index>(a)] - gen[u];
+    }
+  }
+  st::Real calcPotentialEnergy(const st::State&) const override { return 0; }
+
+ private:
+  std::shared_ptr<Controller> c_;
+  const st::SimbodyMatterSubsystem& matter_;
+  st::Vec3 g_;
+};
+
+class PlatformMotion : public st::Motion::Custom::Implementation {
+ public:
+  explicit PlatformMotion(std::shared_ptr<Controller> c) : c_(std::move(c)) {}
+  st::Motion::Level getLevel(const st::State&) const override { return st::Motion::Acceleration; }
+  void calcPrescribedAcceleration(const st::State& s, int nu, st::Real* udot) const override {
+    c_->compute(s);
+    for (int k = 0; k < nu && k < c_->base_udot.size(); ++k) udot[k] = c_->base_udot[k];
+  }
+
+ private:
+  std::shared_ptr<Controller> c_;
+};
+
+}  // namespace
+
+void addControllerElements(MultibodyImpl& m, const std::shared_ptr<Controller>& ctl, const RobotModel& robot, bool platform) {
+  st::Force::Custom(m.forces, new ImpedanceForce(ctl, m.matter, toSim(robot.gravity)));
+  if (platform) st::Motion::Custom(m.baseBody, new PlatformMotion(ctl));
+}
+
+}  // namespace impedance
+}  // namespace hstool

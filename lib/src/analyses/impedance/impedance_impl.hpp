@@ -1,0 +1,102 @@
+// Internal (lib/src/analyses/impedance): what the impedance files share. The controller (seed 002:
+// the Cartesian impedance law eq. 3-8 with the damping of footnote 2, the null-space damping of eq. 20
+// and 24-25, the platform admittance of eq. 2), the start pose, and the steps of the simulation
+// (simulate.cpp) that the driver in impedance.cpp calls.
+#pragma once
+#include <Simbody.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hstool/analyses/impedance.hpp"
+#include "multibody/multibody_impl.hpp"
+
+namespace hstool {
+namespace impedance {
+
+std::string fmtShort(double v);  ///< a number for a message, 6 significant digits
+Eigen::Vector3d rotationVector(const Eigen::Matrix3d& R);
+/// The base's planar pose [x, y, yaw] in the world (zero for a fixed base).
+Eigen::Vector3d basePose(const MultibodyImpl& m, const SimTK::State& s);
+/// The arm's block of the mass matrix M(q) (rows and columns arm_u).
+Eigen::MatrixXd armMassMatrix(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s, const std::vector<int>& arm_u);
+
+/// The controller: impedance torques on the arm (eq. 3-8, 20-25) and the platform admittance (eq. 2),
+/// computed once per state (Simbody calls the force and the motion several times an evaluation).
+struct Controller {
+  const MultibodyImpl* m = nullptr;
+  const ImpedanceOptions* o = nullptr;
+  // by index: a MobilizedBody handle shares ownership of its body, and the platform Motion (owned by
+  // the base body) holds this controller
+  SimTK::MobilizedBodyIndex body_index;
+  const SimTK::MobilizedBody& body() const { return m->matter.getMobilizedBody(body_index); }
+  SimTK::Vec3 station;
+  Eigen::Vector3d xd = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d Rd = Eigen::Matrix3d::Identity();
+  std::vector<int> rows;  // task rows of [v; w]
+  Eigen::MatrixXd K;
+  std::vector<int> arm_u, base_u;
+  mutable StateKey key;
+  mutable Eigen::VectorXd tau_arm, base_udot, null_speed;
+  mutable Eigen::MatrixXd Lambda, D;
+  mutable std::string fault;  ///< the first singular configuration met (reported after the step)
+  mutable std::string fault_q; ///< its joint positions, "[q1, q2, ...]" (rad)
+  mutable bool fault_diverged = false;  ///< the state met there had exploded (|q| > 1e4 rad or not finite)
+
+  /// tau_arm, null_speed, base_udot, Lambda and D at s (a singular state records `fault` and zeroes them).
+  void compute(const SimTK::State& s) const;
+
+  /// The task Jacobian J (task rows x nu), its arm columns Ja, M^-1 Ja^T and Lambda^-1 = Ja M^-1 Ja^T (eq. 4).
+  struct TaskJacobians {
+    Eigen::MatrixXd J, Ja, MiJt, Li;
+  };
+  TaskJacobians taskJacobians(const SimTK::State& s) const;
+  /// True (and the fault recorded, the outputs zeroed) when Ja's condition exceeds 100.
+  bool singular(const SimTK::State& s, const Eigen::MatrixXd& Ja) const;
+  /// The Cartesian impedance force F = -K e - D(q) x' (eq. 5-6) on the task rows.
+  Eigen::VectorXd taskForce(const SimTK::State& s) const;
+  /// tau = J^T F plus the null-space damping N (-D_q,d q') (eq. 8, 20, 24-25).
+  void armTorques(const SimTK::State& s, const TaskJacobians& tj, const Eigen::VectorXd& F) const;
+  /// The platform's prescribed acceleration from M_b v' + D_b v = tau_b (eq. 2).
+  void platformAdmittance(const SimTK::State& s, const Eigen::MatrixXd& J, const Eigen::VectorXd& F) const;
+};
+
+/// Adds the impedance force (with the gravity compensation g(q) of eq. 3, 8) and, with a platform,
+/// the base's admittance motion (eq. 2) to the system being built.
+void addControllerElements(MultibodyImpl& m, const std::shared_ptr<Controller>& ctl, const RobotModel& robot, bool platform);
+
+/// The unit step direction on the task rows (translation, else rotation) and the step's size.
+struct StepDirection {
+  Eigen::VectorXd e;
+  double amp = 0;
+  bool trans = false;
+};
+
+/// The integrator's budget (docs/formats.md "Limits"): the steps the samples and the linearized loop's
+/// fastest rate need, and the most it may attempt.
+struct StepBudget {
+  double expected_steps = 0;
+  long budget = 0;
+};
+StepBudget stepBudget(const MultibodyImpl& m, const SimTK::State& s0, const Controller& ctl, const ImpedanceResult& res,
+                      const ImpedanceOptions& o);
+
+/// What the summary needs from the end of the simulation.
+struct SimulationEnd {
+  SimTK::State state;
+  Eigen::Vector3d last_x = Eigen::Vector3d::Zero();
+  double final_rot_err = 0;
+};
+/// Integrates the step from s0 over duration_s and records the series and the running maxima in res.
+SimulationEnd simulateStep(MultibodyImpl& m, const SimTK::State& s0, Controller& ctl, const Eigen::Vector3d& x0, const Eigen::Matrix3d& R0,
+                           const StepDirection& dir, const StepBudget& budget, const RobotModel& robot, const ImpedanceOptions& o,
+                           ImpedanceResult& res);
+/// The step-response metrics, the steady-state errors, the null-space motion and the warnings.
+void summarise(MultibodyImpl& m, const Controller& ctl, const SimulationEnd& end, const RobotModel& robot, const RobotState& state,
+               const ImpedanceOptions& o, ImpedanceResult& res);
+
+}  // namespace impedance
+}  // namespace hstool

@@ -1,0 +1,114 @@
+// impedance options (docs/formats.md "impedance"): read and validate the scenario's "impedance" block.
+#include <cmath>
+#include <string>
+
+#include "hstool/analyses/impedance.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/json_reader.hpp"
+
+namespace hstool {
+
+namespace {
+
+// the controlled point: "point" {link, xyz}, else the robot's tool
+void readPoint(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
+  if (auto p = v.get("point")) {
+    p->requireObject();
+    o.link = p->string("link");
+    if (r.linkIndex(o.link) < 0) p->failKey("link", unknownName("link", o.link, r.linkNames()));
+    o.point = p->vec3("xyz", Eigen::Vector3d::Zero());
+    p->finish();
+  } else {
+    if (!r.tool) v.failKey("point", "required: the robot has no tool ({\"link\": ..., \"xyz\": [...]})");
+    o.link = r.tool->link;
+    o.point = r.tool->offset.p;
+  }
+}
+
+// a positive stiffness: one number for the three axes or three numbers
+Eigen::Vector3d readStiffness(const JsonView& v, const std::string& key, Eigen::Vector3d def) {
+  auto j = v.get(key);
+  if (!j) return def;
+  if (j->isNumber()) {
+    double x = j->number(Check::Positive);
+    return Eigen::Vector3d(x, x, x);
+  }
+  auto n = v.numbers(key, 3);
+  for (int k = 0; k < 3; ++k)
+    if (!((*n)[static_cast<size_t>(k)] > 0)) (*j)[static_cast<size_t>(k)].fail("must be > 0");
+  return Eigen::Vector3d((*n)[0], (*n)[1], (*n)[2]);
+}
+
+// the set-point step and its fit to the task axes
+void readStep(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
+  if (auto s = v.get("step")) {
+    s->requireObject();
+    o.step_m = s->vec3("translation_m", Eigen::Vector3d::Zero());
+    if (auto rd = s->numbers("rotation", 3, /*angle_alt=*/true)) o.step_rot = Eigen::Vector3d((*rd)[0], (*rd)[1], (*rd)[2]);
+    s->finish();
+  }
+  if (o.step_m.norm() == 0 && o.step_rot.norm() == 0) v.failKey("step", "give a non-zero translation_m or rotation");
+  if (o.step_rot.norm() >= M_PI) v.failKey("step", "a rotation step must be smaller than pi (180 deg)");
+  if (o.axes == TaskAxes::XY && o.step_m.z() != 0) v.failKey("step", "a z component with \"axes\": \"xy\"");
+  {
+    const size_t nt = taskRows(o.axes).size();
+    if (r.dof() < nt)
+      v.failKey("axes", "the arm has " + std::to_string(r.dof()) + " joints, fewer than the " + std::to_string(nt) + " task axes of \"" +
+                            toString(o.axes) + "\"");
+  }
+  if (o.axes != TaskAxes::All && o.step_rot.norm() > 0) v.failKey("step", "a rotation step needs \"axes\": \"all\"");
+}
+
+// the platform admittance of eq. 2 (a planar moving base only)
+void readPlatform(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
+  auto p = v.get("platform");
+  if (!p) return;
+  p->requireObject();
+  if (!r.base.moving()) p->fail("the robot's base is fixed: no platform admittance");
+  if (r.base.type != BaseType::DiffDrive && r.base.type != BaseType::Omni && r.base.type != BaseType::PlanarFree)
+    p->fail(std::string("a platform admittance needs a diff-drive, omni or planar base, not ") + toString(r.base.type));
+  o.platform = true;
+  auto three = [&](const char* key, Eigen::Vector3d def) {
+    auto n = p->numbers(key, 3);
+    if (!n) return def;
+    for (size_t k = 0; k < 3; ++k)
+      if (!((*n)[k] > 0)) p->child(key)[k].fail("must be > 0");
+    return Eigen::Vector3d((*n)[0], (*n)[1], (*n)[2]);
+  };
+  o.Mb = three("mass", o.Mb);
+  o.Db = three("damping", o.Db);
+  p->finish();
+}
+
+}  // namespace
+
+ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
+  const RobotModel& r = sc.robot;
+  ImpedanceOptions o;
+  Json empty = Json::object();
+  auto it = sc.blocks.find("impedance");
+  JsonView v(it == sc.blocks.end() ? empty : it->second, sc.file, "/impedance");
+  v.requireObject();
+  v.allow({"source", "notes"});
+  readPoint(v, r, o);
+  o.axes = readTaskAxes(v, "axes", {TaskAxes::Trans, TaskAxes::All, TaskAxes::XY}, TaskAxes::Trans);
+  o.k_trans = readStiffness(v, "stiffness_N_per_m", o.k_trans);
+  o.k_rot = readStiffness(v, "stiffness_Nm_per_rad", o.k_rot);
+  o.zeta = v.number("damping_ratio", o.zeta, Check::Positive);
+  readStep(v, r, o);
+  o.duration_s = v.number("duration_s", o.duration_s, Check::Positive);
+  o.sample_s = v.number("sample_s", o.sample_s, Check::Positive);
+  o.accuracy = v.numberIn("accuracy", o.accuracy, 1e-12, 1e-2);
+  o.null_damping = v.number("null_space_damping_Nms_per_rad", o.null_damping, Check::NonNegative);
+  readPlatform(v, r, o);
+  {
+    const double samples = o.duration_s / o.sample_s;  // a double: it can exceed every integer type
+    if (!(samples <= kImpedanceMaxSamples * (1 + 1e-9)))  // slack: 200 s / 0.002 s rounds above 1e5
+      v.failKey("sample_s", "duration_s / sample_s = " + fmtNum(samples) + " samples, more than the " + fmtNum(kImpedanceMaxSamples) + " allowed");
+  }
+  if (!(o.sample_s < o.duration_s)) v.failKey("sample_s", "must be smaller than duration_s");
+  v.finish();
+  return o;
+}
+
+}  // namespace hstool
