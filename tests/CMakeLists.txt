@@ -13,6 +13,7 @@ add_executable(hstool_unit
   unit/test_recovery.cpp
   unit/test_admittance.cpp
   unit/test_impedance.cpp
+  unit/test_task_axes.cpp
   unit/test_impact_reduced.cpp
   unit/test_robustness.cpp
   unit/test_numerics.cpp

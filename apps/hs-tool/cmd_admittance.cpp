@@ -44,9 +44,10 @@ Command registerAdmittance(CLI::App& app) {
                   throw InputError("--method", "", "method '" + m + "' is listed twice");
               }
             }
-            AdmittanceResult r = analyseAdmittance(sc, opts);
-            writeText(o->c.format == "csv" ? toCsvText(admittanceToTable(r)) : toJsonText(admittanceToJson(r)), o->c.output);
-            if (!o->series.empty()) writeAdmittanceSeriesCsv(r, o->series);
+            AdmittanceResult r = analyseAdmittance(sc.robot, sc.state, opts);
+            r.scenario = sc.name;
+            writeText(o->c.format == "csv" ? toCsvText(toTable(r)) : toJsonText(toJson(r)), o->c.output);
+            if (!o->series.empty()) writeSeriesCsv(r, o->series);
             return 0;
           }};
 }

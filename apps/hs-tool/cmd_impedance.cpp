@@ -28,8 +28,8 @@ Command registerImpedance(CLI::App& app) {
             ImpedanceOptions opts = parseImpedanceOptions(sc);
             ImpedanceResult r = analyseImpedance(sc.robot, sc.state, opts);
             r.scenario = sc.name;
-            writeText(o->c.format == "csv" ? toCsvText(impedanceToTable(r)) : toJsonText(impedanceToJson(r)), o->c.output);
-            if (!o->series.empty()) writeText(impedanceSeriesCsv(r), o->series);
+            writeText(o->c.format == "csv" ? toCsvText(toTable(r)) : toJsonText(toJson(r)), o->c.output);
+            if (!o->series.empty()) writeText(seriesCsv(r), o->series);
             return 0;
           }};
 }

@@ -100,7 +100,7 @@ void runBlocks(const Scenario& sc, bool analyse) {
   if (sc.blocks.count("admittance"))
     clean("admittance", [&] {
       AdmittanceOptions o = parseAdmittanceOptions(sc);
-      if (analyse) analyseAdmittance(sc, o);
+      if (analyse) analyseAdmittance(sc.robot, sc.state, o);
     });
   if (sc.blocks.count("impedance"))
     clean("impedance", [&] {

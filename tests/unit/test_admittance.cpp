@@ -134,7 +134,7 @@ TEST(Admittance, InverseProblemRecoversTheForceOfAForwardRun) {
 TEST(Admittance, WalkReproducesTableThreesOrdering) {
   // seed 003 Table 3: less force for a similar speed from Method I to IV (max 25.70 > 23.88 > 22.14 > 20.85 N)
   Scenario sc = loadConfig(kSrc + "/configs/scenarios/ur3e-scout-admittance.json");
-  AdmittanceResult r = analyseAdmittance(sc, parseAdmittanceOptions(sc));
+  AdmittanceResult r = analyseAdmittance(sc.robot, sc.state, parseAdmittanceOptions(sc));
   ASSERT_EQ(r.methods.size(), 4u);
   for (size_t i = 1; i < 4; ++i) {
     EXPECT_LT(r.methods[i].max_force_N, r.methods[i - 1].max_force_N) << toString(r.methods[i].method);
@@ -215,9 +215,9 @@ TEST(Admittance, SeriesCsvInPiecesEqualsOneTable) {
                         s.M[k].x(), s.M[k].y(), s.dvf[k].x(), s.dvf[k].y(), s.dvf[k].z()});
     }
   EXPECT_EQ(t.rows.size(), 10002u);
-  EXPECT_EQ(admittanceSeriesCsv(r), toCsvText(t));
+  EXPECT_EQ(seriesCsv(r), toCsvText(t));
   const std::string path = ::testing::TempDir() + "admittance-series.csv";
-  writeAdmittanceSeriesCsv(r, path);
+  writeSeriesCsv(r, path);
   std::ifstream f(path);
   std::stringstream ss;
   ss << f.rdbuf();

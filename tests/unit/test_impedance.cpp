@@ -63,7 +63,7 @@ TEST(Impedance, SmallStepOfAPlanarTwoLinkFollowsTheHandDerivedLinearLoop) {
   sc.state.q << 30 * M_PI / 180, 60 * M_PI / 180;
   ImpedanceOptions o;
   o.link = "l2";
-  o.point = Eigen::Vector3d(0.6, 0, 0);
+  o.point_m = Eigen::Vector3d(0.6, 0, 0);
   o.axes = TaskAxes::XY;
   o.step_m = Eigen::Vector3d(0.001, 0, 0);
   o.duration_s = 1;
@@ -140,23 +140,23 @@ TEST(Impedance, DynamicallyConsistentNullSpaceDampingDoesNotDisturbTheTask) {
   ImpedanceOptions o;
   o.axes = TaskAxes::XY;
   o.link = "link3";
-  o.point = Eigen::Vector3d(1, 0, 0);
+  o.point_m = Eigen::Vector3d(1, 0, 0);
   o.step_m = Eigen::Vector3d(0.01, 0.005, 0);
   o.duration_s = 0.002;
   o.sample_s = 0.002;
   o.accuracy = 1e-12;
-  o.null_damping = 0;
+  o.null_damping_Nms_per_rad = 0;
   ImpedanceResult a = analyseImpedance(robot, s, o);
-  o.null_damping = 20;
+  o.null_damping_Nms_per_rad = 20;
   ImpedanceResult b = analyseImpedance(robot, s, o);
   ASSERT_EQ(a.t.size(), 2u);
   EXPECT_LT((a.tool[1] - b.tool[1]).norm(), 1e-7);
   EXPECT_TRUE(a.redundant);
   o.duration_s = 1.5;
   o.accuracy = 1e-8;
-  o.null_damping = 0;
+  o.null_damping_Nms_per_rad = 0;
   ImpedanceResult c = analyseImpedance(robot, s, o);
-  o.null_damping = 20;
+  o.null_damping_Nms_per_rad = 20;
   ImpedanceResult d = analyseImpedance(robot, s, o);
   EXPECT_GT(c.null_speed.back(), 10 * d.null_speed.back());
 }

@@ -120,13 +120,15 @@ struct AdmittanceResult {
   AdmittanceParams params;
   std::vector<AdmittanceMethodResult> methods;
 };
-AdmittanceResult analyseAdmittance(const Scenario& sc, const AdmittanceOptions& o);
+/// Every method of o over its input; method IV's feed-forward from the robot at `state`. (The caller
+/// names the scenario: AdmittanceResult::scenario.)
+AdmittanceResult analyseAdmittance(const RobotModel& robot, const RobotState& state, const AdmittanceOptions& o);
 
-OJson admittanceToJson(const AdmittanceResult& r);
-Table admittanceToTable(const AdmittanceResult& r);
-std::string admittanceSeriesCsv(const AdmittanceResult& r);
+OJson toJson(const AdmittanceResult& r);
+Table toTable(const AdmittanceResult& r);
+std::string seriesCsv(const AdmittanceResult& r);
 /// The same CSV written to `path` ("" or "-": stdout) piece by piece (a long series never sits in
 /// memory as one table).
-void writeAdmittanceSeriesCsv(const AdmittanceResult& r, const std::string& path);
+void writeSeriesCsv(const AdmittanceResult& r, const std::string& path);
 
 }  // namespace hstool

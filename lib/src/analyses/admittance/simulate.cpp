@@ -261,14 +261,13 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
   return res;
 }
 
-AdmittanceResult analyseAdmittance(const Scenario& sc, const AdmittanceOptions& o) {
+AdmittanceResult analyseAdmittance(const RobotModel& robot, const RobotState& state, const AdmittanceOptions& o) {
   AdmittanceResult r;
-  r.robot = sc.robot.name;
-  r.scenario = sc.name;
+  r.robot = robot.name;
   r.input = o.input;
   r.params = o.p;
   std::optional<FeedForwardModel> ff;
-  if (std::find(o.methods.begin(), o.methods.end(), AdmittanceMethod::IV) != o.methods.end()) ff = feedForwardModel(sc.robot, sc.state);
+  if (std::find(o.methods.begin(), o.methods.end(), AdmittanceMethod::IV) != o.methods.end()) ff = feedForwardModel(robot, state);
   for (auto m : o.methods) r.methods.push_back(runAdmittance(o.input, m, o.p, ff ? &*ff : nullptr));
   return r;
 }

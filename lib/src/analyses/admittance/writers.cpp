@@ -7,7 +7,7 @@
 
 namespace hstool {
 
-OJson admittanceToJson(const AdmittanceResult& r) {
+OJson toJson(const AdmittanceResult& r) {
   OJson j;
   j["robot"] = r.robot;
   j["analysis"] = "admittance";
@@ -48,7 +48,7 @@ OJson admittanceToJson(const AdmittanceResult& r) {
   return j;
 }
 
-Table admittanceToTable(const AdmittanceResult& r) {
+Table toTable(const AdmittanceResult& r) {
   Table t;
   t.header = {"method", "max_force_N", "mean_force_N", "max_speed_m_s", "mean_speed_m_s", "C_min_Ns_per_m", "C_max_Ns_per_m", "M_min_kg", "M_max_kg"};
   for (const auto& m : r.methods)
@@ -80,13 +80,13 @@ void seriesCsvPieces(const AdmittanceResult& r, const std::function<void(const s
 }
 }  // namespace
 
-std::string admittanceSeriesCsv(const AdmittanceResult& r) {
+std::string seriesCsv(const AdmittanceResult& r) {
   std::string out;
   seriesCsvPieces(r, [&](const std::string& piece) { out += piece; });
   return out;
 }
 
-void writeAdmittanceSeriesCsv(const AdmittanceResult& r, const std::string& path) {
+void writeSeriesCsv(const AdmittanceResult& r, const std::string& path) {
   TextSink sink(path);
   seriesCsvPieces(r, [&](const std::string& piece) { sink.write(piece); });
   sink.close();

@@ -130,7 +130,7 @@ void Controller::armTorques(const st::State& s, const TaskJacobians& tj, const E
   if (na > nt) {
     const Eigen::MatrixXd Jpinv = tj.MiJt * Lambda;
     const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - Ja.transpose() * Jpinv.transpose();
-    tau_arm = Ja.transpose() * F + N * (-o->null_damping * qd);
+    tau_arm = Ja.transpose() * F + N * (-o->null_damping_Nms_per_rad * qd);
     null_speed = (Eigen::MatrixXd::Identity(na, na) - Jpinv * Ja) * qd;
   } else {  // not redundant: J is square and invertible here, N = 0 exactly (not its rounding residue)
     tau_arm = Ja.transpose() * F;
@@ -150,7 +150,7 @@ void Controller::platformAdmittance(const st::State& s, const Eigen::MatrixXd& J
     const double c = std::cos(phi), sn = std::sin(phi);
     const double v_f = vx * c + vy * sn;
     const double tv = tb[1] * c + tb[2] * sn, tw = tb[0];
-    const double vdot = (tv - o->Db[0] * v_f) / o->Mb[0], wdot = (tw - o->Db[2] * wz) / o->Mb[2];
+    const double vdot = (tv - o->platform_damping_Ns_per_m_Nms_per_rad[0] * v_f) / o->platform_mass_kg_kgm2[0], wdot = (tw - o->platform_damping_Ns_per_m_Nms_per_rad[2] * wz) / o->platform_mass_kg_kgm2[2];
     const double vlat = -vx * sn + vy * c;
     base_udot[0] = wdot;
     base_udot[1] = vdot * c - v_f * wz * sn + 10 * vlat * sn;  // keep the no-slip constraint (drift damped)
@@ -161,8 +161,8 @@ void Controller::platformAdmittance(const st::State& s, const Eigen::MatrixXd& J
     const double c = std::cos(phi), sn = std::sin(phi);
     const double vbx = c * vx + sn * vy, vby = -sn * vx + c * vy;
     const double tbx = c * tb[1] + sn * tb[2], tby = -sn * tb[1] + c * tb[2];
-    const double abx = (tbx - o->Db[0] * vbx) / o->Mb[0], aby = (tby - o->Db[1] * vby) / o->Mb[1];
-    base_udot[0] = (tb[0] - o->Db[2] * wz) / o->Mb[2];
+    const double abx = (tbx - o->platform_damping_Ns_per_m_Nms_per_rad[0] * vbx) / o->platform_mass_kg_kgm2[0], aby = (tby - o->platform_damping_Ns_per_m_Nms_per_rad[1] * vby) / o->platform_mass_kg_kgm2[1];
+    base_udot[0] = (tb[0] - o->platform_damping_Ns_per_m_Nms_per_rad[2] * wz) / o->platform_mass_kg_kgm2[2];
     base_udot[1] = c * abx - sn * aby - wz * vy;
     base_udot[2] = sn * abx + c * aby + wz * vx;
   }

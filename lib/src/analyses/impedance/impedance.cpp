@@ -74,7 +74,7 @@ std::shared_ptr<Controller> makeController(const RobotModel& robot, const Impeda
   Eigen::VectorXd kdiag(nt);
   for (Eigen::Index r = 0; r < nt; ++r) {
     const int row = ctl->rows[static_cast<size_t>(r)];
-    kdiag[r] = row < 3 ? o.k_trans[row] : o.k_rot[row - 3];
+    kdiag[r] = row < 3 ? o.stiffness_trans_N_per_m[row] : o.stiffness_rot_Nm_per_rad[row - 3];
   }
   ctl->K = kdiag.asDiagonal();
   if (robot.dof() < static_cast<size_t>(nt))
@@ -96,7 +96,7 @@ StartPose startPose(Multibody& sim, Controller& ctl, const RobotModel& robot, co
   MultibodyImpl& m = sim.impl();
   ctl.m = &m;
   ctl.body_index = m.body(o.link).getMobilizedBodyIndex();
-  ctl.station = m.stationOnBody(o.link, o.point);
+  ctl.station = m.stationOnBody(o.link, o.point_m);
   for (size_t j = 0; j < robot.dof(); ++j) {
     ctl.arm_u.push_back(sim.jointU(static_cast<int>(j)));
     res.joints.push_back(robot.joints[j].name);
@@ -114,8 +114,8 @@ StartPose startPose(Multibody& sim, Controller& ctl, const RobotModel& robot, co
   p.x0 = toEigen(ctl.body().findStationLocationInGround(p.s0, ctl.station));
   p.R0 = toEigen(ctl.body().getBodyRotation(p.s0));
   ctl.xd = p.x0 + o.step_m;
-  const double ang = o.step_rot.norm();
-  ctl.Rd = (ang > 0 ? Eigen::AngleAxisd(ang, o.step_rot / ang).toRotationMatrix() : Eigen::Matrix3d::Identity()) * p.R0;
+  const double ang = o.step_rot_rad.norm();
+  ctl.Rd = (ang > 0 ? Eigen::AngleAxisd(ang, o.step_rot_rad / ang).toRotationMatrix() : Eigen::Matrix3d::Identity()) * p.R0;
   m.system.realize(p.s0, st::Stage::Acceleration);
   if (!std::isfinite(p.s0.getUDot().normRMS()) || !p.x0.allFinite())
     throw AnalysisError("the robot's accelerations at the start are not finite (gravity, masses or geometry of robot '" + robot.name +
@@ -147,7 +147,7 @@ StepDirection stepDirection(const Controller& ctl, const ImpedanceOptions& o) {
   d.e = Eigen::VectorXd::Zero(nt);
   for (Eigen::Index r = 0; r < nt; ++r) {
     const int row = ctl.rows[static_cast<size_t>(r)];
-    d.e[r] = d.trans ? (row < 3 ? o.step_m[row] : 0) : (row >= 3 ? o.step_rot[row - 3] : 0);
+    d.e[r] = d.trans ? (row < 3 ? o.step_m[row] : 0) : (row >= 3 ? o.step_rot_rad[row - 3] : 0);
   }
   d.amp = d.e.norm();
   if (d.amp == 0) throw AnalysisError("the step has no component along the task axes (" + std::string(toString(o.axes)) + ")");

@@ -16,12 +16,12 @@ void readPoint(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
     p->requireObject();
     o.link = p->string("link");
     if (r.linkIndex(o.link) < 0) p->failKey("link", unknownName("link", o.link, r.linkNames()));
-    o.point = p->vec3("xyz", Eigen::Vector3d::Zero());
+    o.point_m = p->vec3("xyz", Eigen::Vector3d::Zero());
     p->finish();
   } else {
     if (!r.tool) v.failKey("point", "required: the robot has no tool ({\"link\": ..., \"xyz\": [...]})");
     o.link = r.tool->link;
-    o.point = r.tool->offset.p;
+    o.point_m = r.tool->offset.p;
   }
 }
 
@@ -44,11 +44,11 @@ void readStep(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
   if (auto s = v.get("step")) {
     s->requireObject();
     o.step_m = s->vec3("translation_m", Eigen::Vector3d::Zero());
-    if (auto rd = s->numbers("rotation", 3, /*angle_alt=*/true)) o.step_rot = Eigen::Vector3d((*rd)[0], (*rd)[1], (*rd)[2]);
+    if (auto rd = s->numbers("rotation", 3, /*angle_alt=*/true)) o.step_rot_rad = Eigen::Vector3d((*rd)[0], (*rd)[1], (*rd)[2]);
     s->finish();
   }
-  if (o.step_m.norm() == 0 && o.step_rot.norm() == 0) v.failKey("step", "give a non-zero translation_m or rotation");
-  if (o.step_rot.norm() >= M_PI) v.failKey("step", "a rotation step must be smaller than pi (180 deg)");
+  if (o.step_m.norm() == 0 && o.step_rot_rad.norm() == 0) v.failKey("step", "give a non-zero translation_m or rotation");
+  if (o.step_rot_rad.norm() >= M_PI) v.failKey("step", "a rotation step must be smaller than pi (180 deg)");
   if (o.axes == TaskAxes::XY && o.step_m.z() != 0) v.failKey("step", "a z component with \"axes\": \"xy\"");
   {
     const size_t nt = taskRows(o.axes).size();
@@ -56,7 +56,7 @@ void readStep(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
       v.failKey("axes", "the arm has " + std::to_string(r.dof()) + " joints, fewer than the " + std::to_string(nt) + " task axes of \"" +
                             toString(o.axes) + "\"");
   }
-  if (o.axes != TaskAxes::All && o.step_rot.norm() > 0) v.failKey("step", "a rotation step needs \"axes\": \"all\"");
+  if (o.axes != TaskAxes::All && o.step_rot_rad.norm() > 0) v.failKey("step", "a rotation step needs \"axes\": \"all\"");
 }
 
 // the platform admittance of eq. 2 (a planar moving base only)
@@ -75,8 +75,8 @@ void readPlatform(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
       if (!((*n)[k] > 0)) p->child(key)[k].fail("must be > 0");
     return Eigen::Vector3d((*n)[0], (*n)[1], (*n)[2]);
   };
-  o.Mb = three("mass", o.Mb);
-  o.Db = three("damping", o.Db);
+  o.platform_mass_kg_kgm2 = three("mass", o.platform_mass_kg_kgm2);
+  o.platform_damping_Ns_per_m_Nms_per_rad = three("damping", o.platform_damping_Ns_per_m_Nms_per_rad);
   p->finish();
 }
 
@@ -92,14 +92,14 @@ ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
   v.allow({"source", "notes"});
   readPoint(v, r, o);
   o.axes = readTaskAxes(v, "axes", {TaskAxes::Trans, TaskAxes::All, TaskAxes::XY}, TaskAxes::Trans);
-  o.k_trans = readStiffness(v, "stiffness_N_per_m", o.k_trans);
-  o.k_rot = readStiffness(v, "stiffness_Nm_per_rad", o.k_rot);
+  o.stiffness_trans_N_per_m = readStiffness(v, "stiffness_N_per_m", o.stiffness_trans_N_per_m);
+  o.stiffness_rot_Nm_per_rad = readStiffness(v, "stiffness_Nm_per_rad", o.stiffness_rot_Nm_per_rad);
   o.zeta = v.number("damping_ratio", o.zeta, Check::Positive);
   readStep(v, r, o);
   o.duration_s = v.number("duration_s", o.duration_s, Check::Positive);
   o.sample_s = v.number("sample_s", o.sample_s, Check::Positive);
   o.accuracy = v.numberIn("accuracy", o.accuracy, 1e-12, 1e-2);
-  o.null_damping = v.number("null_space_damping_Nms_per_rad", o.null_damping, Check::NonNegative);
+  o.null_damping_Nms_per_rad = v.number("null_space_damping_Nms_per_rad", o.null_damping_Nms_per_rad, Check::NonNegative);
   readPlatform(v, r, o);
   {
     const double samples = o.duration_s / o.sample_s;  // a double: it can exceed every integer type

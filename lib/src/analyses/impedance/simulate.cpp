@@ -32,12 +32,12 @@ StepBudget stepBudget(const MultibodyImpl& m, const st::State& s0, const Control
     const Eigen::MatrixXd Ma = armMassMatrix(m.matter, s0, ctl.arm_u);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ma, Eigen::EigenvaluesOnly);
     const double lightest = es.eigenvalues().minCoeff();
-    rate_null = lightest > 0 ? o.null_damping / lightest : std::numeric_limits<double>::infinity();
+    rate_null = lightest > 0 ? o.null_damping_Nms_per_rad / lightest : std::numeric_limits<double>::infinity();
   }
   // the platform of eq. 2 (when it follows): its own rate D_b / M_b per axis. (Its coupling to the arm
   // through a long lever is far stiffer than the rigid-arm estimates of it: the budget stops that.)
   double rate_platform = 0;
-  if (o.platform) rate_platform = o.Db.cwiseQuotient(o.Mb).maxCoeff();
+  if (o.platform) rate_platform = o.platform_damping_Ns_per_m_Nms_per_rad.cwiseQuotient(o.platform_mass_kg_kgm2).maxCoeff();
   const double rate = std::max({rate_task, rate_null, rate_platform});
   StepBudget b;
   b.expected_steps = static_cast<double>(n) + o.duration_s * rate / 3;

@@ -3,7 +3,7 @@
 
 namespace hstool {
 
-OJson impedanceToJson(const ImpedanceResult& r) {
+OJson toJson(const ImpedanceResult& r) {
   OJson j;
   j["robot"] = r.robot;
   j["analysis"] = "impedance";
@@ -48,7 +48,7 @@ OJson impedanceToJson(const ImpedanceResult& r) {
   return j;
 }
 
-Table impedanceToTable(const ImpedanceResult& r) {
+Table toTable(const ImpedanceResult& r) {
   Table t;
   t.header = {"apparent_mass_kg", "predicted_time_constant_s", "time_constant_s", "rise_time_10_90_s", "overshoot_percent", "settling_time_2pct_s",
               "steady_state_error_m", "platform_displacement_m", "max_null_space_speed_rad_s"};
@@ -58,7 +58,7 @@ Table impedanceToTable(const ImpedanceResult& r) {
   return t;
 }
 
-std::string impedanceSeriesCsv(const ImpedanceResult& r) {
+std::string seriesCsv(const ImpedanceResult& r) {
   Table t;
   t.header = {"t_s", "progress", "tool_x_m", "tool_y_m", "tool_z_m", "base_x_m", "base_y_m", "base_yaw_rad", "null_space_speed_rad_s"};
   for (size_t k = 0; k < r.t.size(); ++k)
