@@ -28,7 +28,7 @@ TEST(Admittance, ConstantAdmittanceStepIsTheFirstOrderClosedForm) {
   // closed form of M v' + C v = F from rest: v(t) = F/C (1 - exp(-t C / M)) (seed 003 eq. 4-5)
   AdmittanceParams p;
   for (double F : {10.0, -4.0}) {
-    AdmittanceMethodResult r = runAdmittance(stepInput({F, 0.5 * F, 0}, 5, p.T), AdmittanceMethod::I, p, nullptr);
+    AdmittanceMethodResult r = runAdmittance(stepInput({F, 0.5 * F, 0}, 5, p.T_s), AdmittanceMethod::I, p, nullptr);
     const double C = 50, M = 1.25 * 50;
     double worst = 0;
     for (size_t k = 0; k < r.series.t.size(); ++k) {
@@ -46,7 +46,7 @@ TEST(Admittance, ZAxisSupportIsTheSecondOrderClosedForm) {
   // M z'' + B z' + K z = F_z (eq. 24; 500, 500, 1500): underdamped, zeta = B / (2 sqrt(K M)) = 0.2887,
   // z(t) = F/K (1 - e^(-zeta w t) (cos(wd t) + zeta / sqrt(1 - zeta^2) sin(wd t)))
   AdmittanceParams p;
-  AdmittanceMethodResult r = runAdmittance(stepInput({0, 0, 30}, 8, p.T), AdmittanceMethod::I, p, nullptr);
+  AdmittanceMethodResult r = runAdmittance(stepInput({0, 0, 30}, 8, p.T_s), AdmittanceMethod::I, p, nullptr);
   const double w = std::sqrt(1500.0 / 500), z = 500 / (2 * std::sqrt(1500.0 * 500)), wd = w * std::sqrt(1 - z * z);
   double worst = 0;
   for (size_t k = 0; k < r.series.t.size(); ++k) {
@@ -104,7 +104,7 @@ TEST(Admittance, InverseProblemRecoversTheForceOfAForwardRun) {
   AdmittanceParams p;
   AdmittanceInput in;
   for (long k = 0; k <= 2000; ++k) {
-    const double t = k * p.T;
+    const double t = k * p.T_s;
     in.t.push_back(t);
     in.value.push_back(Eigen::Vector3d(8 * std::sin(2 * M_PI * t / 2), 5 * std::sin(2 * M_PI * t / 1.3), 0));
   }
@@ -203,8 +203,8 @@ TEST(Admittance, SeriesCsvInPiecesEqualsOneTable) {
   // independently with toCsvText over every row)
   AdmittanceParams p;
   AdmittanceResult r;
-  r.methods.push_back(runAdmittance(stepInput({3, 1, 2}, 10, p.T), AdmittanceMethod::I, p, nullptr));   // 5001 rows
-  r.methods.push_back(runAdmittance(stepInput({3, 1, 2}, 10, p.T), AdmittanceMethod::II, p, nullptr));  // 10002 in all
+  r.methods.push_back(runAdmittance(stepInput({3, 1, 2}, 10, p.T_s), AdmittanceMethod::I, p, nullptr));   // 5001 rows
+  r.methods.push_back(runAdmittance(stepInput({3, 1, 2}, 10, p.T_s), AdmittanceMethod::II, p, nullptr));  // 10002 in all
   Table t;
   t.header = {"method", "t_s", "Fx_N", "Fy_N", "Fz_N", "vx_m_s", "vy_m_s", "vz_m_s", "Cx_Ns_per_m", "Cy_Ns_per_m", "Mx_kg", "My_kg",
               "dvf_x_m_s", "dvf_y_m_s", "dvf_z_m_s"};
@@ -228,7 +228,7 @@ TEST(Admittance, HugeParametersAreRefusedOrComputedNotNaN) {
   // Table 1 at v = 0 (ZO), F = 0 (ZO) is class VB = C_max; at v = 0.04 m/s (PS), F = 0 it is B, 3/4 of
   // the way from C_min to C_max. With C_max = 1e308 the old (C_max - C_min) * 4 / 4 overflowed to a NaN.
   FuzzyDamping f;
-  f.C_max = 1e308;
+  f.C_max_Ns_per_m = 1e308;
   EXPECT_EQ(f(0, 0), 1e308);
   EXPECT_NEAR(f(0.04, 0) / (30 + (1e308 - 30) * 0.75), 1, 1e-15);
   const std::string sc = kSrc + "/configs/scenarios/ur3e-scout-admittance.json";

@@ -23,8 +23,8 @@ const char* fuzzyClassName(int c);  ///< "VS" ... "VB"
 struct FuzzyDamping {
   double force_spacing_N = 3;        ///< distance between F_h peaks (sec. 3.1)
   double velocity_spacing_m_s = 0.04;///< distance between v_h peaks
-  double C_min = 30, C_max = 70;     ///< N s/m; the five output peaks are spread evenly over [C_min, C_max]
-  double peak(int c) const { return C_min + (C_max - C_min) * (c / 4.0); }  // (no overflow for a huge C_max)
+  double C_min_Ns_per_m = 30, C_max_Ns_per_m = 70;  ///< the five output peaks are spread evenly over [C_min, C_max]
+  double peak(int c) const { return C_min_Ns_per_m + (C_max_Ns_per_m - C_min_Ns_per_m) * (c / 4.0); }  // (no overflow for a huge C_max)
   /// Triangular memberships (shoulders at the outer sets), min for AND, max per output class,
   /// discrete centroid over the output peaks (eq. 8).
   double operator()(double v, double F) const;
@@ -32,13 +32,13 @@ struct FuzzyDamping {
 
 struct AdmittanceParams {
   FuzzyDamping fuzzy;
-  double beta = 1.25, epsilon = 0.2, mu = 0.1, C0 = 50;  ///< eq. 6 (Table 2)
-  double Mz = 500, Bz = 500, Kz = 1500;                  ///< eq. 24 (Table 2)
-  double T = 0.002;                                      ///< control period (s), 500 Hz (sec. 5.1)
+  double beta_s = 1.25, epsilon = 0.2, mu_m_per_Ns = 0.1, C0_Ns_per_m = 50;  ///< eq. 6 (Table 2)
+  double Mz_kg = 500, Bz_Ns_per_m = 500, Kz_N_per_m = 1500;  ///< eq. 24 (Table 2)
+  double T_s = 0.002;  ///< control period, 500 Hz (sec. 5.1)
   // observer and feed-forward (eq. 14, 21-22)
-  double observer_rate = 50;   ///< nu (1/s), L = nu I (eq. 20)
+  double observer_rate_per_s = 50;  ///< nu, L = nu I (eq. 20)
   double kf = 1;               ///< feed-forward gain of joints 1-3
-  double torque_threshold = 2; ///< tau_dl (N m)
+  double torque_threshold_Nm = 2;   ///< tau_dl
   double sa = 10.3, sb = 3.606;///< smoothing factors (Table 2)
 };
 

@@ -60,12 +60,12 @@ double FuzzyDamping::operator()(double v, double F) const {
     C = 0;
     for (int k = 0; k < 5; ++k) C += mc[static_cast<size_t>(k)] / den * peak(k);
   }
-  return std::clamp(C, C_min, C_max);  // eq. 8, eq. 7's range
+  return std::clamp(C, C_min_Ns_per_m, C_max_Ns_per_m);  // eq. 8, eq. 7's range
 }
 
 double virtualMass(double C, const AdmittanceParams& p) {
-  if (C <= p.C0) return p.beta * C;
-  return p.beta * (1 - p.epsilon * (1 - std::exp(-p.mu * (C - p.C0)))) * C;  // eq. 6
+  if (C <= p.C0_Ns_per_m) return p.beta_s * C;
+  return p.beta_s * (1 - p.epsilon * (1 - std::exp(-p.mu_m_per_Ns * (C - p.C0_Ns_per_m)))) * C;  // eq. 6
 }
 
 const char* toString(AdmittanceMethod m) {

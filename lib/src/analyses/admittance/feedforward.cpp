@@ -54,13 +54,13 @@ Eigen::VectorXd feedForwardGate(const FeedForwardModel& ff, const AdmittancePara
   Eigen::VectorXd g = Eigen::VectorXd::Zero(tau.size());
   for (Eigen::Index j = 0; j < std::min<Eigen::Index>(3, tau.size()); ++j) {
     const double a = std::abs(tau[j]), r = std::abs(dtau[j]);
-    if (a >= p.torque_threshold || r >= du) g[j] = 1;
+    if (a >= p.torque_threshold_Nm || r >= du) g[j] = 1;
     else if (r > dl) g[j] = 0.5 * (std::sin(p.sa * r + p.sb) + 1);
   }
   return g;
 }
 Eigen::Vector3d feedForward(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat, const Eigen::VectorXd& gate) {
-  const Eigen::VectorXd qf = p.T * p.kf * gate.asDiagonal() * (ff.MinvJvT * Fhat);  // eq. 21: T K_f M^-1 tau
+  const Eigen::VectorXd qf = p.T_s * p.kf * gate.asDiagonal() * (ff.MinvJvT * Fhat);  // eq. 21: T K_f M^-1 tau
   return ff.Jv * qf;                                                              // eq. 23
 }
 

@@ -121,18 +121,18 @@ void readParams(const JsonView& v, AdmittanceParams& p) {
   auto q = v.get("params");
   if (!q) return;
   q->requireObject();
-  p.beta = q->number("beta", p.beta, Check::Positive);
+  p.beta_s = q->number("beta", p.beta_s, Check::Positive);
   p.epsilon = q->number("epsilon", p.epsilon, Check::Positive);
   if (!(p.epsilon < 1)) q->failKey("epsilon", "must be < 1 (eq. 6: 0 < epsilon < 1)");
-  p.mu = q->number("mu", p.mu, Check::Positive);
-  p.C0 = q->number("C0_Ns_per_m", p.C0, Check::Positive);
-  p.fuzzy.C_min = q->number("C_min_Ns_per_m", p.fuzzy.C_min, Check::Positive);
-  p.fuzzy.C_max = q->number("C_max_Ns_per_m", p.fuzzy.C_max, Check::Positive);
-  if (!(p.fuzzy.C_max > p.fuzzy.C_min)) q->failKey("C_max_Ns_per_m", "must be > C_min_Ns_per_m");
+  p.mu_m_per_Ns = q->number("mu", p.mu_m_per_Ns, Check::Positive);
+  p.C0_Ns_per_m = q->number("C0_Ns_per_m", p.C0_Ns_per_m, Check::Positive);
+  p.fuzzy.C_min_Ns_per_m = q->number("C_min_Ns_per_m", p.fuzzy.C_min_Ns_per_m, Check::Positive);
+  p.fuzzy.C_max_Ns_per_m = q->number("C_max_Ns_per_m", p.fuzzy.C_max_Ns_per_m, Check::Positive);
+  if (!(p.fuzzy.C_max_Ns_per_m > p.fuzzy.C_min_Ns_per_m)) q->failKey("C_max_Ns_per_m", "must be > C_min_Ns_per_m");
   p.fuzzy.force_spacing_N = q->number("force_spacing_N", p.fuzzy.force_spacing_N, Check::Positive);
   p.fuzzy.velocity_spacing_m_s = q->number("velocity_spacing_m_s", p.fuzzy.velocity_spacing_m_s, Check::Positive);
   // eq. 6's mass lies between beta (1 - epsilon) C and beta C over the damping range
-  const double M_lo = p.beta * (1 - p.epsilon) * std::min(p.C0, p.fuzzy.C_min), M_hi = p.beta * std::max(p.C0, p.fuzzy.C_max);
+  const double M_lo = p.beta_s * (1 - p.epsilon) * std::min(p.C0_Ns_per_m, p.fuzzy.C_min_Ns_per_m), M_hi = p.beta_s * std::max(p.C0_Ns_per_m, p.fuzzy.C_max_Ns_per_m);
   if (!(M_lo > 0) || !std::isfinite(M_hi))
     q->failKey("beta", "the virtual mass beta C (eq. 6) spans [" + fmtNum(M_lo) + ", " + fmtNum(M_hi) + "] kg over the damping range: not a finite positive mass");
   q->finish();
@@ -142,16 +142,16 @@ void readParams(const JsonView& v, AdmittanceParams& p) {
 void readSupportAndFeedForward(const JsonView& v, AdmittanceParams& p) {
   if (auto z = v.get("z")) {
     z->requireObject();
-    p.Mz = z->number("mass_kg", p.Mz, Check::Positive);
-    p.Bz = z->number("damping_Ns_per_m", p.Bz, Check::Positive);
-    p.Kz = z->number("stiffness_N_per_m", p.Kz, Check::NonNegative);
+    p.Mz_kg = z->number("mass_kg", p.Mz_kg, Check::Positive);
+    p.Bz_Ns_per_m = z->number("damping_Ns_per_m", p.Bz_Ns_per_m, Check::Positive);
+    p.Kz_N_per_m = z->number("stiffness_N_per_m", p.Kz_N_per_m, Check::NonNegative);
     z->finish();
   }
   if (auto f = v.get("feedforward")) {
     f->requireObject();
-    p.observer_rate = f->number("observer_rate_per_s", p.observer_rate, Check::Positive);
+    p.observer_rate_per_s = f->number("observer_rate_per_s", p.observer_rate_per_s, Check::Positive);
     p.kf = f->number("gain", p.kf, Check::NonNegative);
-    p.torque_threshold = f->number("torque_threshold_Nm", p.torque_threshold, Check::Positive);
+    p.torque_threshold_Nm = f->number("torque_threshold_Nm", p.torque_threshold_Nm, Check::Positive);
     p.sa = f->number("sa", p.sa, Check::Positive);
     p.sb = f->number("sb", p.sb, Check::Any);
     f->finish();
@@ -228,9 +228,9 @@ AdmittanceOptions parseAdmittanceOptions(const Scenario& sc, const std::string& 
   AdmittanceParams& p = o.p;
   readParams(v, p);
   readSupportAndFeedForward(v, p);
-  p.T = v.numberIn("control_period_s", p.T, 1e-5, 0.1);
+  p.T_s = v.numberIn("control_period_s", p.T_s, 1e-5, 0.1);
   readMethods(v, o.methods);
-  o.input = readInput(v, sc, force_csv, velocity_csv, p.T);
+  o.input = readInput(v, sc, force_csv, velocity_csv, p.T_s);
   v.finish();
   return o;
 }

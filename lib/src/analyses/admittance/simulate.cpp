@@ -17,20 +17,20 @@ namespace admittance {
 
 // z: M z'' + B z' + K (z - z_d) = F_z, exact zero-order-hold discretization
 ZSupport discretizeZSupport(const AdmittanceParams& p, const std::string& who) {
-  const double T = p.T;
+  const double T = p.T_s;
   Eigen::Matrix2d Az;
-  Az << 0, 1, -p.Kz / p.Mz, -p.Bz / p.Mz;
+  Az << 0, 1, -p.Kz_N_per_m / p.Mz_kg, -p.Bz_Ns_per_m / p.Mz_kg;
   Eigen::Matrix4d big = Eigen::Matrix4d::Zero();
   big.topLeftCorner(2, 2) = Az * T;
-  big(1, 2) = T / p.Mz;
+  big(1, 2) = T / p.Mz_kg;
   // exp of [[A T, b T], [0, 0]] gives Phi and Gamma; by scaling and squaring with a Taylor series
   // (the scaling brings the norm below 1/2: 20 terms are then exact to rounding)
   Eigen::Matrix4d E = Eigen::Matrix4d::Identity(), term = Eigen::Matrix4d::Identity();
   {
     const double nb = big.cwiseAbs().rowwise().sum().maxCoeff();
     if (!std::isfinite(nb) || nb > 1e6)
-      throw AnalysisError(who + ": the z support is too stiff for the control period (|A T| = " + fmtNum(nb) + " with K_z / M_z = " + fmtNum(p.Kz / p.Mz) +
-                          " 1/s^2, B_z / M_z = " + fmtNum(p.Bz / p.Mz) + " 1/s, T = " + fmtNum(T) + " s): raise z.mass_kg or lower its stiffness/damping");
+      throw AnalysisError(who + ": the z support is too stiff for the control period (|A T| = " + fmtNum(nb) + " with K_z / M_z = " + fmtNum(p.Kz_N_per_m / p.Mz_kg) +
+                          " 1/s^2, B_z / M_z = " + fmtNum(p.Bz_Ns_per_m / p.Mz_kg) + " 1/s, T = " + fmtNum(T) + " s): raise z.mass_kg or lower its stiffness/damping");
     int squarings = 10;
     while (squarings < 40 && nb / std::ldexp(1.0, squarings) > 0.5) ++squarings;
     Eigen::Matrix4d X = big / std::ldexp(1.0, squarings);
@@ -48,8 +48,8 @@ ZSupport discretizeZSupport(const AdmittanceParams& p, const std::string& who) {
 }
 
 ControlLoop::ControlLoop(const AdmittanceInput& in_, AdmittanceMethod m_, const AdmittanceParams& p_, const FeedForwardModel* ff_, std::string who_)
-    : in(in_), m(m_), p(p_), ff(ff_), who(std::move(who_)), T(p_.T), z(discretizeZSupport(p_, who)) {
-  aobs = 1 - std::exp(-p.observer_rate * T);
+    : in(in_), m(m_), p(p_), ff(ff_), who(std::move(who_)), T(p_.T_s), z(discretizeZSupport(p_, who)) {
+  aobs = 1 - std::exp(-p.observer_rate_per_s * T);
   fuzzy = m != AdmittanceMethod::I;
   varmass = m == AdmittanceMethod::III || m == AdmittanceMethod::IV;
   if (in.inverse) {  // the robot starts at the hand's velocity
@@ -60,8 +60,8 @@ ControlLoop::ControlLoop(const AdmittanceInput& in_, AdmittanceMethod m_, const 
 }
 
 void ControlLoop::dampingAndMass(double v, double F, double& C, double& M) const {
-  C = fuzzy ? p.fuzzy(v, F) : p.C0;
-  M = varmass ? virtualMass(C, p) : p.beta * p.C0;
+  C = fuzzy ? p.fuzzy(v, F) : p.C0_Ns_per_m;
+  M = varmass ? virtualMass(C, p) : p.beta_s * p.C0_Ns_per_m;
 }
 
 double ControlLoop::admittanceStep(double vd_, double F, double C, double M) const {
@@ -133,7 +133,7 @@ Eigen::Vector3d ControlLoop::force(long k, long n, double t, const std::vector<E
 void ControlLoop::advance(const Eigen::Vector3d& F, const Eigen::Vector2d& C, const Eigen::Vector2d& M) {
   for (int a = 0; a < 2; ++a) vd[a] = admittanceStep(vd[a], F[a], C[a], M[a]);
   ez = z.Phi * ez + z.Gam * F.z();
-  Fhat_dot = p.observer_rate * (F - Fhat);  // eq. 14 with an ideal model: tau_d = J^T F_h
+  Fhat_dot = p.observer_rate_per_s * (F - Fhat);  // eq. 14 with an ideal model: tau_d = J^T F_h
   Fhat += aobs * (F - Fhat);
   dvf = m == AdmittanceMethod::IV ? feedForward(*ff, p, Fhat, gate) : Eigen::Vector3d::Zero();
   const Eigen::Vector3d vnew = Eigen::Vector3d(vd[0], vd[1], ez[1]) + dvf;
@@ -150,7 +150,7 @@ long controlPeriods(const AdmittanceInput& in, AdmittanceMethod m, const Admitta
     throw AnalysisError("method IV with a hand-velocity input: the exact inverse is unstable (the feed-forward passes the force to the velocity "
                         "within one control period, so the force that tracks the velocity exactly oscillates and grows); use a walking input "
                         "(a person model) or a force profile for method IV, or --method I,II,III");
-  const double T = p.T;
+  const double T = p.T_s;
   if (!(T > 0) || !std::isfinite(T)) throw AnalysisError(who + ": the control period must be a finite number > 0 (got " + fmtNum(T) + " s)");
   if (in.t.empty() || in.value.size() != in.t.size() || (in.human && in.position.size() != in.t.size()))
     throw AnalysisError(who + ": the input has no samples (or its columns differ in length)");

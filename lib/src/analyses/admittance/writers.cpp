@@ -14,16 +14,16 @@ OJson toJson(const AdmittanceResult& r) {
   j["input"] = r.input.description;
   j["mode"] = r.input.inverse ? "inverse (the force for the hand's velocity)" : "forward (the velocity for the force)";
   j["duration_s"] = r.input.duration();
-  j["control_period_s"] = r.params.T;
+  j["control_period_s"] = r.params.T_s;
   OJson p;
-  p["beta_s"] = r.params.beta;
+  p["beta_s"] = r.params.beta_s;
   p["epsilon"] = r.params.epsilon;
-  p["mu_m_per_Ns"] = r.params.mu;
-  p["C0_Ns_per_m"] = r.params.C0;
-  p["C_range_Ns_per_m"] = OJson::array({r.params.fuzzy.C_min, r.params.fuzzy.C_max});
-  p["z_mass_kg"] = r.params.Mz;
-  p["z_damping_Ns_per_m"] = r.params.Bz;
-  p["z_stiffness_N_per_m"] = r.params.Kz;
+  p["mu_m_per_Ns"] = r.params.mu_m_per_Ns;
+  p["C0_Ns_per_m"] = r.params.C0_Ns_per_m;
+  p["C_range_Ns_per_m"] = OJson::array({r.params.fuzzy.C_min_Ns_per_m, r.params.fuzzy.C_max_Ns_per_m});
+  p["z_mass_kg"] = r.params.Mz_kg;
+  p["z_damping_Ns_per_m"] = r.params.Bz_Ns_per_m;
+  p["z_stiffness_N_per_m"] = r.params.Kz_N_per_m;
   j["params"] = p;
   OJson ms = OJson::array();
   for (const auto& m : r.methods) {
