@@ -42,7 +42,7 @@ Command registerManipulability(CLI::App& app) {
             Scenario sc = loadWithOverrides(o->c);
             applyQOption(sc, o->q, o->q_deg, /*check_limits=*/true);
             ManipulabilityOptions opts = parseManipulabilityOptions(sc);
-            if (!o->axes.empty()) opts.axes = o->axes;  // the command line wins
+            if (!o->axes.empty()) opts.axes = *taskAxesFromString(o->axes);  // the command line wins (CLI11 checked the name)
             if (!o->point.empty()) {
               auto colon = o->point.find(':');
               std::string link = o->point.substr(0, colon);

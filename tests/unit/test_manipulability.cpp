@@ -60,7 +60,7 @@ TEST(Manipulability, Ur3eYoshikawaEqualsAnIndependentDhComputation) {
     ManipulabilityOptions o = parseManipulabilityOptions(sc);
     ManipulabilityResult r = analyseManipulability(sc.robot, sc.state, o);
     EXPECT_NEAR(r.yoshikawa, std::abs(Jdh.determinant()), 1e-9);  // 6 x 6: |det J|
-    o.axes = "trans";
+    o.axes = TaskAxes::Trans;
     r = analyseManipulability(sc.robot, sc.state, o);
     Eigen::MatrixXd Jv = Jdh.topRows(3);
     EXPECT_NEAR(r.yoshikawa, std::sqrt((Jv * Jv.transpose()).determinant()), 1e-9);
@@ -222,7 +222,7 @@ TEST(Manipulability, NoTorqueLimitsGiveTheIndicesAndANullF) {
   sc.state.q << q1, q2, q3;
   ManipulabilityOptions o = parseManipulabilityOptions(sc);  // on main: InputError asking for /manipulability/W_lim
   EXPECT_FALSE(o.W_lim);
-  o.axes = "planar";
+  o.axes = TaskAxes::Planar;
   ManipulabilityResult r = analyseManipulability(sc.robot, sc.state, o);
   // hand derivation: the planar 3R's [v_x; v_y; w_z] Jacobian has det = l1 l2 sin q2 (l1 = 1.5, l2 = 1 m)
   EXPECT_NEAR(r.yoshikawa, 1.5 * 1.0 * std::sin(q2), 1e-9);

@@ -27,6 +27,19 @@ std::vector<int> taskRows(TaskAxes a) {
   return {0, 1, 2, 3, 4, 5};
 }
 
+std::optional<TaskAxes> taskAxesFromString(const std::string& name) {
+  for (TaskAxes a : {TaskAxes::All, TaskAxes::Trans, TaskAxes::Rot, TaskAxes::XY, TaskAxes::Planar})
+    if (name == toString(a)) return a;
+  return std::nullopt;
+}
+
+Eigen::MatrixXd selectTaskRows(const Eigen::MatrixXd& J, TaskAxes a) {
+  const std::vector<int> rows = taskRows(a);
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), J.cols());
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = J.row(rows[i]);
+  return out;
+}
+
 const char* taskRowName(int row) {
   static const std::array<const char*, 6> names = {"x", "y", "z", "rx", "ry", "rz"};
   return names.at(static_cast<size_t>(row));

@@ -7,13 +7,14 @@
 
 #include <Eigen/Core>
 
+#include "hstool/analyses/task_axes.hpp"
 #include "hstool/model/config.hpp"
 #include "hstool/io/output.hpp"
 
 namespace hstool {
 
 struct ManipulabilityOptions {
-  std::string axes = "all";  ///< rows of the Jacobian used: all [v; w], trans (v), rot (w), xy (v_x, v_y), planar (v_x, v_y, w_z)
+  TaskAxes axes = TaskAxes::All;  ///< rows of the Jacobian used: all [v; w], trans (v), rot (w), xy (v_x, v_y), planar (v_x, v_y, w_z)
   std::string link;                                ///< the point (default: the tool)
   Eigen::Vector3d point_link_m = Eigen::Vector3d::Zero();  ///< m, link frame
   std::vector<Eigen::Vector3d> directions;         ///< unit directions (world) for effective masses

@@ -3,6 +3,7 @@
 // 1995), the whole-body Jacobian (seed 003 eq. 1-3), the gravity load and seed 003's objectives
 // (eq. 29-38), the singularity potential (seed 002 eq. 12). The optimizer is in optimize.cpp.
 #include "hstool/analyses/manipulability.hpp"
+#include "hstool/analyses/task_axes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,19 +29,6 @@ ArmJacobian armJacobian(Multibody& mb, const ManipulabilityOptions& o, size_t n)
   J.full = mb.frameJacobian(o.link, o.point_link_m);
   J.arm = Eigen::MatrixXd(6, static_cast<Eigen::Index>(n));
   for (size_t j = 0; j < n; ++j) J.arm.col(static_cast<Eigen::Index>(j)) = J.full.col(mb.jointU(static_cast<int>(j)));
-  return J;
-}
-
-/// The rows of the arm Jacobian the indices use (o.axes).
-Eigen::MatrixXd taskRows(const Eigen::MatrixXd& Jarm, const std::string& axes) {
-  Eigen::MatrixXd J;
-  if (axes == "trans") J = Jarm.topRows(3);
-  else if (axes == "rot") J = Jarm.bottomRows(3);
-  else if (axes == "xy") J = Jarm.topRows(2);
-  else if (axes == "planar") {
-    J = Eigen::MatrixXd(3, Jarm.cols());
-    J << Jarm.topRows(2), Jarm.row(5);
-  } else J = Jarm;
   return J;
 }
 
@@ -163,7 +151,7 @@ ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& stat
   mb.setState(state);
   const size_t n = robot.dof();
   const ArmJacobian J = armJacobian(mb, o, n);
-  res.J = taskRows(J.arm, o.axes);
+  res.J = selectTaskRows(J.arm, o.axes);
   kinematicIndices(res);
   dynamicIndices(res, mb, o, n);
   for (const auto& u : o.directions)

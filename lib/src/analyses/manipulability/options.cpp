@@ -86,7 +86,7 @@ ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
   auto it = sc.blocks.find("manipulability");
   JsonView v(it == sc.blocks.end() ? empty : it->second, sc.file, "/manipulability");
   v.requireObject();
-  o.axes = v.choice("axes", {"all", "trans", "rot", "xy", "planar"}, "all");
+  o.axes = readTaskAxes(v, "axes", {TaskAxes::All, TaskAxes::Trans, TaskAxes::Rot, TaskAxes::XY, TaskAxes::Planar}, TaskAxes::All);
   readPoint(r, v, o);
   readDirectionsAndLocked(r, v, o);
   if (auto k = v.numbers("K_opt_diag", 3)) {
