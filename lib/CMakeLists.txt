@@ -16,6 +16,12 @@ add_library(hstool
   src/analyses/limits/iso15066.cpp
   src/analyses/info/info.cpp
   src/analyses/impact/impact.cpp
+  src/analyses/impact/options.cpp
+  src/analyses/impact/masses.cpp
+  src/analyses/impact/reduced.cpp
+  src/analyses/impact/simulate.cpp
+  src/analyses/impact/summary.cpp
+  src/analyses/impact/writers.cpp
   src/analyses/speed_limit/speed_limit.cpp
   src/analyses/cover/cover.cpp
   src/analyses/passive_select/passive_select.cpp
@@ -32,5 +38,5 @@ target_compile_definitions(hstool PUBLIC HSTOOL_VERSION="${PROJECT_VERSION}")
 # GCC 12 reports -Warray-bounds inside SimTK::Rotation's inlined copy (a known false positive of
 # that compiler on Simbody's Mat/Vec layout); only the Simbody translation units get the exception.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(src/multibody/multibody.cpp src/analyses/impact/impact.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
+  set_source_files_properties(src/multibody/multibody.cpp src/analyses/impact/masses.cpp src/analyses/impact/simulate.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
 endif()

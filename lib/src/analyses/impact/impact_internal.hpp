@@ -1,0 +1,156 @@
+// Internal (lib/src): what the impact analysis's files share. The driver analyseImpact (impact.cpp)
+// runs the named steps in order: joint roles and the state at first touch (roles.cpp), effective and
+// reduced masses and the time scales (masses.cpp), the contact phase on one of two integrators
+// (reduced.cpp: a 2-DOF Dormand-Prince path; simulate.cpp: Simbody), the summary and the verdict
+// (summary.cpp). Options are read in options.cpp, results written in writers.cpp.
+// Seed 000 sec. 2.2 (switching logic, contact model eq. 4-5), 3.2, 4.2-4.3; seed 001; ISO/TS 15066.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hstool/analyses/impact.hpp"
+#include "hstool/multibody/multibody.hpp"
+
+namespace hstool::impact_detail {
+
+// Step budgets (docs/formats.md, "Limits"): deterministic bounds on the work of one impact run. The
+// reduced path's steps cost about a microsecond, the Simbody path's tens: both stay within seconds.
+constexpr long kReducedStepBudget = 2000000;
+constexpr long kSimbodyStepBudget = 300000;
+
+/// What a joint does during the hit (seed 000 sec. 3.2): the released joint goes passive, the joints
+/// distal to it are blocked (braked), the others held (servoed) unless the model makes them passive
+/// or compliant.
+enum class JointRole { Held, Blocked, Released, Passive, Compliant };
+const char* toString(JointRole r);
+
+/// True when joint k lies in the subtree of joint j (k == j included).
+bool inSubtree(const RobotModel& r, int j, int k);
+/// The hybrid joint at or proximal to joint j (-1: none).
+int findHybridAtOrProximal(const RobotModel& r, int j);
+
+/// The joints' roles and the release (seed 000 sec. 2.2: the clutch opens detection_delay + the
+/// joint's release_time after first touch; instant: at touch).
+struct Roles {
+  int rel = -1;       ///< the released joint (-1: none)
+  double t_rel = -1;  ///< s, when its clutch opens (-1: never; 0: instant)
+  std::vector<JointRole> role;
+};
+
+/// The contact point, the normal and the approach at first touch (robot alone, state as given).
+struct Touch {
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();  ///< contact point on the link's core (world)
+  Eigen::Vector3d n0 = Eigen::Vector3d::UnitY();  ///< outward normal (world-fixed for the run)
+  double approach_estimate_m_per_s = 0;           ///< for the time scales only (>= 1e-6)
+};
+
+/// Effective masses at touch and after the release, the sustained drive and the stiffness bound.
+struct Mobility {
+  std::optional<double> effective_mass_at_touch_kg, effective_mass_after_release_kg;
+  double drive_approach_speed_m_per_s = 0;
+  double fastest_rate_per_s = 0;  ///< a lower bound of the system's fastest rate (stiffness check)
+  std::string fastest_why;
+};
+
+/// The contact phase as sampled by either integrator (a sample per accepted step; the release
+/// instant a step boundary).
+struct ContactRun {
+  ImpactSeries series;
+  std::vector<double> raw;        ///< the contact law without the no-tension clip (end of contact)
+  std::vector<double> dF, dDelta; ///< time derivatives of force and compression (peak refinement)
+  std::vector<double> peak_tau, excursion;  ///< per joint, while in contact
+  double approach_speed_m_per_s = 0;
+  std::string integrator, ended_by;
+  long steps = 0;
+  double end_time_s = 0;
+  std::vector<std::string> warnings;
+};
+
+/// The 2-DOF model of the reduced path (reduced.cpp); ok == false with the reason when the hit
+/// does not allow it.
+struct ReducedBody {
+  double m = 0;
+  Eigen::Vector3d r0 = Eigen::Vector3d::Zero();   // COM at touch (world)
+  Eigen::Matrix3d I0 = Eigen::Matrix3d::Zero();   // inertia about the COM at touch (world)
+  bool moving = false;                            // in the released subtree
+  std::vector<int> inboard;                       // joints whose outboard set contains the body
+};
+struct ReducedModel {
+  bool ok = false;
+  std::string why;
+  int rel = -1;
+  Eigen::Vector3d O = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::UnitZ();  // released axis (world)
+  double I = 0, damping = 0, m_sub = 0;
+  Eigen::Vector3d G0 = Eigen::Vector3d::Zero();  // subtree COM at touch
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();  // contact station at touch
+  bool contact_moves = false;
+  double w0 = 0;
+  std::vector<ReducedBody> bodies;
+  std::vector<Eigen::Vector3d> p0, a0;  // joint origins and axes at touch (world)
+  std::vector<bool> joint_moves;        // joint rides on the released subtree
+  std::vector<int> contact_inboard;     // joints inboard of the contact link
+};
+
+/// The contact law evaluated without its no-tension clip (negative once the bodies pull apart);
+/// continuous through the loss of contact, unlike the force itself (seed 000 eq. 4-5).
+double unclippedLaw(const ContactLaw& law, double delta, double delta_dot);
+/// dF/dt of the (unclipped) law along a trajectory with delta, delta', delta''.
+double lawRate(const ContactLaw& law, double d, double dd, double ddd);
+
+/// The end of a contact: force and compression at zero for settle_time after the contact began.
+struct SeparationWatch {
+  bool started = false;
+  double zero_since = -1;
+  bool separated(double F, double d, double t, double settle) {
+    if (F > 0) started = true;
+    if (started && F == 0 && d <= 0) {
+      if (zero_since < 0) zero_since = t;
+      return t - zero_since >= settle - 1e-12;
+    }
+    zero_since = -1;
+    return false;
+  }
+};
+
+/// Reduced masses at touch and after the release (kg; infinite: unbounded, the robot does not yield).
+struct ReducedMasses {
+  double touch_kg = 0, after_kg = 0;
+};
+
+/// The contact's time scales: the largest integrator step (= sample spacing) and half a period of
+/// the contact oscillation (the end of the transient window against a barrier).
+struct ContactScales {
+  double max_step_s = 0, half_period_s = 0;
+};
+
+// ---- the steps, in the driver's order (impact.cpp: roles, touch, reduced masses; masses.cpp:
+// mobility, scales, stiffness check; reduced.cpp / simulate.cpp: the run; summary.cpp: the rest)
+Roles jointRoles(const RobotModel& robot, const ImpactOptions& o);
+Touch touchGeometry(const Multibody& probe, const ImpactOptions& o);
+/// Effective masses m_e = (n^T J N (N^T M N)^-1 N^T J^T n)^-1 at touch and after the release (seed 000
+/// sec. 4.2), the sustained drive speed along the normal and the joints' rate bound.
+Mobility mobilityAtTouch(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                         const Multibody& probe, const Eigen::Vector3d& n0);
+/// Throws when the robot cannot move along the normal against a fixed barrier.
+ReducedMasses reducedMasses(const ImpactOptions& o, const Mobility& mob);
+/// Kelvin-Voigt: period 2 pi sqrt(mu / k) (and 2 pi mu / c); Hunt-Crossley: 3 d_max / v with
+/// d_max = ((n + 1) mu v^2 / (2 k))^(1 / (n + 1)). Adds the cover's rates to mob's stiffness bound.
+ContactScales contactScales(const ImpactOptions& o, double mu_touch, double mu_after, double approach, Mobility& mob);
+/// An explicit integrator needs more than duration * rate / 3 steps: refuse a run over the budget.
+void checkStiffness(const ImpactOptions& o, const Mobility& mob, bool reduced);
+ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const std::vector<JointRole>& role,
+                          int rel, double t_rel, const Multibody& probe);
+ContactRun runReduced(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const ReducedModel& M, double t_rel,
+                      double h, const Eigen::Vector3d& n0);
+ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                      const Multibody& probe, const Touch& touch, double h);
+size_t summarisePeaks(const ImpactOptions& o, const ContactRun& run, double t_kink, ImpactResult& res);
+void quasiStaticForce(const ContactRun& run, size_t k_first, double t_kink, double half_period, ImpactResult& res);
+void verdict(const ImpactOptions& o, ImpactResult& res);
+void verdictWarnings(const ImpactOptions& o, ImpactResult& res);
+void jointSummary(const RobotModel& robot, const Roles& roles, const ContactRun& run, ImpactResult& res);
+
+}  // namespace hstool::impact_detail

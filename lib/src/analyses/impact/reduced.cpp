@@ -1,0 +1,282 @@
+// The reduced contact-phase integrator of `hs-tool impact` (seed 000 sec. 2.2, 4.2-4.3; contact
+// model seed 000 eq. 4-5).
+// When the robot has at most one free joint during the hit (the released revolute joint; every other
+// joint held or blocked, the base braked or fixed, nothing moving at touch but that joint) and the
+// other party is a person on a line, the system is 2 DOF: the released subtree's angle about its fixed
+// axis and the person's travel. Integrated here with an adaptive Dormand-Prince 5(4) on Eigen-free
+// scalar state, the held joints' torques from the subtree's momentum balance at each sample. Same
+// model, same sampling rule (a sample per accepted step, the release instant a step boundary), same
+// summary code as the Simbody path; the unit test ImpactReduced.* compares the two.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "hstool/core/error.hpp"
+#include "hstool/numerics/dopri45.hpp"
+#include "impact_internal.hpp"
+
+namespace hstool::impact_detail {
+
+namespace {
+
+Eigen::Matrix3d rotAbout(const Eigen::Vector3d& a, double th) { return Eigen::AngleAxisd(th, a).toRotationMatrix(); }
+
+}  // namespace
+
+ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const std::vector<JointRole>& role,
+                          int rel, double t_rel, const Multibody& probe) {
+  ReducedModel M;
+  const size_t nj = robot.dof();
+  auto no = [&](const std::string& w) { M.why = w; return M; };
+  if (o.barrier) return no("a barrier (the robot would have to move into it)");
+  if (robot.base.moving() && o.base_mode != BaseMode::Braked) return no("the base moves");
+  if (!robot.base.reaction_wheels.empty()) return no("reaction wheels");
+  for (size_t j = 0; j < nj; ++j) {
+    if (role[j] == JointRole::Passive || role[j] == JointRole::Compliant)
+      return no("joint '" + robot.joints[j].name + "' is " + toString(role[j]));
+    const double qd = state.qdot[static_cast<Eigen::Index>(j)];
+    if (qd != 0 && !(static_cast<int>(j) == rel && t_rel == 0)) return no("joint '" + robot.joints[j].name + "' moves at touch");
+  }
+  for (size_t j = 0; j < nj; ++j)
+    if (robot.joints[j].type != JointType::Revolute) return no("a prismatic joint ('" + robot.joints[j].name + "')");
+  M.rel = rel;
+  M.p0.resize(nj);
+  M.a0.resize(nj);
+  M.joint_moves.assign(nj, false);
+  for (size_t j = 0; j < nj; ++j) {
+    const Joint& J = robot.joints[j];
+    M.p0[j] = probe.pointInWorld(J.parent, J.origin.p);
+    M.a0[j] = (probe.linkRotation(J.child) * (J.post.R.transpose() * J.axis)).normalized();
+    M.joint_moves[j] = rel >= 0 && inSubtree(robot, rel, static_cast<int>(j)) && static_cast<int>(j) != rel;
+  }
+  if (rel >= 0) {
+    M.O = M.p0[static_cast<size_t>(rel)];
+    M.a = M.a0[static_cast<size_t>(rel)];
+    M.damping = robot.joints[static_cast<size_t>(rel)].damping;
+    M.w0 = state.qdot[rel];
+  }
+  Eigen::Matrix3d IO = Eigen::Matrix3d::Zero();
+  for (size_t j = 0; j < nj; ++j) {
+    const Link& L = robot.links[static_cast<size_t>(robot.linkIndex(robot.joints[j].child))];
+    ReducedBody b;
+    b.m = L.mass;
+    b.r0 = probe.pointInWorld(L.name, L.com);
+    const Eigen::Matrix3d R = probe.linkRotation(L.name);
+    b.I0 = R * L.inertia.matrix() * R.transpose();
+    b.moving = rel >= 0 && inSubtree(robot, rel, static_cast<int>(j));
+    for (size_t k = 0; k < nj; ++k)
+      if (inSubtree(robot, static_cast<int>(k), static_cast<int>(j))) b.inboard.push_back(static_cast<int>(k));
+    if (b.moving) {
+      const Eigen::Vector3d d = b.r0 - M.O;
+      IO += b.I0 + b.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+      M.m_sub += b.m;
+      M.G0 += b.m * b.r0;
+    }
+    M.bodies.push_back(b);
+  }
+  if (M.m_sub > 0) M.G0 /= M.m_sub;
+  M.I = M.a.dot(IO * M.a);
+  if (rel >= 0 && !(M.I > 1e-12)) return no("no inertia about the released joint");
+  M.c0 = probe.pointInWorld(o.link, o.point_link);
+  const int cj = robot.jointOfChild(o.link);
+  M.contact_moves = rel >= 0 && cj >= 0 && inSubtree(robot, rel, cj);
+  for (size_t k = 0; k < nj; ++k)
+    if (cj >= 0 && inSubtree(robot, static_cast<int>(k), cj)) M.contact_inboard.push_back(static_cast<int>(k));
+  M.ok = true;
+  return M;
+}
+
+namespace {
+
+struct ReducedState {
+  double th = 0, w = 0, s = 0, v = 0;  // released angle change, rate; person travel (along -n0), speed
+};
+
+/// The reduced model's dynamics: the released subtree turning about its fixed axis under the contact
+/// force, gravity and the joint's damping; the person on a line under the contact force alone.
+struct ReducedDynamics {
+  const ReducedModel& M;
+  const ContactLaw& law;
+  Eigen::Vector3d n0, g;
+  double mh = 0;               // the person's mass
+  const double d_off = 0;      // the person starts touching the cover: h0 = c0 + thickness n0
+
+  struct Eval {
+    double d, dd, F, thdd, sdd, ddd;
+    Eigen::Vector3d c, cdot;
+  };
+
+  // geometry of the contact point and the subtree for an angle th
+  Eigen::Vector3d contactPoint(double th) const {
+    if (!M.contact_moves || th == 0) return M.c0;
+    return M.O + rotAbout(M.a, th) * (M.c0 - M.O);
+  }
+
+  Eval eval(const ReducedState& y, bool free) const {
+    Eval e{};
+    e.c = contactPoint(y.th);
+    e.cdot = (M.contact_moves && free) ? Eigen::Vector3d(y.w * M.a.cross(e.c - M.O)) : Eigen::Vector3d::Zero();
+    // delta = thickness - (h - c) . n0 with the person at h = h0 - s n0, h0 = c0 + thickness n0
+    e.d = d_off + y.s + (e.c - M.c0).dot(n0);
+    e.dd = y.v + e.cdot.dot(n0);
+    e.F = contactForce(law, e.d, e.dd);
+    e.sdd = -e.F / mh;
+    e.thdd = 0;
+    if (free) {
+      double tau = -M.damping * y.w;
+      if (M.contact_moves) tau += M.a.dot((e.c - M.O).cross(Eigen::Vector3d(-e.F * n0)));
+      if (g.squaredNorm() > 0) {
+        const Eigen::Vector3d G = y.th == 0 ? M.G0 : Eigen::Vector3d(M.O + rotAbout(M.a, y.th) * (M.G0 - M.O));
+        tau += M.a.dot((G - M.O).cross(Eigen::Vector3d(M.m_sub * g)));
+      }
+      e.thdd = tau / M.I;
+    }
+    Eigen::Vector3d cdd = Eigen::Vector3d::Zero();
+    if (M.contact_moves && free) cdd = e.thdd * M.a.cross(e.c - M.O) + y.w * y.w * M.a.cross(M.a.cross(e.c - M.O));
+    e.ddd = e.sdd + cdd.dot(n0);
+    return e;
+  }
+
+  std::array<double, 4> deriv(const ReducedState& y, bool free) const {
+    Eval e = eval(y, free);
+    return std::array<double, 4>{free ? y.w : 0.0, free ? e.thdd : 0.0, y.v, e.sdd};
+  }
+
+  // held and blocked joints: the torque about each joint's axis that keeps its outboard bodies on
+  // their motion (momentum balance about the joint origin, gravity and the contact force external);
+  // the released joint, once free, carries only its damping
+  std::vector<double> torques(const ReducedState& y, const Eval& e, bool free, size_t nj) const {
+    std::vector<double> tau(nj, 0.0);
+    const Eigen::Matrix3d R = free && y.th != 0 ? rotAbout(M.a, y.th) : Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d wv = (free ? y.w : 0.0) * M.a, av = (free ? e.thdd : 0.0) * M.a;
+    std::vector<Eigen::Vector3d> r(M.bodies.size()), f(M.bodies.size()), mom(M.bodies.size());
+    for (size_t b = 0; b < M.bodies.size(); ++b) {
+      const ReducedBody& B = M.bodies[b];
+      Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d Iw = B.I0;
+      r[b] = B.r0;
+      Eigen::Vector3d hdot = Eigen::Vector3d::Zero();
+      if (B.moving && free) {
+        r[b] = M.O + R * (B.r0 - M.O);
+        Iw = R * B.I0 * R.transpose();
+        acc = av.cross(r[b] - M.O) + wv.cross(wv.cross(r[b] - M.O));
+        hdot = Iw * av + wv.cross(Iw * wv);
+      }
+      f[b] = B.m * (acc - g);  // net force needed minus gravity's: what the joints and contact supply
+      mom[b] = hdot;
+    }
+    const Eigen::Vector3d Fc = -e.F * n0;
+    for (size_t j = 0; j < nj; ++j) {
+      if (static_cast<int>(j) == M.rel && free) {
+        tau[j] = M.damping * y.w;
+        continue;
+      }
+      const Eigen::Vector3d pj = M.joint_moves[j] && free ? Eigen::Vector3d(M.O + R * (M.p0[j] - M.O)) : M.p0[j];
+      const Eigen::Vector3d aj = M.joint_moves[j] && free ? Eigen::Vector3d(R * M.a0[j]) : M.a0[j];
+      Eigen::Vector3d T = Eigen::Vector3d::Zero();
+      for (size_t b = 0; b < M.bodies.size(); ++b) {
+        const auto& in = M.bodies[b].inboard;
+        if (std::find(in.begin(), in.end(), static_cast<int>(j)) == in.end()) continue;
+        T += (r[b] - pj).cross(f[b]) + mom[b];
+      }
+      if (std::find(M.contact_inboard.begin(), M.contact_inboard.end(), static_cast<int>(j)) != M.contact_inboard.end())
+        T -= (e.c - pj).cross(Fc);
+      tau[j] = aj.dot(T);
+    }
+    return tau;
+  }
+};
+
+/// One sample of the reduced run at time t (one row per instant): force, compression, the law's
+/// rates, the joints' angles and rates and, while in contact, their peak loads.
+void sampleReduced(ContactRun& run, const ReducedDynamics& dyn, const Eigen::VectorXd& q0, double t, const ReducedState& s, bool free) {
+  if (!run.series.t.empty() && t == run.series.t.back()) return;
+  const size_t nj = run.peak_tau.size();
+  const ReducedDynamics::Eval e = dyn.eval(s, free);
+  run.raw.push_back(e.F > 0 ? e.F : unclippedLaw(dyn.law, e.d, e.dd));
+  run.dF.push_back(lawRate(dyn.law, e.d, e.dd, e.ddd));
+  run.dDelta.push_back(e.dd);
+  const std::vector<double> tau = dyn.torques(s, e, free, nj);
+  std::vector<double> q(nj), qd(nj);
+  for (size_t j = 0; j < nj; ++j) {
+    q[j] = q0[static_cast<Eigen::Index>(j)];
+    qd[j] = 0;
+    if (static_cast<int>(j) == dyn.M.rel) {
+      q[j] += s.th;  // the angle about the joint's own (world) axis
+      qd[j] = free ? s.w : 0;
+    }
+    if (e.F > 0) {  // the impact's loads: while in contact (after separation gravity alone acts)
+      run.peak_tau[j] = std::max(run.peak_tau[j], std::abs(tau[j]));
+      run.excursion[j] = std::max(run.excursion[j], std::abs(q[j] - q0[static_cast<Eigen::Index>(j)]));
+    }
+  }
+  run.series.t.push_back(t);
+  run.series.force.push_back(e.F);
+  run.series.compression.push_back(e.d);
+  run.series.q.push_back(std::move(q));
+  run.series.qdot.push_back(std::move(qd));
+}
+
+}  // namespace
+
+ContactRun runReduced(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const ReducedModel& M, double t_rel,
+                      double h, const Eigen::Vector3d& n0) {
+  using DP = DormandPrince45<4>;
+  ContactRun run;
+  run.peak_tau.assign(robot.dof(), 0.0);
+  run.excursion.assign(robot.dof(), 0.0);
+  const ReducedDynamics dyn{M, o.law, n0, robot.gravity, o.human_mass};
+  bool released = t_rel == 0;
+  ReducedState y;
+  y.v = o.human_speed;
+  y.w = released ? M.w0 : 0.0;
+  const ReducedDynamics::Eval e0 = dyn.eval(y, released);
+  if (!(e0.dd > 1e-12))
+    throw AnalysisError("the contact point on '" + o.link + "' is not approaching the person (relative normal speed " + fmtNum(e0.dd) +
+                        " m/s once the joints are held as their roles say)");
+  run.approach_speed_m_per_s = e0.dd;
+  run.integrator = "DormandPrince45 (reduced: released joint + person)";
+  // Dormand-Prince 5(4), error per component scaled by (atol + rtol |y|); the contact's time scale
+  // makes the step, the tolerance is relative to the state's size
+  const double len = std::max(o.cover_thickness, 1e-3), vel = std::max(o.human_speed, 1e-3);
+  const double arm = std::max(1e-3, (M.c0 - M.O).norm());
+  const DP dp(o.accuracy, DP::State{len / arm, vel / arm, len, vel});
+  double t = 0, hs = std::min(h, 1e-4);
+  sampleReduced(run, dyn, state.q, 0, y, released);
+  SeparationWatch sep;
+  sep.started = run.series.force.back() > 0;
+  run.ended_by = "duration";
+  while (t < o.duration - 1e-15) {
+    const bool free = released;
+    double limit = o.duration;
+    if (!released && t_rel > 0) limit = std::min(limit, t_rel);
+    DP::State ya{y.th, y.w, y.s, y.v};
+    const DP::Step st = dp.step([&](const DP::State& s) { return dyn.deriv(ReducedState{s[0], s[1], s[2], s[3]}, free); }, ya,
+                                std::min({hs, h, limit - t}));
+    if (st.status == DP::Status::NonFinite) throw AnalysisError("the reduced impact integrator failed at t = " + fmtNum(t) + " s");
+    if (st.status == DP::Status::StepTooSmall)
+      throw AnalysisError("the reduced impact integrator cannot meet accuracy " + fmtNum(o.accuracy) + " at t = " + fmtNum(t) +
+                          " s (step below 1e-12 s): raise impact.accuracy or use impact.integrator = simbody");
+    t += st.taken;
+    if (limit - t < 1e-13) t = limit;
+    y = ReducedState{ya[0], ya[1], ya[2], ya[3]};
+    ++run.steps;
+    hs = st.next;
+    if (run.steps > kReducedStepBudget)
+      throw AnalysisError("more than " + fmtNum(static_cast<double>(kReducedStepBudget)) + " integrator steps before t = " + fmtNum(t) + " s: shorten duration or raise max_step");
+    if (!released && t_rel > 0 && t >= t_rel) {
+      sampleReduced(run, dyn, state.q, t, y, false);  // the held state at t_rel
+      released = true;
+      y.w = 0;
+    } else {
+      sampleReduced(run, dyn, state.q, t, y, released);
+    }
+    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time)) { run.ended_by = "separation"; break; }
+  }
+  run.end_time_s = t;
+  return run;
+}
+
+}  // namespace hstool::impact_detail
