@@ -77,7 +77,7 @@ void runBlocks(const Scenario& sc, bool analyse) {
     clean("impact", [&] {
       ImpactOptions o = parseImpactOptions(sc);
       if (!analyse) return;
-      o.duration = std::min(o.duration, 0.3);  // a hit's first peak is in the first tenths of a second
+      o.duration_s = std::min(o.duration_s, 0.3);  // a hit's first peak is in the first tenths of a second
       analyseImpact(sc.robot, sc.state, o);
     });
   clean("speed_limit", [&] {

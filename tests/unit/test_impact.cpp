@@ -746,8 +746,8 @@ TEST(Impact, SkullOrFaceAgainstABarrierIsHeldToFqsOverTheWholeContact) {
     const double peak = p.F[p.peak()];
     Scenario sc = freePushScenario(p, V, "iso15066:skull-forehead");
     ImpactOptions o = parseImpactOptions(sc);
-    EXPECT_EQ(o.force_limit, 130);
-    EXPECT_EQ(o.quasi_static_limit, 130);
+    EXPECT_EQ(o.force_limit_N, 130);
+    EXPECT_EQ(o.quasi_static_limit_N, 130);
     ImpactResult r = analyseImpact(sc.robot, sc.state, o);
     EXPECT_NEAR(r.peak_force_N, peak, 1e-3 * peak);
     EXPECT_EQ(r.quasi_static_limit_N, 130);

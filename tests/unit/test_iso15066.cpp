@@ -205,10 +205,10 @@ TEST(ImpactWithRegion, RegionSetsMassStiffnessAndLimitAndFaceIsNeverANumber) {
   sc.blocks["impact"] = Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}},
                              {"human", {{"region", "chest"}, {"speed", 0.5}}}, {"strategy", "instant"}};
   ImpactOptions o = parseImpactOptions(sc);
-  EXPECT_EQ(o.human_mass, 40.0);
-  EXPECT_EQ(o.body_stiffness, 25000.0);
+  EXPECT_EQ(o.human_mass_kg, 40.0);
+  EXPECT_EQ(o.body_stiffness_N_per_m, 25000.0);
   EXPECT_NEAR(o.law.stiffness, 1 / (1 / 800.0 + 1 / 25000.0), 1e-9);
-  EXPECT_EQ(o.force_limit, 280.0);
+  EXPECT_EQ(o.force_limit_N, 280.0);
   EXPECT_EQ(o.force_limit_source, "iso15066:chest");
   sc.blocks["impact"]["human"]["region"] = "face";
   o = parseImpactOptions(sc);

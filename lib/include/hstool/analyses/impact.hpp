@@ -18,6 +18,8 @@ enum class BaseMode { Braked, Driven, Free };
 const char* toString(ImpactStrategy s);
 const char* toString(BaseMode m);
 
+/// The "impact" block as read (docs/formats.md). Dimensional fields carry their unit; the JSON keys
+/// are the names without it (duration_s <- "duration", human_mass_kg <- "human" "mass", ...).
 struct ImpactOptions {
   // where
   std::string link;                                       ///< contact link
@@ -26,41 +28,41 @@ struct ImpactOptions {
   std::optional<Eigen::Vector3d> normal_world;            ///< the same in the world at first touch (overrides normal_link)
   double distance = -1;                                   ///< distance along the link (m), when given that way
   // contact
-  double cover_thickness = 0;  ///< m
+  double cover_thickness_m = 0;
   ContactLaw law;              ///< cover law; for Kelvin-Voigt the stiffness is the series stiffness
-  double cover_stiffness = 0;  ///< N/m, the cover alone
-  double body_stiffness = 0;   ///< N/m, body region in series (0 = rigid body)
+  double cover_stiffness_N_per_m = 0;  ///< the cover alone
+  double body_stiffness_N_per_m = 0;  ///< body region in series (0 = rigid body)
   // other party
   bool barrier = false;
-  double human_mass = 0;   ///< kg
-  double human_speed = 0;  ///< m/s toward the link
+  double human_mass_kg = 0;
+  double human_speed_m_per_s = 0;  ///< toward the link
   std::string body_region;    ///< ISO/TS 15066 region id ("" = none)
   std::string body_area;      ///< specific area for the pressure check
   double contact_area_cm2 = 0;  ///< > 0 enables the pressure check
-  double pressure_limit = 0;    ///< N/cm^2, transient, of body_area (0 = none)
+  double pressure_limit_N_per_cm2 = 0;  ///< transient, of body_area (0 = none)
   bool contact_not_permitted = false;  ///< the region permits no transient contact (skull, face)
   // what the robot does
   ImpactStrategy strategy = ImpactStrategy::Rigid;
   int release_joint = -1;       ///< joint index that the clutch opens (strategy hybrid/instant)
-  double detection_delay = 0;   ///< s from first touch to the release command
+  double detection_delay_s = 0;  ///< from first touch to the release command
   BaseMode base_mode = BaseMode::Braked;
   bool gravity_compensation = true;  ///< compliant joints' servos cancel g(q) (they hold their set-point)
   // verdict
-  double force_limit = 50;
+  double force_limit_N = 50;
   std::string force_limit_source = "seed000-pain";
-  /// ISO/TS 15066 quasi-static force limit F_QS of the region named by force_limit
+  /// ISO/TS 15066 quasi-static force limit F_QS of the region named by "force_limit":
   /// "iso15066:<region>" against a barrier (0 = none): a push against a fixed barrier is quasi-static
   /// contact, so the force after the first transient is held to F_QS and the first peak to the
-  /// transient limit (force_limit).
-  double quasi_static_limit = 0;
-  /// the region of force_limit permits no transient contact (skull/forehead, face) and the other party
-  /// is a barrier: force_limit = quasi_static_limit = F_QS holds the whole contact
+  /// transient limit (force_limit_N).
+  double quasi_static_limit_N = 0;
+  /// the region of "force_limit" permits no transient contact (skull/forehead, face) and the other party
+  /// is a barrier: force_limit_N = quasi_static_limit_N = F_QS holds the whole contact
   bool quasi_static_only = false;
   // integration
-  double duration = 3.0;      ///< s, upper bound on the simulated time
-  double settle_time = 0.1;   ///< s of zero force after separation that ends the run
+  double duration_s = 3.0;     ///< upper bound on the simulated time
+  double settle_time_s = 0.1;  ///< of zero force after separation that ends the run
   double accuracy = 1e-7;     ///< integrator relative accuracy
-  double max_step = 0;        ///< s, largest integrator step (= sample spacing); 0 = automatic
+  double max_step_s = 0;       ///< largest integrator step (= sample spacing); 0 = automatic
   /// "auto": the reduced 2-DOF integrator when the hit allows it (at most the released revolute joint
   /// free, base braked or fixed, a person, nothing else moving at touch), else Simbody; "simbody",
   /// "reduced" force one (reduced refuses a scenario it cannot represent).

@@ -161,7 +161,7 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
             j.io = parseImpactOptions(j.sc);
             j.c.speed = v;
             j.c.distance = d;
-            j.c.mass = j.io.human_mass;
+            j.c.mass = j.io.human_mass_kg;
             j.c.strategy = toString(j.io.strategy);
             all.push_back(std::move(j));
           }
@@ -217,7 +217,7 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
         if (all[i].link == li && results[i].peak_force_N == best_f) { wi = i; break; }
       auto scaled = [&](const Job& j, double s) {  // a softer cover: its own k and c scaled, the body in series as before
         ImpactOptions io = j.io;
-        if (io.law.type == ContactLawType::KelvinVoigt) io.law.stiffness = seriesStiffness(s * io.cover_stiffness, io.body_stiffness);
+        if (io.law.type == ContactLawType::KelvinVoigt) io.law.stiffness = seriesStiffness(s * io.cover_stiffness_N_per_m, io.body_stiffness_N_per_m);
         else io.law.stiffness *= s;
         io.law.damping *= s;
         return analyseImpact(j.sc.robot, j.sc.state, io);
@@ -225,10 +225,10 @@ CoverThicknessResult analyseCoverThickness(const Scenario& sc, const CoverThickn
       double lo = 0, hi = 1;
       for (int it = 0; it < 30; ++it) {
         double mid = 0.5 * (lo + hi);
-        if (scaled(all[wi], mid).peak_force_N <= all[wi].io.force_limit) lo = mid; else hi = mid;
+        if (scaled(all[wi], mid).peak_force_N <= all[wi].io.force_limit_N) lo = mid; else hi = mid;
       }
       if (lo > 0) {
-        lr.softest_stiffness = (all[wi].io.law.type == ContactLawType::KelvinVoigt ? all[wi].io.cover_stiffness : all[wi].io.law.stiffness) * lo;
+        lr.softest_stiffness = (all[wi].io.law.type == ContactLawType::KelvinVoigt ? all[wi].io.cover_stiffness_N_per_m : all[wi].io.law.stiffness) * lo;
         lr.softest_damping = all[wi].io.law.damping * lo;
         double dmax = 0;
         for (size_t i = 0; i < all.size(); ++i)

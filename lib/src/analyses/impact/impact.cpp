@@ -83,7 +83,7 @@ Roles jointRoles(const RobotModel& robot, const ImpactOptions& o) {
   Roles r;
   r.rel = o.strategy == ImpactStrategy::Rigid ? -1 : o.release_joint;
   if (r.rel >= 0)
-    r.t_rel = o.strategy == ImpactStrategy::Instant ? 0.0 : o.detection_delay + robot.joints[static_cast<size_t>(r.rel)].release_time;
+    r.t_rel = o.strategy == ImpactStrategy::Instant ? 0.0 : o.detection_delay_s + robot.joints[static_cast<size_t>(r.rel)].release_time;
   const size_t nj = robot.joints.size();
   r.role.resize(nj);
   for (size_t j = 0; j < nj; ++j) {
@@ -105,14 +105,14 @@ Touch touchGeometry(const Multibody& probe, const ImpactOptions& o) {
   t.c0 = probe.pointInWorld(o.link, o.point_link);
   t.n0 = o.normal_world ? *o.normal_world : Eigen::Vector3d((probe.linkRotation(o.link) * o.normal_link).normalized());
   const Eigen::Vector3d cdot0 = probe.pointVelocityInWorld(o.link, o.point_link);
-  t.approach_estimate_m_per_s = std::max((o.barrier ? 0.0 : o.human_speed) + cdot0.dot(t.n0), 1e-6);
+  t.approach_estimate_m_per_s = std::max((o.barrier ? 0.0 : o.human_speed_m_per_s) + cdot0.dot(t.n0), 1e-6);
   return t;
 }
 
 // Reduced mass mu = m_H m_e / (m_H + m_e) (ISO/TS 15066 Annex A.3; a barrier: m_e; an immovable robot:
 // m_H), at touch and after the release; infinite when unbounded.
 ReducedMasses reducedMasses(const ImpactOptions& o, const Mobility& mob) {
-  const double m_h = o.barrier ? std::numeric_limits<double>::infinity() : o.human_mass;
+  const double m_h = o.barrier ? std::numeric_limits<double>::infinity() : o.human_mass_kg;
   auto reduced = [&](std::optional<double> me) {
     if (!me) return m_h;
     if (o.barrier) return *me;
@@ -133,15 +133,15 @@ ImpactResult echoOptions(const ImpactOptions& o) {
   res.strategy = toString(o.strategy);
   res.law = toString(o.law.type);
   res.contact_distance_m = o.distance;
-  res.cover_thickness_m = o.cover_thickness;
-  res.force_limit_N = o.force_limit;
+  res.cover_thickness_m = o.cover_thickness_m;
+  res.force_limit_N = o.force_limit_N;
   res.force_limit_source = o.force_limit_source;
   res.contact_permitted = !o.contact_not_permitted;
   res.body_region = o.body_region;
   res.body_area = o.body_area;
-  res.body_stiffness_N_per_m = o.body_stiffness;
+  res.body_stiffness_N_per_m = o.body_stiffness_N_per_m;
   res.contact_area_cm2 = o.contact_area_cm2;
-  res.pressure_limit_N_per_cm2 = o.pressure_limit;
+  res.pressure_limit_N_per_cm2 = o.pressure_limit_N_per_cm2;
   return res;
 }
 

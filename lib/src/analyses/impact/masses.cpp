@@ -101,7 +101,7 @@ Mobility mobilityAtTouch(const RobotModel& robot, const RobotState& state, const
 ContactScales contactScales(const ImpactOptions& o, double mu_touch, double mu_after, double approach, Mobility& mob) {
   ContactScales cs;
   // ---- largest step (= sample spacing) from the contact time scales
-  double h = o.max_step;
+  double h = o.max_step_s;
   if (h <= 0) {
     double mu = std::min(mu_touch, mu_after);
     double tc;
@@ -139,10 +139,10 @@ ContactScales contactScales(const ImpactOptions& o, double mu_touch, double mu_a
 
 void checkStiffness(const ImpactOptions& o, const Mobility& mob, bool reduced) {
   const long budget = reduced ? kReducedStepBudget : kSimbodyStepBudget;
-  const double need = o.duration * mob.fastest_rate_per_s / 3;  // an explicit method's stability limit |h lambda| < ~3
+  const double need = o.duration_s * mob.fastest_rate_per_s / 3;  // an explicit method's stability limit |h lambda| < ~3
   if (need > static_cast<double>(budget))
     throw AnalysisError("the hit is too stiff to simulate: " + mob.fastest_why + " gives time constants of " + fmtNum(1 / mob.fastest_rate_per_s) +
-                        " s, so the " + fmtNum(o.duration) + " s run needs more than " + fmtNum(std::ceil(need)) +
+                        " s, so the " + fmtNum(o.duration_s) + " s run needs more than " + fmtNum(std::ceil(need)) +
                         " integrator steps (budget " + fmtNum(static_cast<double>(budget)) + "); lower it, or model the joint as held");
 }
 

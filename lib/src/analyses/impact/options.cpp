@@ -73,8 +73,8 @@ const BodyRegion* readOtherParty(const JsonView& v, ImpactOptions& o) {
       if (!region) rg->fail(unknownName("body region", id, bodyRegionIds()));
       o.body_region = region->id;
     }
-    o.human_mass = region ? h.number("mass", region->m_H_kg, Check::Positive) : h.number("mass", Check::Positive);
-    o.human_speed = h.number("speed", Check::Positive);
+    o.human_mass_kg = region ? h.number("mass", region->m_H_kg, Check::Positive) : h.number("mass", Check::Positive);
+    o.human_speed_m_per_s = h.number("speed", Check::Positive);
     if (auto ar = h.get("area")) {
       if (!region) ar->fail("a specific area needs a \"region\"");
       std::string an = ar->string();
@@ -113,13 +113,13 @@ void readCoverAndLaw(const JsonView& v, const Link& link, const BodyRegion* regi
     cover = cc;
   }
   if (!cover) v.failKey("cover", "link '" + o.link + "' has no cover in the robot file; give \"cover\": {thickness, stiffness, damping}");
-  o.cover_thickness = cover->thickness;
-  o.cover_stiffness = cover->stiffness;
-  o.body_stiffness = v.number("body_stiffness", region ? region->kNperM() : 0.0, Check::NonNegative);
+  o.cover_thickness_m = cover->thickness;
+  o.cover_stiffness_N_per_m = cover->stiffness;
+  o.body_stiffness_N_per_m = v.number("body_stiffness", region ? region->kNperM() : 0.0, Check::NonNegative);
   std::string law = v.choice("law", {"kelvin-voigt", "hunt-crossley"}, "kelvin-voigt");
   if (law == "kelvin-voigt") {
     o.law.type = ContactLawType::KelvinVoigt;
-    o.law.stiffness = seriesStiffness(cover->stiffness, o.body_stiffness);
+    o.law.stiffness = seriesStiffness(cover->stiffness, o.body_stiffness_N_per_m);
     o.law.damping = cover->damping;
     for (const char* k : {"exponent", "hc_stiffness", "hc_damping"})
       if (v.has(k)) v.failKey(k, "only for \"law\": \"hunt-crossley\"");
@@ -130,7 +130,7 @@ void readCoverAndLaw(const JsonView& v, const Link& link, const BodyRegion* regi
     o.law.hc_damping = v.number("hc_damping", Check::NonNegative);
     if (v.has("body_stiffness") || region)
       v.failKey(region ? "human" : "body_stiffness", "a series body stiffness (given, or from a body region) is defined for the linear (kelvin-voigt) law only");
-    o.body_stiffness = 0;
+    o.body_stiffness_N_per_m = 0;
   }
 }
 
@@ -155,7 +155,7 @@ void readStrategy(const JsonView& v, const RobotModel& r, ImpactOptions& o) {
       v.failKey("strategy", "no hybrid joint at or proximal to link '" + o.link + "' to release; use \"rigid\"");
     o.release_joint = hyb;
   }
-  o.detection_delay = v.number("detection_delay", 0.0, Check::NonNegative);
+  o.detection_delay_s = v.number("detection_delay", 0.0, Check::NonNegative);
 }
 
 /// "base" (braked, driven or free) against the scenario's base velocity, "gravity_compensation".
@@ -183,17 +183,17 @@ void readForceLimit(const JsonView& v, const BodyRegion* region, ImpactOptions& 
     // against a barrier the contact is quasi-static (clamping): a region without a transient limit
     // (skull/forehead, face) is accepted there, its F_QS holding the whole contact
     ForceLimit f = parseForceLimit(*fl, o.barrier);
-    o.force_limit = f.value_N;
+    o.force_limit_N = f.value_N;
     o.force_limit_source = f.source;
-    if (o.barrier && f.region) o.quasi_static_limit = f.region->f_qs_N;  // ISO/TS 15066 Table A.2
+    if (o.barrier && f.region) o.quasi_static_limit_N = f.region->f_qs_N;  // ISO/TS 15066 Table A.2
     o.quasi_static_only = f.quasi_static_only;
   } else if (region) {
     if (region->transientPermitted()) {
-      o.force_limit = *region->f_transient_N;
+      o.force_limit_N = *region->f_transient_N;
       o.force_limit_source = "iso15066:" + region->id;
     } else {
       o.contact_not_permitted = true;
-      o.force_limit = 0;
+      o.force_limit_N = 0;
       o.force_limit_source = "iso15066:" + region->id + " (no transient contact permitted)";
     }
   }
@@ -201,19 +201,19 @@ void readForceLimit(const JsonView& v, const BodyRegion* region, ImpactOptions& 
     if (!region) v.failKey("human", "contact_area_cm2 needs a body \"region\" for its pressure limit");
     const BodyArea& area = o.body_area.empty() ? region->weakestArea() : *region->findArea(o.body_area);
     o.body_area = area.name;
-    if (auto pt = region->pTransient(area)) o.pressure_limit = *pt;
+    if (auto pt = region->pTransient(area)) o.pressure_limit_N_per_cm2 = *pt;
   }
 }
 
 /// The integration settings: duration, settle_time, accuracy, max_step, integrator.
 void readIntegration(const JsonView& v, const Scenario& sc, ImpactOptions& o) {
-  o.duration = v.number("duration", 3.0, Check::Positive);
-  o.settle_time = v.number("settle_time", 0.1, Check::NonNegative);
+  o.duration_s = v.number("duration", 3.0, Check::Positive);
+  o.settle_time_s = v.number("settle_time", 0.1, Check::NonNegative);
   o.accuracy = v.numberIn("accuracy", 1e-7, 1e-14, 1e-2);
-  o.max_step = v.number("max_step", 0.0, Check::NonNegative);
+  o.max_step_s = v.number("max_step", 0.0, Check::NonNegative);
   o.integrator = v.choice("integrator", {"auto", "simbody", "reduced"}, "auto");
   o.source_file = sc.file;
-  if (o.max_step != 0 && o.max_step < 1e-7) v.failKey("max_step", "must be 0 (automatic) or >= 1e-7 s (got " + fmtNum(o.max_step) + ")");
+  if (o.max_step_s != 0 && o.max_step_s < 1e-7) v.failKey("max_step", "must be 0 (automatic) or >= 1e-7 s (got " + fmtNum(o.max_step_s) + ")");
 }
 
 }  // namespace

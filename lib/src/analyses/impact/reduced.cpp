@@ -227,10 +227,10 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
   ContactRun run;
   run.peak_tau.assign(robot.dof(), 0.0);
   run.excursion.assign(robot.dof(), 0.0);
-  const ReducedDynamics dyn{M, o.law, n0, robot.gravity, o.human_mass};
+  const ReducedDynamics dyn{M, o.law, n0, robot.gravity, o.human_mass_kg};
   bool released = t_rel == 0;
   ReducedState y;
-  y.v = o.human_speed;
+  y.v = o.human_speed_m_per_s;
   y.w = released ? M.w0 : 0.0;
   const ReducedDynamics::Eval e0 = dyn.eval(y, released);
   if (!(e0.dd > 1e-12))
@@ -240,7 +240,7 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
   run.integrator = "DormandPrince45 (reduced: released joint + person)";
   // Dormand-Prince 5(4), error per component scaled by (atol + rtol |y|); the contact's time scale
   // makes the step, the tolerance is relative to the state's size
-  const double len = std::max(o.cover_thickness, 1e-3), vel = std::max(o.human_speed, 1e-3);
+  const double len = std::max(o.cover_thickness_m, 1e-3), vel = std::max(o.human_speed_m_per_s, 1e-3);
   const double arm = std::max(1e-3, (M.c0 - M.O).norm());
   const DP dp(o.accuracy, DP::State{len / arm, vel / arm, len, vel});
   double t = 0, hs = std::min(h, 1e-4);
@@ -248,9 +248,9 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
   SeparationWatch sep;
   sep.started = run.series.force.back() > 0;
   run.ended_by = "duration";
-  while (t < o.duration - 1e-15) {
+  while (t < o.duration_s - 1e-15) {
     const bool free = released;
-    double limit = o.duration;
+    double limit = o.duration_s;
     if (!released && t_rel > 0) limit = std::min(limit, t_rel);
     DP::State ya{y.th, y.w, y.s, y.v};
     const DP::Step st = dp.step([&](const DP::State& s) { return dyn.deriv(ReducedState{s[0], s[1], s[2], s[3]}, free); }, ya,
@@ -273,7 +273,7 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
     } else {
       sampleReduced(run, dyn, state.q, t, y, released);
     }
-    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time)) { run.ended_by = "separation"; break; }
+    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time_s)) { run.ended_by = "separation"; break; }
   }
   run.end_time_s = t;
   return run;

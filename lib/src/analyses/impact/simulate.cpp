@@ -92,9 +92,9 @@ ContactGeometry contactGeometry(const ImpactOptions& o, const Touch& touch) {
   ContactGeometry geo;
   geo.station = toSim(o.point_link);
   geo.n0 = toSim(touch.n0);
-  geo.h0 = toSim(Eigen::Vector3d(touch.c0 + o.cover_thickness * touch.n0));
+  geo.h0 = toSim(Eigen::Vector3d(touch.c0 + o.cover_thickness_m * touch.n0));
   geo.c0 = toSim(touch.c0);
-  geo.thickness = o.cover_thickness;
+  geo.thickness = o.cover_thickness_m;
   geo.barrier = o.barrier;
   return geo;
 }
@@ -117,11 +117,11 @@ void addImpactElements(MultibodyImpl& m, const RobotModel& robot, const RobotSta
   if (o.base_mode == BaseMode::Free && sim_noslip) m.addBaseNoSlipConstraint();
   geo.link = m.body(o.link);
   if (!o.barrier) {
-    st::Body::Rigid body(st::MassProperties(o.human_mass, st::Vec3(0), st::Inertia(0)));
+    st::Body::Rigid body(st::MassProperties(o.human_mass_kg, st::Vec3(0), st::Inertia(0)));
     st::Transform X_GF(st::Rotation(st::UnitVec3(toSim(Eigen::Vector3d(-n0))), st::XAxis), geo.h0);
     geo.human = st::MobilizedBody::Slider(m.matter.updGround(), X_GF, body, st::Transform());
   }
-  st::Force::Custom(m.forces, new ContactForceImpl(geo, o.law, toSim(Eigen::Vector3d(o.human_mass * robot.gravity))));
+  st::Force::Custom(m.forces, new ContactForceImpl(geo, o.law, toSim(Eigen::Vector3d(o.human_mass_kg * robot.gravity))));
   if (o.gravity_compensation && robot.gravity.norm() > 0) {
     std::vector<int> us;
     for (size_t j = 0; j < nj; ++j)
@@ -138,7 +138,7 @@ void lockByRoles(MultibodyImpl& m, const RobotModel& robot, const RobotState& st
   st::State& s0 = m.state;
   if (!o.barrier) {
     geo.human.setOneQ(s0, 0, 0.0);
-    geo.human.setOneU(s0, 0, o.human_speed);
+    geo.human.setOneU(s0, 0, o.human_speed_m_per_s);
   }
   const auto& role = roles.role;
   for (size_t j = 0; j < robot.joints.size(); ++j) {
@@ -228,10 +228,10 @@ double integrateSimbody(MultibodyImpl& m, st::RungeKuttaMersonIntegrator& integ,
                         SimbodySampler& sample, SeparationWatch& sep, ContactRun& run) {
   bool released = roles.t_rel == 0;  // instant: never locked
   double t = 0;
-  while (t < o.duration - 1e-15) {
+  while (t < o.duration_s - 1e-15) {
     const bool release_pending = !released && roles.t_rel > 0;
     st::Integrator::SuccessfulStepStatus status =
-        release_pending ? integ.stepTo(o.duration, roles.t_rel) : integ.stepTo(o.duration);
+        release_pending ? integ.stepTo(o.duration_s, roles.t_rel) : integ.stepTo(o.duration_s);
     if (status == st::Integrator::EndOfSimulation) break;
     t = integ.getTime();
     if (run.steps + integ.getNumStepsTaken() > kSimbodyStepBudget)
@@ -247,7 +247,7 @@ double integrateSimbody(MultibodyImpl& m, st::RungeKuttaMersonIntegrator& integ,
     } else {
       sample(integ.getState());
     }
-    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time)) { run.ended_by = "separation"; break; }
+    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time_s)) { run.ended_by = "separation"; break; }
   }
   return t;
 }

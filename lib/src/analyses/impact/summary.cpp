@@ -49,7 +49,7 @@ size_t summarisePeaks(const ImpactOptions& o, const ContactRun& run, double t_ki
   res.force_rising_at_end = res.ended_by == "duration" && !Fv.empty() && Fv.back() > 0 && dF.back() > 0;
   res.peak_at_end_of_window = res.force_rising_at_end && static_cast<size_t>(std::max_element(Fv.begin(), Fv.end()) - Fv.begin()) + 1 == Fv.size();
   res.max_compression_m = std::max(0.0, refinedMaximum(T, res.series.compression, dDelta, t_kink).second);
-  res.bottomed_out = res.max_compression_m >= o.cover_thickness;
+  res.bottomed_out = res.max_compression_m >= o.cover_thickness_m;
   for (size_t k = 1; k < T.size(); ++k) {
     double dt = T[k] - T[k - 1], f0 = Fv[k - 1], f1 = Fv[k];
     res.impulse_Ns += 0.5 * (f0 + f1) * dt;
@@ -57,7 +57,7 @@ size_t summarisePeaks(const ImpactOptions& o, const ContactRun& run, double t_ki
     // the unclipped law value (continuous through the loss of contact) locates the crossing; the
     // clipped force would put it at the next sample.
     res.contact_duration_s += timeAbove(raw[k - 1], raw[k], 0.0, dt);
-    if (!o.contact_not_permitted) res.time_above_limit_s += timeAbove(f0, f1, o.force_limit, dt);
+    if (!o.contact_not_permitted) res.time_above_limit_s += timeAbove(f0, f1, o.force_limit_N, dt);
   }
   res.mean_force_N = res.contact_duration_s > 0 ? res.impulse_Ns / res.contact_duration_s : 0.0;
   // the approach energy, with the joints as at touch and after the release (named by their masses)
@@ -111,16 +111,16 @@ void quasiStaticForce(const ContactRun& run, size_t k_first, double t_kink, doub
 void verdict(const ImpactOptions& o, ImpactResult& res) {
   res.contact_type = o.barrier ? "quasi-static" : "transient";
   if (o.barrier && o.quasi_static_only) {
-    res.quasi_static_limit_N = o.quasi_static_limit;
-    res.pass = res.peak_force_N <= o.quasi_static_limit;
+    res.quasi_static_limit_N = o.quasi_static_limit_N;
+    res.pass = res.peak_force_N <= o.quasi_static_limit_N;
     res.verdict_basis = "quasi-static contact (barrier) of a body region with no transient contact permitted, ISO/TS 15066: the whole "
                         "contact, its first peak included, held to F_QS (peak_force_N <= quasi_static_limit_N)";
-  } else if (o.barrier && o.quasi_static_limit > 0) {
-    res.quasi_static_limit_N = o.quasi_static_limit;
-    res.pass = res.first_peak_N <= o.force_limit && *res.quasi_static_force_N <= o.quasi_static_limit;
+  } else if (o.barrier && o.quasi_static_limit_N > 0) {
+    res.quasi_static_limit_N = o.quasi_static_limit_N;
+    res.pass = res.first_peak_N <= o.force_limit_N && *res.quasi_static_force_N <= o.quasi_static_limit_N;
     res.verdict_basis = "quasi-static contact (barrier), ISO/TS 15066: first_peak_N <= force_limit_N (transient) and quasi_static_force_N <= quasi_static_limit_N";
   } else {
-    res.pass = !o.contact_not_permitted && res.peak_force_N <= o.force_limit;
+    res.pass = !o.contact_not_permitted && res.peak_force_N <= o.force_limit_N;
     res.verdict_basis = o.contact_not_permitted ? "no transient contact permitted for the body region"
                                                 : "peak_force_N <= force_limit_N (the largest force of the run)";
   }
@@ -144,27 +144,27 @@ void verdictWarnings(const ImpactOptions& o, ImpactResult& res) {
   }
   if (res.force_rising_at_end) {
     res.pass = false;
-    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration) + " s with the contact force still rising (" + fmtNum(Fv.back()) +
+    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration_s) + " s with the contact force still rising (" + fmtNum(Fv.back()) +
                            " N): the force is not bounded by this window" + (res.peak_at_end_of_window ? " (peak_force_N is its end value)" : "") +
                            "; verdict fail (lengthen impact.duration; a base driven into a barrier pushes on without end)");
   } else if (res.ended_by == "duration" && res.in_contact_at_end) {
     res.pass = false;
-    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration) + " s still in contact (" + fmtNum(Fv.back()) +
+    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration_s) + " s still in contact (" + fmtNum(Fv.back()) +
                            " N, falling; in_contact_at_end): the force after the window is unknown, and peak_force_N and mean_force_N cover "
                            "this window only; verdict fail (lengthen impact.duration)");
   } else if (res.ended_by == "duration") {
-    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration) + " s out of contact but less than settle_time = " +
-                           fmtNum(o.settle_time) + " s after the contact was lost: a later contact is not covered");
+    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration_s) + " s out of contact but less than settle_time = " +
+                           fmtNum(o.settle_time_s) + " s after the contact was lost: a later contact is not covered");
   }
   if (res.bottomed_out) {
     // Past its thickness the cover no longer acts: the link itself hits and the force law is void.
     res.pass = false;
     res.warnings.push_back("the cover bottomed out (compression " + fmtNum(res.max_compression_m) + " m >= thickness " +
-                           fmtNum(o.cover_thickness) + " m): the contact law no longer holds; verdict fail");
+                           fmtNum(o.cover_thickness_m) + " m): the contact law no longer holds; verdict fail");
   }
   if (o.contact_area_cm2 > 0) {
     res.peak_pressure_N_per_cm2 = res.peak_force_N / o.contact_area_cm2;  // uniform over the contact area
-    if (o.pressure_limit > 0 && res.peak_pressure_N_per_cm2 > o.pressure_limit) res.pass = false;
+    if (o.pressure_limit_N_per_cm2 > 0 && res.peak_pressure_N_per_cm2 > o.pressure_limit_N_per_cm2) res.pass = false;
   }
 }
 
