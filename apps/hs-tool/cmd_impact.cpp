@@ -118,11 +118,11 @@ Command registerImpact(CLI::App& app) {
                 if (csv) {
                   Table t;
                   t.header = csv_header;
-                  auto h = impactCsvHeader(results[i]);
+                  auto h = csvHeader(results[i]);
                   t.header.insert(t.header.end(), h.begin(), h.end());
                   std::vector<Table::Cell> row;
                   for (const auto& p : gridPoint(axes, gi)) row.emplace_back(p.value);
-                  auto cells = impactCsvRow(results[i]);
+                  auto cells = csvRow(results[i]);
                   row.insert(row.end(), cells.begin(), cells.end());
                   t.rows.push_back(std::move(row));
                   text[i] = toCsvText(t, false);
@@ -136,7 +136,7 @@ Command registerImpact(CLI::App& app) {
                   }
                   j["sweep"] = sw;
                   j["scenario"] = scs[i].name;
-                  OJson r = impactToJson(results[i]);
+                  OJson r = toJson(results[i]);
                   for (auto it = r.begin(); it != r.end(); ++it) j[it.key()] = it.value();
                   text[i] = toJsonArrayElementText(j, gi) + (gi + 1 < last ? ",\n" : "\n");
                 }
@@ -151,7 +151,7 @@ Command registerImpact(CLI::App& app) {
               if (csv && !header_done && !o->no_header) {
                 Table t;
                 t.header = csv_header;
-                auto h = impactCsvHeader(results[0]);
+                auto h = csvHeader(results[0]);
                 t.header.insert(t.header.end(), h.begin(), h.end());
                 out.write(toCsvText(t, true));
               }
@@ -161,7 +161,7 @@ Command registerImpact(CLI::App& app) {
                 for (auto& x : text) block += x;
                 out.write(block);
               } else {
-                OJson j, r = impactToJson(results[0]);
+                OJson j, r = toJson(results[0]);
                 j["scenario"] = scs[0].name;
                 for (auto it = r.begin(); it != r.end(); ++it) j[it.key()] = it.value();
                 out.write(toJsonText(j));
@@ -173,8 +173,8 @@ Command registerImpact(CLI::App& app) {
                           << total << " scenarios" << std::flush;
               }
               if (last - first == 1) {
-                if (!o->series.empty()) writeText(impactSeriesCsv(scs[0].robot, results[0]), o->series);
-                if (!o->plot.empty()) writeText(impactPlotSvg(results[0]), o->plot);
+                if (!o->series.empty()) writeText(seriesCsv(results[0], scs[0].robot), o->series);
+                if (!o->plot.empty()) writeText(plotSvg(results[0]), o->plot);
               }
             }
             if (csv && !header_done && !o->no_header) {  // an empty slice still carries the header
@@ -185,7 +185,7 @@ Command registerImpact(CLI::App& app) {
               for (const auto& J : sc.robot.joints) r.joints.push_back({J.name, "", J.type == JointType::Revolute, 0, 0});
               Table t;
               for (const auto& a : axes) t.header.push_back(a.key);
-              auto h = impactCsvHeader(r);
+              auto h = csvHeader(r);
               t.header.insert(t.header.end(), h.begin(), h.end());
               out.write(toCsvText(t, true));
             }

@@ -531,7 +531,7 @@ TEST(Impact, DrivenPushFailsHoweverTheRunEnds) {
     EXPECT_FALSE(r.in_contact_at_end);
     EXPECT_TRUE(r.driven_into_contact);
     EXPECT_FALSE(r.pass);
-    OJson j = impactToJson(r);
+    OJson j = toJson(r);
     ASSERT_TRUE(j["warnings"].is_array());
     bool said = false;
     for (const auto& w : j["warnings"]) said = said || w.get<std::string>().find("driven_into_contact") != std::string::npos;
@@ -775,7 +775,7 @@ TEST(Impact, FirstPeakAtTouchWhenTheDampingJumpIsTheFirstMaximum) {
     EXPECT_EQ(r.first_peak_at_touch, 100.0 * 100.0 > 800 * mu) << l;
     if (r.first_peak_at_touch) EXPECT_EQ(r.time_of_first_peak_s, 0.0);
     else EXPECT_GT(r.time_of_first_peak_s, 0.0);
-    EXPECT_EQ(impactToJson(r)["first_peak_at_touch"], r.first_peak_at_touch);
+    EXPECT_EQ(toJson(r)["first_peak_at_touch"], r.first_peak_at_touch);
   }
   // Hunt-Crossley has no jump at touch: F(0) = 0
   Scenario sc = singleLink(5, 1, 800, 0, "passive", impactBlock(0.5, 50, 0.5, "rigid"));
@@ -798,13 +798,13 @@ TEST(Impact, HybridHitReportsTheEnergyAtTouchWithTheHeldArm) {
   const double me = (5.0 / 3) / 0.25, mu = 50 * me / (50 + me);
   EXPECT_NEAR(*r.effective_mass_after_release_kg, me, 1e-9 * me);
   EXPECT_NEAR(*r.energy_after_release_J, 0.5 * mu * 0.25, 1e-9);
-  OJson j = impactToJson(r);
+  OJson j = toJson(r);
   EXPECT_EQ(j["effective_mass_at_touch_kg"], "held: the arm does not yield");
   EXPECT_EQ(j["energy_at_touch_J"], 6.25);
   EXPECT_FALSE(j.contains("energy_J"));
   // the CSV row says the same in the same column
-  auto h = impactCsvHeader(r);
-  auto c = impactCsvRow(r);
+  auto h = csvHeader(r);
+  auto c = csvRow(r);
   const size_t k = static_cast<size_t>(std::find(h.begin(), h.end(), "effective_mass_at_touch_kg") - h.begin());
   ASSERT_LT(k, c.size());
   EXPECT_EQ(c[k].text, "held: the arm does not yield");

@@ -215,8 +215,8 @@ TEST(ImpactWithRegion, RegionSetsMassStiffnessAndLimitAndFaceIsNeverANumber) {
   EXPECT_TRUE(o.contact_not_permitted);
   ImpactResult r = analyseImpact(sc.robot, sc.state, o);
   EXPECT_FALSE(r.pass);
-  EXPECT_TRUE(impactToJson(r)["force_limit_N"].is_null());
-  EXPECT_EQ(impactToJson(r)["verdict"], "fail");
+  EXPECT_TRUE(toJson(r)["force_limit_N"].is_null());
+  EXPECT_EQ(toJson(r)["verdict"], "fail");
 }
 
 TEST(SpeedLimit, FreeDiffDriveBaseKeepsItsNoSlipConstraint) {

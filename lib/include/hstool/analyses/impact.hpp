@@ -150,10 +150,13 @@ struct ImpactResult {
 
 ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o);
 
-OJson impactToJson(const ImpactResult& r);
-std::vector<std::string> impactCsvHeader(const ImpactResult& r);
-std::vector<Table::Cell> impactCsvRow(const ImpactResult& r);
-std::string impactSeriesCsv(const RobotModel& robot, const ImpactResult& r);
-std::string impactPlotSvg(const ImpactResult& r);
+// Writers (writers.cpp; docs/formats.md, "impact"): the JSON object, the streamed CSV row and its
+// header (one column per joint), the time series (t, force, compression, q and qdot per joint), the
+// force plot.
+OJson toJson(const ImpactResult& r);
+std::vector<std::string> csvHeader(const ImpactResult& r);
+std::vector<Table::Cell> csvRow(const ImpactResult& r);
+std::string seriesCsv(const ImpactResult& r, const RobotModel& robot);
+std::string plotSvg(const ImpactResult& r);
 
 }  // namespace hstool

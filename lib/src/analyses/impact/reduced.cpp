@@ -23,8 +23,24 @@ namespace {
 
 Eigen::Matrix3d rotAbout(const Eigen::Vector3d& a, double th) { return Eigen::AngleAxisd(th, a).toRotationMatrix(); }
 
+/// The joints' origins and axes at touch (world) and which of them ride on the released subtree.
+void jointAxesAtTouch(const RobotModel& robot, const Multibody& probe, int rel, ReducedModel& M) {
+  const size_t nj = robot.dof();
+  M.p0.resize(nj);
+  M.a0.resize(nj);
+  M.joint_moves.assign(nj, false);
+  for (size_t j = 0; j < nj; ++j) {
+    const Joint& J = robot.joints[j];
+    M.p0[j] = probe.pointInWorld(J.parent, J.origin.p);
+    M.a0[j] = (probe.linkRotation(J.child) * (J.post.R.transpose() * J.axis)).normalized();
+    M.joint_moves[j] = rel >= 0 && inSubtree(robot, rel, static_cast<int>(j)) && static_cast<int>(j) != rel;
+  }
+}
+
 }  // namespace
 
+/// The 2-DOF model at touch: the released joint's axis, the subtree's inertia about it (parallel-axis
+/// sum), mass and COM, each body's pose and inboard joints, the contact point (seed 000 sec. 4.2).
 ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const std::vector<JointRole>& role,
                           int rel, double t_rel, const Multibody& probe) {
   ReducedModel M;
@@ -42,15 +58,7 @@ ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, cons
   for (size_t j = 0; j < nj; ++j)
     if (robot.joints[j].type != JointType::Revolute) return no("a prismatic joint ('" + robot.joints[j].name + "')");
   M.rel = rel;
-  M.p0.resize(nj);
-  M.a0.resize(nj);
-  M.joint_moves.assign(nj, false);
-  for (size_t j = 0; j < nj; ++j) {
-    const Joint& J = robot.joints[j];
-    M.p0[j] = probe.pointInWorld(J.parent, J.origin.p);
-    M.a0[j] = (probe.linkRotation(J.child) * (J.post.R.transpose() * J.axis)).normalized();
-    M.joint_moves[j] = rel >= 0 && inSubtree(robot, rel, static_cast<int>(j)) && static_cast<int>(j) != rel;
-  }
+  jointAxesAtTouch(robot, probe, rel, M);
   if (rel >= 0) {
     M.O = M.p0[static_cast<size_t>(rel)];
     M.a = M.a0[static_cast<size_t>(rel)];

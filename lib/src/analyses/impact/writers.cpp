@@ -9,7 +9,12 @@ namespace hstool {
 
 const char* const kArmDoesNotYield = "held: the arm does not yield";
 
-OJson impactToJson(const ImpactResult& r) {
+namespace {
+void addLimitsAndVerdict(const ImpactResult& r, OJson& j);
+void addMassesJointsIntegrator(const ImpactResult& r, OJson& j);
+}  // namespace
+
+OJson toJson(const ImpactResult& r) {
   OJson j;
   j["link"] = r.link;
   if (r.contact_distance_m >= 0) j["contact_distance_m"] = r.contact_distance_m;
@@ -33,6 +38,15 @@ OJson impactToJson(const ImpactResult& r) {
   j["max_compression_m"] = r.max_compression_m;
   j["cover_thickness_m"] = r.cover_thickness_m;
   j["bottomed_out"] = r.bottomed_out;
+  addLimitsAndVerdict(r, j);
+  addMassesJointsIntegrator(r, j);
+  return j;
+}
+
+namespace {
+
+/// The body region, the limits and the verdict (in the order of docs/formats.md).
+void addLimitsAndVerdict(const ImpactResult& r, OJson& j) {
   if (!r.body_region.empty()) {
     j["body_region"] = r.body_region;
     j["body_stiffness_N_per_m"] = r.body_stiffness_N_per_m;
@@ -54,6 +68,10 @@ OJson impactToJson(const ImpactResult& r) {
   j["time_above_limit_s"] = r.time_above_limit_s;
   j["verdict"] = r.pass ? "pass" : "fail";
   j["verdict_basis"] = r.verdict_basis;
+}
+
+/// The approach, its masses and energies, the joints and the integrator, the warnings.
+void addMassesJointsIntegrator(const ImpactResult& r, OJson& j) {
   j["approach_speed_m_per_s"] = r.approach_speed_m_per_s;
   auto mass = [](const std::optional<double>& x) { return x ? OJson(*x) : OJson(kArmDoesNotYield); };
   j["effective_mass_at_touch_kg"] = mass(r.effective_mass_at_touch_kg);
@@ -70,10 +88,11 @@ OJson impactToJson(const ImpactResult& r) {
   j["integrator"] = OJson{{"method", r.integrator}, {"accuracy", r.accuracy}, {"max_step_s", r.max_step_s},
                           {"steps", r.steps}, {"end_time_s", r.end_time_s}, {"ended_by", r.ended_by}};
   j["warnings"] = r.warnings;
-  return j;
 }
 
-std::vector<std::string> impactCsvHeader(const ImpactResult& r) {
+}  // namespace
+
+std::vector<std::string> csvHeader(const ImpactResult& r) {
   std::vector<std::string> h = {"link", "contact_distance_m", "strategy", "released_joint", "release_time_s", "first_peak_N",
                                 "time_of_first_peak_s", "peak_force_N", "time_of_peak_s", "peak_at_end_of_window", "force_rising_at_end",
                                 "first_peak_at_touch", "in_contact_at_end", "driven_into_contact", "mean_force_N", "impulse_Ns", "contact_duration_s", "max_compression_m", "cover_thickness_m", "bottomed_out",
@@ -84,7 +103,7 @@ std::vector<std::string> impactCsvHeader(const ImpactResult& r) {
   return h;
 }
 
-std::vector<Table::Cell> impactCsvRow(const ImpactResult& r) {
+std::vector<Table::Cell> csvRow(const ImpactResult& r) {
   std::vector<Table::Cell> c;
   auto flag = [](bool b) { return Table::Cell(b ? "true" : "false"); };
   auto mass = [](const std::optional<double>& x) { return x ? Table::Cell(*x) : Table::Cell(kArmDoesNotYield); };
@@ -115,7 +134,7 @@ std::vector<Table::Cell> impactCsvRow(const ImpactResult& r) {
   return c;
 }
 
-std::string impactSeriesCsv(const RobotModel& robot, const ImpactResult& r) {
+std::string seriesCsv(const ImpactResult& r, const RobotModel& robot) {
   Table t;
   t.header = {"t_s", "force_N", "compression_m"};
   for (const auto& J : robot.joints) t.header.push_back("q_" + J.name + (J.type == JointType::Revolute ? "_rad" : "_m"));
@@ -129,7 +148,7 @@ std::string impactSeriesCsv(const RobotModel& robot, const ImpactResult& r) {
   return toCsvText(t);
 }
 
-std::string impactPlotSvg(const ImpactResult& r) {
+std::string plotSvg(const ImpactResult& r) {
   // A self-contained SVG: force over time, the limit as a dashed red line, labelled axes.
   const double W = 720, H = 420, L = 70, R = 20, Tm = 40, B = 55;
   const auto& t = r.series.t;
