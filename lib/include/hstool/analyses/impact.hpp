@@ -26,7 +26,7 @@ struct ImpactOptions {
   Eigen::Vector3d point_link = Eigen::Vector3d::Zero();   ///< contact point on the link's core, link frame
   Eigen::Vector3d normal_link = Eigen::Vector3d::UnitY(); ///< outward surface normal at the point, link frame
   std::optional<Eigen::Vector3d> normal_world;            ///< the same in the world at first touch (overrides normal_link)
-  double distance = -1;                                   ///< distance along the link (m), when given that way
+  double distance_m = -1;                                 ///< distance along the link, when given that way
   // contact
   double cover_thickness_m = 0;
   ContactLaw law;              ///< cover law; for Kelvin-Voigt the stiffness is the series stiffness

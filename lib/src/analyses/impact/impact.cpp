@@ -132,7 +132,7 @@ ImpactResult echoOptions(const ImpactOptions& o) {
   res.link = o.link;
   res.strategy = toString(o.strategy);
   res.law = toString(o.law.type);
-  res.contact_distance_m = o.distance;
+  res.contact_distance_m = o.distance_m;
   res.cover_thickness_m = o.cover_thickness_m;
   res.force_limit_N = o.force_limit_N;
   res.force_limit_source = o.force_limit_source;

@@ -28,12 +28,12 @@ const Link& readContact(const JsonView& v, const RobotModel& r, ImpactOptions& o
   bool has_d = c.has("distance"), has_xyz = c.has("xyz");
   if (has_d == has_xyz) c.fail("give the contact point as \"distance\" (m along the link from its joint) or \"xyz\" (link frame), one of them");
   if (has_d) {
-    o.distance = c.number("distance", Check::NonNegative);
+    o.distance_m = c.number("distance", Check::NonNegative);
     double L = link.shape.extentX();
     if (L <= 0) c.failKey("distance", "link '" + o.link + "' has no shape with a length; give the point as \"xyz\"");
-    if (o.distance > L + 1e-12)
-      c.failKey("distance", "the contact point is beyond the link: " + fmtNum(o.distance) + " m > length " + fmtNum(L) + " m");
-    o.point_link = Eigen::Vector3d(o.distance, 0, 0);
+    if (o.distance_m > L + 1e-12)
+      c.failKey("distance", "the contact point is beyond the link: " + fmtNum(o.distance_m) + " m > length " + fmtNum(L) + " m");
+    o.point_link = Eigen::Vector3d(o.distance_m, 0, 0);
   } else {
     o.point_link = *c.vec3("xyz");
   }

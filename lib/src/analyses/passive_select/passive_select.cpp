@@ -28,9 +28,9 @@ PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passi
     c->finish();
   } else if (imp) {
     ImpactOptions io = parseImpactOptions(sc);  // validates the block (file and path in its errors)
-    if (io.distance >= 0) {
+    if (io.distance_m >= 0) {
       o.contact_link = io.link;
-      o.contact_distance = io.distance;
+      o.contact_distance = io.distance_m;
     }
   }
   o.l_lim = v.number("l_lim", 0.0, Check::NonNegative);
