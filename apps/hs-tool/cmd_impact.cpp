@@ -43,10 +43,10 @@ void loadPoint(const ImpactCliOptions& o, const std::vector<Override>& base, con
 }
 
 /// The CSV header: the swept keys, then the impact columns of `r` (its joints name some of them).
-Table csvHeader(const std::vector<SweepAxis>& axes, const ImpactResult& r) {
+Table sweepCsvHeader(const std::vector<SweepAxis>& axes, const ImpactResult& r) {
   Table t;
   for (const auto& a : axes) t.header.push_back(a.key);
-  auto h = impactCsvHeader(r);
+  auto h = csvHeader(r);
   t.header.insert(t.header.end(), h.begin(), h.end());
   return t;
 }
@@ -57,11 +57,11 @@ SweepRow formatPoint(const std::vector<SweepAxis>& axes, bool csv, size_t gi, co
   row.pass = r.pass;
   row.warnings = r.warnings;
   if (csv) {
-    Table t = csvHeader(axes, r);
+    Table t = sweepCsvHeader(axes, r);
     if (with_header) row.csv_header = toCsvText(t, true);
     std::vector<Table::Cell> cells;
     for (const auto& p : gridPoint(axes, gi)) cells.emplace_back(p.value);
-    auto rc = impactCsvRow(r);
+    auto rc = csvRow(r);
     cells.insert(cells.end(), rc.begin(), rc.end());
     t.rows.push_back(std::move(cells));
     row.text = toCsvText(t, false);
@@ -78,7 +78,7 @@ SweepRow formatPoint(const std::vector<SweepAxis>& axes, bool csv, size_t gi, co
     j["sweep"] = sw;
   }
   j["scenario"] = sc.name;
-  OJson res = impactToJson(r);
+  OJson res = toJson(r);
   for (auto it = res.begin(); it != res.end(); ++it) j[it.key()] = it.value();
   row.text = axes.empty() ? toJsonText(j) : toJsonArrayElementText(j, gi);
   return row;
@@ -142,11 +142,11 @@ int runImpact(const ImpactCliOptions& o) {
     loadPoint(o, base, axes, std::min(ro.slice.first, ro.grid_n - 1), sc, op);
     ImpactResult r;
     for (const auto& J : sc.robot.joints) r.joints.push_back({J.name, "", J.type == JointType::Revolute, 0, 0});
-    return toCsvText(csvHeader(axes, r), true);
+    return toCsvText(sweepCsvHeader(axes, r), true);
   };
   h.single_done = [&]() {
-    if (!o.series.empty()) writeText(impactSeriesCsv(single_sc.robot, single_r), o.series);
-    if (!o.plot.empty()) writeText(impactPlotSvg(single_r), o.plot);
+    if (!o.series.empty()) writeText(seriesCsv(single_r, single_sc.robot), o.series);
+    if (!o.plot.empty()) writeText(plotSvg(single_r), o.plot);
   };
   TextSink out(o.c.output);
   const bool any_fail = runSweep(ro, h, out);

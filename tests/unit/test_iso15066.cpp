@@ -205,18 +205,18 @@ TEST(ImpactWithRegion, RegionSetsMassStiffnessAndLimitAndFaceIsNeverANumber) {
   sc.blocks["impact"] = Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}},
                              {"human", {{"region", "chest"}, {"speed", 0.5}}}, {"strategy", "instant"}};
   ImpactOptions o = parseImpactOptions(sc);
-  EXPECT_EQ(o.human_mass, 40.0);
-  EXPECT_EQ(o.body_stiffness, 25000.0);
+  EXPECT_EQ(o.human_mass_kg, 40.0);
+  EXPECT_EQ(o.body_stiffness_N_per_m, 25000.0);
   EXPECT_NEAR(o.law.stiffness, 1 / (1 / 800.0 + 1 / 25000.0), 1e-9);
-  EXPECT_EQ(o.force_limit, 280.0);
+  EXPECT_EQ(o.force_limit_N, 280.0);
   EXPECT_EQ(o.force_limit_source, "iso15066:chest");
   sc.blocks["impact"]["human"]["region"] = "face";
   o = parseImpactOptions(sc);
   EXPECT_TRUE(o.contact_not_permitted);
   ImpactResult r = analyseImpact(sc.robot, sc.state, o);
   EXPECT_FALSE(r.pass);
-  EXPECT_TRUE(impactToJson(r)["force_limit_N"].is_null());
-  EXPECT_EQ(impactToJson(r)["verdict"], "fail");
+  EXPECT_TRUE(toJson(r)["force_limit_N"].is_null());
+  EXPECT_EQ(toJson(r)["verdict"], "fail");
 }
 
 TEST(SpeedLimit, FreeDiffDriveBaseKeepsItsNoSlipConstraint) {

@@ -24,7 +24,7 @@ std::vector<ImpactResult> simulateHits(const RobotModel& robot, const RobotState
 /// The hit with a softer cover: its own stiffness and damping scaled by s, the body in series as before.
 ImpactResult softerHit(const RobotModel& robot, const RobotState& state, const CoverHit& h, double s) {
   ImpactOptions io = h.io;
-  if (io.law.type == ContactLawType::KelvinVoigt) io.law.stiffness = seriesStiffness(s * io.cover_stiffness, io.body_stiffness);
+  if (io.law.type == ContactLawType::KelvinVoigt) io.law.stiffness = seriesStiffness(s * io.cover_stiffness_N_per_m, io.body_stiffness_N_per_m);
   else io.law.stiffness *= s;
   io.law.damping *= s;
   return analyseImpact(robot, state, io);
@@ -39,10 +39,10 @@ void softestCover(const RobotModel& robot, const RobotState& state, const CoverT
   double lo = 0, hi = 1;
   for (int it = 0; it < 30; ++it) {
     double mid = 0.5 * (lo + hi);
-    if (softerHit(robot, state, w, mid).peak_force_N <= w.io.force_limit) lo = mid; else hi = mid;
+    if (softerHit(robot, state, w, mid).peak_force_N <= w.io.force_limit_N) lo = mid; else hi = mid;
   }
   if (lo <= 0) return;
-  lr.softest_stiffness = (w.io.law.type == ContactLawType::KelvinVoigt ? w.io.cover_stiffness : w.io.law.stiffness) * lo;
+  lr.softest_stiffness = (w.io.law.type == ContactLawType::KelvinVoigt ? w.io.cover_stiffness_N_per_m : w.io.law.stiffness) * lo;
   lr.softest_damping = w.io.law.damping * lo;
   double dmax = 0;
   for (size_t i = 0; i < o.hits.size(); ++i)

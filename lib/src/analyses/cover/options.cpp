@@ -81,7 +81,7 @@ std::vector<CoverHit> hitGrid(const Scenario& sc, const CoverThicknessOptions& o
             h.io = parseImpactOptions(hs);
             h.c.speed = v;
             h.c.distance = d;
-            h.c.mass = h.io.human_mass;
+            h.c.mass = h.io.human_mass_kg;
             h.c.strategy = toString(h.io.strategy);
             all.push_back(std::move(h));
           }

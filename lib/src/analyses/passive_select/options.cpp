@@ -22,9 +22,9 @@ void readContact(const Scenario& sc, JsonView& v, const Json* imp, PassiveSelect
     c->finish();
   } else if (imp) {
     ImpactOptions io = parseImpactOptions(sc);  // validates the block (file and path in its errors)
-    if (io.distance >= 0) {
+    if (io.distance_m >= 0) {
       o.contact_link = io.link;
-      o.contact_distance_m = io.distance;
+      o.contact_distance_m = io.distance_m;
     }
   }
 }
