@@ -191,3 +191,22 @@ TEST(Loader, SetBuildsArrayElementsThatAreObjects) {
         << e.what();
   }
 }
+
+TEST(Topology, ParentJointsSubtreesAndChainsAreTheTreesOwn) {
+  // The one tree walk (issue 16): UR3e is a serial chain j0 (on the base) ... j5, so joint k's parent
+  // joint is k - 1, k is in the subtree of j iff k >= j, and the chain of j5 is 5, 4, ..., 0 (read
+  // off the robot file). A model assembled by hand without buildTopology gives the same answers.
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/ur3e.json");
+  const RobotModel& r = sc.robot;
+  ASSERT_EQ(r.parent_joint.size(), 6u);
+  RobotModel by_hand = r;
+  by_hand.parent_joint.clear();
+  for (const RobotModel* m : {&r, static_cast<const RobotModel*>(&by_hand)}) {
+    for (int k = 0; k < 6; ++k) {
+      EXPECT_EQ(m->parentJoint(k), k - 1);
+      for (int j = 0; j < 6; ++j) EXPECT_EQ(m->inSubtree(j, k), k >= j) << j << " " << k;
+    }
+    EXPECT_EQ(m->chainToBase(5), (std::vector<int>{5, 4, 3, 2, 1, 0}));
+    EXPECT_TRUE(m->chainToBase(-1).empty());
+  }
+}

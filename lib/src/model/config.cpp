@@ -591,6 +591,7 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
   }
   if (auto t = v.get("tool")) r.tool = readTool(*t, r);
   v.finish();
+  r.buildTopology();
   return r;
 }
 

@@ -110,6 +110,30 @@ int RobotModel::jointOfChild(const std::string& link) const {
   return -1;
 }
 
+void RobotModel::buildTopology() {
+  parent_joint.assign(joints.size(), -1);
+  for (size_t j = 0; j < joints.size(); ++j)
+    parent_joint[j] = joints[j].parent == "base" ? -1 : jointOfChild(joints[j].parent);
+}
+
+int RobotModel::parentJoint(int j) const {
+  if (parent_joint.size() == joints.size()) return parent_joint[static_cast<size_t>(j)];
+  const std::string& p = joints[static_cast<size_t>(j)].parent;
+  return p == "base" ? -1 : jointOfChild(p);
+}
+
+bool RobotModel::inSubtree(int j, int k) const {
+  for (; k >= 0; k = parentJoint(k))
+    if (k == j) return true;
+  return false;
+}
+
+std::vector<int> RobotModel::chainToBase(int j) const {
+  std::vector<int> c;
+  for (; j >= 0; j = parentJoint(j)) c.push_back(j);
+  return c;
+}
+
 std::vector<std::string> RobotModel::linkNames() const {
   std::vector<std::string> n;
   for (const auto& l : links) n.push_back(l.name);

@@ -145,6 +145,14 @@ struct RobotModel {
   int linkIndex(const std::string& name) const;   ///< -1 if unknown; "base" is not a link
   int jointIndex(const std::string& name) const;  ///< -1 if unknown
   int jointOfChild(const std::string& link) const;  ///< index of the joint whose child is `link`
+  // Topology (the one tree walk): per joint, the joint whose child is its parent link (-1: the
+  // base). Computed once by buildTopology() when the loader builds the model; a model assembled
+  // by hand without it is walked by parent names instead (the same answers).
+  std::vector<int> parent_joint;
+  void buildTopology();
+  int parentJoint(int j) const;                ///< -1: joint j hangs from the base
+  bool inSubtree(int j, int k) const;          ///< joint k is joint j or distal to it
+  std::vector<int> chainToBase(int j) const;   ///< j, its parent joint, ..., the joint on the base (empty for -1)
   std::vector<std::string> linkNames() const;
   std::vector<std::string> jointNames() const;
   double totalMass() const;                         ///< links + moving base + wheels

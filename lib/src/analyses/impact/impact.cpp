@@ -45,23 +45,11 @@ const char* toString(JointRole r) {
   return "?";
 }
 
-bool inSubtree(const RobotModel& r, int j, int k) {
-  while (k >= 0) {
-    if (k == j) return true;
-    const std::string& p = r.joints[static_cast<size_t>(k)].parent;
-    if (p == "base") return false;
-    k = r.jointOfChild(p);
-  }
-  return false;
-}
+bool inSubtree(const RobotModel& r, int j, int k) { return r.inSubtree(j, k); }
 
 int findHybridAtOrProximal(const RobotModel& r, int j) {
-  while (j >= 0) {
-    if (r.joints[static_cast<size_t>(j)].mode == JointMode::Hybrid) return j;
-    const std::string& p = r.joints[static_cast<size_t>(j)].parent;
-    if (p == "base") return -1;
-    j = r.jointOfChild(p);
-  }
+  for (int k : r.chainToBase(j))
+    if (r.joints[static_cast<size_t>(k)].mode == JointMode::Hybrid) return k;
   return -1;
 }
 

@@ -26,15 +26,7 @@ std::string axisName(const char* kind, const Eigen::Vector3d& a) {
 }
 
 /// Joints on the chain from the base to joint j (j included), nearest first.
-std::vector<int> chainToBase(const RobotModel& r, int j) {
-  std::vector<int> c;
-  while (j >= 0) {
-    c.push_back(j);
-    const std::string& p = r.joints[static_cast<size_t>(j)].parent;
-    j = p == "base" ? -1 : r.jointOfChild(p);
-  }
-  return c;
-}
+std::vector<int> chainToBase(const RobotModel& r, int j) { return r.chainToBase(j); }
 
 }  // namespace passive_select
 

@@ -26,24 +26,11 @@ Roles findRoles(const RobotModel& robot, int p) {
   Roles r;
   const size_t n = robot.dof();
   r.in_subtree.assign(n, false);
-  for (size_t j = 0; j < n; ++j) {
-    if (static_cast<int>(j) == p) { r.in_subtree[j] = true; continue; }
-    const std::string& parent = robot.joints[j].parent;
-    if (parent == "base") continue;
-    int pj = robot.jointOfChild(parent);
-    if (pj >= 0 && r.in_subtree[static_cast<size_t>(pj)]) r.in_subtree[j] = true;
-  }
+  for (size_t j = 0; j < n; ++j) r.in_subtree[j] = robot.inSubtree(p, static_cast<int>(j));
   for (size_t j = 0; j < n; ++j)
     if (r.in_subtree[j] && static_cast<int>(j) != p) r.blocked.push_back(static_cast<int>(j));
   // the chain from the base to the passive joint's parent link
-  std::vector<int> chain;
-  std::string link = robot.joints[static_cast<size_t>(p)].parent;
-  while (link != "base") {
-    int j = robot.jointOfChild(link);
-    if (j < 0) break;
-    chain.push_back(j);
-    link = robot.joints[static_cast<size_t>(j)].parent;
-  }
+  std::vector<int> chain = robot.chainToBase(robot.parentJoint(p));
   std::reverse(chain.begin(), chain.end());
   for (int j : chain) {
     const Joint& J = robot.joints[static_cast<size_t>(j)];

@@ -111,11 +111,8 @@ SpeedLimitAnalysis::SpeedLimitAnalysis(const RobotModel& robot, const SpeedLimit
   // free (not locked) joint on their chain to the base.
   for (const auto& l : robot.links) {
     bool moves = false;
-    for (int j = robot.jointOfChild(l.name); j >= 0 && !moves;) {
-      moves = std::find(o.locked_joints.begin(), o.locked_joints.end(), j) == o.locked_joints.end();
-      const std::string& parent = robot.joints[static_cast<size_t>(j)].parent;
-      j = parent == "base" ? -1 : robot.jointOfChild(parent);
-    }
+    for (int j : robot.chainToBase(robot.jointOfChild(l.name)))
+      moves = moves || std::find(o.locked_joints.begin(), o.locked_joints.end(), j) == o.locked_joints.end();
     if (moves || o.base_free) moving_mass_ += l.mass;  // a free base carries every link
   }
   if (o.base_free) moving_mass_ += robot.base.mass;  // and itself (review of issue 14, finding 9)
