@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "hstool/analyses/impact.hpp"
+#include "hstool/io/svg.hpp"
 
 namespace hstool {
 
@@ -149,42 +150,28 @@ std::string seriesCsv(const ImpactResult& r, const RobotModel& robot) {
 }
 
 std::string plotSvg(const ImpactResult& r) {
-  // A self-contained SVG: force over time, the limit as a dashed red line, labelled axes.
-  const double W = 720, H = 420, L = 70, R = 20, Tm = 40, B = 55;
+  // force over time, the limit as a dashed red line, labelled axes (io/svg: the one plot writer)
   const auto& t = r.series.t;
   const auto& f = r.series.force;
-  double tmax = t.empty() ? 1 : std::max(t.back(), 1e-6);
   const bool limit_line = r.contact_permitted;
-  double fmax = std::max(r.peak_force_N, limit_line ? r.force_limit_N : 0.0) * 1.1;
-  if (fmax <= 0) fmax = 1;
-  auto X = [&](double x) { return L + (W - L - R) * x / tmax; };
-  auto Y = [&](double y) { return H - B - (H - Tm - B) * y / fmax; };
-  auto num = [](double v) { char b[32]; std::snprintf(b, sizeof b, "%.4g", v); return std::string(b); };
-  auto fix = [](double v) { char b[32]; std::snprintf(b, sizeof b, "%.2f", v); return std::string(b); };
-  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"720\" height=\"420\" viewBox=\"0 0 720 420\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  s += "<rect width=\"720\" height=\"420\" fill=\"white\"/>\n";
-  s += "<text x=\"360\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Contact force on " + r.link + " (" + r.strategy +
-       ", peak " + num(r.peak_force_N) + " N at " + num(r.time_of_peak_s) + " s)</text>\n";
-  // axes and ticks
-  s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(H - B) + "\" x2=\"" + fix(W - R) + "\" y2=\"" + fix(H - B) + "\" stroke=\"black\"/>\n";
-  s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(Tm) + "\" x2=\"" + fix(L) + "\" y2=\"" + fix(H - B) + "\" stroke=\"black\"/>\n";
-  for (int i = 0; i <= 5; ++i) {
-    double tv = tmax * i / 5, fv = fmax * i / 5;
-    s += "<text x=\"" + fix(X(tv)) + "\" y=\"" + fix(H - B + 18) + "\" text-anchor=\"middle\">" + num(tv) + "</text>\n";
-    s += "<text x=\"" + fix(L - 6) + "\" y=\"" + fix(Y(fv) + 4) + "\" text-anchor=\"end\">" + num(fv) + "</text>\n";
-    s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(Y(fv)) + "\" x2=\"" + fix(W - R) + "\" y2=\"" + fix(Y(fv)) + "\" stroke=\"#ddd\"/>\n";
+  SvgChart ch;
+  ch.xmax = t.empty() ? 1 : std::max(t.back(), 1e-6);
+  ch.ymax = std::max(r.peak_force_N, limit_line ? r.force_limit_N : 0.0) * 1.1;
+  if (ch.ymax <= 0) ch.ymax = 1;
+  Svg svg(ch.W, ch.H);
+  svg.raw("<text x=\"360\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Contact force on " + r.link + " (" + r.strategy + ", peak " +
+          Svg::num(r.peak_force_N) + " N at " + Svg::num(r.time_of_peak_s) + " s)</text>\n");
+  ch.axes(svg, "time t (s)", "contact force F (N)", true);
+  if (limit_line) {
+    svg.line(ch.L, ch.Y(r.force_limit_N), ch.W - ch.R, ch.Y(r.force_limit_N), "stroke=\"red\" stroke-dasharray=\"6 4\"");
+    svg.text(ch.W - ch.R - 4, ch.Y(r.force_limit_N) - 5, "limit " + Svg::num(r.force_limit_N) + " N (" + r.force_limit_source + ")",
+             "text-anchor=\"end\" fill=\"red\"");
   }
-  s += "<text x=\"" + fix((L + W - R) / 2) + "\" y=\"" + fix(H - 12) + "\" text-anchor=\"middle\">time t (s)</text>\n";
-  s += "<text x=\"18\" y=\"" + fix((Tm + H - B) / 2) + "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " + fix((Tm + H - B) / 2) + ")\">contact force F (N)</text>\n";
-  if (limit_line) s += "<line x1=\"" + fix(L) + "\" y1=\"" + fix(Y(r.force_limit_N)) + "\" x2=\"" + fix(W - R) + "\" y2=\"" + fix(Y(r.force_limit_N)) +
-       "\" stroke=\"red\" stroke-dasharray=\"6 4\"/>\n";
-  if (limit_line) s += "<text x=\"" + fix(W - R - 4) + "\" y=\"" + fix(Y(r.force_limit_N) - 5) + "\" text-anchor=\"end\" fill=\"red\">limit " +
-       num(r.force_limit_N) + " N (" + r.force_limit_source + ")</text>\n";
-  s += "<polyline fill=\"none\" stroke=\"#1f5fbf\" stroke-width=\"1.5\" points=\"";
-  size_t stride = std::max<size_t>(1, t.size() / 2000);
-  for (size_t k = 0; k < t.size(); k += stride) s += fix(X(t[k])) + "," + fix(Y(f[k])) + " ";
-  s += "\"/>\n</svg>\n";
-  return s;
+  std::vector<std::pair<double, double>> pts;
+  const size_t stride = std::max<size_t>(1, t.size() / 2000);
+  for (size_t k = 0; k < t.size(); k += stride) pts.emplace_back(ch.X(t[k]), ch.Y(f[k]));
+  svg.polyline(pts, "#1f5fbf");
+  return svg.str();
 }
 
 }  // namespace hstool
