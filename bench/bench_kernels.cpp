@@ -8,10 +8,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "hstool/model/config.hpp"
 #include "hstool/analyses/impact.hpp"
 #include "hstool/analyses/info.hpp"
 #include "hstool/analyses/manipulability.hpp"
+#include "hstool/model/config.hpp"
 #include "hstool/multibody/multibody.hpp"
 
 using namespace hstool;
@@ -32,9 +32,8 @@ const Scenario& ur3e() {
 // seed 000 sec. 4.2: link 3 hit at 0.5 m from j3 by a 50 kg person at 0.5 m/s.
 Scenario seed000Impact(const std::string& strategy) {
   Scenario sc = seed000();
-  sc.blocks["impact"] = Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}},
-                             {"human", {{"mass", 50.0}, {"speed", 0.5}}},
-                             {"strategy", strategy}};
+  sc.blocks["impact"] =
+      Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}}, {"human", {{"mass", 50.0}, {"speed", 0.5}}}, {"strategy", strategy}};
   return sc;
 }
 

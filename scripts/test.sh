@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/setup.sh
+bash scripts/check-style.sh  # formatting, layers, function length (issue 16)
 ctest --test-dir build -j2 --output-on-failure
 
 if [ "${HSTOOL_SKIP_SANITIZE:-0}" != "1" ]; then

@@ -14,7 +14,8 @@ Command registerAdmittance(CLI::App& app) {
     std::string force_csv, velocity_csv, methods, series;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand("admittance", "seed 003's variable admittance (fuzzy damping, eq. 6 mass, feed-forward): velocity for a force, or force for a walk");
+  CLI::App* sub = app.add_subcommand(
+      "admittance", "seed 003's variable admittance (fuzzy damping, eq. 6 mass, feed-forward): velocity for a force, or force for a walk");
   sub->footer(
       "Examples:\n"
       "  hs-tool admittance --config configs/scenarios/ur3e-scout-admittance.json | jq '.methods[] | [.method, .max_force_N]'\n"
@@ -26,7 +27,8 @@ Command registerAdmittance(CLI::App& app) {
   sub->add_option("--force-csv", o->force_csv, "force profile CSV (t_s, Fx_N, Fy_N, Fz_N): replaces the scenario's input");
   sub->add_option("--velocity-csv", o->velocity_csv, "hand velocity CSV (t_s, vx_m_s, vy_m_s, vz_m_s): the inverse problem");
   sub->add_option("--method", o->methods, "methods to run, comma-separated: I,II,III,IV (default all, or the scenario's)");
-  sub->add_option("--series", o->series, "write the time series of every method (force, velocity, damping, mass, feed-forward) as CSV to FILE");
+  sub->add_option("--series", o->series,
+                  "write the time series of every method (force, velocity, damping, mass, feed-forward) as CSV to FILE");
   return {sub, [o]() {
             Scenario sc = loadChecked(o->c);
             AdmittanceOptions opts = parseAdmittanceOptions(sc, o->force_csv, o->velocity_csv);
@@ -35,11 +37,16 @@ Command registerAdmittance(CLI::App& app) {
               std::stringstream ss(o->methods);
               std::string m;
               while (std::getline(ss, m, ',')) {
-                if (m == "I") opts.methods.push_back(AdmittanceMethod::I);
-                else if (m == "II") opts.methods.push_back(AdmittanceMethod::II);
-                else if (m == "III") opts.methods.push_back(AdmittanceMethod::III);
-                else if (m == "IV") opts.methods.push_back(AdmittanceMethod::IV);
-                else throw InputError("--method", "", "unknown method '" + m + "'; expected I, II, III or IV");
+                if (m == "I")
+                  opts.methods.push_back(AdmittanceMethod::I);
+                else if (m == "II")
+                  opts.methods.push_back(AdmittanceMethod::II);
+                else if (m == "III")
+                  opts.methods.push_back(AdmittanceMethod::III);
+                else if (m == "IV")
+                  opts.methods.push_back(AdmittanceMethod::IV);
+                else
+                  throw InputError("--method", "", "unknown method '" + m + "'; expected I, II, III or IV");
                 if (std::count(opts.methods.begin(), opts.methods.end(), opts.methods.back()) > 1)
                   throw InputError("--method", "", "method '" + m + "' is listed twice");
               }

@@ -15,7 +15,8 @@ Command registerCoverThickness(CLI::App& app) {
     bool check = false;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand("cover-thickness", "size the soft cover of covered links: kinematic bound, simulated compression, force check, clearance");
+  CLI::App* sub = app.add_subcommand(
+      "cover-thickness", "size the soft cover of covered links: kinematic bound, simulated compression, force check, clearance");
   sub->footer(
       "Examples:\n"
       "  hs-tool cover-thickness --config configs/scenarios/seed000-cover-thickness.json\n"
@@ -23,7 +24,9 @@ Command registerCoverThickness(CLI::App& app) {
       "recommended = max(v (delay + release + stop), simulated max compression) / usable_ratio + margin;\n"
       "exit 4 with --check when a link fails its force limit or its covers collide.");
   addConfigOptions(sub, o->c);
-  sub->add_option("-j,--jobs", o->jobs, "threads for the simulated hits (same output for any N)")->check(CLI::Range(1, 256))->default_val(1);
+  sub->add_option("-j,--jobs", o->jobs, "threads for the simulated hits (same output for any N)")
+      ->check(CLI::Range(1, 256))
+      ->default_val(1);
   sub->add_option("--series", o->series, "CSV of the required thickness against the person's speed");
   sub->add_option("--plot", o->plot, "SVG of the required thickness against the person's speed");
   sub->add_flag("--check", o->check, "exit 4 when any link fails");

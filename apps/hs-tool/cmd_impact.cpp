@@ -5,8 +5,8 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/impact.hpp"
+#include "hstool/core/error.hpp"
 #include "hstool/io/sweep.hpp"
 #include "hstool/io/sweep_runner.hpp"
 
@@ -72,7 +72,11 @@ SweepRow formatPoint(const std::vector<SweepAxis>& axes, bool csv, size_t gi, co
     OJson sw;
     for (const auto& p : gridPoint(axes, gi)) {
       Json v;
-      try { v = Json::parse(p.value); } catch (...) { v = p.value; }
+      try {
+        v = Json::parse(p.value);
+      } catch (...) {
+        v = p.value;
+      }
       sw[p.path] = v;
     }
     j["sweep"] = sw;
@@ -179,7 +183,8 @@ Command registerImpact(CLI::App& app) {
   sub->add_option("--plot", o->plot, "write an SVG plot of force over time with the limit to FILE");
   sub->add_flag("--check", o->check, "exit 4 when any scenario fails its force limit");
   sub->add_flag("--no-header", o->no_header, "CSV without the header row");
-  sub->add_option("--shard", o->shard, "run the K-th of N contiguous slices of the sweep grid (K/N, 1 <= K <= N); with --format csv, "
+  sub->add_option("--shard", o->shard,
+                  "run the K-th of N contiguous slices of the sweep grid (K/N, 1 <= K <= N); with --format csv, "
                   "slices 1..N concatenated (2..N with --no-header) equal the unsharded output");
   sub->add_flag("-q,--quiet", o->quiet, "no progress bar on stderr (it is shown for sweeps when stderr is a terminal)");
   sub->add_flag("--verbose", o->verbose, "in a sweep, print every scenario's warnings (default: each kind of warning once, with a count)");

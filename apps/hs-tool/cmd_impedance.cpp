@@ -1,7 +1,7 @@
 // hs-tool impedance: seed 002's Cartesian impedance: double-diagonalization damping and a simulated set-point step.
 #include "commands.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/impedance.hpp"
+#include "hstool/core/error.hpp"
 
 namespace hstool::cli {
 
@@ -11,7 +11,8 @@ Command registerImpedance(CLI::App& app) {
     std::string q, q_deg, series;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand("impedance", "seed 002's Cartesian impedance: damping by double diagonalization, modes, simulated step response");
+  CLI::App* sub =
+      app.add_subcommand("impedance", "seed 002's Cartesian impedance: damping by double diagonalization, modes, simulated step response");
   sub->footer(
       "Examples:\n"
       "  hs-tool impedance --config configs/scenarios/ur3e-scout-impedance.json | jq .step_response\n"
@@ -21,7 +22,8 @@ Command registerImpedance(CLI::App& app) {
   addConfigOptions(sub, o->c);
   auto* qo = sub->add_option("--q", o->q, "joint positions (rad), comma-separated");
   sub->add_option("--q-deg", o->q_deg, "joint positions in degrees, comma-separated")->excludes(qo);
-  sub->add_option("--series", o->series, "write the step response (t_s, progress, tool and base positions, null-space speed) as CSV to FILE");
+  sub->add_option("--series", o->series,
+                  "write the step response (t_s, progress, tool and base positions, null-space speed) as CSV to FILE");
   return {sub, [o]() {
             Scenario sc = loadWithOverrides(o->c);
             applyQOption(sc, o->q, o->q_deg, /*check_limits=*/true);

@@ -1,7 +1,7 @@
 // hs-tool info: the model in words and numbers at a configuration.
 #include "commands.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/info.hpp"
+#include "hstool/core/error.hpp"
 
 namespace hstool::cli {
 
@@ -12,8 +12,9 @@ Command registerInfo(CLI::App& app) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("info", "describe a robot: DOF, joints and modes, mass, tool pose, M(q), g(q), tool Jacobian");
-  sub->footer("Example:\n  hs-tool info --config configs/robots/ur3e.json --q-deg 0,-120,-90,-150,-90,0 | jq .tool\n"
-              "A scenario file gives its q; --q / --q-deg override it (comma-separated, one per arm joint).");
+  sub->footer(
+      "Example:\n  hs-tool info --config configs/robots/ur3e.json --q-deg 0,-120,-90,-150,-90,0 | jq .tool\n"
+      "A scenario file gives its q; --q / --q-deg override it (comma-separated, one per arm joint).");
   addConfigOptions(sub, o->c);
   auto* qo = sub->add_option("--q", o->q, "joint positions (rad, m for prismatic), comma-separated");
   sub->add_option("--q-deg", o->q_deg, "joint positions in degrees (m for prismatic), comma-separated")->excludes(qo);

@@ -1,7 +1,7 @@
 // hs-tool limits: the body-model table hs-tool assumes (ISO/TS 15066 Annex A) and the named limit sets.
 #include "commands.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/iso15066.hpp"
+#include "hstool/core/error.hpp"
 #include "hstool/io/output.hpp"
 
 namespace hstool::cli {

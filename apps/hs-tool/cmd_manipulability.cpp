@@ -2,11 +2,11 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/manipulability.hpp"
-#include "hstool/multibody/multibody.hpp"
 #include "hstool/analyses/speed_limit.hpp"
+#include "hstool/core/error.hpp"
 #include "hstool/io/sweep.hpp"
+#include "hstool/multibody/multibody.hpp"
 
 namespace hstool::cli {
 
@@ -20,22 +20,27 @@ Command registerManipulability(CLI::App& app) {
     int iterations = 3000;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand("manipulability", "posture quality: Yoshikawa, condition, dynamic indices, effective masses, g(q), seed 003's F");
+  CLI::App* sub =
+      app.add_subcommand("manipulability", "posture quality: Yoshikawa, condition, dynamic indices, effective masses, g(q), seed 003's F");
   sub->footer(
       "Examples:\n"
       "  hs-tool manipulability --config configs/robots/ur3e.json --q-deg 0,-120,-90,-150,-90,0 | jq .yoshikawa\n"
       "  hs-tool manipulability --config configs/robots/ur3e.json --axes trans --configurations q.csv --format csv\n"
-      "Jacobian rows are [v; w] in the world frame.\n  hs-tool manipulability --config configs/scenarios/ur3e-scout-optimize.json --optimize --series F.csv");
+      "Jacobian rows are [v; w] in the world frame.\n  hs-tool manipulability --config configs/scenarios/ur3e-scout-optimize.json "
+      "--optimize --series F.csv");
   addConfigOptions(sub, o->c);
   auto* qo = sub->add_option("--q", o->q, "joint positions (rad), comma-separated");
   sub->add_option("--q-deg", o->q_deg, "joint positions in degrees, comma-separated")->excludes(qo);
-  sub->add_option("--axes", o->axes, "Jacobian rows: all, trans, rot, xy, planar")->check(CLI::IsMember({"all", "trans", "rot", "xy", "planar"}));
+  sub->add_option("--axes", o->axes, "Jacobian rows: all, trans, rot, xy, planar")
+      ->check(CLI::IsMember({"all", "trans", "rot", "xy", "planar"}));
   sub->add_option("--configurations", o->configurations, "CSV of configurations (q_<joint> columns): one output row each");
   sub->add_option("--point", o->point, "the point: LINK or LINK:x,y,z (link frame, m); default the tool");
   sub->add_option("--direction", o->direction, "a direction (world) for the effective mass: x,y,z");
   sub->add_option("--locked", o->locked, "joints held for the dynamic indices: j1,j2,...");
-  sub->add_option("--grid", o->grid, "a grid over joint values: JOINT=FROM:TO:STEP or JOINT=A,B,C (rad; JOINT_deg=... in degrees), repeatable");
-  sub->add_flag("--optimize", o->optimize, "seed 003's null-space posture optimizer: raise F while holding the tool pose (the base moves too)");
+  sub->add_option("--grid", o->grid,
+                  "a grid over joint values: JOINT=FROM:TO:STEP or JOINT=A,B,C (rad; JOINT_deg=... in degrees), repeatable");
+  sub->add_flag("--optimize", o->optimize,
+                "seed 003's null-space posture optimizer: raise F while holding the tool pose (the base moves too)");
   sub->add_option("--iterations", o->iterations, "iteration limit of --optimize")->check(CLI::Range(1, 1000000))->default_val(3000);
   sub->add_option("--series", o->series, "with --optimize: CSV of the objective F per iteration");
   return {sub, [o]() {
@@ -73,7 +78,8 @@ Command registerManipulability(CLI::App& app) {
             }
             if (o->optimize) {
               if (!opts.W_lim) {  // the objective needs W_lim: an input that is missing, named where it can be given
-                if (sc.blocks.count("manipulability")) throw InputError(sc.file, "/manipulability", "--optimize maximizes seed 003's F, which needs " + opts.W_lim_missing);
+                if (sc.blocks.count("manipulability"))
+                  throw InputError(sc.file, "/manipulability", "--optimize maximizes seed 003's F, which needs " + opts.W_lim_missing);
                 throw InputError("--optimize", "", "maximizes seed 003's F, which needs " + opts.W_lim_missing);
               }
               OptimizeOptions oo;
@@ -98,7 +104,10 @@ Command registerManipulability(CLI::App& app) {
                 SweepAxis a = parseSweep(g);
                 std::string name = a.key;
                 double scale = 1;
-                if (name.size() > 4 && name.compare(name.size() - 4, 4, "_deg") == 0) { name = name.substr(0, name.size() - 4); scale = M_PI / 180; }
+                if (name.size() > 4 && name.compare(name.size() - 4, 4, "_deg") == 0) {
+                  name = name.substr(0, name.size() - 4);
+                  scale = M_PI / 180;
+                }
                 int j = sc.robot.jointIndex(name);
                 if (j < 0) throw InputError("--grid", "", unknownName("joint", name, sc.robot.jointNames()));
                 joint_scale.push_back({j, scale});
@@ -111,7 +120,9 @@ Command registerManipulability(CLI::App& app) {
                   double v = std::strtod(point[k].value.c_str(), nullptr) * joint_scale[k].second;
                   const auto& L = sc.robot.joints[static_cast<size_t>(joint_scale[k].first)].limits;
                   if (v < L.lower - 1e-12 || v > L.upper + 1e-12)
-                    throw InputError("--grid", "", "joint '" + sc.robot.joints[static_cast<size_t>(joint_scale[k].first)].name + "' at " + fmtNum(v) + " is outside its limits");
+                    throw InputError("--grid", "",
+                                     "joint '" + sc.robot.joints[static_cast<size_t>(joint_scale[k].first)].name + "' at " + fmtNum(v) +
+                                         " is outside its limits");
                   st.q[static_cast<Eigen::Index>(joint_scale[k].first)] = v;
                 }
                 states.push_back(st);

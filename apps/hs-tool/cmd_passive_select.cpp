@@ -1,7 +1,7 @@
 // hs-tool passive-select: which joint should go passive, ranked by every criterion of seeds 000 and 004.
 #include "commands.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/passive_select.hpp"
+#include "hstool/core/error.hpp"
 
 namespace hstool::cli {
 
@@ -12,7 +12,9 @@ Command registerPassiveSelect(CLI::App& app) {
     std::string wrench;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand("passive-select", "rank the joints (or sets) that could go passive: distance rule, simulated peak force, base reaction, task deformation");
+  CLI::App* sub = app.add_subcommand(
+      "passive-select",
+      "rank the joints (or sets) that could go passive: distance rule, simulated peak force, base reaction, task deformation");
   sub->footer(
       "Examples:\n"
       "  hs-tool passive-select --config configs/scenarios/seed004-passive-select.json\n"
@@ -20,7 +22,8 @@ Command registerPassiveSelect(CLI::App& app) {
       "  hs-tool passive-select --config s.json --wrench 0,1,0,0,0,0   # fx,fy,fz (N), tx,ty,tz (N m) at the tool, world\n"
       "Sets of N passive joints: the number of candidates grows as the binomial coefficient (n choose N).");
   addConfigOptions(sub, o->c);
-  sub->add_option("--max-passive", o->max_passive, "largest number of joints passive at once (default 1, or the scenario's)")->check(CLI::PositiveNumber);
+  sub->add_option("--max-passive", o->max_passive, "largest number of joints passive at once (default 1, or the scenario's)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--wrench", o->wrench, "the disturbance at the tool: fx,fy,fz,tx,ty,tz (world frame)");
   return {sub, [o]() {
             Scenario sc = loadChecked(o->c);

@@ -1,8 +1,8 @@
 // hs-tool recovery-plan: get the end effector back on task after a collision released a hybrid joint
 // (seed 000 sec. 3.2, 4.4-4.5).
 #include "commands.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/recovery.hpp"
+#include "hstool/core/error.hpp"
 
 namespace hstool::cli {
 
@@ -13,7 +13,8 @@ Command registerRecoveryPlan(CLI::App& app) {
     bool check = false, plan_only = false;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand("recovery-plan", "plan and verify the recovery after a collision released a hybrid joint (arm-only or base-assisted)");
+  CLI::App* sub = app.add_subcommand("recovery-plan",
+                                     "plan and verify the recovery after a collision released a hybrid joint (arm-only or base-assisted)");
   sub->footer(
       "Examples:\n"
       "  hs-tool recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json | jq .simulation.final_tool_error_m\n"
@@ -24,9 +25,11 @@ Command registerRecoveryPlan(CLI::App& app) {
       "recovery is infeasible, a joint or base limit exceeded included; exit 4 with --check when the simulated recovery ends\n"
       "outside its tolerance (recovery.tolerance_m, recovery.tolerance_rad).");
   addConfigOptions(sub, o->c);
-  sub->add_option("--series", o->series, "write the simulated time series (tool, passive joint, P, angles, joints, torques, base) as CSV to FILE");
+  sub->add_option("--series", o->series,
+                  "write the simulated time series (tool, passive joint, P, angles, joints, torques, base) as CSV to FILE");
   sub->add_option("--plot", o->plot, "write an SVG of the tool, passive-joint and base paths in the plane to FILE");
-  sub->add_flag("--check", o->check, "exit 4 when the simulated recovery ends outside its tolerance (a limit exceeded is exit 1 whatever --check)");
+  sub->add_flag("--check", o->check,
+                "exit 4 when the simulated recovery ends outside its tolerance (a limit exceeded is exit 1 whatever --check)");
   sub->add_flag("--plan-only", o->plan_only, "plan without the verifying simulation");
   return {sub, [o]() {
             Scenario sc = loadChecked(o->c);

@@ -16,8 +16,8 @@ Command registerValidate(CLI::App& app) {
             for (const auto& f : *files) {
               try {
                 Scenario sc = loadConfig(f);
-                std::cout << "ok: " << f << ": " << (sc.is_robot_file ? "robot '" : "scenario '") << sc.name << "' ("
-                          << sc.robot.dof() << " joints, base " << toString(sc.robot.base.type) << ")\n";
+                std::cout << "ok: " << f << ": " << (sc.is_robot_file ? "robot '" : "scenario '") << sc.name << "' (" << sc.robot.dof()
+                          << " joints, base " << toString(sc.robot.base.type) << ")\n";
               } catch (const InputError& e) {
                 all_ok = false;
                 std::cout << "invalid: " << e.what() << "\n";

@@ -7,9 +7,10 @@ namespace hstool::cli {
 
 void addConfigOptions(CLI::App* sub, ConfigOptions& o, bool with_format) {
   sub->add_option("-c,--config", o.config, "robot or scenario JSON file")->required();
-  sub->add_option("--set", o.sets, "override a scalar of the config by its dotted path, e.g. --set impact.human.speed=0.4 or --set robot.links.2.mass=4 (repeatable)");
-  if (with_format)
-    sub->add_option("-f,--format", o.format, "output format")->check(CLI::IsMember({"json", "csv"}))->default_val("json");
+  sub->add_option(
+      "--set", o.sets,
+      "override a scalar of the config by its dotted path, e.g. --set impact.human.speed=0.4 or --set robot.links.2.mass=4 (repeatable)");
+  if (with_format) sub->add_option("-f,--format", o.format, "output format")->check(CLI::IsMember({"json", "csv"}))->default_val("json");
   sub->add_option("-o,--output", o.output, "write the output to FILE instead of stdout");
 }
 
@@ -28,7 +29,8 @@ void applyQOption(Scenario& sc, const std::string& q, const std::string& q_deg, 
   const std::string opt = !q.empty() ? "--q" : "--q-deg";
   std::vector<double> vals = parseNumberList(text, opt);
   if (vals.size() != sc.robot.dof())
-    throw InputError(opt, "", "expected " + std::to_string(sc.robot.dof()) + " values (one per arm joint), got " + std::to_string(vals.size()));
+    throw InputError(opt, "",
+                     "expected " + std::to_string(sc.robot.dof()) + " values (one per arm joint), got " + std::to_string(vals.size()));
   for (size_t i = 0; i < vals.size(); ++i) {
     double v = q.empty() && sc.robot.joints[i].type == JointType::Revolute ? vals[i] * M_PI / 180.0 : vals[i];
     if (!std::isfinite(v)) throw InputError(opt, "", "value " + std::to_string(i + 1) + " (" + fmtNum(vals[i]) + " deg) is out of range");

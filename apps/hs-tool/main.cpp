@@ -6,19 +6,20 @@
 
 int main(int argc, char** argv) {
   using namespace hstool;
-  CLI::App app{"hs-tool " HSTOOL_VERSION " - safety analysis and design for human-symbiotic mobile manipulators.\n"
+  CLI::App app{"hs-tool " HSTOOL_VERSION
+               " - safety analysis and design for human-symbiotic mobile manipulators.\n"
                "Reads a robot or scenario JSON, runs a Simbody analysis, writes JSON or CSV.\n"
                "Example: hs-tool info --config configs/robots/ur3e.json --q-deg 0,-120,-90,-150,-90,0",
                "hs-tool"};
   app.set_version_flag("-V,--version", std::string("hs-tool ") + HSTOOL_VERSION);
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 ok, 1 analysis failed, 2 usage, 3 invalid input, 4 limit exceeded (--check).\n"
-             "See man hs-tool and man hs-tool-<subcommand>.");
-  std::vector<cli::Command> cmds = {cli::registerInfo(app), cli::registerValidate(app), cli::registerImpact(app),
-                                     cli::registerSpeedLimit(app), cli::registerLimits(app),
-                                     cli::registerCoverThickness(app), cli::registerPassiveSelect(app),
-                                     cli::registerManipulability(app), cli::registerRecoveryPlan(app),
-                                     cli::registerAdmittance(app), cli::registerImpedance(app)};
+  app.footer(
+      "Exit codes: 0 ok, 1 analysis failed, 2 usage, 3 invalid input, 4 limit exceeded (--check).\n"
+      "See man hs-tool and man hs-tool-<subcommand>.");
+  std::vector<cli::Command> cmds = {cli::registerInfo(app),          cli::registerValidate(app),       cli::registerImpact(app),
+                                    cli::registerSpeedLimit(app),    cli::registerLimits(app),         cli::registerCoverThickness(app),
+                                    cli::registerPassiveSelect(app), cli::registerManipulability(app), cli::registerRecoveryPlan(app),
+                                    cli::registerAdmittance(app),    cli::registerImpedance(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -36,12 +36,14 @@ void compareJson(const nlohmann::json& e, const nlohmann::json& a, const std::st
     if (!a.is_object()) return report(path, "expected an object");
     for (auto it = e.begin(); it != e.end(); ++it) {
       if (it.key() == "_reference") continue;
-      if (!a.contains(it.key())) { report(path + "/" + it.key(), "missing in actual output"); continue; }
+      if (!a.contains(it.key())) {
+        report(path + "/" + it.key(), "missing in actual output");
+        continue;
+      }
       compareJson(it.value(), a[it.key()], path + "/" + it.key());
     }
   } else if (e.is_array()) {
-    if (!a.is_array() || a.size() != e.size())
-      return report(path, "expected an array of " + std::to_string(e.size()));
+    if (!a.is_array() || a.size() != e.size()) return report(path, "expected an array of " + std::to_string(e.size()));
     for (size_t i = 0; i < e.size(); ++i) compareJson(e[i], a[i], path + "/" + std::to_string(i));
   } else if (e.is_number()) {
     if (!a.is_number()) return report(path, "expected a number, got " + a.dump());
@@ -62,9 +64,13 @@ std::vector<std::vector<std::string>> readCsv(const std::string& text) {
     std::string cell;
     bool q = false;
     for (char c : line) {
-      if (c == '"') q = !q;
-      else if (c == ',' && !q) { cells.push_back(cell); cell.clear(); }
-      else cell += c;
+      if (c == '"')
+        q = !q;
+      else if (c == ',' && !q) {
+        cells.push_back(cell);
+        cell.clear();
+      } else
+        cell += c;
     }
     cells.push_back(cell);
     rows.push_back(cells);
@@ -81,7 +87,10 @@ bool parseNumber(const std::string& s, double& v) {
 
 std::string slurp(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) { std::cerr << "hs-compare: cannot read " << path << "\n"; std::exit(2); }
+  if (!f) {
+    std::cerr << "hs-compare: cannot read " << path << "\n";
+    std::exit(2);
+  }
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
@@ -106,7 +115,10 @@ nlohmann::ordered_json regenerate(const nlohmann::ordered_json& e, const nlohman
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) { std::cerr << "usage: hs-compare EXPECTED ACTUAL [--rel R] [--abs A]\n"; return 2; }
+  if (argc < 3) {
+    std::cerr << "usage: hs-compare EXPECTED ACTUAL [--rel R] [--abs A]\n";
+    return 2;
+  }
   std::string expected = argv[1], actual = argv[2];
   if (argc == 4 && std::string(argv[3]) == "--regen") {
     std::string et = slurp(expected), at = slurp(actual);
@@ -134,22 +146,40 @@ int main(int argc, char** argv) {
   }
   for (int i = 3; i + 1 < argc; i += 2) {
     std::string k = argv[i];
-    if (k == "--rel") g_rel = std::atof(argv[i + 1]);
-    else if (k == "--abs") g_abs = std::atof(argv[i + 1]);
-    else { std::cerr << "hs-compare: unknown option " << k << "\n"; return 2; }
+    if (k == "--rel")
+      g_rel = std::atof(argv[i + 1]);
+    else if (k == "--abs")
+      g_abs = std::atof(argv[i + 1]);
+    else {
+      std::cerr << "hs-compare: unknown option " << k << "\n";
+      return 2;
+    }
   }
   std::string et = slurp(expected), at = slurp(actual);
   bool json = expected.size() > 5 && expected.substr(expected.size() - 5) == ".json";
   if (json) {
     nlohmann::json e, a;
-    try { e = nlohmann::json::parse(et); } catch (const std::exception& x) { std::cerr << "bad expected JSON: " << x.what() << "\n"; return 2; }
-    try { a = nlohmann::json::parse(at); } catch (const std::exception& x) { std::cerr << "actual output is not JSON: " << x.what() << "\n"; return 1; }
+    try {
+      e = nlohmann::json::parse(et);
+    } catch (const std::exception& x) {
+      std::cerr << "bad expected JSON: " << x.what() << "\n";
+      return 2;
+    }
+    try {
+      a = nlohmann::json::parse(at);
+    } catch (const std::exception& x) {
+      std::cerr << "actual output is not JSON: " << x.what() << "\n";
+      return 1;
+    }
     compareJson(e, a, "");
   } else {
     auto er = readCsv(et), ar = readCsv(at);
     if (er.size() != ar.size()) report("rows", "expected " + std::to_string(er.size()) + " rows, got " + std::to_string(ar.size()));
     for (size_t r = 0; r < er.size() && r < ar.size(); ++r) {
-      if (er[r].size() != ar[r].size()) { report("row " + std::to_string(r + 1), "column count differs"); continue; }
+      if (er[r].size() != ar[r].size()) {
+        report("row " + std::to_string(r + 1), "column count differs");
+        continue;
+      }
       for (size_t c = 0; c < er[r].size(); ++c) {
         const std::string &ec = er[r][c], &ac = ar[r][c];
         if (ec == "*") continue;
@@ -163,6 +193,9 @@ int main(int argc, char** argv) {
       }
     }
   }
-  if (g_fail) { std::cerr << g_fail << " mismatch(es) between " << expected << " and " << actual << "\n"; return 1; }
+  if (g_fail) {
+    std::cerr << g_fail << " mismatch(es) between " << expected << " and " << actual << "\n";
+    return 1;
+  }
   return 0;
 }

@@ -31,8 +31,10 @@ int main(int argc, char** argv) {
     std::ifstream in(f, std::ios::binary);
     std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::cerr << "replay " << f.string() << " (" << bytes.size() << " bytes)\n";
-    if (f.extension() == ".csv") hstool::fuzz::fuzzCsv(bytes.data(), bytes.size());
-    else hstool::fuzz::fuzzConfig(bytes.data(), bytes.size(), /*analyse=*/true);
+    if (f.extension() == ".csv")
+      hstool::fuzz::fuzzCsv(bytes.data(), bytes.size());
+    else
+      hstool::fuzz::fuzzConfig(bytes.data(), bytes.size(), /*analyse=*/true);
   }
   std::cerr << "replayed " << files.size() << " inputs, all clean\n";
   return 0;

@@ -11,9 +11,7 @@
 #include <typeinfo>
 
 #include "hstool/analyses/admittance.hpp"
-#include "hstool/model/config.hpp"
 #include "hstool/analyses/cover.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/impact.hpp"
 #include "hstool/analyses/impedance.hpp"
 #include "hstool/analyses/info.hpp"
@@ -21,6 +19,8 @@
 #include "hstool/analyses/passive_select.hpp"
 #include "hstool/analyses/recovery.hpp"
 #include "hstool/analyses/speed_limit.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
 
 #ifndef HSTOOL_SOURCE_DIR
 #error "HSTOOL_SOURCE_DIR must name the source tree (for configs/robots)"
@@ -41,7 +41,10 @@ const fs::path& scratch() {
     fs::create_directories(d / "scenarios");
     fs::create_directory_symlink(fs::path(HSTOOL_SOURCE_DIR) / "configs" / "robots", d / "robots");
     fs::create_directory_symlink(fs::path(HSTOOL_SOURCE_DIR) / "tests" / "cli" / "data", d / "data");
-    std::atexit([] { std::error_code ec; fs::remove_all(scratch(), ec); });
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(scratch(), ec);
+    });
     return d;
   }();
   return dir;
@@ -63,8 +66,8 @@ void clean(const char* what, F&& f) {
   } catch (const AnalysisError&) {
   } catch (const OutputError&) {
   } catch (const std::exception& e) {
-    std::cerr << "hs-tool fuzz: " << what << ": an exception of another type (" << typeid(e).name() << ") would reach the user: "
-              << e.what() << "\n";
+    std::cerr << "hs-tool fuzz: " << what << ": an exception of another type (" << typeid(e).name()
+              << ") would reach the user: " << e.what() << "\n";
     std::abort();
   }
 }

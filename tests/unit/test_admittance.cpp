@@ -64,10 +64,10 @@ class FuzzyRow : public ::testing::TestWithParam<int> {};
 TEST_P(FuzzyRow, GridPointsGiveTableOnesClass) {
   // seed 003 Table 1 (row v_h, column F_h) with VS..VB at 30, 40, 50, 60, 70 N s/m: at the grid
   // points (peaks 3 N and 0.04 m/s apart) exactly one rule fires fully.
-  static const char* rows[7][7] = {
-      {"VS", "VS", "S", "M", "B", "VB", "VB"}, {"VS", "S", "S", "M", "B", "VB", "VB"}, {"S", "S", "M", "B", "VB", "B", "B"},
-      {"M", "M", "B", "VB", "B", "M", "M"},    {"B", "B", "VB", "B", "M", "S", "S"},   {"VB", "VB", "B", "M", "S", "S", "VS"},
-      {"VB", "VB", "B", "M", "S", "VS", "VS"}};
+  static const char* rows[7][7] = {{"VS", "VS", "S", "M", "B", "VB", "VB"}, {"VS", "S", "S", "M", "B", "VB", "VB"},
+                                   {"S", "S", "M", "B", "VB", "B", "B"},    {"M", "M", "B", "VB", "B", "M", "M"},
+                                   {"B", "B", "VB", "B", "M", "S", "S"},    {"VB", "VB", "B", "M", "S", "S", "VS"},
+                                   {"VB", "VB", "B", "M", "S", "VS", "VS"}};
   auto value = [](const std::string& c) { return c == "VS" ? 30.0 : c == "S" ? 40.0 : c == "M" ? 50.0 : c == "B" ? 60.0 : 70.0; };
   FuzzyDamping f;
   const int i = GetParam();
@@ -206,13 +206,13 @@ TEST(Admittance, SeriesCsvInPiecesEqualsOneTable) {
   r.methods.push_back(runAdmittance(stepInput({3, 1, 2}, 10, p.T_s), AdmittanceMethod::I, p, nullptr));   // 5001 rows
   r.methods.push_back(runAdmittance(stepInput({3, 1, 2}, 10, p.T_s), AdmittanceMethod::II, p, nullptr));  // 10002 in all
   Table t;
-  t.header = {"method", "t_s", "Fx_N", "Fy_N", "Fz_N", "vx_m_s", "vy_m_s", "vz_m_s", "Cx_Ns_per_m", "Cy_Ns_per_m", "Mx_kg", "My_kg",
-              "dvf_x_m_s", "dvf_y_m_s", "dvf_z_m_s"};
+  t.header = {"method",      "t_s",         "Fx_N",  "Fy_N",  "Fz_N",      "vx_m_s",    "vy_m_s",   "vz_m_s",
+              "Cx_Ns_per_m", "Cy_Ns_per_m", "Mx_kg", "My_kg", "dvf_x_m_s", "dvf_y_m_s", "dvf_z_m_s"};
   for (const auto& m : r.methods)
     for (size_t k = 0; k < m.series.t.size(); ++k) {
       const auto& s = m.series;
-      t.rows.push_back({toString(m.method), s.t[k], s.F[k].x(), s.F[k].y(), s.F[k].z(), s.v[k].x(), s.v[k].y(), s.v[k].z(), s.C[k].x(), s.C[k].y(),
-                        s.M[k].x(), s.M[k].y(), s.dvf[k].x(), s.dvf[k].y(), s.dvf[k].z()});
+      t.rows.push_back({toString(m.method), s.t[k], s.F[k].x(), s.F[k].y(), s.F[k].z(), s.v[k].x(), s.v[k].y(), s.v[k].z(), s.C[k].x(),
+                        s.C[k].y(), s.M[k].x(), s.M[k].y(), s.dvf[k].x(), s.dvf[k].y(), s.dvf[k].z()});
     }
   EXPECT_EQ(t.rows.size(), 10002u);
   EXPECT_EQ(seriesCsv(r), toCsvText(t));

@@ -3,11 +3,11 @@
 
 #include <cmath>
 
-#include "hstool/model/config.hpp"
 #include "hstool/analyses/cover.hpp"
+#include "hstool/analyses/impact.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/geometry/geometry.hpp"
-#include "hstool/analyses/impact.hpp"
+#include "hstool/model/config.hpp"
 
 using namespace hstool;
 
@@ -15,8 +15,8 @@ namespace {
 Scenario seed000(const Json& cover_block) {
   Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/seed000-planar3-fixed.json");
   sc.file = "s.json";
-  sc.blocks["impact"] = Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}}, {"human", {{"mass", 50}, {"speed", 0.5}}},
-                             {"strategy", "hybrid"}};
+  sc.blocks["impact"] =
+      Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}}, {"human", {{"mass", 50}, {"speed", 0.5}}}, {"strategy", "hybrid"}};
   sc.blocks["cover_thickness"] = cover_block;
   return sc;
 }
@@ -36,7 +36,8 @@ TEST(CoverThickness, DynamicCompressionIsTheImpactOneAndTheClosedForm) {
   // the single free link 3 is the reduced-mass oscillator: at l = 0.7 m, mu = 3.1847 kg,
   // max compression 11.679 mm (closed form, tests/cli/expected/closed_form_seed000.py); the simulation
   // keeps the link's finite rotation, within 0.1 %.
-  Scenario sc = seed000(Json{{"links", {"link3"}}, {"speeds", {0.5}}, {"distances", {0.7}}, {"strategies", {"instant"}}, {"clearance", false}});
+  Scenario sc =
+      seed000(Json{{"links", {"link3"}}, {"speeds", {0.5}}, {"distances", {0.7}}, {"strategies", {"instant"}}, {"clearance", false}});
   CoverThicknessResult r = analyseCoverThickness(sc.robot, sc.state, parseCoverThicknessOptions(sc));
   const CoverLinkResult& l = r.links[0];
   Scenario si = sc;

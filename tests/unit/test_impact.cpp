@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hstool/model/config.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/impact.hpp"
+#include "hstool/core/error.hpp"
 #include "hstool/io/sweep.hpp"
+#include "hstool/model/config.hpp"
 
 using namespace hstool;
 
@@ -59,21 +59,35 @@ void oscillator(double mu, double k, double c, double v, double t, double& s, do
 // Peak of F = k s + c s' and of s over the loaded phase, by dense sampling + golden refinement
 // of the closed-form solution (independent of the simulation).
 void closedFormPeaks(double mu, double k, double c, double v, double& Fmax, double& smax) {
-  auto F = [&](double t) { double s, sd; oscillator(mu, k, c, v, t, s, sd); return k * s + c * sd; };
-  auto S = [&](double t) { double s, sd; oscillator(mu, k, c, v, t, s, sd); return s; };
+  auto F = [&](double t) {
+    double s, sd;
+    oscillator(mu, k, c, v, t, s, sd);
+    return k * s + c * sd;
+  };
+  auto S = [&](double t) {
+    double s, sd;
+    oscillator(mu, k, c, v, t, s, sd);
+    return s;
+  };
   double T = 2 * M_PI * std::sqrt(mu / k) + 10 * mu / std::max(c, 1e-9);
   auto maximize = [&](auto f) {
     const int N = 200000;
     double best = -1e300, tb = 0;
     for (int i = 0; i <= N; ++i) {
       double t = T * i / N, y = f(t);
-      if (y > best) { best = y; tb = t; }
+      if (y > best) {
+        best = y;
+        tb = t;
+      }
       if (y < 0 && t > 0) break;  // force has reached zero: the loaded phase is over
     }
     double a = std::max(0.0, tb - T / N), b = tb + T / N;
     for (int it = 0; it < 100; ++it) {
       double m1 = b - (b - a) / 1.618034, m2 = a + (b - a) / 1.618034;
-      if (f(m1) < f(m2)) a = m1; else b = m2;
+      if (f(m1) < f(m2))
+        a = m1;
+      else
+        b = m2;
     }
     return std::max(best, f(0.5 * (a + b)));
   };
@@ -83,7 +97,9 @@ void closedFormPeaks(double mu, double k, double c, double v, double& Fmax, doub
 
 }  // namespace
 
-struct OscCase { double M, L, l, m, v, k, c; };
+struct OscCase {
+  double M, L, l, m, v, k, c;
+};
 
 class ReducedMassOscillator : public ::testing::TestWithParam<OscCase> {};
 
@@ -105,15 +121,14 @@ TEST_P(ReducedMassOscillator, PeakForceAndCompressionMatchClosedForm) {
   EXPECT_NEAR(r.max_compression_m, smax, 1e-3 * smax);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SeveralCases, ReducedMassOscillator,
-    ::testing::Values(
-        OscCase{5, 1, 0.5, 50, 0.5, 800, 100},    // seed 000 sec. 4.2 link 3 at 0.5 m (underdamped, peak c*v at touch)
-        OscCase{5, 1, 0.7, 50, 0.5, 800, 100},    // seed 000, 0.7 m
-        OscCase{20, 1.2, 0.6, 10, 0.3, 5000, 20}, // lightly damped: peak inside the contact
-        OscCase{20, 1.0, 0.8, 30, 0.2, 2000, 600},// overdamped
-        OscCase{40, 1.0, 0.9, 5, 0.4, 3000, 0}    // undamped
-        ));
+INSTANTIATE_TEST_SUITE_P(SeveralCases, ReducedMassOscillator,
+                         ::testing::Values(OscCase{5, 1, 0.5, 50, 0.5, 800,
+                                                   100},  // seed 000 sec. 4.2 link 3 at 0.5 m (underdamped, peak c*v at touch)
+                                           OscCase{5, 1, 0.7, 50, 0.5, 800, 100},      // seed 000, 0.7 m
+                                           OscCase{20, 1.2, 0.6, 10, 0.3, 5000, 20},   // lightly damped: peak inside the contact
+                                           OscCase{20, 1.0, 0.8, 30, 0.2, 2000, 600},  // overdamped
+                                           OscCase{40, 1.0, 0.9, 5, 0.4, 3000, 0}      // undamped
+                                           ));
 
 TEST(Impact, Seed000Link3AtHalfMetreInstantRelease) {
   // seed 000 sec. 4.2 parameters on the shipped robot; closed form: mu = 5.882 kg, peak = c*v = 50.0 N
@@ -226,7 +241,7 @@ TEST(Sweep, RangesListsAndGridOrder) {
   auto g = sweepGrid({a, b});
   ASSERT_EQ(g.size(), 10u);
   EXPECT_EQ(g[1][0].value, "0.1");
-  EXPECT_EQ(g[1][1].value, "0.5");  // last axis fastest
+  EXPECT_EQ(g[1][1].value, "0.5");                    // last axis fastest
   EXPECT_THROW(parseSweep("x=1:0:0.1"), InputError);  // empty range
   EXPECT_THROW(parseSweep("x=1:2:0"), InputError);
   EXPECT_THROW(parseSweep("x="), InputError);
@@ -260,7 +275,8 @@ TEST(Impact, GravityDoesNotPullThePersonAlongAVerticalApproach) {
   sc.state.q = Eigen::VectorXd::Zero(1);
   sc.state.qdot = Eigen::VectorXd::Zero(1);
   sc.blocks["impact"] = Json{{"contact", {{"link", "l1"}, {"distance", 0.5}, {"normal_world", {0, 0, 1}}}},
-                             {"human", {{"mass", 50}, {"speed", 0.5}}}, {"strategy", "rigid"}};
+                             {"human", {{"mass", 50}, {"speed", 0.5}}},
+                             {"strategy", "rigid"}};
   ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
   double Fmax, smax;
   closedFormPeaks(50, 800, 100, 0.5, Fmax, smax);
@@ -293,9 +309,11 @@ const std::string kSrc = HSTOOL_SOURCE_DIR;
 const double kIyawSeed000 = 20 * (0.25 + 0.16) / 12 + 3 * 2.25 / 3 + (3.0 / 12 + 3 * 4) + (5.0 / 12 + 5 * 9);
 
 Scenario seed000DiffDrive(const std::string& base_mode, const std::string& link, double distance) {
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json",
-                           {{"robot", "../robots/seed000-planar3-diffdrive.json"}, {"impact.base", base_mode}, {"impact.strategy", "rigid"},
-                            {"impact.contact.link", link}, {"impact.contact.distance", std::to_string(distance)}});
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json", {{"robot", "../robots/seed000-planar3-diffdrive.json"},
+                                                                                   {"impact.base", base_mode},
+                                                                                   {"impact.strategy", "rigid"},
+                                                                                   {"impact.contact.link", link},
+                                                                                   {"impact.contact.distance", std::to_string(distance)}});
   sc.blocks["impact"]["cover"] = {{"thickness", 0.3}};  // no bottoming out: the linear law throughout
   return sc;
 }
@@ -349,7 +367,9 @@ TEST(Impact, FreeDiffDriveBaseKeepsItsNoSlipAxisInTheBaseFrameAtAnyHeadingPositi
   // m_e = 1 / (j^T M_b^-1 j). None of it depends on the heading or the base position; the world
   // normal does (it is the base-frame direction turned by yaw). The simulated peak is the
   // reduced-mass oscillator's (closed form) with mu = 50 m_e / (50 + m_e).
-  struct Mount { double x, y; };
+  struct Mount {
+    double x, y;
+  };
   for (Mount mt : {Mount{0, 0}, Mount{0.3, 0.1}}) {
     // base 20 kg box 0.5 x 0.4 at the origin; rods (m, L) with their centres at mount + (x_c, 0)
     const double ms[3] = {3, 3, 5}, Ls[3] = {1.5, 1, 1}, xc[3] = {0.75, 2.0, 3.0};
@@ -366,13 +386,20 @@ TEST(Impact, FreeDiffDriveBaseKeepsItsNoSlipAxisInTheBaseFrameAtAnyHeadingPositi
       const Eigen::Vector2d j(ux, -cy * ux + cx * uy);
       return 1 / j.dot(Mb.inverse() * j);
     };
-    struct Dir { const char* name; double ux, uy; };
+    struct Dir {
+      const char* name;
+      double ux, uy;
+    };
     for (double yaw_deg : {90.0, -135.0})
       for (Dir d : {Dir{"sideways", 0, 1}, Dir{"forward", 1, 0}, Dir{"diagonal", M_SQRT1_2, M_SQRT1_2}}) {
-        Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json",
-                                 {{"robot", "../robots/seed000-planar3-diffdrive.json"}, {"impact.base", "free"}, {"impact.strategy", "rigid"},
-                                  {"impact.contact.link", "link1"}, {"impact.contact.distance", "0.1"},
-                                  {"robot.base.mount.xyz.0", std::to_string(mt.x)}, {"robot.base.mount.xyz.1", std::to_string(mt.y)}});
+        Scenario sc =
+            loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json", {{"robot", "../robots/seed000-planar3-diffdrive.json"},
+                                                                               {"impact.base", "free"},
+                                                                               {"impact.strategy", "rigid"},
+                                                                               {"impact.contact.link", "link1"},
+                                                                               {"impact.contact.distance", "0.1"},
+                                                                               {"robot.base.mount.xyz.0", std::to_string(mt.x)},
+                                                                               {"robot.base.mount.xyz.1", std::to_string(mt.y)}});
         sc.blocks["impact"]["cover"] = {{"thickness", 0.3}};
         const double psi = yaw_deg * M_PI / 180;
         sc.state.base_x = 2;
@@ -381,7 +408,8 @@ TEST(Impact, FreeDiffDriveBaseKeepsItsNoSlipAxisInTheBaseFrameAtAnyHeadingPositi
         const double nx = std::cos(psi) * d.ux - std::sin(psi) * d.uy, ny = std::sin(psi) * d.ux + std::cos(psi) * d.uy;
         sc.blocks["impact"]["contact"]["normal_world"] = {nx, ny, 0};
         ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
-        const std::string what = std::string(d.name) + " at yaw " + std::to_string(yaw_deg) + ", mount (" + std::to_string(mt.x) + ", " + std::to_string(mt.y) + ")";
+        const std::string what = std::string(d.name) + " at yaw " + std::to_string(yaw_deg) + ", mount (" + std::to_string(mt.x) + ", " +
+                                 std::to_string(mt.y) + ")";
         const double m_e = me(d.ux, d.uy), mu = 50 * m_e / (50 + m_e);
         ASSERT_TRUE(r.effective_mass_at_touch_kg.has_value()) << what;
         EXPECT_NEAR(*r.effective_mass_at_touch_kg, m_e, 1e-9 * m_e) << what;
@@ -773,8 +801,10 @@ TEST(Impact, FirstPeakAtTouchWhenTheDampingJumpIsTheFirstMaximum) {
     ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
     const double me = (5.0 / 3) / (l * l), mu = 50 * me / (50 + me);
     EXPECT_EQ(r.first_peak_at_touch, 100.0 * 100.0 > 800 * mu) << l;
-    if (r.first_peak_at_touch) EXPECT_EQ(r.time_of_first_peak_s, 0.0);
-    else EXPECT_GT(r.time_of_first_peak_s, 0.0);
+    if (r.first_peak_at_touch)
+      EXPECT_EQ(r.time_of_first_peak_s, 0.0);
+    else
+      EXPECT_GT(r.time_of_first_peak_s, 0.0);
     EXPECT_EQ(toJson(r)["first_peak_at_touch"], r.first_peak_at_touch);
   }
   // Hunt-Crossley has no jump at touch: F(0) = 0

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "hstool/model/config.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/impact.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
 
 using namespace hstool;
 
@@ -31,11 +31,13 @@ void compare(const std::string& scenario, const std::vector<Override>& ov, const
   EXPECT_EQ(rb.pass, ra.pass) << what;
   ASSERT_EQ(rb.joints.size(), ra.joints.size());
   for (size_t j = 0; j < ra.joints.size(); ++j) {
-    EXPECT_NEAR(rb.joints[j].peak_torque, ra.joints[j].peak_torque, 1e-3 * std::max(1.0, ra.joints[j].peak_torque)) << what << " joint " << j;
+    EXPECT_NEAR(rb.joints[j].peak_torque, ra.joints[j].peak_torque, 1e-3 * std::max(1.0, ra.joints[j].peak_torque))
+        << what << " joint " << j;
     // the excursion is the largest |q - q0| over the samples in contact: the last such sample falls
     // at each integrator's own step, so it agrees to the step (10 %), not to the accuracy; it only
     // feeds the 20-degree small-rotation warning
-    EXPECT_NEAR(rb.joints[j].max_excursion, ra.joints[j].max_excursion, 0.1 * std::max(1e-3, ra.joints[j].max_excursion)) << what << " joint " << j;
+    EXPECT_NEAR(rb.joints[j].max_excursion, ra.joints[j].max_excursion, 0.1 * std::max(1e-3, ra.joints[j].max_excursion))
+        << what << " joint " << j;
   }
 }
 }  // namespace
@@ -49,7 +51,8 @@ TEST(ImpactReduced, Seed000LinkThreeAllStrategiesAndPoints) {
 TEST(ImpactReduced, HuntCrossleyAndSlowAndFastPeople) {
   compare("seed000-link3-hybrid.json", {{"impact.human.speed", "0.05"}}, "0.05 m/s");
   compare("seed000-link3-hybrid.json", {{"impact.human.speed", "2"}, {"impact.strategy", "instant"}}, "2 m/s");
-  compare("seed000-link3-hybrid.json", {{"impact.law", "hunt-crossley"}, {"impact.hc_stiffness", "2e5"}, {"impact.hc_damping", "0.5"}}, "Hunt-Crossley");
+  compare("seed000-link3-hybrid.json", {{"impact.law", "hunt-crossley"}, {"impact.hc_stiffness", "2e5"}, {"impact.hc_damping", "0.5"}},
+          "Hunt-Crossley");
 }
 
 TEST(ImpactReduced, GravityInThePlaneAndTheExperimentArm) {

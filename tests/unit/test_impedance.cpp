@@ -6,9 +6,9 @@
 
 #include <Eigen/Dense>
 
-#include "hstool/model/config.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/impedance.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
 
 using namespace hstool;
 
@@ -77,7 +77,8 @@ TEST(Impedance, SmallStepOfAPlanarTwoLinkFollowsTheHandDerivedLinearLoop) {
   M(0, 1) = M(1, 0) = m2 * (c2 * c2 + l1 * c2 * std::cos(q2)) + I2;
   M(1, 1) = m2 * c2 * c2 + I2;
   Eigen::Matrix2d J;
-  J << -l1 * std::sin(q1) - l2 * std::sin(q1 + q2), -l2 * std::sin(q1 + q2), l1 * std::cos(q1) + l2 * std::cos(q1 + q2), l2 * std::cos(q1 + q2);
+  J << -l1 * std::sin(q1) - l2 * std::sin(q1 + q2), -l2 * std::sin(q1 + q2), l1 * std::cos(q1) + l2 * std::cos(q1 + q2),
+      l2 * std::cos(q1 + q2);
   const Eigen::Matrix2d L = (J * M.inverse() * J.transpose()).inverse();
   EXPECT_NEAR((r.Lambda - L).norm(), 0, 1e-9 * L.norm());
   const Eigen::Matrix2d K = Eigen::Vector2d(500, 500).asDiagonal();
@@ -174,7 +175,9 @@ TEST(Impedance, SingularStartIsRefusedBeforeTheDesign) {
     analyseImpedance(sc.robot, sc.state, o);
     FAIL() << "expected an AnalysisError";
   } catch (const AnalysisError& e) {
-    EXPECT_NE(std::string(e.what()).find("the start configuration q = [0, 0, 0] rad is singular for the task axes x, y, z"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the start configuration q = [0, 0, 0] rad is singular for the task axes x, y, z"),
+              std::string::npos)
+        << e.what();
   }
   // the design on its own refuses mismatched sizes instead of reading past them
   EXPECT_THROW(doubleDiagonalize(Eigen::MatrixXd(0, 0), Eigen::Matrix3d::Identity(), 0.7), AnalysisError);
@@ -239,7 +242,8 @@ TEST(Impedance, SimbodyReasonKeepsOnlyTheInnermostCause) {
   EXPECT_EQ(libraryReason(nested), "Unable to advance time past 0.");
   const std::string inertia =
       "SimTK Exception thrown at MassProperties.h:542:\n"
-      "  Error detected by Simbody method Inertia::operator-=(): Diagonals of an Inertia matrix must satisfy the triangle inequality; got 3.40808,0,0.\n"
+      "  Error detected by Simbody method Inertia::operator-=(): Diagonals of an Inertia matrix must satisfy the triangle inequality; got "
+      "3.40808,0,0.\n"
       "  (Required condition 'Ixx+Iyy+Slop>=Izz && Ixx+Izz+Slop>=Iyy && Iyy+Izz+Slop>=Ixx' was not met.)\n";
   EXPECT_EQ(libraryReason(inertia), "Diagonals of an Inertia matrix must satisfy the triangle inequality; got 3.40808,0,0.");
   EXPECT_EQ(libraryReason("plain text"), "plain text");

@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "hstool/model/config.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/impact.hpp"
 #include "hstool/analyses/iso15066.hpp"
-#include "hstool/multibody/multibody.hpp"
 #include "hstool/analyses/speed_limit.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/multibody/multibody.hpp"
 
 using namespace hstool;
 
@@ -45,18 +45,13 @@ TEST_P(IsoTable, RegionMatchesTheReference) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllTwelveRegions, IsoTable,
-    ::testing::Values(RegionRef{"skull-forehead", 130, -1, 150, 4.4, {130, 110}},
-                      RegionRef{"face", 65, -1, 75, 4.4, {110}},
-                      RegionRef{"neck", 150, 300, 50, 1.2, {140, 210}},
-                      RegionRef{"back-shoulders", 210, 420, 35, 40, {160, 210}},
-                      RegionRef{"chest", 140, 280, 25, 40, {120, 170}},
-                      RegionRef{"abdomen", 110, 220, 10, 40, {140}},
-                      RegionRef{"pelvis", 180, 360, 25, 40, {210}},
-                      RegionRef{"upper-arm-elbow", 150, 300, 30, 3, {190, 220}},
+    ::testing::Values(RegionRef{"skull-forehead", 130, -1, 150, 4.4, {130, 110}}, RegionRef{"face", 65, -1, 75, 4.4, {110}},
+                      RegionRef{"neck", 150, 300, 50, 1.2, {140, 210}}, RegionRef{"back-shoulders", 210, 420, 35, 40, {160, 210}},
+                      RegionRef{"chest", 140, 280, 25, 40, {120, 170}}, RegionRef{"abdomen", 110, 220, 10, 40, {140}},
+                      RegionRef{"pelvis", 180, 360, 25, 40, {210}}, RegionRef{"upper-arm-elbow", 150, 300, 30, 3, {190, 220}},
                       RegionRef{"lower-arm-wrist", 160, 320, 40, 2, {190, 180, 180}},
                       RegionRef{"hand-fingers", 140, 280, 75, 0.6, {300, 270, 280, 220, 200, 260, 260, 200, 190}},
-                      RegionRef{"thigh-knee", 220, 440, 50, 75, {250, 220}},
-                      RegionRef{"lower-leg", 130, 260, 60, 75, {220, 210}}));
+                      RegionRef{"thigh-knee", 220, 440, 50, 75, {250, 220}}, RegionRef{"lower-leg", 130, 260, 60, 75, {220, 210}}));
 
 TEST(Iso15066, TwelveRegionsAndTwentyNineAreas) {
   size_t areas = 0;
@@ -202,8 +197,8 @@ TEST(ImpactWithRegion, RegionSetsMassStiffnessAndLimitAndFaceIsNeverANumber) {
   // chest: m_H = 40 kg, k = 25 N/mm in series with the cover (800 N/m): 1/k = 1/800 + 1/25000;
   // the verdict compares with the transient limit 280 N. face: no transient contact permitted.
   Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/seed000-planar3-fixed.json");
-  sc.blocks["impact"] = Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}},
-                             {"human", {{"region", "chest"}, {"speed", 0.5}}}, {"strategy", "instant"}};
+  sc.blocks["impact"] =
+      Json{{"contact", {{"link", "link3"}, {"distance", 0.5}}}, {"human", {{"region", "chest"}, {"speed", 0.5}}}, {"strategy", "instant"}};
   ImpactOptions o = parseImpactOptions(sc);
   EXPECT_EQ(o.human_mass_kg, 40.0);
   EXPECT_EQ(o.body_stiffness_N_per_m, 25000.0);
@@ -226,11 +221,12 @@ TEST(SpeedLimit, FreeDiffDriveBaseKeepsItsNoSlipConstraint) {
   // base origin (box 20 (0.5^2 + 0.4^2)/12, rods 3 (1.5^2)/3, 3/12 + 3 * 2^2, 5/12 + 5 * 3^2): 6060 kg;
   // a forward contact at the tip of link 3 meets the whole 31 kg.
   Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/seed000-planar3-diffdrive.json");
-  sc.blocks["speed_limit"] = Json{{"points", Json::array({Json{{"name", "side"}, {"link", "link1"}, {"distance", 0.1}, {"normal_world", {0, 1, 0}}},
-                                                          Json{{"name", "tip"}, {"link", "link3"}, {"distance", 1.0}, {"normal_world", {1, 0, 0}}}})},
-                                  {"regions", {"chest"}},
-                                  {"locked", {"j1", "j2", "j3"}},
-                                  {"base_free", true}};
+  sc.blocks["speed_limit"] =
+      Json{{"points", Json::array({Json{{"name", "side"}, {"link", "link1"}, {"distance", 0.1}, {"normal_world", {0, 1, 0}}},
+                                   Json{{"name", "tip"}, {"link", "link3"}, {"distance", 1.0}, {"normal_world", {1, 0, 0}}}})},
+           {"regions", {"chest"}},
+           {"locked", {"j1", "j2", "j3"}},
+           {"base_free", true}};
   SpeedLimitResult r = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
   ASSERT_EQ(r.rows.size(), 2u);
   const double Iyaw = 20 * (0.25 + 0.16) / 12 + 3 * 2.25 / 3 + (3.0 / 12 + 3 * 4) + (5.0 / 12 + 5 * 9);
@@ -246,8 +242,9 @@ TEST(SpeedLimit, ADirectionNoJointCanMoveIsAWallAndMuIsThePersonsMass) {
   // so m_R is infinite there (null in the output) and mu = m_H (chest 40 kg, ISO/TS 15066 Table A.3);
   // bare v_max = F / sqrt(mu k) = 280 / sqrt(40 * 25000) = 0.28 m/s (eq. A.6, hand calculation).
   Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/robots/seed000-planar3-diffdrive.json");
-  sc.blocks["speed_limit"] = Json{{"points", Json::array({Json{{"name", "up"}, {"link", "link1"}, {"distance", 0.1}, {"normal_world", {0, 0, 1}}}})},
-                                  {"regions", {"chest"}}};
+  sc.blocks["speed_limit"] =
+      Json{{"points", Json::array({Json{{"name", "up"}, {"link", "link1"}, {"distance", 0.1}, {"normal_world", {0, 0, 1}}}})},
+           {"regions", {"chest"}}};
   SpeedLimitResult r = analyseSpeedLimit(sc.robot, {sc.state}, parseSpeedLimitOptions(sc));
   ASSERT_EQ(r.rows.size(), 1u);
   EXPECT_FALSE(r.rows[0].m_R_kg.has_value());

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hstool/model/config.hpp"
 #include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
 
 using namespace hstool;
 
@@ -172,10 +172,15 @@ TEST(Loader, SetBuildsArrayElementsThatAreObjects) {
   // element that is an object. The next index of an array (= its size) now appends an object when a
   // key follows it (an array when an index follows); later --set of the same element fill it in.
   const std::string S = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-link3-hybrid.json";
-  Scenario sc = loadConfig(S, {{"speed_limit.points.0.link", "link3"}, {"speed_limit.points.0.distance", "0.5"},
-                               {"speed_limit.points.0.normal_world.0", "0"}, {"speed_limit.points.0.normal_world.1", "1"},
-                               {"speed_limit.points.0.normal_world.2", "0"}, {"speed_limit.points.1.link", "link2"},
-                               {"speed_limit.points.1.xyz.0", "0.2"}, {"speed_limit.points.1.xyz.1", "0"}, {"speed_limit.points.1.xyz.2", "0"}});
+  Scenario sc = loadConfig(S, {{"speed_limit.points.0.link", "link3"},
+                               {"speed_limit.points.0.distance", "0.5"},
+                               {"speed_limit.points.0.normal_world.0", "0"},
+                               {"speed_limit.points.0.normal_world.1", "1"},
+                               {"speed_limit.points.0.normal_world.2", "0"},
+                               {"speed_limit.points.1.link", "link2"},
+                               {"speed_limit.points.1.xyz.0", "0.2"},
+                               {"speed_limit.points.1.xyz.1", "0"},
+                               {"speed_limit.points.1.xyz.2", "0"}});
   const Json& pts = sc.blocks.at("speed_limit")["points"];
   ASSERT_EQ(pts.size(), 2u);
   EXPECT_EQ(pts[0]["link"], "link3");
@@ -187,7 +192,8 @@ TEST(Loader, SetBuildsArrayElementsThatAreObjects) {
     loadConfig(S, {{"speed_limit.points.1.link", "link3"}});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("'1' is not an index of this array of 0 (elements are added in order: the next is 0)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("'1' is not an index of this array of 0 (elements are added in order: the next is 0)"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -5,9 +5,9 @@
 
 #include <Eigen/Dense>
 
-#include "hstool/model/config.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/manipulability.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
 
 using namespace hstool;
 
@@ -198,7 +198,10 @@ TEST(Manipulability, Planar3REffectiveMassMatchesHandDerivation) {
     for (int i = 0; i < 3; ++i) {
       Eigen::Matrix<double, 2, 3> Jc = Eigen::Matrix<double, 2, 3>::Zero();
       Eigen::RowVector3d Jw = Eigen::RowVector3d::Zero();
-      for (int k = 0; k <= i; ++k) { Jc.col(k) = perp(c[i] - jt[k]); Jw[k] = 1; }
+      for (int k = 0; k <= i; ++k) {
+        Jc.col(k) = perp(c[i] - jt[k]);
+        Jw[k] = 1;
+      }
       M += m[i] * Jc.transpose() * Jc + m[i] * L[i] * L[i] / 12 * Jw.transpose() * Jw;
     }
     Eigen::Matrix<double, 2, 3> Jt;
@@ -228,7 +231,7 @@ TEST(Manipulability, NoTorqueLimitsGiveTheIndicesAndANullF) {
   EXPECT_NEAR(r.yoshikawa, 1.5 * 1.0 * std::sin(q2), 1e-9);
   EXPECT_FALSE(r.F2);
   EXPECT_FALSE(r.F);
-  EXPECT_NEAR(r.F3, 0.0, 1e-12);  // no gravity in the horizontal plane: g(q) = 0
+  EXPECT_NEAR(r.F3, 0.0, 1e-12);     // no gravity in the horizontal plane: g(q) = 0
   EXPECT_FALSE(r.gravity_ratio[0]);  // no limit: no ratio (was 0, which read as "far from the limit")
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes.back().find("seed003.F2 and seed003.F are null"), std::string::npos);
@@ -244,7 +247,8 @@ TEST(Manipulability, NoTorqueLimitsGiveTheIndicesAndANullF) {
     loadConfig(src + "/configs/robots/seed000-planar3-fixed.json", {{"manipulability.W_lim.0", "0.1"}});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--set manipulability.W_lim.0: a robot file has no \"manipulability\" block"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--set manipulability.W_lim.0: a robot file has no \"manipulability\" block"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -253,9 +257,10 @@ TEST(Manipulability, SetCreatesTheBlockAndBuildsWLimInOrder) {
   // Reference, F2 (seed 003 eq. 36 with K = I): 1 / sum_i (J_x,i W_i)^2 for delta = x, with the
   // planar arm's J_x,i = -(y_tool - y_i) written here from the link lengths 1.5, 1, 1 m.
   const std::string src = HSTOOL_SOURCE_DIR;
-  Scenario sc = loadConfig(src + "/configs/scenarios/seed000-planar3-posture.json",
-                           {{"manipulability.W_lim.0", "0.1"}, {"manipulability.W_lim.1", "0.2"}, {"manipulability.W_lim.2", "0.5"},
-                            {"manipulability.delta", "[1, 0, 0]"}});
+  Scenario sc = loadConfig(src + "/configs/scenarios/seed000-planar3-posture.json", {{"manipulability.W_lim.0", "0.1"},
+                                                                                     {"manipulability.W_lim.1", "0.2"},
+                                                                                     {"manipulability.W_lim.2", "0.5"},
+                                                                                     {"manipulability.delta", "[1, 0, 0]"}});
   ManipulabilityOptions o = parseManipulabilityOptions(sc);
   ASSERT_TRUE(o.W_lim);
   EXPECT_EQ(*o.W_lim, Eigen::Vector3d(0.1, 0.2, 0.5));
@@ -272,7 +277,8 @@ TEST(Manipulability, SetCreatesTheBlockAndBuildsWLimInOrder) {
     loadConfig(src + "/configs/scenarios/seed000-planar3-posture.json", {{"manipulability.W_lim.1", "0.1"}});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("'1' is not an index of this array of 0 (elements are added in order: the next is 0)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("'1' is not an index of this array of 0 (elements are added in order: the next is 0)"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -70,7 +70,7 @@ TEST(Multibody, StationJacobianMatchesFiniteDifferenceAndClosedForm) {
     Eigen::Vector3d pm = mb.toolInWorld();
     Eigen::Vector3d d = (pp - pm) / (2 * h);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(J(i, k), d[i], 1e-8);  // rows [v; w]: v first
-    EXPECT_NEAR(J(5, k), 1.0, 1e-12);                                   // w_z = q1dot + q2dot
+    EXPECT_NEAR(J(5, k), 1.0, 1e-12);                              // w_z = q1dot + q2dot
   }
 }
 
@@ -161,7 +161,7 @@ TEST(Multibody, PrismaticJointHoldsItsWeightAndNonZAxisRevolute) {
   EXPECT_NEAR(p.y(), 0.2 * std::cos(0.5), 1e-12);
   EXPECT_NEAR(p.z(), 0.25 + 0.2 * std::sin(0.5), 1e-12);
   Eigen::VectorXd g = mb.gravityTorques();
-  EXPECT_NEAR(g[0], 4 * 9.81, 1e-9);                      // both bodies ride on the slider
+  EXPECT_NEAR(g[0], 4 * 9.81, 1e-9);                        // both bodies ride on the slider
   EXPECT_NEAR(g[1], 1 * 9.81 * 0.2 * std::cos(0.5), 1e-9);  // m g r cos q
 }
 

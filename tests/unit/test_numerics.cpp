@@ -116,7 +116,7 @@ TEST(Peaks, RefinedMaximumIsExactForACubicAndCloseForASine) {
 }
 
 TEST(Peaks, TimeAboveALevelByLinearInterpolation) {
-  EXPECT_DOUBLE_EQ(timeAbove(1, 3, 2, 0.1), 0.05);   // crosses halfway
+  EXPECT_DOUBLE_EQ(timeAbove(1, 3, 2, 0.1), 0.05);    // crosses halfway
   EXPECT_DOUBLE_EQ(timeAbove(3, 1, 2.5, 0.2), 0.05);  // falling: a quarter of the step
   EXPECT_EQ(timeAbove(3, 4, 2, 0.1), 0.1);
   EXPECT_EQ(timeAbove(0, 1, 2, 0.1), 0.0);

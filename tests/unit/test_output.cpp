@@ -10,7 +10,7 @@ using namespace hstool;
 TEST(Output, NumbersHaveTenSignificantDigits) {
   EXPECT_EQ(formatNumber(M_PI), "3.141592654");
   EXPECT_EQ(formatNumber(-0.0), "0");
-  EXPECT_EQ(formatNumber(1e-33), "1e-33");   // a scalar keeps its value (residue is cleaned only in arrays: test_robustness)
+  EXPECT_EQ(formatNumber(1e-33), "1e-33");  // a scalar keeps its value (residue is cleaned only in arrays: test_robustness)
   EXPECT_EQ(formatNumber(2.5e-9), "2.5e-09");
   EXPECT_THROW(formatNumber(std::nan(""), "peak_force_N"), AnalysisError);
 }

@@ -6,10 +6,10 @@
 
 #include <Eigen/Dense>
 
-#include "hstool/model/config.hpp"
-#include "hstool/core/error.hpp"
 #include "hstool/analyses/impact.hpp"
 #include "hstool/analyses/passive_select.hpp"
+#include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
 
 using namespace hstool;
 
@@ -265,7 +265,8 @@ TEST(PassiveSelect, PlanarDependsOnTheJointAxesAndGravityNotOnTheWheels) {
   EXPECT_EQ(r.wrench_set.reason.rfind("planar robot", 0), 0u) << r.wrench_set.reason;
   const std::vector<std::vector<int>> sets = {{}, {0}, {1}, {2}};
   for (size_t i = 0; i < sets.size(); ++i) {
-    const double w = std::max({std::abs(planarReactionTorque(sets[i], 1, 0, 0, 503, 100.2)), std::abs(planarReactionTorque(sets[i], 0, 1, 0, 503, 100.2)),
+    const double w = std::max({std::abs(planarReactionTorque(sets[i], 1, 0, 0, 503, 100.2)),
+                               std::abs(planarReactionTorque(sets[i], 0, 1, 0, 503, 100.2)),
                                std::abs(planarReactionTorque(sets[i], 0, 0, 1, 503, 100.2))});
     EXPECT_NEAR(r.candidates[i].reaction_worst_resisted, w, 1e-9) << r.candidates[i].name;
     EXPECT_TRUE(r.candidates[i].unresisted.empty());

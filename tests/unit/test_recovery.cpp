@@ -5,12 +5,12 @@
 
 #include <gtest/gtest.h>
 
-#include "hstool/model/config.hpp"
+#include "hstool/analyses/recovery.hpp"
 #include "hstool/core/error.hpp"
+#include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
 #include "hstool/model/json_reader.hpp"
 #include "hstool/multibody/multibody.hpp"
-#include "hstool/io/output.hpp"
-#include "hstool/analyses/recovery.hpp"
 
 using namespace hstool;
 
@@ -41,7 +41,7 @@ TEST(Recovery, SimulationTwoLumpedBodyMatchesThePaper) {
     EXPECT_NEAR(b.G_distance_m, std::sqrt(0.625), 1e-12);
     EXPECT_NEAR(b.G_distance_m, 0.7905, 1e-4);  // the paper's number (truncated: 0.790569)
     EXPECT_NEAR(b.K_m, (1.0 / 6 + 1.5) / (2 * std::sqrt(0.625)), 1e-12);
-    EXPECT_NEAR(b.K_m, 1.0541, 1e-4);            // the paper's number
+    EXPECT_NEAR(b.K_m, 1.0541, 1e-4);  // the paper's number
     EXPECT_NEAR(b.mass_kg, 10, 1e-12);
     EXPECT_NEAR(b.offset_rad, std::atan2(0.25, 0.75), 1e-12);  // G sits 18.43 deg off link 2's axis
     EXPECT_EQ(b.links.size(), 2u);
@@ -133,7 +133,8 @@ TEST(Recovery, SimulationOneArmOnlyReturnsTheToolAndFollowsTheFlatOutput) {
     for (size_t k = i - 2; k < i + 2; ++k) uniform = uniform && std::abs(r.series[k + 1].t - r.series[k].t - h) < 1e-9;
     if (!uniform) continue;
     // fourth-order central difference (error h^4 P^(6) / 90)
-    Eigen::Vector2d Pdd = (-P(r.series[i + 2]) + 16 * P(r.series[i + 1]) - 30 * P(b) + 16 * P(r.series[i - 1]) - P(r.series[i - 2])) / (12 * h * h);
+    Eigen::Vector2d Pdd =
+        (-P(r.series[i + 2]) + 16 * P(r.series[i + 1]) - 30 * P(b) + 16 * P(r.series[i - 1]) - P(r.series[i - 2])) / (12 * h * h);
     if (Pdd.norm() < 0.03) continue;  // P'' ~ 0 (the rotations about a fixed P): no direction
     const double dev = std::asin(std::min(1.0, std::abs(std::cos(b.angle) * Pdd.y() - std::sin(b.angle) * Pdd.x()) / Pdd.norm()));
     worst = std::max(worst, dev);
@@ -227,9 +228,15 @@ TEST(Recovery, InfeasibleAndBadInputsSayWhy) {
     }
   }
   // a passive joint that is not hybrid; a plan time <= 0
-  EXPECT_THROW(parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"robot.joints.2.mode", "active"}})), InputError);
-  EXPECT_THROW(parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.times_s.rotate", "0"}})), InputError);
-  EXPECT_THROW(parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.times_s.stop", "-1"}})), InputError);
+  EXPECT_THROW(
+      parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"robot.joints.2.mode", "active"}})),
+      InputError);
+  EXPECT_THROW(
+      parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.times_s.rotate", "0"}})),
+      InputError);
+  EXPECT_THROW(
+      parseRecoveryOptions(loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.times_s.stop", "-1"}})),
+      InputError);
 }
 
 TEST(Recovery, HeldTorquesAtTheStartBalanceTheSpinningLinksPull) {
@@ -268,8 +275,8 @@ TEST(Recovery, WheelsPushForwardWhileTheBaseSpeedsUp) {
 }
 
 TEST(Recovery, TargetEqualToTheStartHolds) {
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json",
-                           {{"qdot_deg.2", "0"}, {"recovery.target.q_deg.2", "-101"}});
+  Scenario sc =
+      loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"qdot_deg.2", "0"}, {"recovery.target.q_deg.2", "-101"}});
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   ASSERT_EQ(r.phases.size(), 1u);
   EXPECT_EQ(r.phases[0].kind, RecoveryPhaseKind::Hold);
@@ -353,10 +360,15 @@ TEST(Recovery, LimitsAreCheckedBetweenSamplesAndPlanOnlyDoesNotClaimThem) {
   po.simulate = false;
   RecoveryResult p = planRecovery(sc.robot, sc.state, po);
   EXPECT_FALSE(p.simulated);
-  for (const auto& n : p.limits_checked) EXPECT_EQ(n.find("base.limits."), std::string::npos) << n << " listed as checked by a plan that ran no simulation";
-  EXPECT_EQ(std::count_if(p.limits_unchecked.begin(), p.limits_unchecked.end(), [](const std::string& n) { return n.rfind("base.limits.", 0) == 0; }), 5);
+  for (const auto& n : p.limits_checked)
+    EXPECT_EQ(n.find("base.limits."), std::string::npos) << n << " listed as checked by a plan that ran no simulation";
+  EXPECT_EQ(std::count_if(p.limits_unchecked.begin(), p.limits_unchecked.end(),
+                          [](const std::string& n) { return n.rfind("base.limits.", 0) == 0; }),
+            5);
   bool warned = false;
-  for (const auto& w : p.warnings) warned = warned || w.find("checked in the simulation alone, which did not run, so not checked: base.limits.speed_m_per_s") != std::string::npos;
+  for (const auto& w : p.warnings)
+    warned = warned ||
+             w.find("checked in the simulation alone, which did not run, so not checked: base.limits.speed_m_per_s") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 

@@ -6,16 +6,16 @@
 #include <sys/stat.h>
 
 #include <cmath>
-#include <filesystem>
-#include <functional>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
-#include "hstool/model/config.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/io/output.hpp"
 #include "hstool/io/sweep.hpp"
+#include "hstool/model/config.hpp"
 
 using namespace hstool;
 
@@ -147,7 +147,7 @@ TEST(Robustness, ResidueIsRelativeToTheQuantity) {
   EXPECT_EQ(formatNumber(5e-16), "5e-16");  // a true 5e-16 J stays
   OJson j;
   j["energy_J"] = 5e-16;
-  j["tau_Nm"] = OJson::array({10.0, 1e-33, -3.0});  // 1e-33 beside 10: residue
+  j["tau_Nm"] = OJson::array({10.0, 1e-33, -3.0});   // 1e-33 beside 10: residue
   j["tiny_inertia"] = OJson::array({2e-15, 1e-15});  // all small: real values
   j["M"] = OJson::array({OJson::array({4.0, 1e-17}), OJson::array({1e-17, 2.0})});
   EXPECT_EQ(toJsonText(j),

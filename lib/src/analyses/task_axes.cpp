@@ -7,22 +7,32 @@ namespace hstool {
 
 const char* toString(TaskAxes a) {
   switch (a) {
-    case TaskAxes::All: return "all";
-    case TaskAxes::Trans: return "trans";
-    case TaskAxes::Rot: return "rot";
-    case TaskAxes::XY: return "xy";
-    case TaskAxes::Planar: return "planar";
+    case TaskAxes::All:
+      return "all";
+    case TaskAxes::Trans:
+      return "trans";
+    case TaskAxes::Rot:
+      return "rot";
+    case TaskAxes::XY:
+      return "xy";
+    case TaskAxes::Planar:
+      return "planar";
   }
   return "all";
 }
 
 std::vector<int> taskRows(TaskAxes a) {
   switch (a) {
-    case TaskAxes::Trans: return {0, 1, 2};
-    case TaskAxes::Rot: return {3, 4, 5};
-    case TaskAxes::XY: return {0, 1};
-    case TaskAxes::Planar: return {0, 1, 5};
-    case TaskAxes::All: break;
+    case TaskAxes::Trans:
+      return {0, 1, 2};
+    case TaskAxes::Rot:
+      return {3, 4, 5};
+    case TaskAxes::XY:
+      return {0, 1};
+    case TaskAxes::Planar:
+      return {0, 1, 5};
+    case TaskAxes::All:
+      break;
   }
   return {0, 1, 2, 3, 4, 5};
 }

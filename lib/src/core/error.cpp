@@ -72,17 +72,26 @@ std::optional<double> parseNumberText(const std::string& text) {
   size_t i = 0;
   if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
   size_t digits = 0;
-  while (i < s.size() && s[i] >= '0' && s[i] <= '9') { ++i; ++digits; }
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') {
+    ++i;
+    ++digits;
+  }
   if (i < s.size() && s[i] == '.') {
     ++i;
-    while (i < s.size() && s[i] >= '0' && s[i] <= '9') { ++i; ++digits; }
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') {
+      ++i;
+      ++digits;
+    }
   }
   if (digits == 0) return std::nullopt;
   if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
     ++i;
     if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
     size_t ed = 0;
-    while (i < s.size() && s[i] >= '0' && s[i] <= '9') { ++i; ++ed; }
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') {
+      ++i;
+      ++ed;
+    }
     if (ed == 0) return std::nullopt;
   }
   if (i != s.size()) return std::nullopt;

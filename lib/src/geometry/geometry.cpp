@@ -30,7 +30,8 @@ using PolytopeDistance = CGAL::Polytope_distance_d<Traits>;
 std::optional<ConvexCore> shapeCore(const Shape& s) {
   ConvexCore c;
   switch (s.type) {
-    case ShapeType::None: return std::nullopt;
+    case ShapeType::None:
+      return std::nullopt;
     case ShapeType::Rod:
       c.vertices = {Eigen::Vector3d::Zero(), Eigen::Vector3d(s.length, 0, 0)};
       break;

@@ -3,12 +3,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -44,7 +44,8 @@ std::string quote(const std::string& s) {
 double numericScale(const OJson& j) {
   double m = 0;
   for (const auto& e : j) {
-    if (e.is_number()) m = std::max(m, std::abs(e.get<double>()));
+    if (e.is_number())
+      m = std::max(m, std::abs(e.get<double>()));
     else if (e.is_array()) {
       for (const auto& x : e) {
         if (!x.is_number()) return -1;
@@ -72,7 +73,10 @@ void emit(const OJson& j, std::string& out, int depth, const std::string& path, 
   std::string padIn(static_cast<size_t>(depth + 1) * 2, ' ');
   switch (j.type()) {
     case OJson::value_t::object: {
-      if (j.empty()) { out += "{}"; return; }
+      if (j.empty()) {
+        out += "{}";
+        return;
+      }
       out += "{\n";
       size_t i = 0;
       for (auto it = j.begin(); it != j.end(); ++it, ++i) {
@@ -86,7 +90,10 @@ void emit(const OJson& j, std::string& out, int depth, const std::string& path, 
       return;
     }
     case OJson::value_t::array: {
-      if (j.empty()) { out += "[]"; return; }
+      if (j.empty()) {
+        out += "[]";
+        return;
+      }
       NumberStyle cs = st;
       if (cs.scale < 0) cs.scale = numericScale(j);  // a matrix's rows share the matrix's scale
       bool scalars = true;
@@ -111,17 +118,29 @@ void emit(const OJson& j, std::string& out, int depth, const std::string& path, 
     }
     case OJson::value_t::number_float: {
       double v = j.get<double>();
-      if (st.exact) { out += formatExact(v, path); return; }
+      if (st.exact) {
+        out += formatExact(v, path);
+        return;
+      }
       if (st.scale > 0 && std::abs(v) < kResidue * st.scale) v = 0;
       out += formatNumber(v, path);
       return;
     }
     case OJson::value_t::number_integer:
-    case OJson::value_t::number_unsigned: out += j.dump(); return;
-    case OJson::value_t::string: out += quote(j.get<std::string>()); return;
-    case OJson::value_t::boolean: out += j.get<bool>() ? "true" : "false"; return;
-    case OJson::value_t::null: out += "null"; return;
-    default: throw AnalysisError("unexpected JSON value in output '" + path + "'");
+    case OJson::value_t::number_unsigned:
+      out += j.dump();
+      return;
+    case OJson::value_t::string:
+      out += quote(j.get<std::string>());
+      return;
+    case OJson::value_t::boolean:
+      out += j.get<bool>() ? "true" : "false";
+      return;
+    case OJson::value_t::null:
+      out += "null";
+      return;
+    default:
+      throw AnalysisError("unexpected JSON value in output '" + path + "'");
   }
 }
 
@@ -239,14 +258,14 @@ bool CsvReader::next(std::vector<std::string>& cells) {
     if (too_long) fail("longer than 1 MiB (hs-tool's limit for a CSV line)");
     bytes_ += l.size() + 1;
     if (bytes_ > max_bytes_)
-      throw InputError(path_, "", "larger than " + std::to_string(max_bytes_ >> 20) + " MiB, hs-tool's limit for a CSV input (docs/formats.md)");
+      throw InputError(path_, "",
+                       "larger than " + std::to_string(max_bytes_ >> 20) + " MiB, hs-tool's limit for a CSV input (docs/formats.md)");
     if (l.find_first_not_of(" \r") == std::string::npos) continue;
     if (++rows_ > max_rows_)
       fail("more than " + std::to_string(max_rows_) + " data rows, hs-tool's limit for this input (docs/formats.md)");
     cells = splitCsvLine(l, /*trim=*/false);
     if (!l.empty() && l.back() == ',') cells.emplace_back();  // a trailing comma is an empty last cell
-    if (cells.size() != header_.size())
-      fail("expected " + std::to_string(header_.size()) + " values, got " + std::to_string(cells.size()));
+    if (cells.size() != header_.size()) fail("expected " + std::to_string(header_.size()) + " values, got " + std::to_string(cells.size()));
     return true;
   }
   if (in_->bad()) fail("read failed");
@@ -295,7 +314,8 @@ TextSink::TextSink(const std::string& path) : path_(path) {
   name.push_back('\0');
   int fd = ::mkstemp(name.data());
   if (fd < 0)
-    throw OutputError(path, "cannot create a temporary file beside it (outputs are written there and renamed on success): " + errnoText(errno));
+    throw OutputError(path,
+                      "cannot create a temporary file beside it (outputs are written there and renamed on success): " + errnoText(errno));
   tmp_ = name.data();
   // mkstemp makes the file 0600: give it the mode a plain open would (the old file's, or 0666 & ~umask)
   mode_t mode;

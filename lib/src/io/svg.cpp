@@ -46,7 +46,8 @@ Svg& Svg::polyline(const std::vector<std::pair<double, double>>& pts, const std:
 }
 
 Svg& Svg::circle(double cx, double cy, double r, const std::string& stroke) {
-  s_ += "<circle cx=\"" + fix(cx) + "\" cy=\"" + fix(cy) + "\" r=\"" + num(r) + "\" fill=\"none\" stroke=\"" + stroke + "\" stroke-width=\"2\"/>\n";
+  s_ += "<circle cx=\"" + fix(cx) + "\" cy=\"" + fix(cy) + "\" r=\"" + num(r) + "\" fill=\"none\" stroke=\"" + stroke +
+        "\" stroke-width=\"2\"/>\n";
   return *this;
 }
 

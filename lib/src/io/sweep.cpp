@@ -37,10 +37,16 @@ std::optional<Decimal> toDecimal(const std::string& s) {
   bool any = false, point = false;
   for (; i < s.size(); ++i) {
     char c = s[i];
-    if (c == '.' && !point) { point = true; continue; }
+    if (c == '.' && !point) {
+      point = true;
+      continue;
+    }
     if (c < '0' || c > '9') break;
     any = true;
-    if (m == 0 && c == '0') { if (point) --e; continue; }  // leading zeros carry no digits
+    if (m == 0 && c == '0') {
+      if (point) --e;
+      continue;
+    }  // leading zeros carry no digits
     if (++digits > 18) return std::nullopt;
     m = m * 10 + (c - '0');
     if (point) --e;
@@ -70,7 +76,10 @@ std::string decimalText(__int128 m, int e) {
   if (m < 0) m = -m;
   std::string d;
   for (__int128 x = m; x > 0; x /= 10) d.insert(d.begin(), static_cast<char>('0' + static_cast<int>(x % 10)));
-  while (e < 0 && d.size() > 1 && d.back() == '0') { d.pop_back(); ++e; }  // 1.50 -> 1.5
+  while (e < 0 && d.size() > 1 && d.back() == '0') {
+    d.pop_back();
+    ++e;
+  }  // 1.50 -> 1.5
   if (e < 0 && d.back() == '0' && d.size() == 1) return "0";
   if (e >= 0) {
     if (d.size() + static_cast<size_t>(e) <= 21) return sign + d + std::string(static_cast<size_t>(e), '0');
@@ -147,7 +156,8 @@ SweepAxis parseSweep(const std::string& text) {
 std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes) {
   double total = 1;
   for (const auto& a : axes) total *= static_cast<double>(a.values.size());
-  if (total > 1e7) throw InputError("--sweep", "", "the grid has " + fmtNum(total) + " scenarios; at most 10^7 in one run (use several runs)");
+  if (total > 1e7)
+    throw InputError("--sweep", "", "the grid has " + fmtNum(total) + " scenarios; at most 10^7 in one run (use several runs)");
   std::vector<std::vector<Override>> grid{{}};
   for (const auto& a : axes) {
     std::vector<std::vector<Override>> next;
@@ -170,13 +180,15 @@ void checkSweepKeys(const std::vector<SweepAxis>& axes, const std::vector<Overri
       throw InputError("--sweep " + a.key, "", "this key is swept twice; give one --sweep per key (its values as A,B,C or FROM:TO:STEP)");
   for (const auto& s : sets)
     if (seen.count(s.path))
-      throw InputError("--set " + s.path, "", "this key is also swept (--sweep " + s.path + "=...): the sweep would override it; give one of them");
+      throw InputError("--set " + s.path, "",
+                       "this key is also swept (--sweep " + s.path + "=...): the sweep would override it; give one of them");
 }
 
 size_t gridSize(const std::vector<SweepAxis>& axes) {
   double total = 1;
   for (const auto& a : axes) total *= static_cast<double>(a.values.size());
-  if (total > 1e9) throw InputError("--sweep", "", "the grid has " + fmtNum(total) + " scenarios; at most 10^9 in one grid (split it over several runs)");
+  if (total > 1e9)
+    throw InputError("--sweep", "", "the grid has " + fmtNum(total) + " scenarios; at most 10^9 in one grid (split it over several runs)");
   size_t n = 1;
   for (const auto& a : axes) n *= a.values.size();
   return n;
@@ -214,7 +226,10 @@ std::string warningKind(const std::string& m) {
   for (size_t i = 0; i < m.size();) {
     const bool starts = std::isdigit(static_cast<unsigned char>(m[i])) ||
                         ((m[i] == '-' || m[i] == '.') && i + 1 < m.size() && std::isdigit(static_cast<unsigned char>(m[i + 1])));
-    if (!starts) { k += m[i++]; continue; }
+    if (!starts) {
+      k += m[i++];
+      continue;
+    }
     k += '#';
     ++i;
     while (i < m.size() && (std::isdigit(static_cast<unsigned char>(m[i])) || m[i] == '.' || m[i] == 'e' || m[i] == 'E' ||

@@ -6,7 +6,8 @@
 namespace hstool {
 
 SweepSlice shardSlice(size_t grid_n, const Shard& sh) {
-  return {grid_n * static_cast<size_t>(sh.k - 1) / static_cast<size_t>(sh.n), grid_n * static_cast<size_t>(sh.k) / static_cast<size_t>(sh.n)};
+  return {grid_n * static_cast<size_t>(sh.k - 1) / static_cast<size_t>(sh.n),
+          grid_n * static_cast<size_t>(sh.k) / static_cast<size_t>(sh.n)};
 }
 
 namespace {
@@ -16,14 +17,13 @@ namespace {
 void validateSlice(const SweepRunOptions& o, const SweepHandlers& h) {
   const size_t first = o.slice.first, last = o.slice.last;
   if (last - first <= 1) return;
-  for (size_t b0 = first; b0 < last; b0 += 4096)
-    parallelFor(std::min(last, b0 + 4096) - b0, o.jobs, [&](size_t i) { h.validate(b0 + i); });
+  for (size_t b0 = first; b0 < last; b0 += 4096) parallelFor(std::min(last, b0 + 4096) - b0, o.jobs, [&](size_t i) { h.validate(b0 + i); });
 }
 
 void progressBar(size_t done, size_t total) {
   const int width = 40, fill = static_cast<int>(width * done / total);
-  std::cerr << "\r[" << std::string(static_cast<size_t>(fill), '#') << std::string(static_cast<size_t>(width - fill), ' ') << "] " << done << "/"
-            << total << " scenarios" << std::flush;
+  std::cerr << "\r[" << std::string(static_cast<size_t>(fill), '#') << std::string(static_cast<size_t>(width - fill), ' ') << "] " << done
+            << "/" << total << " scenarios" << std::flush;
 }
 
 /// One chunk's rows in grid order: the header before the first chunk, then the rows (JSON elements
@@ -59,8 +59,11 @@ bool runSweep(const SweepRunOptions& o, const SweepHandlers& h, TextSink& out) {
     for (size_t i = 0; i < rows.size(); ++i) {
       any_fail = any_fail || !rows[i].pass;
       for (const auto& w : rows[i].warnings) {
-        if (o.grid_n > 1 && !o.verbose) warnings.add(c0 + i + 1, w);
-        else std::cerr << "hs-tool: warning: " << (o.grid_n > 1 ? "scenario " + std::to_string(c0 + i + 1) + ": " : std::string()) << w << "\n";
+        if (o.grid_n > 1 && !o.verbose)
+          warnings.add(c0 + i + 1, w);
+        else
+          std::cerr << "hs-tool: warning: " << (o.grid_n > 1 ? "scenario " + std::to_string(c0 + i + 1) + ": " : std::string()) << w
+                    << "\n";
       }
     }
     writeChunk(o, rows, c0, header_done, out);

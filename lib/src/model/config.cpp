@@ -22,20 +22,21 @@ namespace fs = std::filesystem;
 // these (a key outside them is "unknown"), and --set creates a missing key on the way only if it is
 // one of them (else it is taken for a typo).
 const std::vector<std::string>& robotTopLevelKeys() {
-  static const std::vector<std::string> keys = {"format", "name", "source", "description", "$schema", "notes",
-                                                "gravity", "base", "links", "joints", "dh", "tool"};
+  static const std::vector<std::string> keys = {"format",  "name", "source", "description", "$schema", "notes",
+                                                "gravity", "base", "links",  "joints",      "dh",      "tool"};
   return keys;
 }
 
 const std::vector<std::string>& knownScenarioBlocks() {
-  static const std::vector<std::string> blocks = {"impact", "speed_limit", "cover_thickness", "passive_select", "manipulability", "recovery", "admittance", "impedance"};
+  static const std::vector<std::string> blocks = {"impact",         "speed_limit", "cover_thickness", "passive_select",
+                                                  "manipulability", "recovery",    "admittance",      "impedance"};
   return blocks;
 }
 
 const std::vector<std::string>& scenarioTopLevelKeys() {
   static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k = {"format", "robot", "name", "description", "source", "$schema", "notes",
-                                  "q", "q_deg", "qdot", "qdot_deg", "base"};
+    std::vector<std::string> k = {"format", "robot", "name",  "description", "source",   "$schema",
+                                  "notes",  "q",     "q_deg", "qdot",        "qdot_deg", "base"};
     for (const auto& b : knownScenarioBlocks()) k.push_back(b);
     return k;
   }();
@@ -73,8 +74,9 @@ Json* stepIntoArray(Json* cur, const OverrideWalk& w, size_t i) {
   long idx = std::strtol(k.c_str(), &end, 10);
   const bool append = *end == '\0' && idx >= 0 && static_cast<size_t>(idx) == cur->size();
   if (!append && (*end != '\0' || idx < 0 || static_cast<size_t>(idx) >= cur->size()))
-    throw InputError(w.file, w.ptr, w.shown + ": '" + k + "' is not an index of this array of " + std::to_string(cur->size()) +
-                                        (*end == '\0' ? " (elements are added in order: the next is " + std::to_string(cur->size()) + ")" : ""));
+    throw InputError(w.file, w.ptr,
+                     w.shown + ": '" + k + "' is not an index of this array of " + std::to_string(cur->size()) +
+                         (*end == '\0' ? " (elements are added in order: the next is " + std::to_string(cur->size()) + ")" : ""));
   if (append) cur->push_back(last ? Json(nullptr) : isIndex(w.parts[i + 1]) ? Json::array() : Json::object());
   return &(*cur)[static_cast<size_t>(idx)];
 }
@@ -87,7 +89,8 @@ void refuseTypo(const Json& cur, const OverrideWalk& w, const std::string& k, co
     if (std::find(fk->begin(), fk->end(), k) == fk->end()) {
       std::string near = closest(k, *fk);
       std::string msg = w.shown + ": no key '" + k + "' here";
-      if (!near.empty()) msg += "; did you mean '" + near + "'?";
+      if (!near.empty())
+        msg += "; did you mean '" + near + "'?";
       else {
         msg += "; expected one of:";
         for (const auto& x : *fk) msg += " " + x;
@@ -113,7 +116,7 @@ Json overrideValue(const Override& o, const OverrideWalk& w) {
       const Json probe = Json::parse(o.value);  // not accepted: only an overflow gets this far
       v = probe.is_string() ? probe : Json(o.value);
     } catch (const Json::parse_error&) {
-      v = o.value;  // a bare word: a string
+      v = o.value;                      // a bare word: a string
     } catch (const Json::exception&) {  // e.g. 1e999: number overflow
       throw InputError(w.file, w.ptr, w.shown + ": '" + o.value + "' must be a finite number");
     }
@@ -130,8 +133,7 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
   std::stringstream ss(o.path);
   std::string p;
   while (std::getline(ss, p, '.')) parts.push_back(p);
-  if (parts.empty() || o.path.back() == '.')
-    throw InputError(file, "", shown + ": empty key");
+  if (parts.empty() || o.path.back() == '.') throw InputError(file, "", shown + ": empty key");
   Json* cur = &doc;
   OverrideWalk w{file, "", shown, parts};
   // the keys the format accepts at a level, where they are known: a document's top level (a scenario's
@@ -179,7 +181,7 @@ struct Range {
   const char* unit;
 };
 constexpr Range kMassR{1e-6, 1e6, "kg"};
-constexpr Range kLengthR{0, 1e3, "m"};        // positions, offsets, shape dimensions
+constexpr Range kLengthR{0, 1e3, "m"};  // positions, offsets, shape dimensions
 constexpr Range kInertiaR{0, 1e6, "kg m^2"};
 constexpr Range kStiffnessR{0, 1e9, "N/m or N m/rad"};
 constexpr Range kDampingR{0, 1e9, "N s/m or N m s/rad"};
@@ -217,8 +219,7 @@ Eigen::Vector3d requireUnitAxis(const JsonView& obj, const std::string& key, con
   double n = a->norm();
   // Decision (docs/formats.md): axes must be unit vectors; rounding up to 1e-6 is normalized silently,
   // anything else is refused so that a typo cannot silently change a joint.
-  if (std::abs(n - 1.0) > 1e-6)
-    obj.failKey(key, "must be a unit vector (norm " + fmtNum(n) + "), e.g. [0, 0, 1]");
+  if (std::abs(n - 1.0) > 1e-6) obj.failKey(key, "must be a unit vector (norm " + fmtNum(n) + "), e.g. [0, 0, 1]");
   return *a / n;
 }
 
@@ -246,8 +247,11 @@ Inertia readInertia(const JsonView& v) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I.matrix());
   Eigen::Vector3d e = es.eigenvalues();
   double tol = 1e-9 + 1e-6 * e.cwiseAbs().maxCoeff();
-  if (e.minCoeff() < -tol) v.fail("inertia tensor is not positive semi-definite (principal moments " + fmtNum(e[0]) + ", " + fmtNum(e[1]) + ", " + fmtNum(e[2]) + ")");
-  if (e[0] + e[1] < e[2] - tol) v.fail("principal moments violate the triangle inequality (" + fmtNum(e[0]) + " + " + fmtNum(e[1]) + " < " + fmtNum(e[2]) + ")");
+  if (e.minCoeff() < -tol)
+    v.fail("inertia tensor is not positive semi-definite (principal moments " + fmtNum(e[0]) + ", " + fmtNum(e[1]) + ", " + fmtNum(e[2]) +
+           ")");
+  if (e[0] + e[1] < e[2] - tol)
+    v.fail("principal moments violate the triangle inequality (" + fmtNum(e[0]) + " + " + fmtNum(e[1]) + " < " + fmtNum(e[2]) + ")");
   return I;
 }
 
@@ -274,8 +278,10 @@ Shape readShape(const JsonView& v) {
     auto sz = v.numbers("size", 3);
     if (!sz) v.failKey("size", "required key is missing (edge lengths [x, y, z] in m)");
     for (int i = 0; i < 3; ++i)
-      if (!((*sz)[i] > 0)) v.child("size")[i].fail("must be > 0 (got " + fmtNum((*sz)[i]) + ")");
-      else checkRange(v.child("size")[static_cast<size_t>(i)], (*sz)[i], kLengthR);
+      if (!((*sz)[i] > 0))
+        v.child("size")[i].fail("must be > 0 (got " + fmtNum((*sz)[i]) + ")");
+      else
+        checkRange(v.child("size")[static_cast<size_t>(i)], (*sz)[i], kLengthR);
     s.size = Eigen::Vector3d((*sz)[0], (*sz)[1], (*sz)[2]);
   } else {
     s.type = ShapeType::Sphere;
@@ -298,13 +304,14 @@ Cover readCover(const JsonView& v) {
   return c;
 }
 
-void readMassProps(const JsonView& v, double& mass, Eigen::Vector3d& com, Inertia& inertia, Shape& shape,
-                   bool mass_required) {
+void readMassProps(const JsonView& v, double& mass, Eigen::Vector3d& com, Inertia& inertia, Shape& shape, bool mass_required) {
   if (mass_required || v.has("mass")) mass = ranged(v, "mass", kMassR, Check::Positive);
   if (auto s = v.get("shape")) shape = readShape(*s);
   com = v.has("com") ? rangedVec3(v, "com", Eigen::Vector3d::Zero(), kLengthR) : shape.centroid();
-  if (auto in = v.get("inertia")) inertia = readInertia(*in);
-  else inertia = shape.inertiaAboutCentroid(mass);
+  if (auto in = v.get("inertia"))
+    inertia = readInertia(*in);
+  else
+    inertia = shape.inertiaAboutCentroid(mass);
 }
 
 std::string checkName(const JsonView& v, const std::string& key) {
@@ -363,7 +370,10 @@ Joint readJoint(const JsonView& v, bool dh) {
     j.axis = requireUnitAxis(v, "axis", Eigen::Vector3d::UnitZ());
   }
   std::string m = v.choice("mode", {"active", "hybrid", "passive", "compliant"}, "active");
-  j.mode = m == "active" ? JointMode::Active : m == "hybrid" ? JointMode::Hybrid : m == "passive" ? JointMode::Passive : JointMode::Compliant;
+  j.mode = m == "active"    ? JointMode::Active
+           : m == "hybrid"  ? JointMode::Hybrid
+           : m == "passive" ? JointMode::Passive
+                            : JointMode::Compliant;
   if (auto c = v.get("clutch")) {
     c->requireObject();
     j.release_time = ranged(*c, "release_time", kTimeR, Check::NonNegative);
@@ -401,8 +411,12 @@ Base readBase(const JsonView& v) {
   v.requireObject();
   Base b;
   std::string t = v.choice("type", {"fixed", "diff-drive", "omni", "planar-free", "slider", "free-floating"}, "fixed");
-  b.type = t == "fixed" ? BaseType::Fixed : t == "diff-drive" ? BaseType::DiffDrive : t == "omni" ? BaseType::Omni
-         : t == "planar-free" ? BaseType::PlanarFree : t == "slider" ? BaseType::Slider : BaseType::FreeFloating;
+  b.type = t == "fixed"         ? BaseType::Fixed
+           : t == "diff-drive"  ? BaseType::DiffDrive
+           : t == "omni"        ? BaseType::Omni
+           : t == "planar-free" ? BaseType::PlanarFree
+           : t == "slider"      ? BaseType::Slider
+                                : BaseType::FreeFloating;
   if (auto m = v.get("mount")) b.mount = readXyzRpy(*m);
   v.allow({"name", "source"});
   if (b.moving()) {
@@ -429,8 +443,10 @@ Base readBase(const JsonView& v) {
     for (const char* k : {"wheel_radius", "track"})
       if (v.has(k)) v.failKey(k, std::string("only a diff-drive base has a ") + k);
   }
-  if (b.type == BaseType::Slider) b.slider_axis = requireUnitAxis(v, "axis", Eigen::Vector3d::UnitX());
-  else if (v.has("axis")) v.failKey("axis", "only a slider base has an axis");
+  if (b.type == BaseType::Slider)
+    b.slider_axis = requireUnitAxis(v, "axis", Eigen::Vector3d::UnitX());
+  else if (v.has("axis"))
+    v.failKey("axis", "only a slider base has an axis");
   if (auto rw = v.get("reaction_wheels")) {
     if (b.type != BaseType::FreeFloating) v.failKey("reaction_wheels", "reaction wheels belong to a free-floating base");
     std::set<std::string> names;
@@ -463,10 +479,26 @@ void applyDh(const JsonView& v, RobotModel& r) {
     double a = ranged(row, "a", kLengthR), d = ranged(row, "d", kLengthR);
     double alpha = row.angle("alpha").value_or(0.0), theta = row.angle("theta").value_or(0.0);
     row.finish();
-    auto Rz = [](double t) { Transform x; x.R = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix(); return x; };
-    auto Rx = [](double t) { Transform x; x.R = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix(); return x; };
-    auto Tz = [](double s) { Transform x; x.p = Eigen::Vector3d(0, 0, s); return x; };
-    auto Tx = [](double s) { Transform x; x.p = Eigen::Vector3d(s, 0, 0); return x; };
+    auto Rz = [](double t) {
+      Transform x;
+      x.R = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      return x;
+    };
+    auto Rx = [](double t) {
+      Transform x;
+      x.R = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      return x;
+    };
+    auto Tz = [](double s) {
+      Transform x;
+      x.p = Eigen::Vector3d(0, 0, s);
+      return x;
+    };
+    auto Tx = [](double s) {
+      Transform x;
+      x.p = Eigen::Vector3d(s, 0, 0);
+      return x;
+    };
     j.axis = Eigen::Vector3d::UnitZ();
     bool rev = j.type == JointType::Revolute;
     if (conv == "standard") {
@@ -518,7 +550,8 @@ std::vector<Joint> readJoints(const JsonView& v, bool dh, const std::set<std::st
     if (j.child == "base") jv.failKey("child", "the base cannot be a child");
     if (!names.count(j.child)) jv.failKey("child", unknownName("link", j.child, cands));
     if (child_of.count(j.child))
-      jv.failKey("child", "link '" + j.child + "' already has a parent joint ('" + js[child_of[j.child]].name + "'): the description must be a tree");
+      jv.failKey("child", "link '" + j.child + "' already has a parent joint ('" + js[child_of[j.child]].name +
+                              "'): the description must be a tree");
     child_of[j.child] = i;
     js.push_back(j);
   }
@@ -543,7 +576,9 @@ void orderJointsFromBase(const std::vector<Joint>& js, RobotModel& r, const std:
   }
   for (size_t i = 0; i < js.size(); ++i)
     if (!placed[i])
-      throw InputError(file, "/joints/" + std::to_string(i), "joint '" + js[i].name + "' is not connected to the base (cycle or detached chain through link '" + js[i].parent + "')");
+      throw InputError(
+          file, "/joints/" + std::to_string(i),
+          "joint '" + js[i].name + "' is not connected to the base (cycle or detached chain through link '" + js[i].parent + "')");
   for (size_t i = 0; i < r.links.size(); ++i)
     if (!reached.count(r.links[i].name))
       throw InputError(file, "/links/" + std::to_string(i), "link '" + r.links[i].name + "' has no joint connecting it to the base");
@@ -618,11 +653,13 @@ RobotState readState(const JsonView& v, const RobotModel& r) {
     std::string k = r1 ? key : key + "_deg";
     JsonView a = v.at(k);
     if (a.size() != n)
-      a.fail("expected " + std::to_string(n) + " values (one per joint: " + [&] {
-        std::string s2;
-        for (size_t i = 0; i < n; ++i) s2 += (i ? ", " : "") + r.joints[i].name;
-        return s2;
-      }() + "), got " + std::to_string(a.size()));
+      a.fail("expected " + std::to_string(n) + " values (one per joint: " +
+             [&] {
+               std::string s2;
+               for (size_t i = 0; i < n; ++i) s2 += (i ? ", " : "") + r.joints[i].name;
+               return s2;
+             }() +
+             "), got " + std::to_string(a.size()));
     for (size_t i = 0; i < n; ++i) {
       double x = d1 && r.joints[i].type == JointType::Revolute ? a[i].degrees() : a[i].number();
       if (key == "qdot") checkRange(a[i], x, kRateR);
@@ -635,9 +672,9 @@ RobotState readState(const JsonView& v, const RobotModel& r) {
     const auto& L = r.joints[i].limits;
     double q = s.q[static_cast<Eigen::Index>(i)];
     if (q < L.lower - 1e-12 || q > L.upper + 1e-12)
-      throw InputError(v.file(), v.pointer() + (v.has("q") ? "/q/" : "/q_deg/") + std::to_string(i),
-                       "joint '" + r.joints[i].name + "' at " + fmtNum(q) + " is outside its limits [" +
-                           fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]");
+      throw InputError(
+          v.file(), v.pointer() + (v.has("q") ? "/q/" : "/q_deg/") + std::to_string(i),
+          "joint '" + r.joints[i].name + "' at " + fmtNum(q) + " is outside its limits [" + fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]");
   }
   if (auto b = v.get("base")) {
     b->requireObject();
@@ -656,8 +693,9 @@ RobotState readState(const JsonView& v, const RobotModel& r) {
       // the no-slip constraint (seed 000 eq. 6-7, seed 003 eq. 2): no velocity along the axle at its midpoint
       const double lateral = -s.base_vx * std::sin(s.base_yaw) + s.base_vy * std::cos(s.base_yaw);
       if (std::abs(lateral) > 1e-9 * (1 + std::hypot(s.base_vx, s.base_vy)))
-        b->fail("a differential-drive base cannot slide sideways: (vx, vy) = (" + fmtNum(s.base_vx) + ", " + fmtNum(s.base_vy) + ") m/s has " +
-                fmtNum(lateral) + " m/s along the axle at yaw " + fmtNum(s.base_yaw) + " rad; give a velocity along the heading (cos yaw, sin yaw)");
+        b->fail("a differential-drive base cannot slide sideways: (vx, vy) = (" + fmtNum(s.base_vx) + ", " + fmtNum(s.base_vy) +
+                ") m/s has " + fmtNum(lateral) + " m/s along the axle at yaw " + fmtNum(s.base_yaw) +
+                " rad; give a velocity along the heading (cos yaw, sin yaw)");
     }
   }
   return s;
@@ -673,8 +711,10 @@ void applyDocumentOverrides(Json& doc, const std::string& path, const std::vecto
       const std::string first = o.path.substr(0, o.path.find('.'));
       const auto& kb = knownScenarioBlocks();
       if (std::find(kb.begin(), kb.end(), first) != kb.end())
-        throw InputError(path, "", "--set " + o.path + ": a robot file has no \"" + first +
-                                       "\" block: write a scenario that names this robot and holds the block (docs/formats.md), or set the robot's own keys");
+        throw InputError(
+            path, "",
+            "--set " + o.path + ": a robot file has no \"" + first +
+                "\" block: write a scenario that names this robot and holds the block (docs/formats.md), or set the robot's own keys");
     }
     if (!(scenario_file && isRobotPath(o))) applyOverride(doc, o, path);
   }
@@ -771,12 +811,13 @@ void checkStateWithinLimits(const Scenario& sc) {
     const auto& L = r.joints[i].limits;
     const double q = sc.state.q[static_cast<Eigen::Index>(i)];
     if (!(q < L.lower - 1e-12 || q > L.upper + 1e-12)) continue;
-    const std::string what = "joint '" + r.joints[i].name + "' at " + fmtNum(q) + " is outside its limits [" + fmtNum(L.lower) + ", " +
-                             fmtNum(L.upper) + "]";
+    const std::string what =
+        "joint '" + r.joints[i].name + "' at " + fmtNum(q) + " is outside its limits [" + fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]";
     if (sc.is_robot_file)
       throw InputError(sc.file, "/joints/" + std::to_string(i) + "/limits",
-                       what + ": a robot file used as --config puts every joint at q = 0; give --q/--q-deg (where the subcommand has "
-                              "them) or a scenario with \"q\"");
+                       what +
+                           ": a robot file used as --config puts every joint at q = 0; give --q/--q-deg (where the subcommand has "
+                           "them) or a scenario with \"q\"");
     throw InputError(sc.file, "/q", what);
   }
 }

@@ -17,37 +17,44 @@ namespace hstool {
 JsonView::JsonView(const Json& j, std::string file, std::string pointer)
     : JsonView(&j, std::move(file), std::move(pointer), std::make_shared<std::set<std::string>>()) {}
 
-JsonView::JsonView(const Json* j, std::string file, std::string ptr,
-                   std::shared_ptr<std::set<std::string>> asked)
+JsonView::JsonView(const Json* j, std::string file, std::string ptr, std::shared_ptr<std::set<std::string>> asked)
     : j_(j), file_(std::move(file)), ptr_(std::move(ptr)), asked_(std::move(asked)) {}
 
 std::string JsonView::escape(const std::string& key) {
   std::string out;
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
 
 void JsonView::fail(const std::string& message) const { throw InputError(file_, ptr_.empty() ? "/" : ptr_, message); }
 
-void JsonView::failKey(const std::string& key, const std::string& message) const {
-  throw InputError(file_, keyPtr(key), message);
-}
+void JsonView::failKey(const std::string& key, const std::string& message) const { throw InputError(file_, keyPtr(key), message); }
 
 std::string jsonTypeName(const Json& j) {
   switch (j.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::boolean: return "a boolean";
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::boolean:
+      return "a boolean";
     case Json::value_t::number_integer:
     case Json::value_t::number_unsigned:
-    case Json::value_t::number_float: return "a number";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::array: return "an array";
-    case Json::value_t::object: return "an object";
-    default: return "a value of unexpected type";
+    case Json::value_t::number_float:
+      return "a number";
+    case Json::value_t::string:
+      return "a string";
+    case Json::value_t::array:
+      return "an array";
+    case Json::value_t::object:
+      return "an object";
+    default:
+      return "a value of unexpected type";
   }
 }
 
@@ -90,7 +97,8 @@ void JsonView::finish() const {
     if (asked_->count(it.key())) continue;
     std::string msg = "unknown key '" + it.key() + "'";
     std::string near = closest(it.key(), known);
-    if (!near.empty()) msg += "; did you mean '" + near + "'?";
+    if (!near.empty())
+      msg += "; did you mean '" + near + "'?";
     else if (!known.empty()) {
       msg += "; expected one of:";
       for (const auto& k : known) msg += " " + k;
@@ -163,8 +171,7 @@ std::string JsonView::string(const std::string& key, const std::string& def) con
   return v ? v->string() : def;
 }
 
-std::string JsonView::choice(const std::string& key, const std::vector<std::string>& choices,
-                             const std::string& def) const {
+std::string JsonView::choice(const std::string& key, const std::vector<std::string>& choices, const std::string& def) const {
   auto v = get(key);
   if (!v) {
     if (def.empty()) failKey(key, "required key is missing");
@@ -198,13 +205,15 @@ std::optional<std::vector<double>> JsonView::numbers(const std::string& key, siz
   if (angle_alt) {
     bool r = has(key), d = has(key + "_deg");
     if (r && d) failKey(key + "_deg", "give either '" + key + "' (rad) or '" + key + "_deg', not both");
-    if (d) { k = key + "_deg"; scale = M_PI / 180.0; }
+    if (d) {
+      k = key + "_deg";
+      scale = M_PI / 180.0;
+    }
   }
   auto v = get(k);
   if (!v) return std::nullopt;
   size_t m = v->size();
-  if (n != 0 && m != n)
-    v->fail("expected an array of " + std::to_string(n) + " numbers, got " + std::to_string(m));
+  if (n != 0 && m != n) v->fail("expected an array of " + std::to_string(n) + " numbers, got " + std::to_string(m));
   std::vector<double> out(m);
   for (size_t i = 0; i < m; ++i) out[i] = scale == 1.0 ? (*v)[i].number() : (*v)[i].degrees();
   return out;
@@ -244,7 +253,10 @@ std::string closest(const std::string& word, const std::vector<std::string>& can
   size_t bestd = std::max<size_t>(2, word.size() / 3) + 1;
   for (const auto& c : candidates) {
     size_t d = editDistance(word, c);
-    if (d < bestd) { bestd = d; best = c; }
+    if (d < bestd) {
+      bestd = d;
+      best = c;
+    }
   }
   return best;
 }
@@ -345,7 +357,8 @@ class CheckingSax {
     std::string p = here();
     if (static_cast<int>(frames_.size()) >= kMaxJsonDepth) {
       error_ptr = p.empty() ? "/" : p;
-      error_msg = "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels of objects and arrays (hs-tool's limit, docs/formats.md)";
+      error_msg =
+          "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels of objects and arrays (hs-tool's limit, docs/formats.md)";
       return false;
     }
     frames_.push_back(Frame{object, p, "", 0, {}});
@@ -391,7 +404,8 @@ std::string readTextFile(const std::string& path, size_t max_bytes, const std::s
     in.read(buf, sizeof buf);
     text.append(buf, static_cast<size_t>(in.gcount()));
     if (text.size() > max_bytes)
-      throw InputError(path, "", "larger than " + std::to_string(max_bytes >> 20) + " MiB, hs-tool's limit for a " + what + " (docs/formats.md)");
+      throw InputError(path, "",
+                       "larger than " + std::to_string(max_bytes >> 20) + " MiB, hs-tool's limit for a " + what + " (docs/formats.md)");
   }
   if (in.bad()) throw InputError(path, "", "read failed");
   return text;

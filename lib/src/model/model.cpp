@@ -23,7 +23,8 @@ Eigen::Matrix3d Inertia::matrix() const {
 Inertia Shape::inertiaAboutCentroid(double m) const {
   Inertia I;
   switch (type) {
-    case ShapeType::None: break;
+    case ShapeType::None:
+      break;
     case ShapeType::Rod:  // thin rod along x
       I.iyy = I.izz = m * length * length / 12.0;
       break;
@@ -53,8 +54,10 @@ Eigen::Vector3d Shape::centroid() const {
   switch (type) {
     case ShapeType::Rod:
     case ShapeType::Cylinder:
-    case ShapeType::HollowCylinder: return Eigen::Vector3d(length / 2.0, 0, 0);
-    default: return Eigen::Vector3d::Zero();
+    case ShapeType::HollowCylinder:
+      return Eigen::Vector3d(length / 2.0, 0, 0);
+    default:
+      return Eigen::Vector3d::Zero();
   }
 }
 
@@ -62,9 +65,12 @@ double Shape::extentX() const {
   switch (type) {
     case ShapeType::Rod:
     case ShapeType::Cylinder:
-    case ShapeType::HollowCylinder: return length;
-    case ShapeType::Box: return size.x();
-    default: return 0;
+    case ShapeType::HollowCylinder:
+      return length;
+    case ShapeType::Box:
+      return size.x();
+    default:
+      return 0;
   }
 }
 
@@ -72,22 +78,32 @@ const char* toString(JointType t) { return t == JointType::Revolute ? "revolute"
 
 const char* toString(JointMode m) {
   switch (m) {
-    case JointMode::Active: return "active";
-    case JointMode::Hybrid: return "hybrid";
-    case JointMode::Passive: return "passive";
-    case JointMode::Compliant: return "compliant";
+    case JointMode::Active:
+      return "active";
+    case JointMode::Hybrid:
+      return "hybrid";
+    case JointMode::Passive:
+      return "passive";
+    case JointMode::Compliant:
+      return "compliant";
   }
   return "?";
 }
 
 const char* toString(BaseType t) {
   switch (t) {
-    case BaseType::Fixed: return "fixed";
-    case BaseType::DiffDrive: return "diff-drive";
-    case BaseType::Omni: return "omni";
-    case BaseType::PlanarFree: return "planar-free";
-    case BaseType::Slider: return "slider";
-    case BaseType::FreeFloating: return "free-floating";
+    case BaseType::Fixed:
+      return "fixed";
+    case BaseType::DiffDrive:
+      return "diff-drive";
+    case BaseType::Omni:
+      return "omni";
+    case BaseType::PlanarFree:
+      return "planar-free";
+    case BaseType::Slider:
+      return "slider";
+    case BaseType::FreeFloating:
+      return "free-floating";
   }
   return "?";
 }
@@ -112,8 +128,7 @@ int RobotModel::jointOfChild(const std::string& link) const {
 
 void RobotModel::buildTopology() {
   parent_joint.assign(joints.size(), -1);
-  for (size_t j = 0; j < joints.size(); ++j)
-    parent_joint[j] = joints[j].parent == "base" ? -1 : jointOfChild(joints[j].parent);
+  for (size_t j = 0; j < joints.size(); ++j) parent_joint[j] = joints[j].parent == "base" ? -1 : jointOfChild(joints[j].parent);
 }
 
 int RobotModel::parentJoint(int j) const {

@@ -97,9 +97,15 @@ void MultibodyImpl::finalize() {
     int u0 = baseBody.getFirstUIndex(state);
     std::vector<std::string> names;
     switch (model.base.type) {
-      case BaseType::Slider: names = {"base_s"}; break;
-      case BaseType::FreeFloating: names = {"base_wx", "base_wy", "base_wz", "base_vx", "base_vy", "base_vz"}; break;
-      default: names = {"base_yaw", "base_x", "base_y"}; break;  // Simbody Planar: [theta_z, x, y]
+      case BaseType::Slider:
+        names = {"base_s"};
+        break;
+      case BaseType::FreeFloating:
+        names = {"base_wx", "base_wy", "base_wz", "base_vx", "base_vy", "base_vz"};
+        break;
+      default:
+        names = {"base_yaw", "base_x", "base_y"};
+        break;  // Simbody Planar: [theta_z, x, y]
     }
     for (size_t k = 0; k < names.size(); ++k) {
       coordNames[static_cast<size_t>(u0) + k] = names[k];
@@ -134,8 +140,12 @@ Multibody::Multibody(const RobotModel& model, const std::function<void(Multibody
         m.baseBody = st::MobilizedBody::Slider(ground, X, body, X);
         break;
       }
-      case BaseType::FreeFloating: m.baseBody = st::MobilizedBody::Free(ground, body); break;
-      default: m.baseBody = st::MobilizedBody::Planar(ground, body); break;
+      case BaseType::FreeFloating:
+        m.baseBody = st::MobilizedBody::Free(ground, body);
+        break;
+      default:
+        m.baseBody = st::MobilizedBody::Planar(ground, body);
+        break;
     }
   }
   m.X_base_mount = toSim(b.mount);
@@ -145,12 +155,15 @@ Multibody::Multibody(const RobotModel& model, const std::function<void(Multibody
     st::MobilizedBody parent = J.parent == "base" ? m.baseBody : m.joints[static_cast<size_t>(m.linkJoint.at(J.parent))];
     SimTK::Transform X_parent_origin = (J.parent == "base" ? m.X_base_mount : SimTK::Transform()) * toSim(J.origin);
     // Pin rotates about z of F/M; Slider translates along x: rotate that axis onto the joint axis.
-    SimTK::Rotation Ra(st::UnitVec3(toSim(J.axis)), J.type == JointType::Revolute ? st::CoordinateAxis(st::ZAxis) : st::CoordinateAxis(st::XAxis));
+    SimTK::Rotation Ra(st::UnitVec3(toSim(J.axis)),
+                       J.type == JointType::Revolute ? st::CoordinateAxis(st::ZAxis) : st::CoordinateAxis(st::XAxis));
     SimTK::Transform X_PF = X_parent_origin * SimTK::Transform(Ra, st::Vec3(0));
     SimTK::Transform X_BM = ~toSim(J.post) * SimTK::Transform(Ra, st::Vec3(0));
     st::Body::Rigid body(massProps(L.mass, L.com, L.inertia));
-    if (J.type == JointType::Revolute) m.joints.push_back(st::MobilizedBody::Pin(parent, X_PF, body, X_BM));
-    else m.joints.push_back(st::MobilizedBody::Slider(parent, X_PF, body, X_BM));
+    if (J.type == JointType::Revolute)
+      m.joints.push_back(st::MobilizedBody::Pin(parent, X_PF, body, X_BM));
+    else
+      m.joints.push_back(st::MobilizedBody::Slider(parent, X_PF, body, X_BM));
     m.linkJoint[J.child] = static_cast<int>(j);
   }
   for (const auto& w : b.reaction_wheels) {
@@ -244,7 +257,7 @@ std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::Matri
                                     const Eigen::MatrixXd& N) {
   if (N.cols() == 0) return std::nullopt;
   const Eigen::VectorXd jn = N.transpose() * (J.transpose() * u);  // N^T J^T u
-  const Eigen::MatrixXd Mn = N.transpose() * M * N;                 // the mass matrix of the allowed motions
+  const Eigen::MatrixXd Mn = N.transpose() * M * N;                // the mass matrix of the allowed motions
   double inv = jn.dot(Mn.ldlt().solve(jn));
   if (!(inv > 1e-12)) return std::nullopt;
   return 1.0 / inv;
@@ -280,7 +293,8 @@ Eigen::MatrixXd Multibody::allowedVelocities(const std::vector<int>& free) const
   if (noslip && nbase != m.baseU.size()) throw AnalysisError("allowedVelocities: a diff-drive base moves with all its mobilities or none");
   std::vector<int> unit;
   for (int u : free)
-    if (!(noslip && std::find(m.baseU.begin(), m.baseU.end(), u) != m.baseU.end()) && std::find(unit.begin(), unit.end(), u) == unit.end()) unit.push_back(u);
+    if (!(noslip && std::find(m.baseU.begin(), m.baseU.end(), u) != m.baseU.end()) && std::find(unit.begin(), unit.end(), u) == unit.end())
+      unit.push_back(u);
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(nu, static_cast<Eigen::Index>(unit.size()) + (noslip ? 2 : 0));
   for (size_t k = 0; k < unit.size(); ++k) N(unit[k], static_cast<Eigen::Index>(k)) = 1;
   if (noslip) N.rightCols(2) = diffDriveBasis();
@@ -336,7 +350,8 @@ Eigen::MatrixXd Multibody::frameJacobian(const std::string& link, const Eigen::V
   return frameJacobianVW(m.matter, m.state, m.body(link).getMobilizedBodyIndex(), m.stationOnBody(link, p));
 }
 
-Eigen::MatrixXd frameJacobianVW(const st::SimbodyMatterSubsystem& matter, const st::State& s, st::MobilizedBodyIndex b, const st::Vec3& station) {
+Eigen::MatrixXd frameJacobianVW(const st::SimbodyMatterSubsystem& matter, const st::State& s, st::MobilizedBodyIndex b,
+                                const st::Vec3& station) {
   st::Matrix JF;
   matter.calcFrameJacobian(s, b, station, JF);
   Eigen::MatrixXd j = toEigen(JF);  // rows [w; v]
@@ -371,7 +386,10 @@ std::vector<Eigen::Matrix<double, 6, 1>> Multibody::jointReactions() const {
       size_t c = k;
       bool in = false;
       while (true) {
-        if (c == j) { in = true; break; }
+        if (c == j) {
+          in = true;
+          break;
+        }
         const std::string& p = r.joints[c].parent;
         if (p == "base") break;
         c = static_cast<size_t>(m.linkJoint.at(p));

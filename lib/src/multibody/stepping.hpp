@@ -49,8 +49,8 @@ class GuardedStepper {
     }
     if (steps() > budget_) {
       if (policy_.budget_message) throw AnalysisError(policy_.budget_message(budget_, integ_.getTime()));
-      throw AnalysisError(what_ + ": more than " + fmtNum(static_cast<double>(budget_)) + " integrator steps by t = " + fmtNum(integ_.getTime()) +
-                          " s (a stiff or fast system; see docs/formats.md, Limits)");
+      throw AnalysisError(what_ + ": more than " + fmtNum(static_cast<double>(budget_)) + " integrator steps by t = " +
+                          fmtNum(integ_.getTime()) + " s (a stiff or fast system; see docs/formats.md, Limits)");
     }
     return st;
   }

@@ -19,7 +19,8 @@ std::pair<double, double> refinedMaximumAt(const std::vector<double>& T, const s
     double B = -6 * V[a] - 4 * h * D[a] + 6 * V[b] - 2 * h * D[b];
     double C = h * D[a];
     double x = -1;
-    if (std::abs(A) < 1e-300) x = -C / B;
+    if (std::abs(A) < 1e-300)
+      x = -C / B;
     else {
       double disc = B * B - 4 * A * C;
       if (disc < 0) continue;

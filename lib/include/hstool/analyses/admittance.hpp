@@ -11,8 +11,8 @@
 
 #include <Eigen/Core>
 
-#include "hstool/model/config.hpp"
 #include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
 
 namespace hstool {
 
@@ -21,8 +21,8 @@ extern const std::array<std::array<int, 7>, 7> kFuzzyRuleTable;
 const char* fuzzyClassName(int c);  ///< "VS" ... "VB"
 
 struct FuzzyDamping {
-  double force_spacing_N = 3;        ///< distance between F_h peaks (sec. 3.1)
-  double velocity_spacing_m_s = 0.04;///< distance between v_h peaks
+  double force_spacing_N = 3;                       ///< distance between F_h peaks (sec. 3.1)
+  double velocity_spacing_m_s = 0.04;               ///< distance between v_h peaks
   double C_min_Ns_per_m = 30, C_max_Ns_per_m = 70;  ///< the five output peaks are spread evenly over [C_min, C_max]
   double peak(int c) const { return C_min_Ns_per_m + (C_max_Ns_per_m - C_min_Ns_per_m) * (c / 4.0); }  // (no overflow for a huge C_max)
   /// Triangular memberships (shoulders at the outer sets), min for AND, max per output class,
@@ -33,13 +33,13 @@ struct FuzzyDamping {
 struct AdmittanceParams {
   FuzzyDamping fuzzy;
   double beta_s = 1.25, epsilon = 0.2, mu_m_per_Ns = 0.1, C0_Ns_per_m = 50;  ///< eq. 6 (Table 2)
-  double Mz_kg = 500, Bz_Ns_per_m = 500, Kz_N_per_m = 1500;  ///< eq. 24 (Table 2)
-  double T_s = 0.002;  ///< control period, 500 Hz (sec. 5.1)
+  double Mz_kg = 500, Bz_Ns_per_m = 500, Kz_N_per_m = 1500;                  ///< eq. 24 (Table 2)
+  double T_s = 0.002;                                                        ///< control period, 500 Hz (sec. 5.1)
   // observer and feed-forward (eq. 14, 21-22)
   double observer_rate_per_s = 50;  ///< nu, L = nu I (eq. 20)
-  double kf = 1;               ///< feed-forward gain of joints 1-3
+  double kf = 1;                    ///< feed-forward gain of joints 1-3
   double torque_threshold_Nm = 2;   ///< tau_dl
-  double sa = 10.3, sb = 3.606;///< smoothing factors (Table 2)
+  double sa = 10.3, sb = 3.606;     ///< smoothing factors (Table 2)
 };
 
 /// Virtual mass as a function of the damping (eq. 6).
@@ -61,7 +61,7 @@ struct AdmittanceInput {
   std::vector<Eigen::Vector3d> position;
   std::string description;
   std::vector<double> t;
-  std::vector<Eigen::Vector3d> value;  ///< F_h (N) or v (m/s), world x, y, z
+  std::vector<Eigen::Vector3d> value;     ///< F_h (N) or v (m/s), world x, y, z
   Eigen::Vector3d at(double time) const;  ///< linear interpolation, held past the ends
   double duration() const { return t.empty() ? 0 : t.back(); }
 };
@@ -111,8 +111,7 @@ struct AdmittanceMethodResult {
 };
 
 /// One method over the input (the time step is the control period T). Needs `ff` for method IV.
-AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod m, const AdmittanceParams& p,
-                                     const FeedForwardModel* ff);
+AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod m, const AdmittanceParams& p, const FeedForwardModel* ff);
 
 struct AdmittanceResult {
   std::string robot, scenario;

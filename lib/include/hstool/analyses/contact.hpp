@@ -8,10 +8,10 @@ enum class ContactLawType { KelvinVoigt, HuntCrossley };
 
 struct ContactLaw {
   ContactLawType type = ContactLawType::KelvinVoigt;
-  double stiffness = 0;  ///< k: N/m (Kelvin-Voigt), N/m^n (Hunt-Crossley)
-  double damping = 0;    ///< c: N s/m (Kelvin-Voigt)
-  double exponent = 1.5; ///< n (Hunt-Crossley)
-  double hc_damping = 0; ///< c_H: s/m (Hunt-Crossley)
+  double stiffness = 0;   ///< k: N/m (Kelvin-Voigt), N/m^n (Hunt-Crossley)
+  double damping = 0;     ///< c: N s/m (Kelvin-Voigt)
+  double exponent = 1.5;  ///< n (Hunt-Crossley)
+  double hc_damping = 0;  ///< c_H: s/m (Hunt-Crossley)
 };
 
 /// Contact force magnitude (>= 0, no tension) for compression delta (m) and its rate (m/s):

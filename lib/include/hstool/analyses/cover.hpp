@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 
 #include "hstool/analyses/impact.hpp"
-#include "hstool/model/config.hpp"
 #include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
 
 namespace hstool {
 
@@ -28,18 +28,18 @@ struct CoverHit {
 };
 
 struct CoverThicknessOptions {
-  std::vector<std::string> links;      ///< covered links to size (default: every covered link)
-  std::vector<double> speeds;          ///< person speeds, m/s
-  std::vector<double> distances;       ///< contact points along each link, m (default: 1/4, 1/2, 3/4, 1 of its length)
-  std::vector<std::string> strategies; ///< default: the impact block's (or automatic)
-  std::vector<double> masses;          ///< person masses, kg (default: the impact block's)
-  double stop_time_s = 0;              ///< emergency stop added to the kinematic bound
-  double usable_ratio = 0.7;           ///< fraction of the thickness a foam compresses before it bottoms out
-  double margin_m = 0;                 ///< added to the recommendation
+  std::vector<std::string> links;       ///< covered links to size (default: every covered link)
+  std::vector<double> speeds;           ///< person speeds, m/s
+  std::vector<double> distances;        ///< contact points along each link, m (default: 1/4, 1/2, 3/4, 1 of its length)
+  std::vector<std::string> strategies;  ///< default: the impact block's (or automatic)
+  std::vector<double> masses;           ///< person masses, kg (default: the impact block's)
+  double stop_time_s = 0;               ///< emergency stop added to the kinematic bound
+  double usable_ratio = 0.7;            ///< fraction of the thickness a foam compresses before it bottoms out
+  double margin_m = 0;                  ///< added to the recommendation
   bool clearance = true;
   std::vector<Eigen::VectorXd> configurations;  ///< for the clearance check (default: the scenario's q)
-  int jobs = 1;                        ///< threads for the hits (the output does not depend on it)
-  std::vector<CoverHit> hits;          ///< the grid, built and validated at parse time
+  int jobs = 1;                                 ///< threads for the hits (the output does not depend on it)
+  std::vector<CoverHit> hits;                   ///< the grid, built and validated at parse time
 };
 
 /// Reads "cover_thickness" (and needs an "impact" block as the template of the simulated hits, each
@@ -55,7 +55,7 @@ struct CoverLinkResult {
   CoverCase worst_force;                        ///< the case with the largest peak force
   double peak_force_at_recommended_N = 0, force_limit_N = 0;
   bool force_ok = true;
-  bool first_touch_exceeds = false;             ///< c v at first touch above the limit
+  bool first_touch_exceeds = false;  ///< c v at first touch above the limit
   std::optional<double> softest_stiffness, softest_damping, thickness_for_softest_m;
   std::optional<double> min_clearance_m;
   std::string clearance_pair;

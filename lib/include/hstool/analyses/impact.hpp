@@ -7,9 +7,9 @@
 
 #include <Eigen/Core>
 
-#include "hstool/model/config.hpp"
 #include "hstool/analyses/contact.hpp"
 #include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
 
 namespace hstool {
 
@@ -22,28 +22,28 @@ const char* toString(BaseMode m);
 /// are the names without it (duration_s <- "duration", human_mass_kg <- "human" "mass", ...).
 struct ImpactOptions {
   // where
-  std::string link;                                       ///< contact link
-  Eigen::Vector3d point_link = Eigen::Vector3d::Zero();   ///< contact point on the link's core, link frame
-  Eigen::Vector3d normal_link = Eigen::Vector3d::UnitY(); ///< outward surface normal at the point, link frame
-  std::optional<Eigen::Vector3d> normal_world;            ///< the same in the world at first touch (overrides normal_link)
-  double distance_m = -1;                                 ///< distance along the link, when given that way
+  std::string link;                                        ///< contact link
+  Eigen::Vector3d point_link = Eigen::Vector3d::Zero();    ///< contact point on the link's core, link frame
+  Eigen::Vector3d normal_link = Eigen::Vector3d::UnitY();  ///< outward surface normal at the point, link frame
+  std::optional<Eigen::Vector3d> normal_world;             ///< the same in the world at first touch (overrides normal_link)
+  double distance_m = -1;                                  ///< distance along the link, when given that way
   // contact
   double cover_thickness_m = 0;
-  ContactLaw law;              ///< cover law; for Kelvin-Voigt the stiffness is the series stiffness
+  ContactLaw law;                      ///< cover law; for Kelvin-Voigt the stiffness is the series stiffness
   double cover_stiffness_N_per_m = 0;  ///< the cover alone
-  double body_stiffness_N_per_m = 0;  ///< body region in series (0 = rigid body)
+  double body_stiffness_N_per_m = 0;   ///< body region in series (0 = rigid body)
   // other party
   bool barrier = false;
   double human_mass_kg = 0;
-  double human_speed_m_per_s = 0;  ///< toward the link
-  std::string body_region;    ///< ISO/TS 15066 region id ("" = none)
-  std::string body_area;      ///< specific area for the pressure check
-  double contact_area_cm2 = 0;  ///< > 0 enables the pressure check
+  double human_speed_m_per_s = 0;       ///< toward the link
+  std::string body_region;              ///< ISO/TS 15066 region id ("" = none)
+  std::string body_area;                ///< specific area for the pressure check
+  double contact_area_cm2 = 0;          ///< > 0 enables the pressure check
   double pressure_limit_N_per_cm2 = 0;  ///< transient, of body_area (0 = none)
-  bool contact_not_permitted = false;  ///< the region permits no transient contact (skull, face)
+  bool contact_not_permitted = false;   ///< the region permits no transient contact (skull, face)
   // what the robot does
   ImpactStrategy strategy = ImpactStrategy::Rigid;
-  int release_joint = -1;       ///< joint index that the clutch opens (strategy hybrid/instant)
+  int release_joint = -1;        ///< joint index that the clutch opens (strategy hybrid/instant)
   double detection_delay_s = 0;  ///< from first touch to the release command
   BaseMode base_mode = BaseMode::Braked;
   bool gravity_compensation = true;  ///< compliant joints' servos cancel g(q) (they hold their set-point)
@@ -61,7 +61,7 @@ struct ImpactOptions {
   // integration
   double duration_s = 3.0;     ///< upper bound on the simulated time
   double settle_time_s = 0.1;  ///< of zero force after separation that ends the run
-  double accuracy = 1e-7;     ///< integrator relative accuracy
+  double accuracy = 1e-7;      ///< integrator relative accuracy
   double max_step_s = 0;       ///< largest integrator step (= sample spacing); 0 = automatic
   /// "auto": the reduced 2-DOF integrator when the hit allows it (at most the released revolute joint
   /// free, base braked or fixed, a person, nothing else moving at touch), else Simbody; "simbody",
@@ -75,9 +75,9 @@ ImpactOptions parseImpactOptions(const Scenario& sc);
 
 struct JointImpact {
   std::string name;
-  std::string role;    ///< held, blocked, released, passive, compliant
+  std::string role;  ///< held, blocked, released, passive, compliant
   bool revolute = true;
-  double peak_torque = 0;  ///< |tau| max over the run, N m (or N)
+  double peak_torque = 0;    ///< |tau| max over the run, N m (or N)
   double max_excursion = 0;  ///< max |q - q0| while in contact, rad (or m)
 };
 
@@ -103,7 +103,7 @@ struct ImpactResult {
   /// the first local maximum is the Kelvin-Voigt damping jump c v at t = 0 (when c^2 > k mu the force
   /// falls from touch on), not an inertial impulse peak like seed 001's
   bool first_peak_at_touch = false;
-  bool in_contact_at_end = false;    ///< the force is > 0 at the last sample (with ended_by "duration": verdict fail)
+  bool in_contact_at_end = false;  ///< the force is > 0 at the last sample (with ended_by "duration": verdict fail)
   /// The approach speed along the normal that velocity-servoed motions sustain for the whole run (a
   /// driven base, held joints moving at touch; m/s); driven_into_contact when it is > 0: the drive
   /// keeps closing the gap, the force has no upper bound and the verdict is fail however the run ended.

@@ -12,9 +12,9 @@
 #include <Eigen/Core>
 
 #include "hstool/analyses/task_axes.hpp"
+#include "hstool/io/output.hpp"
 #include "hstool/model/config.hpp"
 #include "hstool/numerics/second_order.hpp"
-#include "hstool/io/output.hpp"
 
 namespace hstool {
 
@@ -43,17 +43,17 @@ inline constexpr double kImpedanceStepFactor = 5;
 inline constexpr long kImpedanceStepFloor = 2000;
 
 struct ImpedanceOptions {
-  std::string link;                  ///< the controlled point (default: the tool)
-  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();    ///< on `link`, in its frame ("point.xyz")
-  TaskAxes axes = TaskAxes::Trans;   ///< "trans" (3), "all" (6: [v; w]), "xy" (2)
+  std::string link;                                   ///< the controlled point (default: the tool)
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  ///< on `link`, in its frame ("point.xyz")
+  TaskAxes axes = TaskAxes::Trans;                    ///< "trans" (3), "all" (6: [v; w]), "xy" (2)
   Eigen::Vector3d stiffness_trans_N_per_m = Eigen::Vector3d::Constant(500);
   Eigen::Vector3d stiffness_rot_Nm_per_rad = Eigen::Vector3d::Constant(100);
   double zeta = 0.7;
-  Eigen::Vector3d step_m = Eigen::Vector3d(0.2, 0, 0);       ///< set-point step (world)
-  Eigen::Vector3d step_rot_rad = Eigen::Vector3d::Zero();    ///< rotation vector (world)
+  Eigen::Vector3d step_m = Eigen::Vector3d(0.2, 0, 0);     ///< set-point step (world)
+  Eigen::Vector3d step_rot_rad = Eigen::Vector3d::Zero();  ///< rotation vector (world)
   double duration_s = 3, sample_s = 0.002, accuracy = 1e-7;
   double null_damping_Nms_per_rad = 1;  ///< D_q,d = d I, eq. 20
-  bool platform = false;             ///< the base follows the admittance of eq. 2 (else it is held)
+  bool platform = false;                ///< the base follows the admittance of eq. 2 (else it is held)
   /// M_b and D_b of eq. 2, [x (or v), y, yaw]: kg, kg, kg m^2 and N s/m, N s/m, N m s/rad
   Eigen::Vector3d platform_mass_kg_kgm2 = Eigen::Vector3d(30, 30, 10);
   Eigen::Vector3d platform_damping_Ns_per_m_Nms_per_rad = Eigen::Vector3d(150, 150, 50);

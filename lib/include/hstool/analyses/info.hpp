@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "hstool/model/config.hpp"
 #include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
 
 namespace hstool {
 
@@ -15,12 +15,12 @@ struct InfoResult {
   std::vector<std::string> coordinates;  ///< names of the mobilities (base first, then joints, wheels)
   Eigen::VectorXd q;                     ///< arm joints (rad or m)
   double total_mass_kg = 0;
-  Eigen::MatrixXd mass_matrix;           ///< nu x nu
-  Eigen::VectorXd gravity_torques;       ///< nu, holding torques (N m or N)
+  Eigen::MatrixXd mass_matrix;      ///< nu x nu
+  Eigen::VectorXd gravity_torques;  ///< nu, holding torques (N m or N)
   bool has_tool = false;
   Eigen::Vector3d tool_world_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d tool_arm_base_m = Eigen::Vector3d::Zero();
-  Eigen::MatrixXd tool_jacobian;         ///< 6 x nu, rows [v; w], world frame
+  Eigen::MatrixXd tool_jacobian;  ///< 6 x nu, rows [v; w], world frame
 };
 
 InfoResult analyseInfo(const RobotModel& robot, const RobotState& state);

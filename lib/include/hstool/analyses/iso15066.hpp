@@ -17,10 +17,10 @@ struct BodyRegion {
   std::string id;    ///< e.g. "hand-fingers"
   std::string name;  ///< e.g. "hand/fingers"
   std::vector<BodyArea> areas;
-  double f_qs_N;                       ///< maximum permissible quasi-static force
-  std::optional<double> f_transient_N; ///< 2 x F_qs; none for skull/forehead and face
-  double k_N_per_mm;                   ///< effective spring constant
-  double m_H_kg;                       ///< effective mass
+  double f_qs_N;                        ///< maximum permissible quasi-static force
+  std::optional<double> f_transient_N;  ///< 2 x F_qs; none for skull/forehead and face
+  double k_N_per_mm;                    ///< effective spring constant
+  double m_H_kg;                        ///< effective mass
   double kNperM() const { return k_N_per_mm * 1000.0; }
   bool transientPermitted() const { return f_transient_N.has_value(); }
   /// Transient pressure limit (2 x p_qs) of an area, N/cm^2; none when no transient contact is permitted.

@@ -8,24 +8,24 @@
 #include <Eigen/Core>
 
 #include "hstool/analyses/task_axes.hpp"
-#include "hstool/model/config.hpp"
 #include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
 
 namespace hstool {
 
 struct ManipulabilityOptions {
   TaskAxes axes = TaskAxes::All;  ///< rows of the Jacobian used: all [v; w], trans (v), rot (w), xy (v_x, v_y), planar (v_x, v_y, w_z)
-  std::string link;                                ///< the point (default: the tool)
+  std::string link;               ///< the point (default: the tool)
   Eigen::Vector3d point_link_m = Eigen::Vector3d::Zero();  ///< m, link frame
-  std::vector<Eigen::Vector3d> directions;         ///< unit directions (world) for effective masses
-  std::vector<int> locked_joints;                  ///< held joints for the dynamic indices
+  std::vector<Eigen::Vector3d> directions;                 ///< unit directions (world) for effective masses
+  std::vector<int> locked_joints;                          ///< held joints for the dynamic indices
   // seed 003 objectives (Table 2 defaults; K_opt and delta are not given by the paper)
   Eigen::Matrix3d K_opt_N_per_m = Eigen::Matrix3d::Identity();  ///< end-effector stiffness K_opt of eq. 35-37 (N/m)
-  Eigen::Vector3d delta = Eigen::Vector3d::UnitZ();     ///< direction of the force capacity, eq. 36
+  Eigen::Vector3d delta = Eigen::Vector3d::UnitZ();             ///< direction of the force capacity, eq. 36
   /// diag of eq. 30 (default 1/torque limits); none when neither W_lim nor every joint's torque
   /// limit is given: F2 and F are then null (the kinematic and dynamic indices need no limits)
   std::optional<Eigen::VectorXd> W_lim;
-  std::string W_lim_missing;                            ///< why W_lim is none (for the note and --optimize's error)
+  std::string W_lim_missing;  ///< why W_lim is none (for the note and --optimize's error)
   double w1 = 0.1, w2 = 0.8, w3 = 0.1, a1 = 40, a2 = 1.0 / 1600, a3 = 1.0 / 200;
   // seed 002 eq. 12: singularity-avoidance potential
   double k_s = 1.0, m_0 = 0.01;
@@ -35,19 +35,19 @@ ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc);
 
 struct ManipulabilityResult {
   int rows = 0, cols = 0;
-  Eigen::MatrixXd J;                 ///< the Jacobian used (rows by `axes`), arm joints as columns
-  Eigen::VectorXd singular_values;   ///< descending
-  Eigen::MatrixXd principal_axes;    ///< columns: left singular vectors (velocity and force ellipsoid axes)
-  double yoshikawa = 0;              ///< sqrt(det(J J^T)) (|det J| when square); seed 002 eq. 11
-  std::optional<double> condition;   ///< sigma_max / sigma_min (none when singular)
+  Eigen::MatrixXd J;                ///< the Jacobian used (rows by `axes`), arm joints as columns
+  Eigen::VectorXd singular_values;  ///< descending
+  Eigen::MatrixXd principal_axes;   ///< columns: left singular vectors (velocity and force ellipsoid axes)
+  double yoshikawa = 0;             ///< sqrt(det(J J^T)) (|det J| when square); seed 002 eq. 11
+  std::optional<double> condition;  ///< sigma_max / sigma_min (none when singular)
   double inverse_condition = 0, sigma_min = 0;
-  double dynamic_manipulability = 0; ///< sqrt(det(J M^-1 M^-T J^T)) (Yoshikawa 1985)
+  double dynamic_manipulability = 0;      ///< sqrt(det(J M^-1 M^-T J^T)) (Yoshikawa 1985)
   std::optional<Eigen::MatrixXd> lambda;  ///< operational-space inertia of the chosen rows, (J M^-1 J^T)^-1; none when singular
   std::vector<std::pair<Eigen::Vector3d, std::optional<double>>> effective_masses;
-  Eigen::VectorXd gravity_torques;   ///< g(q)
+  Eigen::VectorXd gravity_torques;                   ///< g(q)
   std::vector<std::optional<double>> gravity_ratio;  ///< g_i / tau_lim,i (none when the joint has no torque limit)
   double F1 = 0, F3 = 0, singularity_potential = 0;
-  std::optional<double> F2, F;       ///< none without W_lim (seed 003 eq. 30, 36, 38)
+  std::optional<double> F2, F;                         ///< none without W_lim (seed 003 eq. 30, 36, 38)
   std::optional<Eigen::MatrixXd> whole_body_jacobian;  ///< 6 x (base + arm), rows [v; w], world (moving bases)
   std::string whole_body_columns;
   std::vector<std::string> notes;
@@ -58,8 +58,8 @@ class Multibody;
 /// The same on an already built system (no rebuild per configuration: for grids, CSVs, optimizers).
 ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& state, const ManipulabilityOptions& o);
 
-/// Seed 003 eq. 39-40, 45-47 (needs W_lim: AnalysisError without): gradient projection of F in the null space of the tool pose task, with the
-/// mobile base moving through its nonholonomic map (diff-drive: v, omega) when it has one.
+/// Seed 003 eq. 39-40, 45-47 (needs W_lim: AnalysisError without): gradient projection of F in the null space of the tool pose task, with
+/// the mobile base moving through its nonholonomic map (diff-drive: v, omega) when it has one.
 struct PostureOptimization {
   RobotState before, after;
   ManipulabilityResult indices_before, indices_after;
@@ -71,7 +71,7 @@ struct PostureOptimization {
 struct OptimizeOptions {
   int max_iterations = 3000;
   double max_joint_step_rad = 0.002;  ///< rad per iteration (the null-space step is scaled to it)
-  double tolerance = 1e-7;        ///< relative change of F over 100 iterations that stops the search
+  double tolerance = 1e-7;            ///< relative change of F over 100 iterations that stops the search
 };
 PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o,
                                     const OptimizeOptions& opt);

@@ -8,26 +8,25 @@
 
 #include <Eigen/Core>
 
-#include "hstool/model/config.hpp"
 #include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
 
 namespace hstool {
 
 struct PassiveSelectOptions {
-  std::string contact_link;              ///< for the distance rule and the simulated criterion
-  double contact_distance_m = -1;        ///< m along the contact link
-  double l_lim_m = 0;                    ///< m, seed 000 sec. 2.2.3
-  std::vector<int> candidates;           ///< joints that may go passive (default: all)
-  int max_passive = 1;                   ///< largest set size
+  std::string contact_link;                           ///< for the distance rule and the simulated criterion
+  double contact_distance_m = -1;                     ///< m along the contact link
+  double l_lim_m = 0;                                 ///< m, seed 000 sec. 2.2.3
+  std::vector<int> candidates;                        ///< joints that may go passive (default: all)
+  int max_passive = 1;                                ///< largest set size
   std::optional<Eigen::Matrix<double, 6, 1>> wrench;  ///< [F; T] at the tool, world frame (else the six unit wrenches only)
-  bool simulate = true;                  ///< run the impact criterion (needs an impact block)
+  bool simulate = true;                               ///< run the impact criterion (needs an impact block)
   /// The unit wrenches of the worst case, by name ("Fx" ... "Mz", world axes) from the scenario's
   /// passive_select.worst_case_wrenches; empty: decided from the model (worstCaseWrenches).
   std::vector<std::string> worst_case_wrenches;
 };
 
-PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passive_cli = 0,
-                                               const std::vector<double>& wrench_cli = {});
+PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passive_cli = 0, const std::vector<double>& wrench_cli = {});
 
 /// The static (at rest) response of the robot to a wrench at the tool with the given joints passive
 /// (free), the other joints tracking (zero acceleration), the base attitude held and, for a
@@ -70,7 +69,7 @@ struct PassiveCandidate {
   std::string name;
   bool distance_rule = false;
   std::optional<double> peak_force_N, proximal_torque_Nm;
-  double reaction_worst = 0;             ///< max over the wrench set of |base torque| (N m per unit)
+  double reaction_worst = 0;  ///< max over the wrench set of |base torque| (N m per unit)
   /// max over the wrench set of |the part an actuator resists| (free-floating: in the span of the
   /// wheels' axes; a held base: all of it, the mount resists everything)
   double reaction_worst_resisted = 0;
@@ -78,9 +77,9 @@ struct PassiveCandidate {
   /// none without reaction wheels or when a wheel has no max_torque
   std::optional<double> reaction_worst_normalized;
   std::vector<UnresistedComponent> unresisted;  ///< empty: every component is resisted
-  double unresisted_worst = 0;  ///< the largest of `unresisted` (N m per unit; 0: none): the reaction rank's first key
+  double unresisted_worst = 0;                  ///< the largest of `unresisted` (N m per unit; 0: none): the reaction rank's first key
   std::optional<double> reaction_for_wrench;
-  double deformation_worst = 0;          ///< max over the unit wrenches of |tool acceleration| (m/s^2 per unit)
+  double deformation_worst = 0;  ///< max over the unit wrenches of |tool acceleration| (m/s^2 per unit)
   std::optional<double> deformation_for_wrench;
   int rank_simulated = 0, rank_reaction = 0, rank_deformation = 0;  ///< 0: not ranked
   /// the other candidates whose ranking key equals this one's within a relative 1e-9 (their order is arbitrary)
@@ -90,10 +89,10 @@ struct PassiveCandidate {
 struct PassiveSelectResult {
   std::vector<PassiveCandidate> candidates;  ///< baseline first
   std::string selected_distance_rule, selected_simulated, selected_reaction, selected_deformation;
-  std::string reaction_kind;  ///< "attitude torque (free-floating base)" or "mount torque"
-  WrenchSet wrench_set;       ///< the unit wrenches of the worst case
-  std::string reaction_resisted_by;  ///< what resists the base reaction (wheels and their saturations, or the mount)
-  std::string reaction_ranked_by;    ///< the fields the reaction rank uses, in order ("unresisted_worst_Nm_per_unit, then ...")
+  std::string reaction_kind;            ///< "attitude torque (free-floating base)" or "mount torque"
+  WrenchSet wrench_set;                 ///< the unit wrenches of the worst case
+  std::string reaction_resisted_by;     ///< what resists the base reaction (wheels and their saturations, or the mount)
+  std::string reaction_ranked_by;       ///< the fields the reaction rank uses, in order ("unresisted_worst_Nm_per_unit, then ...")
   std::string reaction_ranking_reason;  ///< why that ranking
   std::vector<std::string> warnings;
 };

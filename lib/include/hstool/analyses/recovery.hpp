@@ -14,9 +14,9 @@
 
 #include <Eigen/Core>
 
+#include "hstool/io/output.hpp"
 #include "hstool/model/config.hpp"
 #include "hstool/model/json_reader.hpp"
-#include "hstool/io/output.hpp"
 
 namespace hstool {
 
@@ -29,11 +29,11 @@ struct LumpedBody {
   double mass_kg = 0;
   Eigen::Vector2d joint_m = Eigen::Vector2d::Zero();  ///< O: the passive joint axis in the plane (world)
   Eigen::Vector2d com_m = Eigen::Vector2d::Zero();    ///< G (world)
-  double G_distance_m = 0;         ///< |G - O|: seed 000's "equivalent mass center relative to the joint"
-  double theta_G_rad = 0;          ///< world angle of the line O -> G
-  double inertia_about_joint_kg_m2 = 0;  ///< I_O about the passive axis (eq. 10's numerator)
-  double K_m = 0;                  ///< centre of percussion distance K = I_O / (m |G - O|), eq. 10
-  double link_angle_rad = 0;       ///< world angle of the passive link's x axis
+  double G_distance_m = 0;                            ///< |G - O|: seed 000's "equivalent mass center relative to the joint"
+  double theta_G_rad = 0;                             ///< world angle of the line O -> G
+  double inertia_about_joint_kg_m2 = 0;               ///< I_O about the passive axis (eq. 10's numerator)
+  double K_m = 0;                                     ///< centre of percussion distance K = I_O / (m |G - O|), eq. 10
+  double link_angle_rad = 0;                          ///< world angle of the passive link's x axis
   /// theta_G - link_angle: the constant angle between the link's x axis and the line O -> G.
   double offset_rad = 0;
   std::string angle_reference = "the passive link's x axis";  ///< what the passive angles measure
@@ -57,10 +57,10 @@ struct RecoveryPhase {
   Eigen::Vector2d P_from = Eigen::Vector2d::Zero(), P_to = Eigen::Vector2d::Zero();
   Eigen::Vector2d O_from = Eigen::Vector2d::Zero(), O_to = Eigen::Vector2d::Zero();
   // internal parameters of the phase's reference
-  double omega0 = 0;                 ///< stop: initial angular rate of the body
-  Eigen::Vector2d Odot0 = Eigen::Vector2d::Zero();  ///< stop: initial velocity of O
-  Eigen::VectorXd lambda;            ///< stop: coefficients of the along-line acceleration
-  double distance_m = 0;             ///< translate: signed travel of P along t(theta)
+  double omega0 = 0;                                       ///< stop: initial angular rate of the body
+  Eigen::Vector2d Odot0 = Eigen::Vector2d::Zero();         ///< stop: initial velocity of O
+  Eigen::VectorXd lambda;                                  ///< stop: coefficients of the along-line acceleration
+  double distance_m = 0;                                   ///< translate: signed travel of P along t(theta)
   std::vector<Eigen::Vector2d> grid_O, grid_Od, grid_Odd;  ///< stop: O(t) on a uniform grid (integrated a_O)
 };
 
@@ -83,15 +83,15 @@ struct RecoveryOptions {
   int passive_joint = -1;
   RecoveryStart start = RecoveryStart::Scenario;  ///< JSON "start": "scenario" or "impact"
   // the target: exactly one of the three
-  std::optional<Eigen::VectorXd> target_q;    ///< the pre-hit configuration
-  std::optional<Eigen::Vector2d> target_tool;  ///< tool position (world x, y)
-  std::optional<Eigen::Vector2d> target_joint; ///< passive joint position (world x, y)
-  std::optional<double> target_angle;          ///< world angle of the passive link's x axis (rad)
+  std::optional<Eigen::VectorXd> target_q;      ///< the pre-hit configuration
+  std::optional<Eigen::Vector2d> target_tool;   ///< tool position (world x, y)
+  std::optional<Eigen::Vector2d> target_joint;  ///< passive joint position (world x, y)
+  std::optional<double> target_angle;           ///< world angle of the passive link's x axis (rad)
   double stop_time_s = 2, rotate_time_s = 5, translate_time_s = 5, settle_time_s = 2;
   double tolerance_m = 0.01, tolerance_rad = 0.01;
-  double kp = 100, kv = 20;   ///< task-space PD of the drivers on O (1/s^2, 1/s)
-  double sample_s = 0.01;     ///< output sampling interval
-  double accuracy = 1e-9;     ///< integrator accuracy
+  double kp = 100, kv = 20;  ///< task-space PD of the drivers on O (1/s^2, 1/s)
+  double sample_s = 0.01;    ///< output sampling interval
+  double accuracy = 1e-9;    ///< integrator accuracy
   bool simulate = true;
 };
 RecoveryOptions parseRecoveryOptions(const Scenario& sc);
@@ -154,7 +154,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state, co
 RecoveryReference recoveryReference(const std::vector<RecoveryPhase>& phases, double K, double t);
 
 OJson toJson(const RecoveryResult& r);
-Table toTable(const RecoveryResult& r);       ///< the CSV summary: a header and one row
+Table toTable(const RecoveryResult& r);          ///< the CSV summary: a header and one row
 std::string seriesCsv(const RecoveryResult& r);  ///< --series: one row per output sample
 std::string plotSvg(const RecoveryResult& r);    ///< --plot: the tool, passive-joint and base paths in the plane
 

@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
-#include "hstool/model/config.hpp"
 #include "hstool/analyses/iso15066.hpp"
 #include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
 
 namespace hstool {
 
@@ -46,15 +46,15 @@ struct SpeedLimitRow {
   double m_R_simple_kg = 0, m_H_kg = 0, mu_kg = 0;
   double k_body_N_per_m = 0;
   std::optional<double> k_covered_N_per_m;
-  std::optional<double> f_transient_N;                 ///< none: no transient contact permitted
-  std::optional<double> v_max_bare, v_max_covered;     ///< force-based, m/s
-  std::optional<double> v_max_pressure;                ///< pressure-based (covered when covered), m/s
-  std::string covered_limited_by;                      ///< which bound sets v_max_covered
-  std::optional<double> v_max;                         ///< governing limit, m/s
-  std::optional<double> energy_limit_J;                ///< F^2 / (2k) at the governing stiffness
-  double speed_m_per_s = 0;                            ///< current speed of the point along u
-  double energy_J = 0;                                 ///< mu v^2 / 2 at the current speed
-  std::string verdict;                                 ///< pass | fail | not-permitted
+  std::optional<double> f_transient_N;              ///< none: no transient contact permitted
+  std::optional<double> v_max_bare, v_max_covered;  ///< force-based, m/s
+  std::optional<double> v_max_pressure;             ///< pressure-based (covered when covered), m/s
+  std::string covered_limited_by;                   ///< which bound sets v_max_covered
+  std::optional<double> v_max;                      ///< governing limit, m/s
+  std::optional<double> energy_limit_J;             ///< F^2 / (2k) at the governing stiffness
+  double speed_m_per_s = 0;                         ///< current speed of the point along u
+  double energy_J = 0;                              ///< mu v^2 / 2 at the current speed
+  std::string verdict;                              ///< pass | fail | not-permitted
 };
 
 struct SpeedLimitResult {

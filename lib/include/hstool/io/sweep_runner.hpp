@@ -20,7 +20,7 @@ struct SweepSlice {
 SweepSlice shardSlice(size_t grid_n, const Shard& shard);
 
 struct SweepRunOptions {
-  size_t grid_n = 1;      ///< points in the whole grid (messages number them from 1)
+  size_t grid_n = 1;       ///< points in the whole grid (messages number them from 1)
   SweepSlice slice{0, 1};  ///< the points to run
   int jobs = 1;
   bool csv = false;       ///< CSV rows; otherwise JSON: an array when swept, one document when not

@@ -37,9 +37,9 @@ RobotModel loadRobot(const std::string& path, const std::vector<Override>& overr
 
 /// The state a scenario puts the robot in.
 struct RobotState {
-  Eigen::VectorXd q, qdot;  ///< arm joints, rad or m (and per second), in model.joints order
-  double base_x = 0, base_y = 0, base_yaw = 0;  ///< base pose in the world (m, rad)
-  double base_vx = 0, base_vy = 0, base_wz = 0; ///< base velocity in the world (m/s, rad/s)
+  Eigen::VectorXd q, qdot;                       ///< arm joints, rad or m (and per second), in model.joints order
+  double base_x = 0, base_y = 0, base_yaw = 0;   ///< base pose in the world (m, rad)
+  double base_vx = 0, base_vy = 0, base_wz = 0;  ///< base velocity in the world (m/s, rad/s)
 };
 
 /// A loaded scenario (or a bare robot file, which gives a scenario with q = 0 and no blocks).

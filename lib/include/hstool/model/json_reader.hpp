@@ -37,8 +37,8 @@ class JsonView {
 
   // ---- object access (this must be an object; checked on construction by requireObject) ----
   void requireObject() const;
-  bool has(const std::string& key) const;           ///< present; also marks the key as known
-  JsonView at(const std::string& key) const;        ///< required member
+  bool has(const std::string& key) const;                     ///< present; also marks the key as known
+  JsonView at(const std::string& key) const;                  ///< required member
   std::optional<JsonView> get(const std::string& key) const;  ///< optional member
   /// Marks keys as known without reading them (e.g. documentation fields like "source").
   void allow(std::initializer_list<const char*> keys) const;
@@ -65,15 +65,13 @@ class JsonView {
   std::string string(const std::string& key) const;
   std::string string(const std::string& key, const std::string& def) const;
   /// A string from a fixed set; the message lists the choices.
-  std::string choice(const std::string& key, const std::vector<std::string>& choices,
-                     const std::string& def = "") const;
+  std::string choice(const std::string& key, const std::vector<std::string>& choices, const std::string& def = "") const;
   bool boolean(const std::string& key, bool def) const;
 
   /// An angle given as `key` (radians) or `key_deg` (degrees), not both.
   std::optional<double> angle(const std::string& key) const;
   /// A list of numbers of length n (n = 0: any length); `key_deg` variant when deg_alt.
-  std::optional<std::vector<double>> numbers(const std::string& key, size_t n = 0,
-                                             bool angle_alt = false) const;
+  std::optional<std::vector<double>> numbers(const std::string& key, size_t n = 0, bool angle_alt = false) const;
   Eigen::Vector3d vec3(const std::string& key, const Eigen::Vector3d& def) const;
   std::optional<Eigen::Vector3d> vec3(const std::string& key) const;
 

@@ -32,9 +32,9 @@ enum class ShapeType { None, Rod, Cylinder, HollowCylinder, Box, Sphere };
 /// Rods and cylinders lie along the link's x axis from the origin (0..length) unless `centered`.
 struct Shape {
   ShapeType type = ShapeType::None;
-  double length = 0;        ///< rod, cylinder, hollow cylinder (m)
-  double radius = 0;        ///< cylinder, hollow cylinder (outer), sphere (m)
-  double inner_radius = 0;  ///< hollow cylinder (m)
+  double length = 0;                               ///< rod, cylinder, hollow cylinder (m)
+  double radius = 0;                               ///< cylinder, hollow cylinder (outer), sphere (m)
+  double inner_radius = 0;                         ///< hollow cylinder (m)
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box edge lengths (m)
   /// Inertia of a body of mass m with this shape about its own centroid, in the link frame.
   Inertia inertiaAboutCentroid(double mass) const;
@@ -119,11 +119,11 @@ struct Base {
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< base frame
   Inertia inertia;
   Shape shape;
-  Transform mount;                                ///< arm mount (the "base" link frame) in the base frame
-  double wheel_radius = 0, track = 0;             ///< m, diff-drive
+  Transform mount;                                         ///< arm mount (the "base" link frame) in the base frame
+  double wheel_radius = 0, track = 0;                      ///< m, diff-drive
   Eigen::Vector3d slider_axis = Eigen::Vector3d::UnitX();  ///< slider base: translation direction (world)
   std::vector<ReactionWheel> reaction_wheels;
-  BaseLimits limits;                              ///< diff-drive only
+  BaseLimits limits;  ///< diff-drive only
   bool moving() const { return type != BaseType::Fixed; }
 };
 
@@ -142,20 +142,20 @@ struct RobotModel {
   std::vector<Joint> joints;
   std::optional<Tool> tool;
 
-  int linkIndex(const std::string& name) const;   ///< -1 if unknown; "base" is not a link
-  int jointIndex(const std::string& name) const;  ///< -1 if unknown
+  int linkIndex(const std::string& name) const;     ///< -1 if unknown; "base" is not a link
+  int jointIndex(const std::string& name) const;    ///< -1 if unknown
   int jointOfChild(const std::string& link) const;  ///< index of the joint whose child is `link`
   // Topology (the one tree walk): per joint, the joint whose child is its parent link (-1: the
   // base). Computed once by buildTopology() when the loader builds the model; a model assembled
   // by hand without it is walked by parent names instead (the same answers).
   std::vector<int> parent_joint;
   void buildTopology();
-  int parentJoint(int j) const;                ///< -1: joint j hangs from the base
-  bool inSubtree(int j, int k) const;          ///< joint k is joint j or distal to it
-  std::vector<int> chainToBase(int j) const;   ///< j, its parent joint, ..., the joint on the base (empty for -1)
+  int parentJoint(int j) const;               ///< -1: joint j hangs from the base
+  bool inSubtree(int j, int k) const;         ///< joint k is joint j or distal to it
+  std::vector<int> chainToBase(int j) const;  ///< j, its parent joint, ..., the joint on the base (empty for -1)
   std::vector<std::string> linkNames() const;
   std::vector<std::string> jointNames() const;
-  double totalMass() const;                         ///< links + moving base + wheels
+  double totalMass() const;  ///< links + moving base + wheels
   size_t dof() const { return joints.size(); }
 };
 

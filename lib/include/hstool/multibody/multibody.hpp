@@ -29,8 +29,7 @@ struct MultibodyImpl;  // Simbody objects; see lib/src/multibody_impl.hpp
 /// classic 1 / (u^T J_F M_FF^-1 J_F^T u); a wheeled base's no-slip constraint enters through N
 /// (Multibody::allowedVelocities). nullopt when nothing can move along u (an immovable robot). The one
 /// implementation used by impact, speed-limit, manipulability, passive-select and cover-thickness.
-std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u,
-                                    const Eigen::MatrixXd& N);
+std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u, const Eigen::MatrixXd& N);
 
 /// The diff-drive base's allowed velocities (seed 000 eq. 6-7, seed 003 eq. 2) in the planar
 /// base mobilities [yaw, x, y] (Simbody's Planar order): columns (v, omega), v the forward speed of

@@ -50,8 +50,14 @@ class DormandPrince45 {
         if (!(q <= err)) err = q;  // the larger one, and a NaN propagates (std::max would drop it)
       }
       r.error = err;
-      if (!std::isfinite(err)) { r.status = Status::NonFinite; return r; }
-      if (err > 1 && h < min_step_) { r.status = Status::StepTooSmall; return r; }
+      if (!std::isfinite(err)) {
+        r.status = Status::NonFinite;
+        return r;
+      }
+      if (err > 1 && h < min_step_) {
+        r.status = Status::StepTooSmall;
+        return r;
+      }
       if (err <= 1) {
         y = yn;
         r.taken = h;
@@ -68,8 +74,7 @@ class DormandPrince45 {
   static constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
   static constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176, a65 = -5103.0 / 18656;
   static constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
-  static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525,
-                          e7 = -1.0 / 40;
+  static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
 
  private:
   struct Term {

@@ -32,8 +32,10 @@ std::array<double, 7> memberships(double x, double spacing) {
   std::array<double, 7> mu{};
   for (int i = 0; i < 7; ++i) {
     const double p = (i - 3) * spacing;
-    if ((i == 0 && x <= p) || (i == 6 && x >= p)) mu[static_cast<size_t>(i)] = 1;
-    else mu[static_cast<size_t>(i)] = std::max(0.0, 1 - std::abs(x - p) / spacing);
+    if ((i == 0 && x <= p) || (i == 6 && x >= p))
+      mu[static_cast<size_t>(i)] = 1;
+    else
+      mu[static_cast<size_t>(i)] = std::max(0.0, 1 - std::abs(x - p) / spacing);
   }
   return mu;
 }
@@ -47,7 +49,7 @@ double FuzzyDamping::operator()(double v, double F) const {
     for (size_t j = 0; j < 7; ++j) {
       const double w = std::min(mv[i], mf[j]);  // AND = min
       auto& c = mc[static_cast<size_t>(kFuzzyRuleTable[i][j])];
-      c = std::max(c, w);                        // rules with the same class: max
+      c = std::max(c, w);  // rules with the same class: max
     }
   }
   double num = 0, den = 0;
@@ -70,18 +72,26 @@ double virtualMass(double C, const AdmittanceParams& p) {
 
 const char* toString(AdmittanceMethod m) {
   switch (m) {
-    case AdmittanceMethod::I: return "I";
-    case AdmittanceMethod::II: return "II";
-    case AdmittanceMethod::III: return "III";
-    default: return "IV";
+    case AdmittanceMethod::I:
+      return "I";
+    case AdmittanceMethod::II:
+      return "II";
+    case AdmittanceMethod::III:
+      return "III";
+    default:
+      return "IV";
   }
 }
 const char* describe(AdmittanceMethod m) {
   switch (m) {
-    case AdmittanceMethod::I: return "constant admittance (C = C0, M = beta C0)";
-    case AdmittanceMethod::II: return "fuzzy damping, constant mass";
-    case AdmittanceMethod::III: return "fuzzy damping, virtual mass of eq. 6";
-    default: return "fuzzy damping, eq. 6 mass, observer velocity feed-forward (eq. 14, 21-23)";
+    case AdmittanceMethod::I:
+      return "constant admittance (C = C0, M = beta C0)";
+    case AdmittanceMethod::II:
+      return "fuzzy damping, constant mass";
+    case AdmittanceMethod::III:
+      return "fuzzy damping, virtual mass of eq. 6";
+    default:
+      return "fuzzy damping, eq. 6 mass, observer velocity feed-forward (eq. 14, 21-23)";
   }
 }
 

@@ -13,9 +13,11 @@ namespace hstool {
 namespace admittance {
 
 /// eq. 22's gate per joint, decided from the observer's state at the start of the control period.
-Eigen::VectorXd feedForwardGate(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat, const Eigen::Vector3d& Fhat_dot);
+Eigen::VectorXd feedForwardGate(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat,
+                                const Eigen::Vector3d& Fhat_dot);
 /// eq. 21-23: the velocity feed-forward J_v T K_f gate M^-1 J_v^T F_hat.
-Eigen::Vector3d feedForward(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat, const Eigen::VectorXd& gate);
+Eigen::Vector3d feedForward(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat,
+                            const Eigen::VectorXd& gate);
 
 /// The z support M z'' + B z' + K (z - z_d) = F_z (eq. 24-25), exact zero-order-hold discretization:
 /// [z - z_d, z'](k+1) = Phi [z - z_d, z'](k) + Gam F_z(k).
@@ -34,8 +36,8 @@ struct ControlLoop {
   std::string who;  ///< "admittance method X" (messages)
   double T;
   ZSupport z;
-  double aobs;           ///< the observer's gain per period, 1 - exp(-nu T) (eq. 14, 20)
-  bool fuzzy, varmass;   ///< fuzzy damping (eq. 8), virtual mass of eq. 6
+  double aobs;                                   ///< the observer's gain per period, 1 - exp(-nu T) (eq. 14, 20)
+  bool fuzzy, varmass;                           ///< fuzzy damping (eq. 8), virtual mass of eq. 6
   Eigen::Vector2d vd = Eigen::Vector2d::Zero();  ///< admittance velocity (x, y)
   Eigen::Vector2d ez = Eigen::Vector2d::Zero();  ///< z - z_d, z'
   Eigen::Vector3d Fhat = Eigen::Vector3d::Zero(), dvf = Eigen::Vector3d::Zero(), Fhat_dot = Eigen::Vector3d::Zero();

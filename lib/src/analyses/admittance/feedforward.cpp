@@ -25,8 +25,8 @@ FeedForwardModel feedForwardModel(const RobotModel& robot, const RobotState& sta
   } catch (const AnalysisError&) {
     throw;
   } catch (const std::exception& e) {
-    throw AnalysisError("method IV's feed-forward: the Jacobian and mass matrix of robot '" + robot.name + "' at the scenario's q could not be computed: " +
-                        libraryReason(e.what()));
+    throw AnalysisError("method IV's feed-forward: the Jacobian and mass matrix of robot '" + robot.name +
+                        "' at the scenario's q could not be computed: " + libraryReason(e.what()));
   }
   const auto n = static_cast<Eigen::Index>(robot.dof());
   f.Jv.resize(3, n);
@@ -48,22 +48,25 @@ namespace admittance {
 // The gate is decided from the observer's state at the start of the control period (its estimate and
 // rate then), the feed-forward applied with the updated estimate: a causal controller, and a gate that
 // does not jump with the force being solved for in the inverse problem.
-Eigen::VectorXd feedForwardGate(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat, const Eigen::Vector3d& Fhat_dot) {
+Eigen::VectorXd feedForwardGate(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat,
+                                const Eigen::Vector3d& Fhat_dot) {
   const Eigen::VectorXd tau = ff.Jv.transpose() * Fhat, dtau = ff.Jv.transpose() * Fhat_dot;
   const double dl = (1.5 * M_PI - p.sb) / p.sa, du = (2.5 * M_PI - p.sb) / p.sa;
   Eigen::VectorXd g = Eigen::VectorXd::Zero(tau.size());
   for (Eigen::Index j = 0; j < std::min<Eigen::Index>(3, tau.size()); ++j) {
     const double a = std::abs(tau[j]), r = std::abs(dtau[j]);
-    if (a >= p.torque_threshold_Nm || r >= du) g[j] = 1;
-    else if (r > dl) g[j] = 0.5 * (std::sin(p.sa * r + p.sb) + 1);
+    if (a >= p.torque_threshold_Nm || r >= du)
+      g[j] = 1;
+    else if (r > dl)
+      g[j] = 0.5 * (std::sin(p.sa * r + p.sb) + 1);
   }
   return g;
 }
-Eigen::Vector3d feedForward(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat, const Eigen::VectorXd& gate) {
+Eigen::Vector3d feedForward(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat,
+                            const Eigen::VectorXd& gate) {
   const Eigen::VectorXd qf = p.T_s * p.kf * gate.asDiagonal() * (ff.MinvJvT * Fhat);  // eq. 21: T K_f M^-1 tau
-  return ff.Jv * qf;                                                              // eq. 23
+  return ff.Jv * qf;                                                                  // eq. 23
 }
-
 
 }  // namespace admittance
 }  // namespace hstool

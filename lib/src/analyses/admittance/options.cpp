@@ -13,8 +13,8 @@
 namespace hstool {
 
 AdmittanceInput readAdmittanceCsv(const std::string& path, bool velocity) {
-  const std::vector<std::string> want = velocity ? std::vector<std::string>{"vx_m_s", "vy_m_s", "vz_m_s"}
-                                                 : std::vector<std::string>{"Fx_N", "Fy_N", "Fz_N"};
+  const std::vector<std::string> want =
+      velocity ? std::vector<std::string>{"vx_m_s", "vy_m_s", "vz_m_s"} : std::vector<std::string>{"Fx_N", "Fy_N", "Fz_N"};
   // the one CSV reader (bounded, strict decimal cells, byte-order mark dropped); its row cap is ours
   CsvReader csv(path, "t_s," + want[0] + "," + want[1] + "," + want[2], kAdmittanceMaxCsvRows);
   const std::vector<std::string>& header = csv.header();
@@ -65,8 +65,8 @@ AdmittanceInput synthetic(const JsonView& v, double T) {
   // compared as a double: D / T can exceed every integer type (1e17 / 0.002 overflowed llround)
   const double periods = D / T;
   if (!(periods <= kAdmittanceMaxPeriods * (1 + 1e-9)))  // slack: 2000 s / 0.002 s rounds above 1e6
-    v.failKey("duration_s", "duration_s / control_period_s = " + fmtNum(periods) + " control periods, more than the " + fmtNum(kAdmittanceMaxPeriods) +
-                                " allowed (every method keeps its series)");
+    v.failKey("duration_s", "duration_s / control_period_s = " + fmtNum(periods) + " control periods, more than the " +
+                                fmtNum(kAdmittanceMaxPeriods) + " allowed (every method keeps its series)");
   const long n = static_cast<long>(std::llround(periods));
   if (type == "walking") {
     // the planned hand follows a sine-like path y = A sin(2 pi x / lambda) at a forward speed that rises
@@ -77,8 +77,9 @@ AdmittanceInput synthetic(const JsonView& v, double T) {
     in.human_stiffness = v.number("arm_stiffness_N_per_m", 100.0, Check::Positive);
     in.human_damping = v.number("arm_damping_Ns_per_m", 20.0, Check::NonNegative);
     if (2 * ramp > D) v.failKey("ramp_s", "twice the ramp must fit in duration_s");
-    in.description = "walking: speed " + fmtNum(V) + " m/s along y = " + fmtNum(A) + " sin(2 pi x / " + fmtNum(lambda) + "), " + fmtNum(ramp) +
-                     " s ramps, " + fmtNum(D) + " s; arm " + fmtNum(in.human_stiffness) + " N/m, " + fmtNum(in.human_damping) + " N s/m";
+    in.description = "walking: speed " + fmtNum(V) + " m/s along y = " + fmtNum(A) + " sin(2 pi x / " + fmtNum(lambda) + "), " +
+                     fmtNum(ramp) + " s ramps, " + fmtNum(D) + " s; arm " + fmtNum(in.human_stiffness) + " N/m, " +
+                     fmtNum(in.human_damping) + " N s/m";
     auto speed = [&](double tt) { return V * std::min(smooth01(tt / ramp), smooth01((D - tt) / ramp)); };
     double x = 0;
     for (long k = 0; k <= n; ++k) {
@@ -101,14 +102,18 @@ AdmittanceInput synthetic(const JsonView& v, double T) {
   if (!(t0 < D)) v.failKey("start_s", "must be smaller than duration_s");
   const double ramp = type == "ramp" ? v.number("ramp_s", 1.0, Check::Positive) : 0;
   const double period = type == "sine" ? v.number("period_s", 2.0, Check::Positive) : 0;
-  in.description = type + " force [" + fmtNum(F0.x()) + ", " + fmtNum(F0.y()) + ", " + fmtNum(F0.z()) + "] N from " + fmtNum(t0) + " s, " + fmtNum(D) + " s";
+  in.description = type + " force [" + fmtNum(F0.x()) + ", " + fmtNum(F0.y()) + ", " + fmtNum(F0.z()) + "] N from " + fmtNum(t0) + " s, " +
+                   fmtNum(D) + " s";
   for (long k = 0; k <= n; ++k) {
     const double t = k * T;
     double s = 0;
     if (t >= t0) {
-      if (type == "step") s = 1;
-      else if (type == "ramp") s = std::min(1.0, (t - t0) / ramp);
-      else s = std::sin(2 * M_PI * (t - t0) / period);
+      if (type == "step")
+        s = 1;
+      else if (type == "ramp")
+        s = std::min(1.0, (t - t0) / ramp);
+      else
+        s = std::sin(2 * M_PI * (t - t0) / period);
     }
     in.t.push_back(t);
     in.value.push_back(s * F0);
@@ -132,9 +137,11 @@ void readParams(const JsonView& v, AdmittanceParams& p) {
   p.fuzzy.force_spacing_N = q->number("force_spacing_N", p.fuzzy.force_spacing_N, Check::Positive);
   p.fuzzy.velocity_spacing_m_s = q->number("velocity_spacing_m_s", p.fuzzy.velocity_spacing_m_s, Check::Positive);
   // eq. 6's mass lies between beta (1 - epsilon) C and beta C over the damping range
-  const double M_lo = p.beta_s * (1 - p.epsilon) * std::min(p.C0_Ns_per_m, p.fuzzy.C_min_Ns_per_m), M_hi = p.beta_s * std::max(p.C0_Ns_per_m, p.fuzzy.C_max_Ns_per_m);
+  const double M_lo = p.beta_s * (1 - p.epsilon) * std::min(p.C0_Ns_per_m, p.fuzzy.C_min_Ns_per_m),
+               M_hi = p.beta_s * std::max(p.C0_Ns_per_m, p.fuzzy.C_max_Ns_per_m);
   if (!(M_lo > 0) || !std::isfinite(M_hi))
-    q->failKey("beta", "the virtual mass beta C (eq. 6) spans [" + fmtNum(M_lo) + ", " + fmtNum(M_hi) + "] kg over the damping range: not a finite positive mass");
+    q->failKey("beta", "the virtual mass beta C (eq. 6) spans [" + fmtNum(M_lo) + ", " + fmtNum(M_hi) +
+                           "] kg over the damping range: not a finite positive mass");
   q->finish();
 }
 
@@ -166,11 +173,16 @@ void readMethods(const JsonView& v, std::vector<AdmittanceMethod>& methods) {
   if (m->size() == 0) m->fail("give at least one of \"I\", \"II\", \"III\", \"IV\"");
   for (size_t i = 0; i < m->size(); ++i) {
     std::string s = (*m)[i].string();
-    if (s == "I") methods.push_back(AdmittanceMethod::I);
-    else if (s == "II") methods.push_back(AdmittanceMethod::II);
-    else if (s == "III") methods.push_back(AdmittanceMethod::III);
-    else if (s == "IV") methods.push_back(AdmittanceMethod::IV);
-    else (*m)[i].fail("expected one of \"I\", \"II\", \"III\", \"IV\" (seed 003 sec. 5.2)");
+    if (s == "I")
+      methods.push_back(AdmittanceMethod::I);
+    else if (s == "II")
+      methods.push_back(AdmittanceMethod::II);
+    else if (s == "III")
+      methods.push_back(AdmittanceMethod::III);
+    else if (s == "IV")
+      methods.push_back(AdmittanceMethod::IV);
+    else
+      (*m)[i].fail("expected one of \"I\", \"II\", \"III\", \"IV\" (seed 003 sec. 5.2)");
     if (std::find(methods.begin(), methods.end() - 1, methods.back()) != methods.end() - 1)
       (*m)[i].fail("method \"" + s + "\" is listed twice");
   }
@@ -181,8 +193,9 @@ AdmittanceInput readCsvInput(const std::string& path, bool vel, double T) {
   AdmittanceInput in = readAdmittanceCsv(path, vel);
   const double periods = in.duration() / T;
   if (!(periods <= kAdmittanceMaxPeriods * (1 + 1e-9)))  // slack: 2000 s / 0.002 s rounds above 1e6
-    throw InputError(path, "", "t_s spans " + fmtNum(in.duration()) + " s = " + fmtNum(periods) + " control periods of " + fmtNum(T) +
-                                   " s, more than the " + fmtNum(kAdmittanceMaxPeriods) + " allowed (every method keeps its series)");
+    throw InputError(path, "",
+                     "t_s spans " + fmtNum(in.duration()) + " s = " + fmtNum(periods) + " control periods of " + fmtNum(T) +
+                         " s, more than the " + fmtNum(kAdmittanceMaxPeriods) + " allowed (every method keeps its series)");
   return in;
 }
 
@@ -196,7 +209,9 @@ AdmittanceInput readInput(const JsonView& v, const Scenario& sc, const std::stri
   }
   auto in = v.get("input");
   if (!in)
-    v.failKey("input", "required: {\"type\": \"step\"|\"ramp\"|\"sine\"|\"walking\", ...}, {\"force_csv\": FILE} or {\"velocity_csv\": FILE} (or --force-csv/--velocity-csv)");
+    v.failKey("input",
+              "required: {\"type\": \"step\"|\"ramp\"|\"sine\"|\"walking\", ...}, {\"force_csv\": FILE} or {\"velocity_csv\": FILE} (or "
+              "--force-csv/--velocity-csv)");
   in->requireObject();
   AdmittanceInput out;
   if (in->has("force_csv") || in->has("velocity_csv")) {

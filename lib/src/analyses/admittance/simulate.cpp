@@ -29,8 +29,9 @@ ZSupport discretizeZSupport(const AdmittanceParams& p, const std::string& who) {
   {
     const double nb = big.cwiseAbs().rowwise().sum().maxCoeff();
     if (!std::isfinite(nb) || nb > 1e6)
-      throw AnalysisError(who + ": the z support is too stiff for the control period (|A T| = " + fmtNum(nb) + " with K_z / M_z = " + fmtNum(p.Kz_N_per_m / p.Mz_kg) +
-                          " 1/s^2, B_z / M_z = " + fmtNum(p.Bz_Ns_per_m / p.Mz_kg) + " 1/s, T = " + fmtNum(T) + " s): raise z.mass_kg or lower its stiffness/damping");
+      throw AnalysisError(who + ": the z support is too stiff for the control period (|A T| = " + fmtNum(nb) +
+                          " with K_z / M_z = " + fmtNum(p.Kz_N_per_m / p.Mz_kg) + " 1/s^2, B_z / M_z = " + fmtNum(p.Bz_Ns_per_m / p.Mz_kg) +
+                          " 1/s, T = " + fmtNum(T) + " s): raise z.mass_kg or lower its stiffness/damping");
     int squarings = 10;
     while (squarings < 40 && nb / std::ldexp(1.0, squarings) > 0.5) ++squarings;
     Eigen::Matrix4d X = big / std::ldexp(1.0, squarings);
@@ -43,11 +44,13 @@ ZSupport discretizeZSupport(const AdmittanceParams& p, const std::string& who) {
   ZSupport z;
   z.Phi = E.topLeftCorner(2, 2);
   z.Gam = E.block(0, 2, 2, 1);
-  if (!z.Phi.allFinite() || !z.Gam.allFinite()) throw AnalysisError(who + ": the z support's discretization is not finite (check the z block)");
+  if (!z.Phi.allFinite() || !z.Gam.allFinite())
+    throw AnalysisError(who + ": the z support's discretization is not finite (check the z block)");
   return z;
 }
 
-ControlLoop::ControlLoop(const AdmittanceInput& in_, AdmittanceMethod m_, const AdmittanceParams& p_, const FeedForwardModel* ff_, std::string who_)
+ControlLoop::ControlLoop(const AdmittanceInput& in_, AdmittanceMethod m_, const AdmittanceParams& p_, const FeedForwardModel* ff_,
+                         std::string who_)
     : in(in_), m(m_), p(p_), ff(ff_), who(std::move(who_)), T(p_.T_s), z(discretizeZSupport(p_, who)) {
   aobs = 1 - std::exp(-p.observer_rate_per_s * T);
   fuzzy = m != AdmittanceMethod::I;
@@ -99,14 +102,24 @@ Eigen::Vector3d ControlLoop::inverseForce(double t, const Eigen::Vector3d& start
       double glo = g(lo), ghi = g(hi);
       for (int e = 0; e < 60 && glo * ghi > 0; ++e) {
         const double w = hi - lo;
-        if (glo > 0) { lo -= w; glo = g(lo); }
-        else { hi += w; ghi = g(hi); }
+        if (glo > 0) {
+          lo -= w;
+          glo = g(lo);
+        } else {
+          hi += w;
+          ghi = g(hi);
+        }
       }
       if (glo * ghi > 0) throw AnalysisError("admittance: no force reproduces the hand velocity at t = " + fmtNum(t) + " s");
       for (int it = 0; it < 200 && hi - lo > 1e-11 * std::max(1.0, std::abs(lo)); ++it) {
         const double mid = 0.5 * (lo + hi), gm = g(mid);
-        if ((gm > 0) == (ghi > 0)) { hi = mid; ghi = gm; }
-        else { lo = mid; glo = gm; }
+        if ((gm > 0) == (ghi > 0)) {
+          hi = mid;
+          ghi = gm;
+        } else {
+          lo = mid;
+          glo = gm;
+        }
       }
       F[axis] = 0.5 * (lo + hi);
     }
@@ -144,21 +157,25 @@ void ControlLoop::advance(const Eigen::Vector3d& F, const Eigen::Vector2d& C, co
 namespace {
 
 // The checks of a method's inputs; the number of control periods n (the run has n + 1 samples).
-long controlPeriods(const AdmittanceInput& in, AdmittanceMethod m, const AdmittanceParams& p, const FeedForwardModel* ff, const std::string& who) {
+long controlPeriods(const AdmittanceInput& in, AdmittanceMethod m, const AdmittanceParams& p, const FeedForwardModel* ff,
+                    const std::string& who) {
   if (m == AdmittanceMethod::IV && !ff) throw AnalysisError("method IV needs the robot model for its feed-forward");
   if (m == AdmittanceMethod::IV && in.inverse)
-    throw AnalysisError("method IV with a hand-velocity input: the exact inverse is unstable (the feed-forward passes the force to the velocity "
-                        "within one control period, so the force that tracks the velocity exactly oscillates and grows); use a walking input "
-                        "(a person model) or a force profile for method IV, or --method I,II,III");
+    throw AnalysisError(
+        "method IV with a hand-velocity input: the exact inverse is unstable (the feed-forward passes the force to the velocity "
+        "within one control period, so the force that tracks the velocity exactly oscillates and grows); use a walking input "
+        "(a person model) or a force profile for method IV, or --method I,II,III");
   const double T = p.T_s;
-  if (!(T > 0) || !std::isfinite(T)) throw AnalysisError(who + ": the control period must be a finite number > 0 (got " + fmtNum(T) + " s)");
+  if (!(T > 0) || !std::isfinite(T))
+    throw AnalysisError(who + ": the control period must be a finite number > 0 (got " + fmtNum(T) + " s)");
   if (in.t.empty() || in.value.size() != in.t.size() || (in.human && in.position.size() != in.t.size()))
     throw AnalysisError(who + ": the input has no samples (or its columns differ in length)");
   // the limit of parseAdmittanceOptions, kept here for callers of the library (compared as a double:
   // the count can exceed every integer type)
   const double periods = in.duration() / T;
   if (!(periods <= kAdmittanceMaxPeriods * (1 + 1e-9)))  // slack: 2000 s / 0.002 s rounds above 1e6
-    throw AnalysisError(who + ": the input spans " + fmtNum(periods) + " control periods, more than the " + fmtNum(kAdmittanceMaxPeriods) + " allowed");
+    throw AnalysisError(who + ": the input spans " + fmtNum(periods) + " control periods, more than the " + fmtNum(kAdmittanceMaxPeriods) +
+                        " allowed");
   return static_cast<long>(std::floor(periods + 1e-9));
 }
 
@@ -167,19 +184,21 @@ void checkForce(const ControlLoop& L, const Eigen::Vector3d& F, double t) {
   if (F.allFinite() && F.norm() <= kAdmittanceMaxForce_N) return;
   const AdmittanceInput& in = L.in;
   const std::string what = in.human ? "the person's force" : in.inverse ? "the force that reproduces the hand velocity" : "the input force";
-  throw AnalysisError(L.who + ": " + what + " reaches |F| = " + fmtNum(F.norm()) + " N at t = " + fmtNum(t) + " s, more than the " +
-                      fmtNum(kAdmittanceMaxForce_N) + " N the analysis accepts: " +
-                      (in.human ? "the walk asks too much of the arm (speed, amplitude, wavelength), or the loop is unstable at this control period "
-                                  "(lower the arm stiffness/damping of the walk, the feed-forward gain, or raise the damping C)"
-                       : in.inverse ? "the hand velocity asks too much, or the loop is unstable at this control period"
-                                    : "lower the input force"));
+  throw AnalysisError(
+      L.who + ": " + what + " reaches |F| = " + fmtNum(F.norm()) + " N at t = " + fmtNum(t) + " s, more than the " +
+      fmtNum(kAdmittanceMaxForce_N) + " N the analysis accepts: " +
+      (in.human     ? "the walk asks too much of the arm (speed, amplitude, wavelength), or the loop is unstable at this control period "
+                      "(lower the arm stiffness/damping of the walk, the feed-forward gain, or raise the damping C)"
+       : in.inverse ? "the hand velocity asks too much, or the loop is unstable at this control period"
+                    : "lower the input force"));
 }
 
 // a non-finite state would vanish from the maxima (std::max drops NaN) and leave a silently wrong summary
 void checkState(const ControlLoop& L, const Eigen::Vector2d& C, const Eigen::Vector2d& M, double t) {
   if (!C.allFinite() || !M.allFinite() || !(C.minCoeff() > 0) || !(M.minCoeff() > 0))
-    throw AnalysisError(L.who + ": the damping or virtual mass is not a finite positive number at t = " + fmtNum(t) + " s (C = [" + fmtNum(C[0]) + ", " +
-                        fmtNum(C[1]) + "] N s/m, M = [" + fmtNum(M[0]) + ", " + fmtNum(M[1]) + "] kg): check the params block");
+    throw AnalysisError(L.who + ": the damping or virtual mass is not a finite positive number at t = " + fmtNum(t) + " s (C = [" +
+                        fmtNum(C[0]) + ", " + fmtNum(C[1]) + "] N s/m, M = [" + fmtNum(M[0]) + ", " + fmtNum(M[1]) +
+                        "] kg): check the params block");
   if (!L.vr.allFinite() || !L.xr.allFinite() || !L.ez.allFinite() || !L.dvf.allFinite())
     throw AnalysisError(L.who + ": the controller's velocity is not finite at t = " + fmtNum(t) + " s (the loop diverges)");
 }

@@ -50,9 +50,11 @@ OJson toJson(const AdmittanceResult& r) {
 
 Table toTable(const AdmittanceResult& r) {
   Table t;
-  t.header = {"method", "max_force_N", "mean_force_N", "max_speed_m_s", "mean_speed_m_s", "C_min_Ns_per_m", "C_max_Ns_per_m", "M_min_kg", "M_max_kg"};
+  t.header = {"method",         "max_force_N",    "mean_force_N", "max_speed_m_s", "mean_speed_m_s",
+              "C_min_Ns_per_m", "C_max_Ns_per_m", "M_min_kg",     "M_max_kg"};
   for (const auto& m : r.methods)
-    t.rows.push_back({toString(m.method), m.max_force_N, m.mean_force_N, m.max_speed_m_s, m.mean_speed_m_s, m.C_min, m.C_max, m.M_min, m.M_max});
+    t.rows.push_back(
+        {toString(m.method), m.max_force_N, m.mean_force_N, m.max_speed_m_s, m.mean_speed_m_s, m.C_min, m.C_max, m.M_min, m.M_max});
   return t;
 }
 
@@ -60,8 +62,8 @@ namespace {
 // the series CSV in pieces of at most 4096 rows (a table of every row would take about 1 kB a row)
 void seriesCsvPieces(const AdmittanceResult& r, const std::function<void(const std::string&)>& put) {
   Table t;
-  t.header = {"method", "t_s", "Fx_N", "Fy_N", "Fz_N", "vx_m_s", "vy_m_s", "vz_m_s", "Cx_Ns_per_m", "Cy_Ns_per_m", "Mx_kg", "My_kg",
-              "dvf_x_m_s", "dvf_y_m_s", "dvf_z_m_s"};
+  t.header = {"method",      "t_s",         "Fx_N",  "Fy_N",  "Fz_N",      "vx_m_s",    "vy_m_s",   "vz_m_s",
+              "Cx_Ns_per_m", "Cy_Ns_per_m", "Mx_kg", "My_kg", "dvf_x_m_s", "dvf_y_m_s", "dvf_z_m_s"};
   bool header = true;
   auto flush = [&] {
     put(toCsvText(t, header));
@@ -71,8 +73,8 @@ void seriesCsvPieces(const AdmittanceResult& r, const std::function<void(const s
   for (const auto& m : r.methods) {
     const auto& s = m.series;
     for (size_t k = 0; k < s.t.size(); ++k) {
-      t.rows.push_back({toString(m.method), s.t[k], s.F[k].x(), s.F[k].y(), s.F[k].z(), s.v[k].x(), s.v[k].y(), s.v[k].z(), s.C[k].x(), s.C[k].y(),
-                        s.M[k].x(), s.M[k].y(), s.dvf[k].x(), s.dvf[k].y(), s.dvf[k].z()});
+      t.rows.push_back({toString(m.method), s.t[k], s.F[k].x(), s.F[k].y(), s.F[k].z(), s.v[k].x(), s.v[k].y(), s.v[k].z(), s.C[k].x(),
+                        s.C[k].y(), s.M[k].x(), s.M[k].y(), s.dvf[k].x(), s.dvf[k].y(), s.dvf[k].z()});
       if (t.rows.size() == 4096) flush();
     }
   }

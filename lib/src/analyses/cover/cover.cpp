@@ -24,8 +24,10 @@ std::vector<ImpactResult> simulateHits(const RobotModel& robot, const RobotState
 /// The hit with a softer cover: its own stiffness and damping scaled by s, the body in series as before.
 ImpactResult softerHit(const RobotModel& robot, const RobotState& state, const CoverHit& h, double s) {
   ImpactOptions io = h.io;
-  if (io.law.type == ContactLawType::KelvinVoigt) io.law.stiffness = seriesStiffness(s * io.cover_stiffness_N_per_m, io.body_stiffness_N_per_m);
-  else io.law.stiffness *= s;
+  if (io.law.type == ContactLawType::KelvinVoigt)
+    io.law.stiffness = seriesStiffness(s * io.cover_stiffness_N_per_m, io.body_stiffness_N_per_m);
+  else
+    io.law.stiffness *= s;
   io.law.damping *= s;
   return analyseImpact(robot, state, io);
 }
@@ -39,7 +41,10 @@ void softestCover(const RobotModel& robot, const RobotState& state, const CoverT
   double lo = 0, hi = 1;
   for (int it = 0; it < 30; ++it) {
     double mid = 0.5 * (lo + hi);
-    if (softerHit(robot, state, w, mid).peak_force_N <= w.io.force_limit_N) lo = mid; else hi = mid;
+    if (softerHit(robot, state, w, mid).peak_force_N <= w.io.force_limit_N)
+      lo = mid;
+    else
+      hi = mid;
   }
   if (lo <= 0) return;
   lr.softest_stiffness = (w.io.law.type == ContactLawType::KelvinVoigt ? w.io.cover_stiffness_N_per_m : w.io.law.stiffness) * lo;
@@ -73,8 +78,14 @@ CoverLinkResult sizeLink(const RobotModel& robot, const RobotState& state, const
       any_release = true;
       tmax = std::max(tmax, r.approach_speed_m_per_s * (r.release_time_s + o.stop_time_s));
     }
-    if (c.max_compression_m > best_c) { best_c = c.max_compression_m; lr.governing = c; }
-    if (c.peak_force_N > best_f) { best_f = c.peak_force_N; lr.worst_force = c; }
+    if (c.max_compression_m > best_c) {
+      best_c = c.max_compression_m;
+      lr.governing = c;
+    }
+    if (c.peak_force_N > best_f) {
+      best_f = c.peak_force_N;
+      lr.worst_force = c;
+    }
   }
   if (any_release) lr.kinematic_thickness_m = tmax;
   lr.dynamic_compression_m = best_c;
@@ -95,7 +106,10 @@ CoverLinkResult sizeLink(const RobotModel& robot, const RobotState& state, const
                          : "no thickness of this material can satisfy the limit: the peak force does not depend on the thickness");
   size_t wi = 0;
   for (size_t i = 0; i < o.hits.size(); ++i)
-    if (o.hits[i].link == li && results[i].peak_force_N == best_f) { wi = i; break; }
+    if (o.hits[i].link == li && results[i].peak_force_N == best_f) {
+      wi = i;
+      break;
+    }
   softestCover(robot, state, o, li, wi, tmax, lr);
   return lr;
 }
@@ -104,8 +118,9 @@ CoverLinkResult sizeLink(const RobotModel& robot, const RobotState& state, const
 void verdicts(CoverThicknessResult& res) {
   for (auto& lr : res.links) {
     bool fits = !lr.min_clearance_m || *lr.min_clearance_m >= 0;
-    if (!fits) lr.notes.push_back("at the recommended thickness the covers of " + lr.clearance_pair + " overlap (configuration " +
-                                  std::to_string(lr.clearance_configuration) + ")");
+    if (!fits)
+      lr.notes.push_back("at the recommended thickness the covers of " + lr.clearance_pair + " overlap (configuration " +
+                         std::to_string(lr.clearance_configuration) + ")");
     lr.verdict = lr.force_ok && fits ? "pass" : "fail";
   }
 }

@@ -43,8 +43,10 @@ Json hitBlock(const Json& tmpl, const ImpactOptions& tio, const std::string& lin
   blk["contact"] = contact;
   blk["human"]["speed"] = v;
   if (m > 0) blk["human"]["mass"] = m;
-  if (!st.empty()) blk["strategy"] = st;
-  else if (tmpl.contains("strategy") && !same_link) blk.erase("strategy");  // automatic per link
+  if (!st.empty())
+    blk["strategy"] = st;
+  else if (tmpl.contains("strategy") && !same_link)
+    blk.erase("strategy");  // automatic per link
   if (blk.contains("release_joint") && !same_link) blk.erase("release_joint");
   return blk;
 }
@@ -63,7 +65,8 @@ std::vector<CoverHit> hitGrid(const Scenario& sc, const CoverThicknessOptions& o
   const RobotModel& robot = sc.robot;
   const Json& tmpl = sc.blocks.at("impact");
   const ImpactOptions tio = parseImpactOptions(sc);  // validates the template (file and path in its errors)
-  if (tio.barrier) throw InputError(sc.file, "/impact", "cover-thickness sizes covers against a person: the impact block needs \"human\", not a barrier");
+  if (tio.barrier)
+    throw InputError(sc.file, "/impact", "cover-thickness sizes covers against a person: the impact block needs \"human\", not a barrier");
   std::vector<CoverHit> all;
   for (size_t li = 0; li < o.links.size(); ++li) {
     const Link& L = robot.links[static_cast<size_t>(robot.linkIndex(o.links[li]))];
@@ -113,16 +116,19 @@ CoverThicknessOptions parseCoverThicknessOptions(const Scenario& sc, int jobs) {
       if (l.cover) o.links.push_back(l.name);
     if (o.links.empty()) v.fail("the robot has no covered link");
   }
-  if (auto s = v.get("speeds")) o.speeds = readValues(*s, Check::Positive);
+  if (auto s = v.get("speeds"))
+    o.speeds = readValues(*s, Check::Positive);
   else if (imp.contains("human") && imp["human"].contains("speed") && imp["human"]["speed"].is_number())
     o.speeds = {imp["human"]["speed"].get<double>()};
-  else v.failKey("speeds", "required: the impact block has no human speed");
+  else
+    v.failKey("speeds", "required: the impact block has no human speed");
   if (auto d = v.get("distances")) o.distances = readValues(*d, Check::NonNegative);
   if (auto s = v.get("strategies")) {
     if (s->size() == 0) s->fail("empty list: give at least one strategy");
     for (size_t i = 0; i < s->size(); ++i) {
       std::string st = (*s)[i].string();
-      if (st != "hybrid" && st != "instant" && st != "rigid") (*s)[i].fail("unknown strategy '" + st + "'; expected hybrid, instant or rigid");
+      if (st != "hybrid" && st != "instant" && st != "rigid")
+        (*s)[i].fail("unknown strategy '" + st + "'; expected hybrid, instant or rigid");
       o.strategies.push_back(st);
     }
   }
@@ -155,13 +161,13 @@ CoverThicknessOptions parseCoverThicknessOptions(const Scenario& sc, int jobs) {
   if (o.clearance)
     for (const auto& l : r.links)
       if (l.cover && !shapeCore(l.shape))
-        v.failKey("clearance", "link '" + l.name + "' has a cover but no shape to check clearance with; give it a shape or set \"clearance\": false");
+        v.failKey("clearance",
+                  "link '" + l.name + "' has a cover but no shape to check clearance with; give it a shape or set \"clearance\": false");
   v.allow({"description"});
   v.finish();
   o.jobs = jobs;
   o.hits = hitGrid(sc, o);
   return o;
 }
-
 
 }  // namespace hstool

@@ -9,8 +9,12 @@ namespace hstool {
 
 namespace {
 OJson caseJson(const CoverCase& c) {
-  return OJson{{"speed_m_per_s", c.speed}, {"distance_m", c.distance}, {"strategy", c.strategy}, {"mass_kg", c.mass},
-               {"max_compression_m", c.max_compression_m}, {"peak_force_N", c.peak_force_N}};
+  return OJson{{"speed_m_per_s", c.speed},
+               {"distance_m", c.distance},
+               {"strategy", c.strategy},
+               {"mass_kg", c.mass},
+               {"max_compression_m", c.max_compression_m},
+               {"peak_force_N", c.peak_force_N}};
 }
 }  // namespace
 
@@ -30,7 +34,8 @@ OJson coverToJson(const CoverThicknessResult& r) {
     j["force_limit_N"] = l.force_limit_N;
     j["worst_force_case"] = caseJson(l.worst_force);
     if (l.softest_stiffness) {
-      j["softest_cover"] = OJson{{"stiffness_N_per_m", *l.softest_stiffness}, {"damping_Ns_per_m", *l.softest_damping},
+      j["softest_cover"] = OJson{{"stiffness_N_per_m", *l.softest_stiffness},
+                                 {"damping_Ns_per_m", *l.softest_damping},
                                  {"thickness_m", optJson(l.thickness_for_softest_m)}};
     }
     j["min_clearance_m"] = optJson(l.min_clearance_m);
@@ -46,9 +51,21 @@ OJson coverToJson(const CoverThicknessResult& r) {
 
 Table coverToTable(const CoverThicknessResult& r) {
   Table t;
-  t.header = {"link", "kinematic_thickness_m", "dynamic_compression_m", "recommended_thickness_m", "governing_speed_m_per_s",
-              "governing_distance_m", "governing_strategy", "governing_mass_kg", "peak_force_at_recommended_N", "force_limit_N",
-              "softest_stiffness_N_per_m", "softest_damping_Ns_per_m", "min_clearance_m", "clearance_pair", "verdict"};
+  t.header = {"link",
+              "kinematic_thickness_m",
+              "dynamic_compression_m",
+              "recommended_thickness_m",
+              "governing_speed_m_per_s",
+              "governing_distance_m",
+              "governing_strategy",
+              "governing_mass_kg",
+              "peak_force_at_recommended_N",
+              "force_limit_N",
+              "softest_stiffness_N_per_m",
+              "softest_damping_Ns_per_m",
+              "min_clearance_m",
+              "clearance_pair",
+              "verdict"};
   for (const auto& l : r.links)
     t.rows.push_back({l.link, optCell(l.kinematic_thickness_m), l.dynamic_compression_m, l.recommended_thickness_m, l.governing.speed,
                       l.governing.distance, l.governing.strategy, l.governing.mass, l.peak_force_at_recommended_N, l.force_limit_N,
@@ -91,7 +108,8 @@ std::string coverPlotSvg(const CoverThicknessResult& r) {
   ch.ymax = ymax * 1.1;
   const char* colors[] = {"#1f5fbf", "#bf3f1f", "#2f9f3f", "#8f3fbf", "#bf8f1f"};
   Svg svg(ch.W, ch.H);
-  svg.raw("<text x=\"360\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Required cover thickness (usable ratio " + Svg::num(r.usable_ratio) + ")</text>\n");
+  svg.raw("<text x=\"360\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Required cover thickness (usable ratio " +
+          Svg::num(r.usable_ratio) + ")</text>\n");
   ch.axes(svg, "person speed v (m/s)", "required thickness (m)", false);
   for (size_t k = 0; k < r.links.size(); ++k) {
     const auto& l = r.links[k];

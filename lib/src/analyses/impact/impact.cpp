@@ -16,18 +16,24 @@ namespace hstool {
 
 const char* toString(ImpactStrategy s) {
   switch (s) {
-    case ImpactStrategy::Hybrid: return "hybrid";
-    case ImpactStrategy::Instant: return "instant";
-    case ImpactStrategy::Rigid: return "rigid";
+    case ImpactStrategy::Hybrid:
+      return "hybrid";
+    case ImpactStrategy::Instant:
+      return "instant";
+    case ImpactStrategy::Rigid:
+      return "rigid";
   }
   return "?";
 }
 
 const char* toString(BaseMode m) {
   switch (m) {
-    case BaseMode::Braked: return "braked";
-    case BaseMode::Driven: return "driven";
-    case BaseMode::Free: return "free";
+    case BaseMode::Braked:
+      return "braked";
+    case BaseMode::Driven:
+      return "driven";
+    case BaseMode::Free:
+      return "free";
   }
   return "?";
 }
@@ -36,11 +42,16 @@ namespace impact_detail {
 
 const char* toString(JointRole r) {
   switch (r) {
-    case JointRole::Held: return "held";
-    case JointRole::Blocked: return "blocked";
-    case JointRole::Released: return "released";
-    case JointRole::Passive: return "passive";
-    case JointRole::Compliant: return "compliant";
+    case JointRole::Held:
+      return "held";
+    case JointRole::Blocked:
+      return "blocked";
+    case JointRole::Released:
+      return "released";
+    case JointRole::Passive:
+      return "passive";
+    case JointRole::Compliant:
+      return "compliant";
   }
   return "?";
 }
@@ -76,11 +87,16 @@ Roles jointRoles(const RobotModel& robot, const ImpactOptions& o) {
   r.role.resize(nj);
   for (size_t j = 0; j < nj; ++j) {
     const Joint& J = robot.joints[j];
-    if (r.rel >= 0 && static_cast<int>(j) == r.rel) r.role[j] = JointRole::Released;
-    else if (r.rel >= 0 && inSubtree(robot, r.rel, static_cast<int>(j))) r.role[j] = JointRole::Blocked;
-    else if (J.mode == JointMode::Passive) r.role[j] = JointRole::Passive;
-    else if (J.mode == JointMode::Compliant) r.role[j] = JointRole::Compliant;
-    else r.role[j] = JointRole::Held;
+    if (r.rel >= 0 && static_cast<int>(j) == r.rel)
+      r.role[j] = JointRole::Released;
+    else if (r.rel >= 0 && inSubtree(robot, r.rel, static_cast<int>(j)))
+      r.role[j] = JointRole::Blocked;
+    else if (J.mode == JointMode::Passive)
+      r.role[j] = JointRole::Passive;
+    else if (J.mode == JointMode::Compliant)
+      r.role[j] = JointRole::Compliant;
+    else
+      r.role[j] = JointRole::Held;
   }
   return r;
 }
@@ -174,7 +190,8 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   ReducedModel reduced_model;
   if (o.integrator != "simbody") reduced_model = reducedModel(robot, state, o, roles.role, roles.rel, roles.t_rel, probe);
   if (o.integrator == "reduced" && !reduced_model.ok)
-    throw InputError(o.source_file, "/impact/integrator", "\"reduced\" needs at most the released joint free and a person: not with " + reduced_model.why);
+    throw InputError(o.source_file, "/impact/integrator",
+                     "\"reduced\" needs at most the released joint free and a person: not with " + reduced_model.why);
   checkStiffness(o, mob, reduced_model.ok);
   ContactRun run = reduced_model.ok ? runReduced(robot, state, o, reduced_model, roles.t_rel, cs.max_step_s, touch.n0)
                                     : runSimbody(robot, state, o, roles, probe, touch, cs.max_step_s);

@@ -42,7 +42,7 @@ struct Roles {
 
 /// The contact point, the normal and the approach at first touch (robot alone, state as given).
 struct Touch {
-  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();  ///< contact point on the link's core (world)
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();   ///< contact point on the link's core (world)
   Eigen::Vector3d n0 = Eigen::Vector3d::UnitY();  ///< outward normal (world-fixed for the run)
   double approach_estimate_m_per_s = 0;           ///< for the time scales only (>= 1e-6)
 };
@@ -59,8 +59,8 @@ struct Mobility {
 /// instant a step boundary).
 struct ContactRun {
   ImpactSeries series;
-  std::vector<double> raw;        ///< the contact law without the no-tension clip (end of contact)
-  std::vector<double> dF, dDelta; ///< time derivatives of force and compression (peak refinement)
+  std::vector<double> raw;                  ///< the contact law without the no-tension clip (end of contact)
+  std::vector<double> dF, dDelta;           ///< time derivatives of force and compression (peak refinement)
   std::vector<double> peak_tau, excursion;  ///< per joint, while in contact
   double approach_speed_m_per_s = 0;
   std::string integrator, ended_by;
@@ -73,10 +73,10 @@ struct ContactRun {
 /// does not allow it.
 struct ReducedBody {
   double m = 0;
-  Eigen::Vector3d r0 = Eigen::Vector3d::Zero();   // COM at touch (world)
-  Eigen::Matrix3d I0 = Eigen::Matrix3d::Zero();   // inertia about the COM at touch (world)
-  bool moving = false;                            // in the released subtree
-  std::vector<int> inboard;                       // joints whose outboard set contains the body
+  Eigen::Vector3d r0 = Eigen::Vector3d::Zero();  // COM at touch (world)
+  Eigen::Matrix3d I0 = Eigen::Matrix3d::Zero();  // inertia about the COM at touch (world)
+  bool moving = false;                           // in the released subtree
+  std::vector<int> inboard;                      // joints whose outboard set contains the body
 };
 struct ReducedModel {
   bool ok = false;
@@ -145,8 +145,8 @@ ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, cons
                           int rel, double t_rel, const Multibody& probe);
 ContactRun runReduced(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const ReducedModel& M, double t_rel,
                       double h, const Eigen::Vector3d& n0);
-ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
-                      const Multibody& probe, const Touch& touch, double h);
+ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles, const Multibody& probe,
+                      const Touch& touch, double h);
 size_t summarisePeaks(const ImpactOptions& o, const ContactRun& run, double t_kink, ImpactResult& res);
 void quasiStaticForce(const ContactRun& run, size_t k_first, double t_kink, double half_period, ImpactResult& res);
 void verdict(const ImpactOptions& o, ImpactResult& res);

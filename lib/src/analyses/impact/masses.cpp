@@ -33,10 +33,16 @@ std::pair<std::vector<int>, std::vector<int>> freeMobilities(const RobotModel& r
     if (mobile || r == JointRole::Released) free_after.push_back(u);
   }
   if (o.base_mode == BaseMode::Free)
-    for (int u : probe.baseU()) { free_touch.push_back(u); free_after.push_back(u); }
+    for (int u : probe.baseU()) {
+      free_touch.push_back(u);
+      free_after.push_back(u);
+    }
   for (size_t k = 0; k < probe.coordinateNames().size(); ++k) {  // reaction wheels spin freely
     for (const auto& w : robot.base.reaction_wheels)
-      if (probe.coordinateNames()[k] == w.name) { free_touch.push_back(static_cast<int>(k)); free_after.push_back(static_cast<int>(k)); }
+      if (probe.coordinateNames()[k] == w.name) {
+        free_touch.push_back(static_cast<int>(k));
+        free_after.push_back(static_cast<int>(k));
+      }
   }
   return {free_touch, free_after};
 }
@@ -141,9 +147,10 @@ void checkStiffness(const ImpactOptions& o, const Mobility& mob, bool reduced) {
   const long budget = reduced ? kReducedStepBudget : kSimbodyStepBudget;
   const double need = o.duration_s * mob.fastest_rate_per_s / 3;  // an explicit method's stability limit |h lambda| < ~3
   if (need > static_cast<double>(budget))
-    throw AnalysisError("the hit is too stiff to simulate: " + mob.fastest_why + " gives time constants of " + fmtNum(1 / mob.fastest_rate_per_s) +
-                        " s, so the " + fmtNum(o.duration_s) + " s run needs more than " + fmtNum(std::ceil(need)) +
-                        " integrator steps (budget " + fmtNum(static_cast<double>(budget)) + "); lower it, or model the joint as held");
+    throw AnalysisError("the hit is too stiff to simulate: " + mob.fastest_why + " gives time constants of " +
+                        fmtNum(1 / mob.fastest_rate_per_s) + " s, so the " + fmtNum(o.duration_s) + " s run needs more than " +
+                        fmtNum(std::ceil(need)) + " integrator steps (budget " + fmtNum(static_cast<double>(budget)) +
+                        "); lower it, or model the joint as held");
 }
 
 }  // namespace hstool::impact_detail

@@ -26,7 +26,8 @@ const Link& readContact(const JsonView& v, const RobotModel& r, ImpactOptions& o
   if (li < 0) c.failKey("link", unknownName("link", o.link, r.linkNames()));
   const Link& link = r.links[static_cast<size_t>(li)];
   bool has_d = c.has("distance"), has_xyz = c.has("xyz");
-  if (has_d == has_xyz) c.fail("give the contact point as \"distance\" (m along the link from its joint) or \"xyz\" (link frame), one of them");
+  if (has_d == has_xyz)
+    c.fail("give the contact point as \"distance\" (m along the link from its joint) or \"xyz\" (link frame), one of them");
   if (has_d) {
     o.distance_m = c.number("distance", Check::NonNegative);
     double L = link.shape.extentX();
@@ -107,8 +108,7 @@ void readCoverAndLaw(const JsonView& v, const Link& link, const BodyRegion* regi
     cc.thickness = cv->number("thickness", cover ? cover->thickness : 0.0, Check::Positive);
     cc.stiffness = cv->number("stiffness", cover ? cover->stiffness : 0.0, Check::Positive);
     cc.damping = cv->number("damping", cover ? cover->damping : 0.0, Check::NonNegative);
-    if (!(cc.thickness > 0 && cc.stiffness > 0))
-      cv->fail("link '" + o.link + "' has no cover: give thickness (m) and stiffness (N/m)");
+    if (!(cc.thickness > 0 && cc.stiffness > 0)) cv->fail("link '" + o.link + "' has no cover: give thickness (m) and stiffness (N/m)");
     cv->finish();
     cover = cc;
   }
@@ -129,7 +129,8 @@ void readCoverAndLaw(const JsonView& v, const Link& link, const BodyRegion* regi
     o.law.stiffness = v.number("hc_stiffness", Check::Positive);
     o.law.hc_damping = v.number("hc_damping", Check::NonNegative);
     if (v.has("body_stiffness") || region)
-      v.failKey(region ? "human" : "body_stiffness", "a series body stiffness (given, or from a body region) is defined for the linear (kelvin-voigt) law only");
+      v.failKey(region ? "human" : "body_stiffness",
+                "a series body stiffness (given, or from a body region) is defined for the linear (kelvin-voigt) law only");
     o.body_stiffness_N_per_m = 0;
   }
 }
@@ -146,13 +147,13 @@ void readStrategy(const JsonView& v, const RobotModel& r, ImpactOptions& o) {
     int k = r.jointIndex(name);
     if (k < 0) rj->fail(unknownName("joint", name, r.jointNames()));
     if (!inSubtree(r, k, jci)) rj->fail("joint '" + name + "' is not at or proximal to the contact link '" + o.link + "'");
-    if (r.joints[static_cast<size_t>(k)].mode != JointMode::Hybrid) rj->fail("joint '" + name + "' is not a hybrid joint (it has no clutch)");
+    if (r.joints[static_cast<size_t>(k)].mode != JointMode::Hybrid)
+      rj->fail("joint '" + name + "' is not a hybrid joint (it has no clutch)");
     if (o.strategy == ImpactStrategy::Rigid) rj->fail("a release joint needs strategy hybrid or instant");
     hyb = k;
   }
   if (o.strategy != ImpactStrategy::Rigid) {
-    if (hyb < 0)
-      v.failKey("strategy", "no hybrid joint at or proximal to link '" + o.link + "' to release; use \"rigid\"");
+    if (hyb < 0) v.failKey("strategy", "no hybrid joint at or proximal to link '" + o.link + "' to release; use \"rigid\"");
     o.release_joint = hyb;
   }
   o.detection_delay_s = v.number("detection_delay", 0.0, Check::NonNegative);
@@ -170,8 +171,9 @@ void readBase(const JsonView& v, const Scenario& sc, ImpactOptions& o) {
     // seed 000 eq. 6-7, seed 003 eq. 2: the wheels roll along the heading, never along the axle
     const double vlat = -sc.state.base_vx * std::sin(sc.state.base_yaw) + sc.state.base_vy * std::cos(sc.state.base_yaw);
     if (std::abs(vlat) > 1e-9)
-      throw InputError(sc.file, "/base", "the diff-drive base's velocity has a sideways component of " + fmtNum(vlat) +
-                                             " m/s (along its wheel axle): a differential-drive base cannot slide; give vx, vy along the heading (yaw)");
+      throw InputError(sc.file, "/base",
+                       "the diff-drive base's velocity has a sideways component of " + fmtNum(vlat) +
+                           " m/s (along its wheel axle): a differential-drive base cannot slide; give vx, vy along the heading (yaw)");
   }
   o.gravity_compensation = v.boolean("gravity_compensation", true);
 }
@@ -213,15 +215,15 @@ void readIntegration(const JsonView& v, const Scenario& sc, ImpactOptions& o) {
   o.max_step_s = v.number("max_step", 0.0, Check::NonNegative);
   o.integrator = v.choice("integrator", {"auto", "simbody", "reduced"}, "auto");
   o.source_file = sc.file;
-  if (o.max_step_s != 0 && o.max_step_s < 1e-7) v.failKey("max_step", "must be 0 (automatic) or >= 1e-7 s (got " + fmtNum(o.max_step_s) + ")");
+  if (o.max_step_s != 0 && o.max_step_s < 1e-7)
+    v.failKey("max_step", "must be 0 (automatic) or >= 1e-7 s (got " + fmtNum(o.max_step_s) + ")");
 }
 
 }  // namespace
 
 ImpactOptions parseImpactOptions(const Scenario& sc) {
   auto it = sc.blocks.find("impact");
-  if (it == sc.blocks.end())
-    throw InputError(sc.file, "/impact", "the scenario has no \"impact\" block (see man hs-tool-impact)");
+  if (it == sc.blocks.end()) throw InputError(sc.file, "/impact", "the scenario has no \"impact\" block (see man hs-tool-impact)");
   JsonView v(it->second, sc.file, "/impact");
   v.requireObject();
   ImpactOptions o;

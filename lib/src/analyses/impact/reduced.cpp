@@ -45,7 +45,10 @@ ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, cons
                           int rel, double t_rel, const Multibody& probe) {
   ReducedModel M;
   const size_t nj = robot.dof();
-  auto no = [&](const std::string& w) { M.why = w; return M; };
+  auto no = [&](const std::string& w) {
+    M.why = w;
+    return M;
+  };
   if (o.barrier) return no("a barrier (the robot would have to move into it)");
   if (robot.base.moving() && o.base_mode != BaseMode::Braked) return no("the base moves");
   if (!robot.base.reaction_wheels.empty()) return no("reaction wheels");
@@ -108,8 +111,8 @@ struct ReducedDynamics {
   const ReducedModel& M;
   const ContactLaw& law;
   Eigen::Vector3d n0, g;
-  double mh = 0;               // the person's mass
-  const double d_off = 0;      // the person starts touching the cover: h0 = c0 + thickness n0
+  double mh = 0;           // the person's mass
+  const double d_off = 0;  // the person starts touching the cover: h0 = c0 + thickness n0
 
   struct Eval {
     double d, dd, F, thdd, sdd, ddd;
@@ -261,8 +264,11 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
     double limit = o.duration_s;
     if (!released && t_rel > 0) limit = std::min(limit, t_rel);
     DP::State ya{y.th, y.w, y.s, y.v};
-    const DP::Step st = dp.step([&](const DP::State& s) { return dyn.deriv(ReducedState{s[0], s[1], s[2], s[3]}, free); }, ya,
-                                std::min({hs, h, limit - t}));
+    const DP::Step st = dp.step(
+        [&](const DP::State& s) {
+          return dyn.deriv(ReducedState{s[0], s[1], s[2], s[3]}, free);
+        },
+        ya, std::min({hs, h, limit - t}));
     if (st.status == DP::Status::NonFinite) throw AnalysisError("the reduced impact integrator failed at t = " + fmtNum(t) + " s");
     if (st.status == DP::Status::StepTooSmall)
       throw AnalysisError("the reduced impact integrator cannot meet accuracy " + fmtNum(o.accuracy) + " at t = " + fmtNum(t) +
@@ -273,7 +279,8 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
     ++run.steps;
     hs = st.next;
     if (run.steps > kReducedStepBudget)
-      throw AnalysisError("more than " + fmtNum(static_cast<double>(kReducedStepBudget)) + " integrator steps before t = " + fmtNum(t) + " s: shorten duration or raise max_step");
+      throw AnalysisError("more than " + fmtNum(static_cast<double>(kReducedStepBudget)) + " integrator steps before t = " + fmtNum(t) +
+                          " s: shorten duration or raise max_step");
     if (!released && t_rel > 0 && t >= t_rel) {
       sampleReduced(run, dyn, state.q, t, y, false);  // the held state at t_rel
       released = true;
@@ -281,7 +288,10 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
     } else {
       sampleReduced(run, dyn, state.q, t, y, released);
     }
-    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time_s)) { run.ended_by = "separation"; break; }
+    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time_s)) {
+      run.ended_by = "separation";
+      break;
+    }
   }
   run.end_time_s = t;
   return run;

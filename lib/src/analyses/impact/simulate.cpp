@@ -47,8 +47,7 @@ class ContactForceImpl : public st::Force::Custom::Implementation {
  public:
   ContactForceImpl(ContactGeometry g, ContactLaw law, st::Vec3 person_weight)
       : g_(std::move(g)), law_(law), person_weight_(person_weight) {}
-  void calcForce(const st::State& s, st::Vector_<st::SpatialVec>& bodyForces, st::Vector_<st::Vec3>&,
-                 st::Vector&) const override {
+  void calcForce(const st::State& s, st::Vector_<st::SpatialVec>& bodyForces, st::Vector_<st::Vec3>&, st::Vector&) const override {
     // The person walks on at their speed: the floor carries their weight, so the robot's gravity
     // field must not pull them along the slider (cancel it).
     if (!g_.barrier) g_.human.applyForceToBodyPoint(s, st::Vec3(0), -person_weight_, bodyForces);
@@ -151,8 +150,10 @@ void lockByRoles(MultibodyImpl& m, const RobotModel& robot, const RobotState& st
     m.joints[j].lock(s0, moving ? st::Motion::Velocity : st::Motion::Position);
   }
   if (robot.base.moving()) {
-    if (o.base_mode == BaseMode::Braked) m.baseBody.lock(s0, st::Motion::Position);
-    else if (o.base_mode == BaseMode::Driven) m.baseBody.lock(s0, st::Motion::Velocity);
+    if (o.base_mode == BaseMode::Braked)
+      m.baseBody.lock(s0, st::Motion::Position);
+    else if (o.base_mode == BaseMode::Driven)
+      m.baseBody.lock(s0, st::Motion::Velocity);
   }
   m.system.realize(s0, st::Stage::Acceleration);
   double d0, dd0;
@@ -194,9 +195,12 @@ class SimbodySampler {
       qd[j] = m_.joints[j].getOneU(s, 0);
       const Joint& J = robot_.joints[j];
       double tau = 0;
-      if (m_.joints[j].isLocked(s)) tau = mf_[m_.joints[j].getFirstUIndex(s)];
-      else if (role_[j] == JointRole::Compliant) tau = J.stiffness * (q[j] - state_.q[static_cast<Eigen::Index>(j)]) + J.damping * qd[j];
-      else tau = J.damping * qd[j];
+      if (m_.joints[j].isLocked(s))
+        tau = mf_[m_.joints[j].getFirstUIndex(s)];
+      else if (role_[j] == JointRole::Compliant)
+        tau = J.stiffness * (q[j] - state_.q[static_cast<Eigen::Index>(j)]) + J.damping * qd[j];
+      else
+        tau = J.damping * qd[j];
       if (F > 0) {  // the impact's loads: while in contact (after separation gravity alone acts)
         run_.peak_tau[j] = std::max(run_.peak_tau[j], std::abs(tau));
         run_.excursion[j] = std::max(run_.excursion[j], std::abs(q[j] - state_.q[static_cast<Eigen::Index>(j)]));
@@ -230,8 +234,7 @@ double integrateSimbody(MultibodyImpl& m, st::RungeKuttaMersonIntegrator& integ,
   double t = 0;
   while (t < o.duration_s - 1e-15) {
     const bool release_pending = !released && roles.t_rel > 0;
-    st::Integrator::SuccessfulStepStatus status =
-        release_pending ? integ.stepTo(o.duration_s, roles.t_rel) : integ.stepTo(o.duration_s);
+    st::Integrator::SuccessfulStepStatus status = release_pending ? integ.stepTo(o.duration_s, roles.t_rel) : integ.stepTo(o.duration_s);
     if (status == st::Integrator::EndOfSimulation) break;
     t = integ.getTime();
     if (run.steps + integ.getNumStepsTaken() > kSimbodyStepBudget)
@@ -247,15 +250,18 @@ double integrateSimbody(MultibodyImpl& m, st::RungeKuttaMersonIntegrator& integ,
     } else {
       sample(integ.getState());
     }
-    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time_s)) { run.ended_by = "separation"; break; }
+    if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time_s)) {
+      run.ended_by = "separation";
+      break;
+    }
   }
   return t;
 }
 
 }  // namespace
 
-ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
-                      const Multibody& probe, const Touch& touch, double h) {
+ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles, const Multibody& probe,
+                      const Touch& touch, double h) {
   ContactRun run;
   run.peak_tau.assign(robot.joints.size(), 0.0);
   run.excursion.assign(robot.joints.size(), 0.0);

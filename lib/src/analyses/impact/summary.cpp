@@ -47,7 +47,8 @@ size_t summarisePeaks(const ImpactOptions& o, const ContactRun& run, double t_ki
   res.in_contact_at_end = !Fv.empty() && Fv.back() > 0;
   // a run cut by `duration` while the force still rises bounds nothing: its peak is the window's end
   res.force_rising_at_end = res.ended_by == "duration" && !Fv.empty() && Fv.back() > 0 && dF.back() > 0;
-  res.peak_at_end_of_window = res.force_rising_at_end && static_cast<size_t>(std::max_element(Fv.begin(), Fv.end()) - Fv.begin()) + 1 == Fv.size();
+  res.peak_at_end_of_window =
+      res.force_rising_at_end && static_cast<size_t>(std::max_element(Fv.begin(), Fv.end()) - Fv.begin()) + 1 == Fv.size();
   res.max_compression_m = std::max(0.0, refinedMaximum(T, res.series.compression, dDelta, t_kink).second);
   res.bottomed_out = res.max_compression_m >= o.cover_thickness_m;
   for (size_t k = 1; k < T.size(); ++k) {
@@ -113,12 +114,15 @@ void verdict(const ImpactOptions& o, ImpactResult& res) {
   if (o.barrier && o.quasi_static_only) {
     res.quasi_static_limit_N = o.quasi_static_limit_N;
     res.pass = res.peak_force_N <= o.quasi_static_limit_N;
-    res.verdict_basis = "quasi-static contact (barrier) of a body region with no transient contact permitted, ISO/TS 15066: the whole "
-                        "contact, its first peak included, held to F_QS (peak_force_N <= quasi_static_limit_N)";
+    res.verdict_basis =
+        "quasi-static contact (barrier) of a body region with no transient contact permitted, ISO/TS 15066: the whole "
+        "contact, its first peak included, held to F_QS (peak_force_N <= quasi_static_limit_N)";
   } else if (o.barrier && o.quasi_static_limit_N > 0) {
     res.quasi_static_limit_N = o.quasi_static_limit_N;
     res.pass = res.first_peak_N <= o.force_limit_N && *res.quasi_static_force_N <= o.quasi_static_limit_N;
-    res.verdict_basis = "quasi-static contact (barrier), ISO/TS 15066: first_peak_N <= force_limit_N (transient) and quasi_static_force_N <= quasi_static_limit_N";
+    res.verdict_basis =
+        "quasi-static contact (barrier), ISO/TS 15066: first_peak_N <= force_limit_N (transient) and quasi_static_force_N <= "
+        "quasi_static_limit_N";
   } else {
     res.pass = !o.contact_not_permitted && res.peak_force_N <= o.force_limit_N;
     res.verdict_basis = o.contact_not_permitted ? "no transient contact permitted for the body region"
@@ -134,24 +138,27 @@ void verdictWarnings(const ImpactOptions& o, ImpactResult& res) {
   if (res.driven_into_contact) {
     // the drive keeps closing the gap: the contact force has no upper bound, whatever this window shows
     res.pass = false;
-    res.verdict_basis = "unbounded: a drive (driven base or moving held joint) pushes the contact point on into " + other +
-                        " at " + fmtNum(res.drive_approach_speed_m_per_s) + " m/s; the force grows without bound (" + res.verdict_basis + ")";
-    res.warnings.push_back(std::string("a drive (") + (o.base_mode == BaseMode::Driven ? "the driven base" : "a held joint's set rate") +
-                           ") keeps moving the contact point toward " + other + " at " + fmtNum(res.drive_approach_speed_m_per_s) +
-                           " m/s whatever the force (driven_into_contact): the contact force has no upper bound" +
-                           (o.barrier ? "" : " once the person cannot give way (clamping)") +
-                           "; peak_force_N, mean_force_N and quasi_static_force_N depend on impact.duration and bound nothing; verdict fail");
+    res.verdict_basis = "unbounded: a drive (driven base or moving held joint) pushes the contact point on into " + other + " at " +
+                        fmtNum(res.drive_approach_speed_m_per_s) + " m/s; the force grows without bound (" + res.verdict_basis + ")";
+    res.warnings.push_back(
+        std::string("a drive (") + (o.base_mode == BaseMode::Driven ? "the driven base" : "a held joint's set rate") +
+        ") keeps moving the contact point toward " + other + " at " + fmtNum(res.drive_approach_speed_m_per_s) +
+        " m/s whatever the force (driven_into_contact): the contact force has no upper bound" +
+        (o.barrier ? "" : " once the person cannot give way (clamping)") +
+        "; peak_force_N, mean_force_N and quasi_static_force_N depend on impact.duration and bound nothing; verdict fail");
   }
   if (res.force_rising_at_end) {
     res.pass = false;
-    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration_s) + " s with the contact force still rising (" + fmtNum(Fv.back()) +
-                           " N): the force is not bounded by this window" + (res.peak_at_end_of_window ? " (peak_force_N is its end value)" : "") +
+    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration_s) + " s with the contact force still rising (" +
+                           fmtNum(Fv.back()) + " N): the force is not bounded by this window" +
+                           (res.peak_at_end_of_window ? " (peak_force_N is its end value)" : "") +
                            "; verdict fail (lengthen impact.duration; a base driven into a barrier pushes on without end)");
   } else if (res.ended_by == "duration" && res.in_contact_at_end) {
     res.pass = false;
-    res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration_s) + " s still in contact (" + fmtNum(Fv.back()) +
-                           " N, falling; in_contact_at_end): the force after the window is unknown, and peak_force_N and mean_force_N cover "
-                           "this window only; verdict fail (lengthen impact.duration)");
+    res.warnings.push_back(
+        "the run ended at duration = " + fmtNum(o.duration_s) + " s still in contact (" + fmtNum(Fv.back()) +
+        " N, falling; in_contact_at_end): the force after the window is unknown, and peak_force_N and mean_force_N cover "
+        "this window only; verdict fail (lengthen impact.duration)");
   } else if (res.ended_by == "duration") {
     res.warnings.push_back("the run ended at duration = " + fmtNum(o.duration_s) + " s out of contact but less than settle_time = " +
                            fmtNum(o.settle_time_s) + " s after the contact was lost: a later contact is not covered");

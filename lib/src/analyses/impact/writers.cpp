@@ -83,23 +83,52 @@ void addMassesJointsIntegrator(const ImpactResult& r, OJson& j) {
   j["energy_after_release_J"] = mass(r.energy_after_release_J);
   OJson joints = OJson::array();
   for (const auto& jt : r.joints)
-    joints.push_back(OJson{{"name", jt.name}, {"role", jt.role}, {jt.revolute ? "peak_torque_Nm" : "peak_force_N", jt.peak_torque},
+    joints.push_back(OJson{{"name", jt.name},
+                           {"role", jt.role},
+                           {jt.revolute ? "peak_torque_Nm" : "peak_force_N", jt.peak_torque},
                            {jt.revolute ? "max_excursion_rad" : "max_excursion_m", jt.max_excursion}});
   j["joints"] = joints;
-  j["integrator"] = OJson{{"method", r.integrator}, {"accuracy", r.accuracy}, {"max_step_s", r.max_step_s},
-                          {"steps", r.steps}, {"end_time_s", r.end_time_s}, {"ended_by", r.ended_by}};
+  j["integrator"] = OJson{{"method", r.integrator}, {"accuracy", r.accuracy},     {"max_step_s", r.max_step_s},
+                          {"steps", r.steps},       {"end_time_s", r.end_time_s}, {"ended_by", r.ended_by}};
   j["warnings"] = r.warnings;
 }
 
 }  // namespace
 
 std::vector<std::string> csvHeader(const ImpactResult& r) {
-  std::vector<std::string> h = {"link", "contact_distance_m", "strategy", "released_joint", "release_time_s", "first_peak_N",
-                                "time_of_first_peak_s", "peak_force_N", "time_of_peak_s", "peak_at_end_of_window", "force_rising_at_end",
-                                "first_peak_at_touch", "in_contact_at_end", "driven_into_contact", "mean_force_N", "impulse_Ns", "contact_duration_s", "max_compression_m", "cover_thickness_m", "bottomed_out",
-                                "force_limit_N", "contact_type", "quasi_static_force_N", "quasi_static_limit_N", "time_above_limit_s", "verdict",
-                                "approach_speed_m_per_s", "effective_mass_at_touch_kg", "reduced_mass_at_touch_kg", "energy_at_touch_J",
-                                "effective_mass_after_release_kg", "reduced_mass_after_release_kg", "energy_after_release_J"};
+  std::vector<std::string> h = {"link",
+                                "contact_distance_m",
+                                "strategy",
+                                "released_joint",
+                                "release_time_s",
+                                "first_peak_N",
+                                "time_of_first_peak_s",
+                                "peak_force_N",
+                                "time_of_peak_s",
+                                "peak_at_end_of_window",
+                                "force_rising_at_end",
+                                "first_peak_at_touch",
+                                "in_contact_at_end",
+                                "driven_into_contact",
+                                "mean_force_N",
+                                "impulse_Ns",
+                                "contact_duration_s",
+                                "max_compression_m",
+                                "cover_thickness_m",
+                                "bottomed_out",
+                                "force_limit_N",
+                                "contact_type",
+                                "quasi_static_force_N",
+                                "quasi_static_limit_N",
+                                "time_above_limit_s",
+                                "verdict",
+                                "approach_speed_m_per_s",
+                                "effective_mass_at_touch_kg",
+                                "reduced_mass_at_touch_kg",
+                                "energy_at_touch_J",
+                                "effective_mass_after_release_kg",
+                                "reduced_mass_after_release_kg",
+                                "energy_after_release_J"};
   for (const auto& jt : r.joints) h.push_back("peak_torque_" + jt.name + (jt.revolute ? "_Nm" : "_N"));
   return h;
 }
@@ -128,8 +157,8 @@ std::vector<Table::Cell> csvRow(const ImpactResult& r) {
   c.emplace_back(r.time_above_limit_s);
   c.emplace_back(r.pass ? "pass" : "fail");
   c.emplace_back(r.approach_speed_m_per_s);
-  for (const auto* x : {&r.effective_mass_at_touch_kg, &r.reduced_mass_at_touch_kg, &r.energy_at_touch_J, &r.effective_mass_after_release_kg,
-                        &r.reduced_mass_after_release_kg, &r.energy_after_release_J})
+  for (const auto* x : {&r.effective_mass_at_touch_kg, &r.reduced_mass_at_touch_kg, &r.energy_at_touch_J,
+                        &r.effective_mass_after_release_kg, &r.reduced_mass_after_release_kg, &r.energy_after_release_J})
     c.push_back(mass(*x));
   for (const auto& jt : r.joints) c.emplace_back(jt.peak_torque);
   return c;

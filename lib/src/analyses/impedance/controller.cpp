@@ -34,7 +34,7 @@ Eigen::Vector3d basePose(const MultibodyImpl& m, const st::State& s) {
   const st::Transform X = m.baseBody.getBodyTransform(s);
   const BaseType t = m.model.base.type;
   const double yaw = (t == BaseType::DiffDrive || t == BaseType::Omni || t == BaseType::PlanarFree) ? m.baseBody.getOneQ(s, 0)
-                                                                                                   : std::atan2(X.R()[1][0], X.R()[0][0]);
+                                                                                                    : std::atan2(X.R()[1][0], X.R()[0][0]);
   return Eigen::Vector3d(X.p()[0], X.p()[1], yaw);
 }
 
@@ -84,11 +84,12 @@ bool Controller::singular(const st::State& s, const Eigen::MatrixXd& Ja) const {
   std::string q;
   bool wild = false;
   for (size_t a = 0; a < arm_u.size(); ++a) wild = wild || !(std::abs(m->joints[a].getOneQ(s, 0)) < 1e4);
-  for (size_t a = 0; a < arm_u.size(); ++a) q += (a ? ", " : "") + fmtNum(std::round(m->joints[a].getOneQ(s, 0) * 1e4) / 1e4);  // q, not u, indices
+  for (size_t a = 0; a < arm_u.size(); ++a)
+    q += (a ? ", " : "") + fmtNum(std::round(m->joints[a].getOneQ(s, 0) * 1e4) / 1e4);  // q, not u, indices
   // recorded, not thrown: the integrator would swallow an exception from inside a step
   if (fault.empty()) {
-    fault = "the arm reached a singular configuration for the task axes at t = " + fmtNum(std::round(s.getTime() * 1e4) / 1e4) + " s (q = [" + q +
-            "] rad, task Jacobian condition > 100)";
+    fault = "the arm reached a singular configuration for the task axes at t = " + fmtNum(std::round(s.getTime() * 1e4) / 1e4) +
+            " s (q = [" + q + "] rad, task Jacobian condition > 100)";
     fault_q = "[" + q + "]";
     fault_diverged = wild;
   }
@@ -150,7 +151,8 @@ void Controller::platformAdmittance(const st::State& s, const Eigen::MatrixXd& J
     const double c = std::cos(phi), sn = std::sin(phi);
     const double v_f = vx * c + vy * sn;
     const double tv = tb[1] * c + tb[2] * sn, tw = tb[0];
-    const double vdot = (tv - o->platform_damping_Ns_per_m_Nms_per_rad[0] * v_f) / o->platform_mass_kg_kgm2[0], wdot = (tw - o->platform_damping_Ns_per_m_Nms_per_rad[2] * wz) / o->platform_mass_kg_kgm2[2];
+    const double vdot = (tv - o->platform_damping_Ns_per_m_Nms_per_rad[0] * v_f) / o->platform_mass_kg_kgm2[0],
+                 wdot = (tw - o->platform_damping_Ns_per_m_Nms_per_rad[2] * wz) / o->platform_mass_kg_kgm2[2];
     const double vlat = -vx * sn + vy * c;
     base_udot[0] = wdot;
     base_udot[1] = vdot * c - v_f * wz * sn + 10 * vlat * sn;  // keep the no-slip constraint (drift damped)
@@ -161,7 +163,8 @@ void Controller::platformAdmittance(const st::State& s, const Eigen::MatrixXd& J
     const double c = std::cos(phi), sn = std::sin(phi);
     const double vbx = c * vx + sn * vy, vby = -sn * vx + c * vy;
     const double tbx = c * tb[1] + sn * tb[2], tby = -sn * tb[1] + c * tb[2];
-    const double abx = (tbx - o->platform_damping_Ns_per_m_Nms_per_rad[0] * vbx) / o->platform_mass_kg_kgm2[0], aby = (tby - o->platform_damping_Ns_per_m_Nms_per_rad[1] * vby) / o->platform_mass_kg_kgm2[1];
+    const double abx = (tbx - o->platform_damping_Ns_per_m_Nms_per_rad[0] * vbx) / o->platform_mass_kg_kgm2[0],
+                 aby = (tby - o->platform_damping_Ns_per_m_Nms_per_rad[1] * vby) / o->platform_mass_kg_kgm2[1];
     base_udot[0] = (tb[0] - o->platform_damping_Ns_per_m_Nms_per_rad[2] * wz) / o->platform_mass_kg_kgm2[2];
     base_udot[1] = c * abx - sn * aby - wz * vy;
     base_udot[2] = sn * abx + c * aby + wz * vx;

@@ -25,19 +25,21 @@ DoubleDiagonalization doubleDiagonalize(const Eigen::MatrixXd& Lambda, const Eig
   // K v = k0 Lambda v with V^T Lambda V = I, V^T K V = diag(k0): Q = V^-1 gives Q^T Q = Lambda and
   // Q^T diag(k0) Q = K (footnote 2)
   if (Lambda.rows() == 0 || Lambda.rows() != Lambda.cols() || K.rows() != Lambda.rows() || K.cols() != Lambda.cols())
-    throw AnalysisError("double diagonalization: the task inertia (" + std::to_string(Lambda.rows()) + " x " + std::to_string(Lambda.cols()) +
-                        ") and the stiffness (" + std::to_string(K.rows()) + " x " + std::to_string(K.cols()) + ") must be square, non-empty and of one size");
+    throw AnalysisError("double diagonalization: the task inertia (" + std::to_string(Lambda.rows()) + " x " +
+                        std::to_string(Lambda.cols()) + ") and the stiffness (" + std::to_string(K.rows()) + " x " +
+                        std::to_string(K.cols()) + ") must be square, non-empty and of one size");
   if (!Lambda.allFinite() || !K.allFinite() || !std::isfinite(zeta))
     throw AnalysisError("double diagonalization: the task inertia, the stiffness or the damping ratio is not finite");
   auto scales = [&] {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> el(Lambda, Eigen::EigenvaluesOnly), ek(K, Eigen::EigenvaluesOnly);
-    return " (task inertia eigenvalues " + fmtNum(el.eigenvalues().minCoeff()) + " ... " + fmtNum(el.eigenvalues().maxCoeff()) + ", stiffness eigenvalues " +
-           fmtNum(ek.eigenvalues().minCoeff()) + " ... " + fmtNum(ek.eigenvalues().maxCoeff()) + ")";
+    return " (task inertia eigenvalues " + fmtNum(el.eigenvalues().minCoeff()) + " ... " + fmtNum(el.eigenvalues().maxCoeff()) +
+           ", stiffness eigenvalues " + fmtNum(ek.eigenvalues().minCoeff()) + " ... " + fmtNum(ek.eigenvalues().maxCoeff()) + ")";
   };
   if (Eigen::LLT<Eigen::MatrixXd>(Lambda).info() != Eigen::Success)
     throw AnalysisError("double diagonalization: the task inertia is not positive definite" + scales() +
                         " (the link masses and inertias out of range for double precision, or a singular arm)");
-  if (Eigen::LLT<Eigen::MatrixXd>(K).info() != Eigen::Success) throw AnalysisError("double diagonalization: the stiffness is not positive definite" + scales());
+  if (Eigen::LLT<Eigen::MatrixXd>(K).info() != Eigen::Success)
+    throw AnalysisError("double diagonalization: the stiffness is not positive definite" + scales());
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(K, Lambda, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
   if (ges.info() != Eigen::Success)
     throw AnalysisError("double diagonalization failed: K v = k0 Lambda v has no solution in double precision" + scales() +
@@ -45,7 +47,8 @@ DoubleDiagonalization doubleDiagonalize(const Eigen::MatrixXd& Lambda, const Eig
   DoubleDiagonalization d;
   d.k0 = ges.eigenvalues();
   if (!d.k0.allFinite())
-    throw AnalysisError("double diagonalization: the modal stiffnesses are not finite" + scales() + ": the stiffness is out of range for double precision");
+    throw AnalysisError("double diagonalization: the modal stiffnesses are not finite" + scales() +
+                        ": the stiffness is out of range for double precision");
   if (!(d.k0.minCoeff() > 0))
     throw AnalysisError("double diagonalization: a modal stiffness k0 = " + fmtNum(d.k0.minCoeff()) + " 1/s^2 is not positive" + scales() +
                         ": the stiffnesses are too far apart in scale (or too small) for double precision");
@@ -55,8 +58,8 @@ DoubleDiagonalization doubleDiagonalize(const Eigen::MatrixXd& Lambda, const Eig
   d.D = 2 * d.Q.transpose() * (zeta * d.omega).asDiagonal() * d.Q;
   d.D = 0.5 * (d.D + d.D.transpose());
   if (!d.D.allFinite() || !d.Q.allFinite() || !d.omega.allFinite())
-    throw AnalysisError("double diagonalization: the damping 2 zeta sqrt(k0) is not finite (zeta = " + fmtNum(zeta) + ", k0 up to " + fmtNum(d.k0.maxCoeff()) +
-                        " 1/s^2)");
+    throw AnalysisError("double diagonalization: the damping 2 zeta sqrt(k0) is not finite (zeta = " + fmtNum(zeta) + ", k0 up to " +
+                        fmtNum(d.k0.maxCoeff()) + " 1/s^2)");
   return d;
 }
 
@@ -130,7 +133,8 @@ void designAtStart(const Controller& ctl, const st::State& s0, const RobotModel&
     std::string axes;
     for (const auto& a : res.task_axes) axes += (axes.empty() ? "" : ", ") + a;
     throw AnalysisError("the start configuration q = " + ctl.fault_q + " rad is singular for the task axes " + axes +
-                        " (task Jacobian condition > 100): the task-space inertia does not exist there; choose another q or fewer task axes (impedance.axes)");
+                        " (task Jacobian condition > 100): the task-space inertia does not exist there; choose another q or fewer task "
+                        "axes (impedance.axes)");
   }
   res.Lambda = ctl.Lambda;
   res.K = ctl.K;

@@ -42,8 +42,8 @@ struct Controller {
   mutable StateKey key;
   mutable Eigen::VectorXd tau_arm, base_udot, null_speed;
   mutable Eigen::MatrixXd Lambda, D;
-  mutable std::string fault;  ///< the first singular configuration met (reported after the step)
-  mutable std::string fault_q; ///< its joint positions, "[q1, q2, ...]" (rad)
+  mutable std::string fault;            ///< the first singular configuration met (reported after the step)
+  mutable std::string fault_q;          ///< its joint positions, "[q1, q2, ...]" (rad)
   mutable bool fault_diverged = false;  ///< the state met there had exploded (|q| > 1e4 rad or not finite)
 
   /// tau_arm, null_speed, base_udot, Lambda and D at s (a singular state records `fault` and zeroes them).

@@ -102,9 +102,10 @@ ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
   o.null_damping_Nms_per_rad = v.number("null_space_damping_Nms_per_rad", o.null_damping_Nms_per_rad, Check::NonNegative);
   readPlatform(v, r, o);
   {
-    const double samples = o.duration_s / o.sample_s;  // a double: it can exceed every integer type
+    const double samples = o.duration_s / o.sample_s;     // a double: it can exceed every integer type
     if (!(samples <= kImpedanceMaxSamples * (1 + 1e-9)))  // slack: 200 s / 0.002 s rounds above 1e5
-      v.failKey("sample_s", "duration_s / sample_s = " + fmtNum(samples) + " samples, more than the " + fmtNum(kImpedanceMaxSamples) + " allowed");
+      v.failKey("sample_s",
+                "duration_s / sample_s = " + fmtNum(samples) + " samples, more than the " + fmtNum(kImpedanceMaxSamples) + " allowed");
   }
   if (!(o.sample_s < o.duration_s)) v.failKey("sample_s", "must be smaller than duration_s");
   v.finish();

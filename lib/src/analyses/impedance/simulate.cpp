@@ -21,7 +21,8 @@ namespace st = SimTK;
 // duration * rate / 3, plus one a sample (the largest step is sample_s). The rates: the task modes
 // (base held; an overdamped mode's fast root w (zeta + sqrt(zeta^2 - 1))) and, for the joint motion
 // the task does not see, the null-space damping over the lightest joint inertia (an upper bound).
-StepBudget stepBudget(const MultibodyImpl& m, const st::State& s0, const Controller& ctl, const ImpedanceResult& res, const ImpedanceOptions& o) {
+StepBudget stepBudget(const MultibodyImpl& m, const st::State& s0, const Controller& ctl, const ImpedanceResult& res,
+                      const ImpedanceOptions& o) {
   const long n = static_cast<long>(std::floor(o.duration_s / o.sample_s + 1e-9));
   double rate_task = 0, rate_null = 0;
   for (Eigen::Index i = 0; i < res.dd.omega.size(); ++i) {
@@ -42,11 +43,12 @@ StepBudget stepBudget(const MultibodyImpl& m, const st::State& s0, const Control
   StepBudget b;
   b.expected_steps = static_cast<double>(n) + o.duration_s * rate / 3;
   if (!(b.expected_steps <= kImpedanceMaxSteps))
-    throw AnalysisError("the closed loop is too stiff to simulate over duration_s " + fmtNum(o.duration_s) + " s: its fastest rate (" + fmtShort(rate_task) +
-                        " 1/s of the task modes, " + fmtShort(rate_null) + " 1/s of the null-space damping, " + fmtShort(rate_platform) +
-                        " 1/s of the platform) needs at least " + fmtShort(b.expected_steps) + " integrator steps, more than the " +
-                        fmtShort(kImpedanceMaxSteps) +
-                        " allowed (lower the stiffness, the damping ratio, the null-space or platform damping, raise the platform mass, or shorten duration_s)");
+    throw AnalysisError("the closed loop is too stiff to simulate over duration_s " + fmtNum(o.duration_s) + " s: its fastest rate (" +
+                        fmtShort(rate_task) + " 1/s of the task modes, " + fmtShort(rate_null) + " 1/s of the null-space damping, " +
+                        fmtShort(rate_platform) + " 1/s of the platform) needs at least " + fmtShort(b.expected_steps) +
+                        " integrator steps, more than the " + fmtShort(kImpedanceMaxSteps) +
+                        " allowed (lower the stiffness, the damping ratio, the null-space or platform damping, raise the platform mass, or "
+                        "shorten duration_s)");
   b.budget = kImpedanceStepFloor + static_cast<long>(std::ceil(kImpedanceStepFactor * b.expected_steps));
   return b;
 }
@@ -60,18 +62,21 @@ GuardedStepper::Policy stepperPolicy(const Controller& ctl, const StepBudget& b,
   p.count_attempted = true;
   p.budget_message = [&b, &o](long budget, double t) {
     return "the impedance simulation needed more than its budget of " + std::to_string(budget) + " integrator steps by t = " + fmtShort(t) +
-           " s of duration_s " + fmtNum(o.duration_s) + " s (" + fmtShort(kImpedanceStepFactor) + " times the " + fmtShort(b.expected_steps) +
-           " that the samples and the linearized modes need, plus " + std::to_string(kImpedanceStepFloor) +
+           " s of duration_s " + fmtNum(o.duration_s) + " s (" + fmtShort(kImpedanceStepFactor) + " times the " +
+           fmtShort(b.expected_steps) + " that the samples and the linearized modes need, plus " + std::to_string(kImpedanceStepFloor) +
            "): the closed loop is stiff for the explicit integrator (a stiff platform "
            "coupling, a long lever from the base to the arm, a high stiffness or null-space damping); lower them, raise the "
            "platform mass, or loosen impedance.accuracy";
   };
   p.on_failure = [&ctl](const std::exception& ex, double t) {
-    if (!ctl.fault.empty() && !ctl.fault_diverged) throw AnalysisError(ctl.fault + " (a smaller step or another configuration keeps the arm away from it)");
+    if (!ctl.fault.empty() && !ctl.fault_diverged)
+      throw AnalysisError(ctl.fault + " (a smaller step or another configuration keeps the arm away from it)");
     if (ctl.fault_diverged)  // a trial step of the integrator exploded: not a singularity of the arm
-      throw AnalysisError("the impedance simulation diverged near t = " + fmtShort(t) +
-                          " s (the integrator's trial states ran to joint positions beyond 1e4 rad): the closed loop is unstable or too stiff "
-                          "(a very high platform damping or null-space damping, a tiny platform mass); " + libraryReason(ex.what()));
+      throw AnalysisError(
+          "the impedance simulation diverged near t = " + fmtShort(t) +
+          " s (the integrator's trial states ran to joint positions beyond 1e4 rad): the closed loop is unstable or too stiff "
+          "(a very high platform damping or null-space damping, a tiny platform mass); " +
+          libraryReason(ex.what()));
     throw AnalysisError("the impedance simulation failed near t = " + fmtNum(t) + " s: " + libraryReason(ex.what()) +
                         " (a smaller step, a stiffer platform or another configuration keeps the arm away from it)");
   };
@@ -90,9 +95,9 @@ void recomputeAtAccepted(const MultibodyImpl& m, const Controller& ctl, st::Stat
 
 // One output sample at time t: the progress along the step, the tool and base poses, the null-space
 // speed and the running maxima.
-void recordSample(const MultibodyImpl& m, const st::State& s, const Controller& ctl, double t, const Eigen::Vector3d& x0, const Eigen::Matrix3d& R0,
-                  const Eigen::Vector3d& b0, const StepDirection& dir, const RobotModel& robot, const ImpedanceOptions& o, ImpedanceResult& res,
-                  SimulationEnd& end) {
+void recordSample(const MultibodyImpl& m, const st::State& s, const Controller& ctl, double t, const Eigen::Vector3d& x0,
+                  const Eigen::Matrix3d& R0, const Eigen::Vector3d& b0, const StepDirection& dir, const RobotModel& robot,
+                  const ImpedanceOptions& o, ImpedanceResult& res, SimulationEnd& end) {
   const Eigen::Vector3d x = toEigen(ctl.body().findStationLocationInGround(s, ctl.station));
   if (!x.allFinite() || !ctl.tau_arm.allFinite() || !ctl.null_speed.allFinite() || !std::isfinite(s.getU().normRMS()))
     throw AnalysisError("the impedance simulation diverged at t = " + fmtNum(t) + " s (a non-finite position, speed or torque)");
@@ -112,7 +117,8 @@ void recordSample(const MultibodyImpl& m, const st::State& s, const Controller& 
   const double ns = ctl.null_speed.norm();
   res.null_speed.push_back(ns);
   res.max_null_space_speed_rad_s = std::max(res.max_null_space_speed_rad_s, ns);
-  for (size_t j = 0; j < robot.dof(); ++j) res.peak_torque_Nm[j] = std::max(res.peak_torque_Nm[j], std::abs(ctl.tau_arm[static_cast<Eigen::Index>(j)]));
+  for (size_t j = 0; j < robot.dof(); ++j)
+    res.peak_torque_Nm[j] = std::max(res.peak_torque_Nm[j], std::abs(ctl.tau_arm[static_cast<Eigen::Index>(j)]));
   if (dir.trans) {
     const Eigen::Vector3d dx = x - x0, ed = o.step_m.normalized();
     res.max_off_axis_m = std::max(res.max_off_axis_m, (dx - dx.dot(ed) * ed).norm());
@@ -180,7 +186,8 @@ void stepMetrics(ImpedanceResult& res) {
 }
 
 // the part of the joint displacement that the task Jacobian (at the end) does not see: |(I - Ja^+ Ja) dq|
-double finalNullSpaceMotion(MultibodyImpl& m, const Controller& ctl, const SimulationEnd& end, const RobotModel& robot, const RobotState& state) {
+double finalNullSpaceMotion(MultibodyImpl& m, const Controller& ctl, const SimulationEnd& end, const RobotModel& robot,
+                            const RobotState& state) {
   st::State s = end.state;
   const Eigen::VectorXd q0 = state.q;
   Eigen::VectorXd dq(static_cast<Eigen::Index>(robot.dof()));
@@ -198,13 +205,15 @@ double finalNullSpaceMotion(MultibodyImpl& m, const Controller& ctl, const Simul
 }
 
 void addWarnings(const RobotModel& robot, const ImpedanceOptions& o, ImpedanceResult& res) {
-  if (!res.reached_63) res.warnings.push_back("the response did not reach 63 % of the step within duration_s: raise it");
+  if (!res.reached_63)
+    res.warnings.push_back("the response did not reach 63 % of the step within duration_s: raise it");
   else if (res.time_constant_s < 20 * o.sample_s)
     res.warnings.push_back("the 63 % time is less than 20 samples: lower sample_s for accurate step metrics");
   for (size_t j = 0; j < robot.dof(); ++j) {
     const double lim = robot.joints[j].limits.torque;
     if (lim > 0 && res.peak_torque_Nm[j] > lim)
-      res.warnings.push_back("joint '" + robot.joints[j].name + "' needs " + fmtNum(res.peak_torque_Nm[j]) + " N m, over its limit " + fmtNum(lim) + " N m");
+      res.warnings.push_back("joint '" + robot.joints[j].name + "' needs " + fmtNum(res.peak_torque_Nm[j]) + " N m, over its limit " +
+                             fmtNum(lim) + " N m");
   }
 }
 

@@ -50,8 +50,9 @@ OJson toJson(const ImpedanceResult& r) {
 
 Table toTable(const ImpedanceResult& r) {
   Table t;
-  t.header = {"apparent_mass_kg", "predicted_time_constant_s", "time_constant_s", "rise_time_10_90_s", "overshoot_percent", "settling_time_2pct_s",
-              "steady_state_error_m", "platform_displacement_m", "max_null_space_speed_rad_s"};
+  t.header = {"apparent_mass_kg",     "predicted_time_constant_s", "time_constant_s",
+              "rise_time_10_90_s",    "overshoot_percent",         "settling_time_2pct_s",
+              "steady_state_error_m", "platform_displacement_m",   "max_null_space_speed_rad_s"};
   t.rows.push_back({r.apparent_mass_kg, r.predicted_time_constant_s, r.reached_63 ? Table::Cell(r.time_constant_s) : Table::Cell(""),
                     r.rise_time_s >= 0 ? Table::Cell(r.rise_time_s) : Table::Cell(""), r.overshoot_percent, optCell(r.settling_time_s),
                     r.steady_state_error_m, r.platform_displacement_m, r.max_null_space_speed_rad_s});
@@ -62,7 +63,8 @@ std::string seriesCsv(const ImpedanceResult& r) {
   Table t;
   t.header = {"t_s", "progress", "tool_x_m", "tool_y_m", "tool_z_m", "base_x_m", "base_y_m", "base_yaw_rad", "null_space_speed_rad_s"};
   for (size_t k = 0; k < r.t.size(); ++k)
-    t.rows.push_back({r.t[k], r.progress[k], r.tool[k].x(), r.tool[k].y(), r.tool[k].z(), r.base[k].x(), r.base[k].y(), r.base[k].z(), r.null_speed[k]});
+    t.rows.push_back(
+        {r.t[k], r.progress[k], r.tool[k].x(), r.tool[k].y(), r.tool[k].z(), r.base[k].x(), r.base[k].y(), r.base[k].z(), r.null_speed[k]});
   return toCsvText(t);
 }
 

@@ -48,22 +48,33 @@ OJson infoToJson(const RobotModel& robot, const InfoResult& r) {
     if (robot.base.type == BaseType::DiffDrive) {
       base["wheel_radius_m"] = robot.base.wheel_radius;
       base["track_m"] = robot.base.track;
-      base["note"] = "modelled as a planar (x, y, yaw) mobilizer with a no-slip constraint (no velocity along the wheel axle at the base origin) wherever the base moves freely: every effective mass with the base free and impact with base = free; manipulability and recovery-plan command it in (v, omega)";
+      base["note"] =
+          "modelled as a planar (x, y, yaw) mobilizer with a no-slip constraint (no velocity along the wheel axle at the base origin) "
+          "wherever the base moves freely: every effective mass with the base free and impact with base = free; manipulability and "
+          "recovery-plan command it in (v, omega)";
     }
     OJson wheels = OJson::array();
     for (const auto& w : robot.base.reaction_wheels)
-      wheels.push_back(OJson{{"name", w.name}, {"axis", vec3(w.axis)}, {"spin_inertia_kg_m2", w.spin_inertia}, {"max_torque_Nm", w.max_torque}});
+      wheels.push_back(
+          OJson{{"name", w.name}, {"axis", vec3(w.axis)}, {"spin_inertia_kg_m2", w.spin_inertia}, {"max_torque_Nm", w.max_torque}});
     if (!wheels.empty()) base["reaction_wheels"] = wheels;
   }
   base["mount"] = transformJson(robot.base.mount);
   j["base"] = base;
   OJson links = OJson::array();
   for (const auto& l : robot.links) {
-    OJson lj{{"name", l.name}, {"mass_kg", l.mass}, {"com_m", vec3(l.com)},
-             {"inertia_about_com_kg_m2", OJson{{"ixx", l.inertia.ixx}, {"iyy", l.inertia.iyy}, {"izz", l.inertia.izz},
-                                                {"ixy", l.inertia.ixy}, {"ixz", l.inertia.ixz}, {"iyz", l.inertia.iyz}}}};
+    OJson lj{{"name", l.name},
+             {"mass_kg", l.mass},
+             {"com_m", vec3(l.com)},
+             {"inertia_about_com_kg_m2", OJson{{"ixx", l.inertia.ixx},
+                                               {"iyy", l.inertia.iyy},
+                                               {"izz", l.inertia.izz},
+                                               {"ixy", l.inertia.ixy},
+                                               {"ixz", l.inertia.ixz},
+                                               {"iyz", l.inertia.iyz}}}};
     if (l.cover)
-      lj["cover"] = OJson{{"thickness_m", l.cover->thickness}, {"stiffness_N_per_m", l.cover->stiffness}, {"damping_Ns_per_m", l.cover->damping}};
+      lj["cover"] =
+          OJson{{"thickness_m", l.cover->thickness}, {"stiffness_N_per_m", l.cover->stiffness}, {"damping_Ns_per_m", l.cover->damping}};
     links.push_back(lj);
   }
   j["links"] = links;
@@ -71,8 +82,12 @@ OJson infoToJson(const RobotModel& robot, const InfoResult& r) {
   for (size_t i = 0; i < robot.joints.size(); ++i) {
     const Joint& jt = robot.joints[i];
     bool rev = jt.type == JointType::Revolute;
-    OJson o{{"name", jt.name}, {"type", toString(jt.type)}, {"mode", toString(jt.mode)},
-            {"parent", jt.parent}, {"child", jt.child}, {"axis", vec3(jt.axis)},
+    OJson o{{"name", jt.name},
+            {"type", toString(jt.type)},
+            {"mode", toString(jt.mode)},
+            {"parent", jt.parent},
+            {"child", jt.child},
+            {"axis", vec3(jt.axis)},
             {rev ? "q_rad" : "q_m", r.q[static_cast<Eigen::Index>(i)]}};
     if (jt.mode == JointMode::Hybrid) o["release_time_s"] = jt.release_time;
     if (jt.mode == JointMode::Compliant) o[rev ? "stiffness_Nm_per_rad" : "stiffness_N_per_m"] = jt.stiffness;

@@ -25,12 +25,21 @@ const std::vector<BodyRegion>& isoBodyRegions() {
       {"pelvis", "pelvis", {{"pelvic bone", 210}}, 180, 360, 25, 40},
       {"upper-arm-elbow", "upper arm/elbow", {{"deltoid muscle", 190}, {"humerus", 220}}, 150, 300, 30, 3},
       {"lower-arm-wrist", "lower arm/wrist", {{"radial bone", 190}, {"forearm muscle", 180}, {"arm nerve", 180}}, 160, 320, 40, 2},
-      {"hand-fingers", "hand/fingers",
-       {{"forefinger pad (dominant)", 300}, {"forefinger pad (non-dominant)", 270},
-        {"forefinger end joint (dominant)", 280}, {"forefinger end joint (non-dominant)", 220},
-        {"thenar eminence", 200}, {"palm (dominant)", 260}, {"palm (non-dominant)", 260},
-        {"back of the hand (dominant)", 200}, {"back of the hand (non-dominant)", 190}},
-       140, 280, 75, 0.6},
+      {"hand-fingers",
+       "hand/fingers",
+       {{"forefinger pad (dominant)", 300},
+        {"forefinger pad (non-dominant)", 270},
+        {"forefinger end joint (dominant)", 280},
+        {"forefinger end joint (non-dominant)", 220},
+        {"thenar eminence", 200},
+        {"palm (dominant)", 260},
+        {"palm (non-dominant)", 260},
+        {"back of the hand (dominant)", 200},
+        {"back of the hand (non-dominant)", 190}},
+       140,
+       280,
+       75,
+       0.6},
       {"thigh-knee", "thigh/knee", {{"thigh muscle", 250}, {"kneecap", 220}}, 220, 440, 50, 75},
       {"lower-leg", "lower leg", {{"middle of shin", 220}, {"calf muscle", 210}}, 130, 260, 60, 75},
   };
@@ -99,41 +108,43 @@ ForceLimit parseForceLimit(const JsonView& v, bool quasi_static_contact) {
 }
 
 Table limitsToTable(const std::vector<const BodyRegion*>& regions) {
-
-              Table t;
-              t.header = {"region", "area", "p_qs_N_per_cm2", "p_transient_N_per_cm2", "f_qs_N", "f_transient_N", "k_N_per_mm", "m_H_kg"};
-              for (const BodyRegion* r : regions)
-                for (const auto& a : r->areas) {
-                  auto pt = r->pTransient(a);
-                  t.rows.push_back({r->id, a.name, a.p_qs_N_per_cm2, pt ? Table::Cell(*pt) : Table::Cell("not permitted"), r->f_qs_N,
-                                    r->f_transient_N ? Table::Cell(*r->f_transient_N) : Table::Cell("not permitted"), r->k_N_per_mm, r->m_H_kg});
-                }
-              return t;
+  Table t;
+  t.header = {"region", "area", "p_qs_N_per_cm2", "p_transient_N_per_cm2", "f_qs_N", "f_transient_N", "k_N_per_mm", "m_H_kg"};
+  for (const BodyRegion* r : regions)
+    for (const auto& a : r->areas) {
+      auto pt = r->pTransient(a);
+      t.rows.push_back({r->id, a.name, a.p_qs_N_per_cm2, pt ? Table::Cell(*pt) : Table::Cell("not permitted"), r->f_qs_N,
+                        r->f_transient_N ? Table::Cell(*r->f_transient_N) : Table::Cell("not permitted"), r->k_N_per_mm, r->m_H_kg});
+    }
+  return t;
 }
 
 OJson limitsToJson(const std::vector<const BodyRegion*>& regions) {
-            OJson j;
-            j["source"] = kIso15066Source;
-            OJson arr = OJson::array();
-            for (const BodyRegion* r : regions) {
-              OJson areas = OJson::array();
-              for (const auto& a : r->areas) {
-                auto pt = r->pTransient(a);
-                areas.push_back(OJson{{"name", a.name}, {"p_qs_N_per_cm2", a.p_qs_N_per_cm2},
-                                      {"p_transient_N_per_cm2", pt ? OJson(*pt) : OJson(nullptr)}});
-              }
-              OJson rj{{"region", r->id}, {"name", r->name}, {"f_qs_N", r->f_qs_N},
-                       {"f_transient_N", r->f_transient_N ? OJson(*r->f_transient_N) : OJson(nullptr)},
-                       {"k_N_per_mm", r->k_N_per_mm}, {"m_H_kg", r->m_H_kg}, {"areas", areas}};
-              if (!r->transientPermitted()) rj["note"] = "no transient contact permitted";
-              arr.push_back(rj);
-            }
-            j["regions"] = arr;
-            j["limit_sets"] = OJson::array({OJson{{"name", "seed000-pain"}, {"force_N", 50.0},
-                                                  {"source", "seed 000 sec. 4.2 (pain tolerance after Yamada et al. 1997)"}},
-                                            OJson{{"name", "iso15066:<region>"}, {"force_N", "the region's transient force limit"},
-                                                  {"source", "ISO/TS 15066 Table A.2"}}});
-            return j;
+  OJson j;
+  j["source"] = kIso15066Source;
+  OJson arr = OJson::array();
+  for (const BodyRegion* r : regions) {
+    OJson areas = OJson::array();
+    for (const auto& a : r->areas) {
+      auto pt = r->pTransient(a);
+      areas.push_back(
+          OJson{{"name", a.name}, {"p_qs_N_per_cm2", a.p_qs_N_per_cm2}, {"p_transient_N_per_cm2", pt ? OJson(*pt) : OJson(nullptr)}});
+    }
+    OJson rj{{"region", r->id},
+             {"name", r->name},
+             {"f_qs_N", r->f_qs_N},
+             {"f_transient_N", r->f_transient_N ? OJson(*r->f_transient_N) : OJson(nullptr)},
+             {"k_N_per_mm", r->k_N_per_mm},
+             {"m_H_kg", r->m_H_kg},
+             {"areas", areas}};
+    if (!r->transientPermitted()) rj["note"] = "no transient contact permitted";
+    arr.push_back(rj);
+  }
+  j["regions"] = arr;
+  j["limit_sets"] = OJson::array(
+      {OJson{{"name", "seed000-pain"}, {"force_N", 50.0}, {"source", "seed 000 sec. 4.2 (pain tolerance after Yamada et al. 1997)"}},
+       OJson{{"name", "iso15066:<region>"}, {"force_N", "the region's transient force limit"}, {"source", "ISO/TS 15066 Table A.2"}}});
+  return j;
 }
 
 }  // namespace hstool

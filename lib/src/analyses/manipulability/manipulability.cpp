@@ -76,8 +76,10 @@ void dynamicIndices(ManipulabilityResult& res, Multibody& mb, const Manipulabili
   Eigen::MatrixXd Linv = Jf * MinvJt;
   Eigen::JacobiSVD<Eigen::MatrixXd> ls(Linv);
   const Eigen::Index k = ls.singularValues().size();
-  if (k > 0 && ls.singularValues()[k - 1] > 1e-12 * std::max(1.0, ls.singularValues()[0])) res.lambda = Linv.inverse();
-  else res.notes.push_back("the operational-space inertia is undefined here (J M^-1 J^T is singular): reported as null");
+  if (k > 0 && ls.singularValues()[k - 1] > 1e-12 * std::max(1.0, ls.singularValues()[0]))
+    res.lambda = Linv.inverse();
+  else
+    res.notes.push_back("the operational-space inertia is undefined here (J M^-1 J^T is singular): reported as null");
 }
 
 /// The whole-body Jacobian with a moving base (seed 003 eq. 1-3): diff-drive [J_b P(psi), J_m] over

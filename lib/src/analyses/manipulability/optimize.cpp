@@ -18,8 +18,7 @@ namespace {
 using manipulability::diffDriveColumns;
 
 /// The task Jacobian over the commanded velocities: [base (v, omega) or none; arm joints], rows [v; w].
-Eigen::MatrixXd taskJacobian(const Multibody& mb, const RobotModel& r, const std::string& link,
-                             const Eigen::Vector3d& p, int& nb) {
+Eigen::MatrixXd taskJacobian(const Multibody& mb, const RobotModel& r, const std::string& link, const Eigen::Vector3d& p, int& nb) {
   Eigen::MatrixXd Jf = mb.frameJacobian(link, p);
   const size_t n = r.dof();
   const bool dd = r.base.type == BaseType::DiffDrive;
@@ -85,7 +84,8 @@ RobotState applyStep(const RobotModel& robot, const RobotState& s, const Eigen::
 bool overTorqueLimit(const RobotModel& robot, const ManipulabilityResult& mi) {
   bool over = false;
   for (size_t j = 0; j < robot.dof(); ++j)
-    over = over || (robot.joints[j].limits.torque > 0 && std::abs(mi.gravity_torques[static_cast<Eigen::Index>(j)]) > robot.joints[j].limits.torque);
+    over = over || (robot.joints[j].limits.torque > 0 &&
+                    std::abs(mi.gravity_torques[static_cast<Eigen::Index>(j)]) > robot.joints[j].limits.torque);
   return over;
 }
 
@@ -128,20 +128,29 @@ PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& s
     Eigen::MatrixXd N = Eigen::MatrixXd::Identity(J.cols(), J.cols()) - Jp * J;  // eq. 40 null-space projector
     Eigen::VectorXd zn = N * grad;
     double scale = zn.tail(static_cast<Eigen::Index>(n)).cwiseAbs().maxCoeff();
-    if (!(scale > 1e-14)) { res.stopped_by = "gradient in the null space is zero"; break; }
+    if (!(scale > 1e-14)) {
+      res.stopped_by = "gradient in the null space is zero";
+      break;
+    }
     zn *= opt.max_joint_step_rad / scale;
     // pose correction (eq. 41-45): drive the pose error to zero through J+
     mb.setState(s);
     Eigen::VectorXd step = zn + Jp * poseError(mb, target, o);
     RobotState next = applyStep(robot, s, step, nb, true);
     ManipulabilityResult mi = analyseManipulability(probe, next, o);
-    if (overTorqueLimit(robot, mi)) { res.stopped_by = "a joint torque limit"; break; }
+    if (overTorqueLimit(robot, mi)) {
+      res.stopped_by = "a joint torque limit";
+      break;
+    }
     s = next;
     F = *mi.F;
     res.history_F.push_back(F);
     res.iterations = it + 1;
     if (res.iterations % 100 == 0) {
-      if (std::abs(F - F_ref) <= opt.tolerance * std::max(1.0, std::abs(F))) { res.stopped_by = "converged"; break; }
+      if (std::abs(F - F_ref) <= opt.tolerance * std::max(1.0, std::abs(F))) {
+        res.stopped_by = "converged";
+        break;
+      }
       F_ref = F;
     }
   }

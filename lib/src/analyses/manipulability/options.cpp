@@ -61,20 +61,23 @@ void readWLim(const Scenario& sc, JsonView& v, ManipulabilityOptions& o) {
   }
   std::string missing;  // seed 003 eq. 30: W_lim = diag(1 / tau_lim)
   for (size_t i = 0; i < n; ++i) {
-    if (r.joints[i].limits.torque > 0) W[static_cast<Eigen::Index>(i)] = 1.0 / r.joints[i].limits.torque;
-    else missing += (missing.empty() ? "'" : ", '") + r.joints[i].name + "'";
+    if (r.joints[i].limits.torque > 0)
+      W[static_cast<Eigen::Index>(i)] = 1.0 / r.joints[i].limits.torque;
+    else
+      missing += (missing.empty() ? "'" : ", '") + r.joints[i].name + "'";
   }
   if (missing.empty()) {
     o.W_lim = W;
     return;
   }
   // where W_lim can be given: the scenario's block, or (a robot file) the joints' torque limits
-  const std::string how = sc.is_robot_file
-                              ? "give the joints' limits.torque (--set joints.N.limits.torque=...), or use a scenario with \"manipulability\": {\"W_lim\": [...]}"
-                              : "give \"manipulability\": {\"W_lim\": [one per joint]} in the scenario (or --set manipulability.W_lim=[...]) or the joints' limits.torque";
+  const std::string how = sc.is_robot_file ? "give the joints' limits.torque (--set joints.N.limits.torque=...), or use a scenario with "
+                                             "\"manipulability\": {\"W_lim\": [...]}"
+                                           : "give \"manipulability\": {\"W_lim\": [one per joint]} in the scenario (or --set "
+                                             "manipulability.W_lim=[...]) or the joints' limits.torque";
   const bool one = missing.find(',') == std::string::npos;
-  o.W_lim_missing = "W_lim (seed 003 eq. 30, diag(1/tau_lim)), and joint" + std::string(one ? " " : "s ") + missing + (one ? " has" : " have") +
-                    " no torque limit; " + how;
+  o.W_lim_missing = "W_lim (seed 003 eq. 30, diag(1/tau_lim)), and joint" + std::string(one ? " " : "s ") + missing +
+                    (one ? " has" : " have") + " no torque limit; " + how;
 }
 
 }  // namespace
@@ -99,8 +102,16 @@ ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
     o.delta = d->normalized();
   }
   readWLim(sc, v, o);
-  if (auto w = v.numbers("weights", 3)) { o.w1 = (*w)[0]; o.w2 = (*w)[1]; o.w3 = (*w)[2]; }
-  if (auto a = v.numbers("normalizers", 3)) { o.a1 = (*a)[0]; o.a2 = (*a)[1]; o.a3 = (*a)[2]; }
+  if (auto w = v.numbers("weights", 3)) {
+    o.w1 = (*w)[0];
+    o.w2 = (*w)[1];
+    o.w3 = (*w)[2];
+  }
+  if (auto a = v.numbers("normalizers", 3)) {
+    o.a1 = (*a)[0];
+    o.a2 = (*a)[1];
+    o.a3 = (*a)[2];
+  }
   o.k_s = v.number("k_s", 1.0, Check::NonNegative);
   o.m_0 = v.number("m_0", 0.01, Check::Positive);
   v.finish();

@@ -21,8 +21,8 @@ OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& 
   j["effective_masses"] = em;
   OJson gt = OJson::object();
   for (size_t i = 0; i < robot.joints.size(); ++i)
-    gt[robot.joints[i].name] = OJson{{"gravity_torque_Nm", r.gravity_torques[static_cast<Eigen::Index>(i)]},
-                                     {"ratio_to_limit", optJson(r.gravity_ratio[i])}};
+    gt[robot.joints[i].name] =
+        OJson{{"gravity_torque_Nm", r.gravity_torques[static_cast<Eigen::Index>(i)]}, {"ratio_to_limit", optJson(r.gravity_ratio[i])}};
   j["gravity"] = gt;
   if (r.whole_body_jacobian) {
     j["whole_body_jacobian"] = toJson(*r.whole_body_jacobian);
@@ -63,13 +63,31 @@ OJson optimizationToJson(const RobotModel& robot, const PostureOptimization& r) 
 }
 
 std::vector<std::string> manipulabilityCsvHeader() {
-  return {"yoshikawa", "condition_number", "inverse_condition", "sigma_min", "dynamic_manipulability", "gravity_torque_norm_Nm",
-          "F1", "F2", "F3", "F", "singularity_potential"};
+  return {"yoshikawa",
+          "condition_number",
+          "inverse_condition",
+          "sigma_min",
+          "dynamic_manipulability",
+          "gravity_torque_norm_Nm",
+          "F1",
+          "F2",
+          "F3",
+          "F",
+          "singularity_potential"};
 }
 
 std::vector<Table::Cell> manipulabilityCsvRow(const ManipulabilityResult& r) {
-  return {r.yoshikawa, optCell(r.condition), r.inverse_condition, r.sigma_min, r.dynamic_manipulability, r.gravity_torques.norm(),
-          r.F1, optCell(r.F2), r.F3, optCell(r.F), r.singularity_potential};
+  return {r.yoshikawa,
+          optCell(r.condition),
+          r.inverse_condition,
+          r.sigma_min,
+          r.dynamic_manipulability,
+          r.gravity_torques.norm(),
+          r.F1,
+          optCell(r.F2),
+          r.F3,
+          optCell(r.F),
+          r.singularity_potential};
 }
 
 }  // namespace hstool

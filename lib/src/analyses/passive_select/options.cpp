@@ -61,9 +61,11 @@ void readWrench(JsonView& v, const std::vector<double>& wrench_cli, PassiveSelec
     o.wrench = Eigen::Matrix<double, 6, 1>(w->data());
   }
   if (!wrench_cli.empty()) {  // the command line wins
-    if (wrench_cli.size() != 6) throw InputError("--wrench", "", "expected 6 values fx,fy,fz,tx,ty,tz (N, N m), got " + std::to_string(wrench_cli.size()));
+    if (wrench_cli.size() != 6)
+      throw InputError("--wrench", "", "expected 6 values fx,fy,fz,tx,ty,tz (N, N m), got " + std::to_string(wrench_cli.size()));
     for (double x : wrench_cli)
-      if (std::abs(x) > 1e6) throw InputError("--wrench", "", "each component must be at most 1e6 N or N m in magnitude (got " + fmtNum(x) + ")");
+      if (std::abs(x) > 1e6)
+        throw InputError("--wrench", "", "each component must be at most 1e6 N or N m in magnitude (got " + fmtNum(x) + ")");
     o.wrench = Eigen::Matrix<double, 6, 1>(wrench_cli.data());
   }
 }

@@ -74,11 +74,13 @@ ReactionResistance reactionResistance(const RobotModel& robot, const RobotState&
                                 (w.max_torque > 0 ? " (saturation " + fmtNum(w.max_torque) + " N m)" : " (no saturation given)");
   }
   if (robot.base.reaction_wheels.empty())
-    res.warnings.push_back("the free-floating base has no reaction wheels: no component of the base reaction is resisted; ranked by the whole reaction");
+    res.warnings.push_back(
+        "the free-floating base has no reaction wheels: no component of the base reaction is resisted; ranked by the whole reaction");
   else if (!no_sat.empty()) {
     std::string names;
     for (const auto& n : no_sat) names += (names.empty() ? "'" : ", '") + n + "'";
-    res.warnings.push_back("reaction wheel " + names + " has no max_torque: reaction_worst_normalized is null (seed 004 eq. 23 divides by the saturation)");
+    res.warnings.push_back("reaction wheel " + names +
+                           " has no max_torque: reaction_worst_normalized is null (seed 004 eq. 23 divides by the saturation)");
   }
   return rr;
 }
@@ -171,9 +173,9 @@ struct CandidateContext {
   const PassiveSelectOptions& o;
   const WrenchSet& wrench_set;
   const ReactionResistance& rr;
-  int rule_joint;                          ///< the distance rule's joint (-1: none)
+  int rule_joint;                           ///< the distance rule's joint (-1: none)
   const std::optional<ImpactOptions>& imp;  ///< the impact template of the simulated criterion (none: not simulated)
-  int contact_joint;                       ///< the joint of the hit link (-1: no contact point)
+  int contact_joint;                        ///< the joint of the hit link (-1: no contact point)
 };
 
 /// One candidate set through every criterion but the ranks.
@@ -202,7 +204,7 @@ PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelect
   const RobotModel& robot = sc.robot;
   PassiveSelectResult res;
   res.reaction_kind = robot.base.type == BaseType::FreeFloating ? "attitude torque the reaction wheels must supply (free-floating base)"
-                                                                  : "torque at the base mount (base held)";
+                                                                : "torque at the base mount (base held)";
   const std::vector<std::vector<int>> sets = candidateSets(o);
   res.wrench_set = worstCaseWrenches(robot, sc.state, o);
   const ReactionResistance rr = reactionResistance(robot, sc.state, res);

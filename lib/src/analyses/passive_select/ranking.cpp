@@ -61,10 +61,15 @@ void warnTies(std::vector<std::string>& warnings, const std::vector<std::string>
 
 void rankSimulated(PassiveSelectResult& res) {
   // ranks: simulated by peak force, then by the torque reaching the proximal joints
-  warnTies(res.warnings, rank(res.candidates, [](const PassiveCandidate& c) -> std::optional<RankKey> {
-    if (!c.peak_force_N) return std::nullopt;
-    return RankKey{*c.peak_force_N, c.proximal_torque_Nm.value_or(0)};
-  }, &PassiveCandidate::rank_simulated, &PassiveCandidate::tied_simulated), "rank_simulated");
+  warnTies(res.warnings,
+           rank(
+               res.candidates,
+               [](const PassiveCandidate& c) -> std::optional<RankKey> {
+                 if (!c.peak_force_N) return std::nullopt;
+                 return RankKey{*c.peak_force_N, c.proximal_torque_Nm.value_or(0)};
+               },
+               &PassiveCandidate::rank_simulated, &PassiveCandidate::tied_simulated),
+           "rank_simulated");
 }
 
 namespace {
@@ -83,8 +88,8 @@ ReactionBasis reactionBasis(const PassiveSelectResult& res, const PassiveSelectO
   b.by_resisted = rr.floating && !robot.base.reaction_wheels.empty();
   bool any_unresisted = false;
   for (const auto& c : res.candidates) any_unresisted = any_unresisted || !c.unresisted.empty();
-  b.second = o.wrench ? "reaction_for_wrench_Nm"
-             : rr.all_sat ? "reaction_worst_normalized"
+  b.second = o.wrench        ? "reaction_for_wrench_Nm"
+             : rr.all_sat    ? "reaction_worst_normalized"
              : b.by_resisted ? "reaction_worst_resisted_Nm_per_unit"
                              : "reaction_worst_Nm_per_unit";
   b.unresisted_first = !o.wrench && b.by_resisted && any_unresisted;
@@ -96,7 +101,8 @@ std::string reactionRankingReason(const ReactionBasis& b, const PassiveSelectOpt
   if (o.wrench) return "the given wrench: its whole base reaction (resisted and unresisted parts)";
   if (b.unresisted_first)
     return "a component of the base reaction is unresisted (no reaction wheel about it) for some candidate: the "
-           "largest unresisted torque decides first (lower is better: no actuator holds it), then " + b.second;
+           "largest unresisted torque decides first (lower is better: no actuator holds it), then " +
+           b.second;
   if (b.by_resisted) return "every component of the reaction is resisted by the reaction wheels: " + b.second;
   if (rr.floating) return "no reaction wheels: the whole reaction, all of it unresisted";
   return "a held base: the mount resists every component";
@@ -109,10 +115,13 @@ using SecondKey = std::function<std::optional<double>(const PassiveCandidate&)>;
 void warnReactionOrder(PassiveSelectResult& res, const SecondKey& secondKey, const std::string& second) {
   std::vector<PassiveCandidate> alt = res.candidates;
   for (auto& c : alt) c.tied_reaction.clear();
-  rank(alt, [&](const PassiveCandidate& c) -> std::optional<RankKey> {
-    auto k2 = secondKey(c);
-    return k2 ? std::optional<RankKey>(RankKey{*k2}) : std::nullopt;
-  }, &PassiveCandidate::rank_reaction, &PassiveCandidate::tied_reaction);
+  rank(
+      alt,
+      [&](const PassiveCandidate& c) -> std::optional<RankKey> {
+        auto k2 = secondKey(c);
+        return k2 ? std::optional<RankKey>(RankKey{*k2}) : std::nullopt;
+      },
+      &PassiveCandidate::rank_reaction, &PassiveCandidate::tied_reaction);
   std::string first_now, first_alt;
   bool differ = false;
   for (size_t i = 0; i < alt.size(); ++i) {
@@ -143,24 +152,35 @@ void rankReaction(PassiveSelectResult& res, const PassiveSelectOptions& o, const
   };
   res.reaction_ranked_by = b.unresisted_first ? "unresisted_worst_Nm_per_unit, then " + b.second : b.second;
   res.reaction_ranking_reason = reactionRankingReason(b, o, rr);
-  warnTies(res.warnings, rank(res.candidates, [&](const PassiveCandidate& c) -> std::optional<RankKey> {
-    auto k2 = secondKey(c);
-    if (!k2) return std::nullopt;
-    return b.unresisted_first ? RankKey{c.unresisted_worst, *k2} : RankKey{*k2};
-  }, &PassiveCandidate::rank_reaction, &PassiveCandidate::tied_reaction), "rank_reaction");
+  warnTies(res.warnings,
+           rank(
+               res.candidates,
+               [&](const PassiveCandidate& c) -> std::optional<RankKey> {
+                 auto k2 = secondKey(c);
+                 if (!k2) return std::nullopt;
+                 return b.unresisted_first ? RankKey{c.unresisted_worst, *k2} : RankKey{*k2};
+               },
+               &PassiveCandidate::rank_reaction, &PassiveCandidate::tied_reaction),
+           "rank_reaction");
   if (b.unresisted_first) warnReactionOrder(res, secondKey, b.second);
   bool any = false;
   for (const auto& c : res.candidates) any = any || !c.unresisted.empty();
   if (any)
-    res.warnings.push_back("a component of the base reaction is unresisted for some wrench of the worst case (see each candidate's "
-                           "\"unresisted\"): no actuator holds the attitude about it" +
-                           std::string(b.unresisted_first ? "; the reaction rank puts it first" : ""));
+    res.warnings.push_back(
+        "a component of the base reaction is unresisted for some wrench of the worst case (see each candidate's "
+        "\"unresisted\"): no actuator holds the attitude about it" +
+        std::string(b.unresisted_first ? "; the reaction rank puts it first" : ""));
 }
 
 void rankDeformation(PassiveSelectResult& res, const PassiveSelectOptions& o) {
-  warnTies(res.warnings, rank(res.candidates, [&](const PassiveCandidate& c) -> std::optional<RankKey> {
-    return RankKey{o.wrench ? *c.deformation_for_wrench : c.deformation_worst};
-  }, &PassiveCandidate::rank_deformation, &PassiveCandidate::tied_deformation), "rank_deformation");
+  warnTies(res.warnings,
+           rank(
+               res.candidates,
+               [&](const PassiveCandidate& c) -> std::optional<RankKey> {
+                 return RankKey{o.wrench ? *c.deformation_for_wrench : c.deformation_worst};
+               },
+               &PassiveCandidate::rank_deformation, &PassiveCandidate::tied_deformation),
+           "rank_deformation");
 }
 
 void selectFirst(PassiveSelectResult& res) {

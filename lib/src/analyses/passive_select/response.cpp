@@ -15,9 +15,7 @@ namespace passive_select {
 const char* const kComponent[6] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
 
 /// The base body's orientation in the world (the mount frame is fixed in it).
-Eigen::Matrix3d baseRotation(const Multibody& mb, const RobotModel& r) {
-  return mb.linkRotation("base") * r.base.mount.R.transpose();
-}
+Eigen::Matrix3d baseRotation(const Multibody& mb, const RobotModel& r) { return mb.linkRotation("base") * r.base.mount.R.transpose(); }
 
 std::string axisName(const char* kind, const Eigen::Vector3d& a) {
   for (int k = 0; k < 3; ++k)
@@ -54,9 +52,9 @@ WrenchResponse wrenchResponse(const RobotModel& robot_in, const RobotState& stat
   mb.setState(s);
   const Eigen::MatrixXd M = mb.massMatrix();
   const Eigen::MatrixXd J = mb.frameJacobian(robot.tool->link, robot.tool->offset.p);  // rows [v; w]
-  const Eigen::VectorXd f = J.transpose() * W;  // generalized force of the wrench
-  const std::vector<int> bu = mb.baseU();      // [wx, wy, wz, vx, vy, vz]
-  std::vector<int> U;                           // unknown accelerations
+  const Eigen::VectorXd f = J.transpose() * W;                                         // generalized force of the wrench
+  const std::vector<int> bu = mb.baseU();                                              // [wx, wy, wz, vx, vy, vz]
+  std::vector<int> U;                                                                  // unknown accelerations
   for (int j : passive) U.push_back(mb.jointU(j));
   if (floating)
     for (int k = 3; k < 6; ++k) U.push_back(bu[static_cast<size_t>(k)]);  // translation free, attitude held
@@ -171,11 +169,14 @@ WrenchSet worstCaseWrenches(const RobotModel& robot, const RobotState& state, co
   for (const auto& [kind, d] : {std::pair<const char*, Eigen::Vector3d>{"F", e1}, {"F", e2}, {"M", nn}}) {
     UnitWrench u;
     u.name = axisName(kind, d);
-    if (kind[0] == 'F') u.w.head<3>() = d;
-    else u.w.tail<3>() = d;
+    if (kind[0] == 'F')
+      u.w.head<3>() = d;
+    else
+      u.w.tail<3>() = d;
     ws.wrenches.push_back(u);
   }
-  ws.reason = "planar robot: every revolute joint axis along " + axisName("", nn) + (robot.gravity.norm() > 0 ? ", gravity in the plane" : ", no gravity") +
+  ws.reason = "planar robot: every revolute joint axis along " + axisName("", nn) +
+              (robot.gravity.norm() > 0 ? ", gravity in the plane" : ", no gravity") +
               ": the plane's two unit forces and the unit moment about its normal (seed 004 sec. 4.1)";
   return ws;
 }

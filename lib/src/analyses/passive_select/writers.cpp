@@ -54,10 +54,24 @@ OJson toJson(const PassiveSelectResult& r) {
 
 Table toTable(const PassiveSelectResult& r) {
   Table t;
-  t.header = {"passive", "distance_rule", "peak_force_N", "proximal_torque_Nm", "rank_simulated", "rank_simulated_tied_with",
-              "reaction_worst_Nm_per_unit", "reaction_worst_resisted_Nm_per_unit", "reaction_worst_normalized", "unresisted",
-              "unresisted_worst_Nm_per_unit", "reaction_for_wrench_Nm", "rank_reaction", "rank_reaction_tied_with",
-              "deformation_worst_m_per_s2_per_unit", "deformation_for_wrench_m_per_s2", "rank_deformation", "rank_deformation_tied_with"};
+  t.header = {"passive",
+              "distance_rule",
+              "peak_force_N",
+              "proximal_torque_Nm",
+              "rank_simulated",
+              "rank_simulated_tied_with",
+              "reaction_worst_Nm_per_unit",
+              "reaction_worst_resisted_Nm_per_unit",
+              "reaction_worst_normalized",
+              "unresisted",
+              "unresisted_worst_Nm_per_unit",
+              "reaction_for_wrench_Nm",
+              "rank_reaction",
+              "rank_reaction_tied_with",
+              "deformation_worst_m_per_s2_per_unit",
+              "deformation_for_wrench_m_per_s2",
+              "rank_deformation",
+              "rank_deformation_tied_with"};
   auto names = [](const std::vector<std::string>& v) {
     std::string x;
     for (const auto& n : v) x += (x.empty() ? "" : ";") + n;

@@ -10,9 +10,9 @@
 namespace hstool {
 
 namespace {
+using Eigen::Vector2d;
 using recovery::kMaxRecoveryPhaseS;
 using recovery::kMaxRecoverySamples;
-using Eigen::Vector2d;
 
 /// collision_link (or the impact block's link) and its joint: a revolute hybrid joint, the one a
 /// collision releases (seed 000 sec. 2.2).
@@ -32,13 +32,15 @@ void parsePassiveJoint(const Scenario& sc, JsonView& v, RecoveryOptions& o) {
   if (pj.mode != JointMode::Hybrid)
     v.failKey("collision_link", std::string("the joint of link '") + o.collision_link + "', '" + pj.name + "', is " + toString(pj.mode) +
                                     ": only a hybrid (clutch) joint is released by a collision (seed 000 sec. 2.2)");
-  if (pj.type != JointType::Revolute) v.failKey("collision_link", "the joint '" + pj.name + "' is prismatic: the recovery needs a revolute passive joint");
+  if (pj.type != JointType::Revolute)
+    v.failKey("collision_link", "the joint '" + pj.name + "' is prismatic: the recovery needs a revolute passive joint");
 }
 
 // targets are positions in the robot's workspace: |x| <= 1000 m as every length (docs/formats.md, Ranges)
 void requireWithinWorkspace(JsonView& tg, const char* key, const std::vector<double>& xy) {
   for (size_t i = 0; i < xy.size(); ++i)
-    if (std::abs(xy[i]) > 1e3) tg.child(key)[i].fail("must be at most 1000 m in magnitude (got " + fmtNum(xy[i]) + "; hs-tool's range, docs/formats.md)");
+    if (std::abs(xy[i]) > 1e3)
+      tg.child(key)[i].fail("must be at most 1000 m in magnitude (got " + fmtNum(xy[i]) + "; hs-tool's range, docs/formats.md)");
 }
 
 /// "target": exactly one of q/q_deg, tool, joint; passive_angle optional (not with q).
@@ -67,7 +69,8 @@ void parseTarget(const RobotModel& r, JsonView tg, RecoveryOptions& o) {
     ++given;
   }
   o.target_angle = tg.angle("passive_angle");
-  if (given != 1) tg.fail("give exactly one of \"q\"/\"q_deg\" (the pre-hit configuration), \"tool\" [x, y] or \"joint\" [x, y] (m, world)");
+  if (given != 1)
+    tg.fail("give exactly one of \"q\"/\"q_deg\" (the pre-hit configuration), \"tool\" [x, y] or \"joint\" [x, y] (m, world)");
   if (o.target_q && o.target_angle) tg.failKey("passive_angle", "not with \"q\": the configuration fixes the angle");
   tg.finish();
 }
@@ -81,7 +84,8 @@ void parseTimes(JsonView& t, RecoveryOptions& o) {
   o.settle_time_s = t.number("settle", o.settle_time_s, Check::NonNegative);
   for (const char* k : {"stop", "rotate", "translate", "settle"})
     if (t.has(k) && t.number(k) > kMaxRecoveryPhaseS)
-      t.failKey(k, "at most " + fmtNum(kMaxRecoveryPhaseS) + " s per phase (hs-tool's limit, docs/formats.md; got " + fmtNum(t.number(k)) + ")");
+      t.failKey(
+          k, "at most " + fmtNum(kMaxRecoveryPhaseS) + " s per phase (hs-tool's limit, docs/formats.md; got " + fmtNum(t.number(k)) + ")");
   t.finish();
 }
 
@@ -91,8 +95,8 @@ void requireSampleCount(JsonView& v, const RecoveryOptions& o) {
   const double total = o.stop_time_s + 2 * o.rotate_time_s + o.translate_time_s + o.settle_time_s;
   if (total / o.sample_s > kMaxRecoverySamples)
     v.failKey(v.has("sample_s") ? "sample_s" : "times_s", "the run would have " + fmtNum(std::ceil(total / o.sample_s)) + " samples of " +
-                                                            fmtNum(o.sample_s) + " s over at most " + fmtNum(total) + " s; at most " +
-                                                            fmtNum(kMaxRecoverySamples) + " (raise sample_s or shorten the phases)");
+                                                              fmtNum(o.sample_s) + " s over at most " + fmtNum(total) + " s; at most " +
+                                                              fmtNum(kMaxRecoverySamples) + " (raise sample_s or shorten the phases)");
 }
 
 }  // namespace

@@ -42,7 +42,6 @@ Roles findRoles(const RobotModel& robot, int p) {
   return r;
 }
 
-
 // ---- messages -------------------------------------------------------------------------------------
 std::string num4(double v) {  // a measured value in a message: 4 significant digits
   char b[32];
@@ -78,7 +77,8 @@ void requirePlanarAxis(const Multibody& probe, const Joint& J, const char* what)
     throw AnalysisError(std::string("recovery-plan works in the horizontal x-y plane: the ") + what + " joint '" + J.name +
                         "' does not turn about the world z axis at this configuration");
   if (J.type == JointType::Prismatic && std::abs(a.dot(z)) > 1e-6)
-    throw AnalysisError(std::string("recovery-plan works in the horizontal x-y plane: the ") + what + " joint '" + J.name + "' slides out of it");
+    throw AnalysisError(std::string("recovery-plan works in the horizontal x-y plane: the ") + what + " joint '" + J.name +
+                        "' slides out of it");
 }
 
 /// The columns of O's planar station Jacobian J0 (rows x, y) that belong to the active joints.
@@ -90,7 +90,8 @@ Eigen::MatrixXd activeColumns(const Multibody& probe, const Eigen::MatrixXd& J0,
 
 /// The drivers: >= 2 active joints that move O in the plane: arm only (sec. 3.2.1); otherwise the
 /// differential-drive base helps (sec. 3.2.2, eq. 19-20), unless O sits on its wheel axle (eq. 20).
-void selectCase(const RobotModel& robot, const Multibody& probe, const Roles& roles, const Joint& PJ, const RobotState& state, RecoveryResult& res) {
+void selectCase(const RobotModel& robot, const Multibody& probe, const Roles& roles, const Joint& PJ, const RobotState& state,
+                RecoveryResult& res) {
   Eigen::MatrixXd J0 = probe.stationJacobian(PJ.parent, PJ.origin.p);
   Eigen::MatrixXd Ja = activeColumns(probe, J0, roles.active);
   const int rank_arm = roles.active.empty() ? 0 : static_cast<int>(Eigen::JacobiSVD<Eigen::MatrixXd>(Ja).setThreshold(1e-6).rank());
@@ -108,18 +109,21 @@ void selectCase(const RobotModel& robot, const Multibody& probe, const Roles& ro
     A.leftCols<2>() = Jb * diffDriveMap(state.base_yaw);  // columns (v, omega), eq. 19-20
     A.rightCols(Ja.cols()) = Ja;
     if (Eigen::JacobiSVD<Eigen::MatrixXd>(A).setThreshold(1e-6).rank() < 2)
-      throw AnalysisError("infeasible: with " + std::to_string(roles.active.size()) + " active joint(s) and the differential-drive base, the passive joint '" +
-                          PJ.name + "' cannot move sideways (it sits on the wheel axle: the base's nonholonomic constraint, eq. 20)");
+      throw AnalysisError("infeasible: with " + std::to_string(roles.active.size()) +
+                          " active joint(s) and the differential-drive base, the passive joint '" + PJ.name +
+                          "' cannot move sideways (it sits on the wheel axle: the base's nonholonomic constraint, eq. 20)");
     res.case_reason = std::to_string(roles.active.size()) + " active joint(s) left proximal to '" + PJ.name +
                       "' (fewer than 2, seed 000 eq. 19): the differential-drive base moves the passive joint (sec. 3.2.2)";
   } else {
-    throw AnalysisError("infeasible: " + std::to_string(roles.active.size()) + " active joint(s) left proximal to '" + PJ.name +
-                        "' and the base is " + toString(robot.base.type) +
-                        ": fewer than 2 planar degrees of freedom to place the passive joint (seed 000 eq. 19; only a differential-drive base can assist)");
+    throw AnalysisError(
+        "infeasible: " + std::to_string(roles.active.size()) + " active joint(s) left proximal to '" + PJ.name + "' and the base is " +
+        toString(robot.base.type) +
+        ": fewer than 2 planar degrees of freedom to place the passive joint (seed 000 eq. 19; only a differential-drive base can assist)");
   }
   if (robot.base.type == BaseType::DiffDrive && res.base_drives) {
     const double vlat = -state.base_vx * std::sin(state.base_yaw) + state.base_vy * std::cos(state.base_yaw);
-    if (std::abs(vlat) > 1e-9) throw AnalysisError("the base's initial velocity slides sideways (" + fmtNum(vlat) + " m/s): a differential-drive base cannot");
+    if (std::abs(vlat) > 1e-9)
+      throw AnalysisError("the base's initial velocity slides sideways (" + fmtNum(vlat) + " m/s): a differential-drive base cannot");
   }
 }
 
@@ -154,12 +158,15 @@ void listLimits(const RobotModel& robot, const Roles& roles, const RecoveryOptio
   for (const auto& l : planLimits(robot, roles, res)) {
     const bool checked = l.value > 0 && (o.simulate || l.in_plan);
     (checked ? res.limits_checked : res.limits_unchecked).push_back(l.name);
-    if (!(l.value > 0)) not_given += (not_given.empty() ? "" : ", ") + l.name;
-    else if (!checked) sim_only += (sim_only.empty() ? "" : ", ") + l.name;
+    if (!(l.value > 0))
+      not_given += (not_given.empty() ? "" : ", ") + l.name;
+    else if (!checked)
+      sim_only += (sim_only.empty() ? "" : ", ") + l.name;
   }
   if (!not_given.empty()) res.warnings.push_back("not given in the robot, so not checked: " + not_given);
   if (!sim_only.empty())
-    res.warnings.push_back("plan only: checked in the simulation alone, which did not run, so not checked: " + sim_only + " (see limits_unchecked)");
+    res.warnings.push_back("plan only: checked in the simulation alone, which did not run, so not checked: " + sim_only +
+                           " (see limits_unchecked)");
 }
 
 Eigen::Matrix2d rotation2(double a) {
@@ -191,12 +198,15 @@ Start lumpedStart(const RobotModel& robot, const Multibody& probe, const Recover
     const st::MobilizedBody& pb = probe.impl().body(PJ.child);
     res.rate0 = pb.getBodyAngularVelocity(probe.impl().state)[2];
   }
-  res.has_tool = robot.tool.has_value() && std::find(res.body.links.begin(), res.body.links.end(), robot.tool->link) != res.body.links.end();
+  res.has_tool =
+      robot.tool.has_value() && std::find(res.body.links.begin(), res.body.links.end(), robot.tool->link) != res.body.links.end();
   if (o.target_tool && !res.has_tool)
-    throw AnalysisError(std::string("recovery.target.tool needs the tool on the passive body (") + (robot.tool ? "it is on '" + robot.tool->link + "'" : "no tool") +
+    throw AnalysisError(std::string("recovery.target.tool needs the tool on the passive body (") +
+                        (robot.tool ? "it is on '" + robot.tool->link + "'" : "no tool") +
                         "): give \"joint\" (the passive joint's position) instead");
   if (robot.tool && !res.has_tool)
-    res.warnings.push_back("the tool is on '" + robot.tool->link + "', not on the passive body: the errors are those of the passive joint and angle");
+    res.warnings.push_back("the tool is on '" + robot.tool->link +
+                           "', not on the passive body: the errors are those of the passive joint and angle");
   if (res.has_tool) {
     res.tool0 = xy(probe.toolInWorld());
     Eigen::Matrix2d R0 = rotation2(res.angle0);
@@ -288,20 +298,21 @@ void checkPositionLimits(const RobotModel& robot, const Eigen::VectorXd& q, doub
   for (size_t k = 0; k < robot.joints.size(); ++k) {
     const auto& L = robot.joints[k].limits;
     if (q[static_cast<Eigen::Index>(k)] < L.lower - 1e-9 || q[static_cast<Eigen::Index>(k)] > L.upper + 1e-9)
-      throw AnalysisError("infeasible: the planned path drives joint '" + robot.joints[k].name + "' outside its limits at t = " + fmtNum(t) + " s");
+      throw AnalysisError("infeasible: the planned path drives joint '" + robot.joints[k].name +
+                          "' outside its limits at t = " + fmtNum(t) + " s");
   }
 }
 
 /// The active joints' rates along the path (differences over the 10 ms grid) within limits.velocity.
-void checkActiveRates(const RobotModel& robot, const Roles& roles, const RecoveryResult& res, const Eigen::VectorXd& q, const Eigen::VectorXd& q_prev,
-                      double t, double t_prev, int phase) {
+void checkActiveRates(const RobotModel& robot, const Roles& roles, const RecoveryResult& res, const Eigen::VectorXd& q,
+                      const Eigen::VectorXd& q_prev, double t, double t_prev, int phase) {
   for (int j : roles.active) {
     const Joint& J = robot.joints[static_cast<size_t>(j)];
     const double rate = std::abs(q[j] - q_prev[j]) / (t - t_prev);
     if (J.limits.velocity > 0 && rate > J.limits.velocity * (1 + 1e-9))
-      throw AnalysisError("infeasible: the planned path turns joint '" + J.name + "' at " + num4(rate) + (J.type == JointType::Revolute ? " rad/s" : " m/s") +
-                          " at t = " + fmtNum(t) + " s, in the " + phaseText(res.phases, phase) + ": over its limits.velocity " +
-                          num4(J.limits.velocity) + " (" + robot.file + ")");
+      throw AnalysisError("infeasible: the planned path turns joint '" + J.name + "' at " + num4(rate) +
+                          (J.type == JointType::Revolute ? " rad/s" : " m/s") + " at t = " + fmtNum(t) + " s, in the " +
+                          phaseText(res.phases, phase) + ": over its limits.velocity " + num4(J.limits.velocity) + " (" + robot.file + ")");
   }
 }
 
@@ -364,7 +375,8 @@ void summarise(const RecoveryOptions& o, RecoveryResult& res) {
   }
   std::vector<std::string> why;
   if (res.final_tool_error_m > o.tolerance_m) why.push_back("the tool ends " + fmtNum(res.final_tool_error_m) + " m from the target");
-  if (res.final_angle_error_rad > o.tolerance_rad) why.push_back("the passive angle ends " + fmtNum(res.final_angle_error_rad) + " rad off");
+  if (res.final_angle_error_rad > o.tolerance_rad)
+    why.push_back("the passive angle ends " + fmtNum(res.final_angle_error_rad) + " rad off");
   res.recovered = why.empty();
   if (res.recovered) {
     res.verdict = "recovered";
@@ -379,10 +391,14 @@ void summarise(const RecoveryOptions& o, RecoveryResult& res) {
 const char* toString(RecoveryCase c) { return c == RecoveryCase::ArmOnly ? "arm-only" : "base-assisted"; }
 const char* toString(RecoveryPhaseKind k) {
   switch (k) {
-    case RecoveryPhaseKind::Stop: return "stop";
-    case RecoveryPhaseKind::Rotate: return "rotate";
-    case RecoveryPhaseKind::Translate: return "translate";
-    case RecoveryPhaseKind::Hold: return "hold";
+    case RecoveryPhaseKind::Stop:
+      return "stop";
+    case RecoveryPhaseKind::Rotate:
+      return "rotate";
+    case RecoveryPhaseKind::Translate:
+      return "translate";
+    case RecoveryPhaseKind::Hold:
+      return "hold";
   }
   return "?";
 }
@@ -395,7 +411,10 @@ LumpedBody lumpPassiveBody(const Multibody& mb, int p) {
   b.joint_m = xy(mb.pointInWorld(J.parent, J.origin.p));
   Eigen::Vector3d mc = Eigen::Vector3d::Zero();
   double Izz = 0;  // about each COM, world z
-  struct Pt { double m; Vector2d c; };
+  struct Pt {
+    double m;
+    Vector2d c;
+  };
   std::vector<Pt> pts;
   for (size_t j = 0; j < robot.dof(); ++j) {
     if (!r.in_subtree[j]) continue;
@@ -468,7 +487,8 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
   listLimits(robot, roles, o, res);
   if (PJ.damping > 0)
     res.warnings.push_back("joint '" + PJ.name + "' has damping " + fmtNum(PJ.damping) +
-                           " N m s/rad: the plan assumes a frictionless passive joint (De Luca & Oriolo 2000); the simulation includes the damping, which the open-loop passive angle does not correct");
+                           " N m s/rad: the plan assumes a frictionless passive joint (De Luca & Oriolo 2000); the simulation includes the "
+                           "damping, which the open-loop passive angle does not correct");
 
   // the lumped body (eq. 9-10), the initial state and the target
   const Start st0 = lumpedStart(robot, probe, o, res);
@@ -482,7 +502,8 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
   if (!o.simulate) {
     res.verdict = "planned (not simulated)";
     // the limits left to the simulation are named in the warning above (limits_unchecked)
-    if (res.kind == RecoveryCase::ArmOnly) res.warnings.push_back("plan only: the joint positions and velocities were checked along the plan");
+    if (res.kind == RecoveryCase::ArmOnly)
+      res.warnings.push_back("plan only: the joint positions and velocities were checked along the plan");
     return res;
   }
 

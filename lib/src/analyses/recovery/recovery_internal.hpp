@@ -53,8 +53,8 @@ Roles findRoles(const RobotModel& robot, int p);
 // ---- the plan (reference.cpp) --------------------------------------------------------------------
 /// The phases from O0, O0', theta0, w0 (lumped angle theta_G) to Of, thetaf: stop (when moving),
 /// rotate about P, translate P along the line (eq. 27), rotate to the goal angle; "hold" when already there.
-std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, double theta0, double w0, const Vector2d& Of,
-                                     double thetaf, double K, const RecoveryOptions& o);
+std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, double theta0, double w0, const Vector2d& Of, double thetaf,
+                                     double K, const RecoveryOptions& o);
 
 // ---- messages (recovery.cpp) ---------------------------------------------------------------------
 std::string num4(double v);  ///< a measured value in a message: 4 significant digits
@@ -65,16 +65,16 @@ std::string phaseText(const std::vector<RecoveryPhase>& phases, int i);
 /// What the simulation needs from the plan: the passive joint, the point O on its parent link and
 /// the lumped body's K and angle offset, O at the start.
 struct PassiveFrame {
-  int p = -1;                                       ///< the passive joint's index
-  std::string Olink;                                ///< the passive joint's parent link
-  Eigen::Vector3d Opt = Eigen::Vector3d::Zero();    ///< O on Olink (the joint origin)
-  double K = 0, off = 0;                            ///< eq. 10's K; theta_G - link angle
-  Vector2d O0 = Vector2d::Zero();                   ///< O at the start (world)
+  int p = -1;                                     ///< the passive joint's index
+  std::string Olink;                              ///< the passive joint's parent link
+  Eigen::Vector3d Opt = Eigen::Vector3d::Zero();  ///< O on Olink (the joint origin)
+  double K = 0, off = 0;                          ///< eq. 10's K; theta_G - link angle
+  Vector2d O0 = Vector2d::Zero();                 ///< O at the start (world)
 };
 /// Seed 000 eq. 18 by simulation: the drivers prescribed (resolved-acceleration control of O), the
 /// passive joint free, every other joint locked; fills res.series, the peaks, res.simulated. The
 /// limits are checked at every internal integrator step; over one: AnalysisError listing them all.
-void simulateRecovery(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles,
-                      const PassiveFrame& f, RecoveryResult& res);
+void simulateRecovery(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles, const PassiveFrame& f,
+                      RecoveryResult& res);
 
 }  // namespace hstool::recovery

@@ -122,8 +122,9 @@ Eigen::VectorXd stopCoefficients(const std::vector<StopGrid>& g, const Vector2d&
   Eigen::JacobiSVD<Eigen::MatrixXd> asvd(A);
   const auto& sv = asvd.singularValues();
   if (!(sv[1] > 1e-9 * std::max(1e-300, sv[0])))
-    throw AnalysisError("infeasible: the passive body turns too little during the stop phase to bring its joint to rest "
-                        "(its joint moves across the body's line while the body barely rotates)");
+    throw AnalysisError(
+        "infeasible: the passive body turns too little during the stop phase to bring its joint to rest "
+        "(its joint moves across the body's line while the body barely rotates)");
   Eigen::MatrixXd KKT = Eigen::MatrixXd::Zero(nb + 2, nb + 2);
   KKT.topLeftCorner(nb, nb) = H;
   KKT.topRightCorner(nb, 2) = A.transpose();
@@ -295,8 +296,8 @@ void lineUpAndTranslate(PlanBuilder& b, const Vector2d& D, double thetaf) {
 
 }  // namespace
 
-std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, double theta0, double w0, const Vector2d& Of,
-                                     double thetaf, double K, const RecoveryOptions& o) {
+std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, double theta0, double w0, const Vector2d& Of, double thetaf,
+                                     double K, const RecoveryOptions& o) {
   PlanBuilder b(O0, theta0, K, o);
   if (K * std::abs(w0) * o.stop_time_s > 1e-6 || Od0.norm() * o.stop_time_s > 1e-6) b.stop(Od0, w0);
   const Vector2d Ps = b.O() + K * tvec(b.theta()), Pf = Of + K * tvec(thetaf);

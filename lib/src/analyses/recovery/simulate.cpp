@@ -200,13 +200,14 @@ class ExceededLimits {
   }
   bool empty() const { return exceeded_.empty(); }
   std::string text(const std::string& robot_file, const std::vector<RecoveryPhase>& phases, double K) const {
-    std::string m = "infeasible: the recovery exceeds " + std::string(exceeded_.size() == 1 ? "a limit" : std::to_string(exceeded_.size()) + " limits") +
-                    " of " + robot_file + ":";
+    std::string m = "infeasible: the recovery exceeds " +
+                    std::string(exceeded_.size() == 1 ? "a limit" : std::to_string(exceeded_.size()) + " limits") + " of " + robot_file +
+                    ":";
     for (size_t i = 0; i < exceeded_.size(); ++i) {
       const auto& x = exceeded_[i];
-      m += std::string(i ? ";" : "") + " " + x.what + " exceeds " + x.key + " = " + num4(x.limit) + " " + x.unit + " first at t = " + num4(x.first_t) +
-           " s in the " + phaseAt(phases, K, x.first_t) + " with " + num4(x.first_value) + " " + x.unit + ", peak " + num4(x.peak) + " " + x.unit +
-           " at t = " + num4(x.peak_t) + " s";
+      m += std::string(i ? ";" : "") + " " + x.what + " exceeds " + x.key + " = " + num4(x.limit) + " " + x.unit +
+           " first at t = " + num4(x.first_t) + " s in the " + phaseAt(phases, K, x.first_t) + " with " + num4(x.first_value) + " " +
+           x.unit + ", peak " + num4(x.peak) + " " + x.unit + " at t = " + num4(x.peak_t) + " s";
     }
     return m;
   }
@@ -224,9 +225,15 @@ class RecoverySimulation {
  public:
   RecoverySimulation(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles, const PassiveFrame& f,
                      RecoveryResult& res)
-      : robot_(robot), o_(o), roles_(roles), f_(f), res_(res), drv_(makeDrivers()),
+      : robot_(robot),
+        o_(o),
+        roles_(roles),
+        f_(f),
+        res_(res),
+        drv_(makeDrivers()),
         sim_(robot, AddDrivers{drv_, roles.active, res.base_drives, f.p, robot.joints[static_cast<size_t>(f.p)].damping}),
-        m_(sim_.impl()), pbody_(m_.body(robot.joints[static_cast<size_t>(f.p)].child)) {
+        m_(sim_.impl()),
+        pbody_(m_.body(robot.joints[static_cast<size_t>(f.p)].child)) {
     drv_->m = &m_;
     drv_->Oindex = m_.body(f.Olink).getMobilizedBodyIndex();
     drv_->Ostation = m_.stationOnBody(f.Olink, f.Opt);
@@ -335,8 +342,8 @@ class RecoverySimulation {
     const double tf = integ_->getTime();
     std::string why = dynamic_cast<const AnalysisError*>(&e) ? std::string(e.what()) : shortReason(e.what());
     if (drv_->worst_ratio < 1e-3)
-      why += "; the drivers' task Jacobian was nearly singular (smallest/largest singular value " + num4(drv_->worst_ratio) + " at t = " +
-             num4(drv_->worst_t) + " s)";
+      why += "; the drivers' task Jacobian was nearly singular (smallest/largest singular value " + num4(drv_->worst_ratio) +
+             " at t = " + num4(drv_->worst_t) + " s)";
     const std::string failed =
         "the recovery simulation failed while simulating the " + phaseAt(res_.phases, f_.K, tf) + " at t = " + num4(tf) + " s: " + why;
     if (!limits_.empty()) throw AnalysisError(limits_.text(robot_.file, res_.phases, f_.K) + " (then " + failed + ")");
@@ -409,9 +416,10 @@ class RecoverySimulation {
       const bool rev = J.type == JointType::Revolute;
       const double rate = mob.getOneU(s, 0);
       res_.peak_speed[k] = std::max(res_.peak_speed[k], std::abs(rate));
-      limits_.check(rate, J.limits.velocity, "the speed of joint '" + J.name + "'", rev ? "rad/s" : "m/s", "joint '" + J.name + "' limits.velocity", t);
-      limits_.check(tau, J.limits.torque, std::string("the ") + (rev ? "torque" : "force") + " of joint '" + J.name + "'", rev ? "N m" : "N",
-                    "joint '" + J.name + "' limits." + (rev ? "torque" : "force"), t);
+      limits_.check(rate, J.limits.velocity, "the speed of joint '" + J.name + "'", rev ? "rad/s" : "m/s",
+                    "joint '" + J.name + "' limits.velocity", t);
+      limits_.check(tau, J.limits.torque, std::string("the ") + (rev ? "torque" : "force") + " of joint '" + J.name + "'",
+                    rev ? "N m" : "N", "joint '" + J.name + "' limits." + (rev ? "torque" : "force"), t);
     }
   }
 

@@ -11,8 +11,8 @@
 namespace hstool {
 
 namespace {
-using recovery::tvec;
 using Eigen::Vector2d;
+using recovery::tvec;
 
 OJson xyJson(const Vector2d& v) { return OJson::array({v.x(), v.y()}); }
 
@@ -128,7 +128,8 @@ Vector2d baseOf(const RecoverySample& x) { return Vector2d(x.base_x, x.base_y); 
 Vector2d jointOf(const RecoverySample& x) { return x.O; }
 Vector2d toolOf(const RecoverySample& x) { return x.tool; }
 
-void pathLine(Svg& svg, const PlaneMap& pm, const std::vector<RecoverySample>& series, const std::string& color, Vector2d (*get)(const RecoverySample&)) {
+void pathLine(Svg& svg, const PlaneMap& pm, const std::vector<RecoverySample>& series, const std::string& color,
+              Vector2d (*get)(const RecoverySample&)) {
   std::vector<std::pair<double, double>> px;
   for (const auto& x : series) {
     Vector2d p = get(x);
@@ -166,8 +167,17 @@ OJson toJson(const RecoveryResult& r) {
 
 Table toTable(const RecoveryResult& r) {
   Table t;
-  t.header = {"case", "passive_joint", "mass_kg", "G_distance_m", "K_m", "plan_time_s", "final_tool_error_m", "final_angle_error_rad",
-              "settle_time_s", "max_flatness_deviation_rad", "recovered"};
+  t.header = {"case",
+              "passive_joint",
+              "mass_kg",
+              "G_distance_m",
+              "K_m",
+              "plan_time_s",
+              "final_tool_error_m",
+              "final_angle_error_rad",
+              "settle_time_s",
+              "max_flatness_deviation_rad",
+              "recovered"};
   std::vector<Table::Cell> c{toString(r.kind), r.passive_joint, r.body.mass_kg, r.body.G_distance_m, r.body.K_m, r.plan_time_s};
   if (r.simulated) {
     c.push_back(r.has_tool ? r.final_tool_error_m : r.final_joint_error_m);
@@ -184,24 +194,41 @@ Table toTable(const RecoveryResult& r) {
 
 std::string seriesCsv(const RecoveryResult& r) {
   Table t;
-  t.header = {"t_s", "phase", "tool_x_m", "tool_y_m", "joint_x_m", "joint_y_m", "P_x_m", "P_y_m", "passive_angle_rad", "passive_angle_plan_rad",
-              "passive_rate_rad_s", "flatness_deviation_rad"};
+  t.header = {"t_s",
+              "phase",
+              "tool_x_m",
+              "tool_y_m",
+              "joint_x_m",
+              "joint_y_m",
+              "P_x_m",
+              "P_y_m",
+              "passive_angle_rad",
+              "passive_angle_plan_rad",
+              "passive_rate_rad_s",
+              "flatness_deviation_rad"};
   for (const auto& n : r.active_joints) t.header.push_back("q_" + n + "_rad");
   for (const auto& n : r.active_joints) t.header.push_back("tau_" + n + "_Nm");
   const bool base = !r.series.empty() && (r.base_drives || r.series.front().base_x != 0 || r.series.front().base_y != 0);
   if (base) {
     for (const char* h : {"base_x_m", "base_y_m", "base_yaw_rad"}) t.header.push_back(h);
-    if (r.base_drives) for (const char* h : {"v_m_s", "omega_rad_s", "wheel_torque_L_Nm", "wheel_torque_R_Nm"}) t.header.push_back(h);
+    if (r.base_drives)
+      for (const char* h : {"v_m_s", "omega_rad_s", "wheel_torque_L_Nm", "wheel_torque_R_Nm"}) t.header.push_back(h);
   }
   for (const auto& x : r.series) {
-    std::vector<Table::Cell> row{x.t, x.phase >= 0 ? std::string(toString(r.phases[static_cast<size_t>(x.phase)].kind)) : std::string("hold"), x.tool.x(), x.tool.y(),
-                                 x.O.x(), x.O.y(), x.P.x(), x.P.y(), x.angle, x.angle_plan, x.rate};
+    std::vector<Table::Cell> row{
+        x.t,        x.phase >= 0 ? std::string(toString(r.phases[static_cast<size_t>(x.phase)].kind)) : std::string("hold"),
+        x.tool.x(), x.tool.y(),
+        x.O.x(),    x.O.y(),
+        x.P.x(),    x.P.y(),
+        x.angle,    x.angle_plan,
+        x.rate};
     row.push_back(x.flat_dev >= 0 ? Table::Cell(x.flat_dev) : Table::Cell(""));
     for (double q : x.q_active) row.push_back(q);
     for (double tau : x.tau_active) row.push_back(tau);
     if (base) {
       for (double v : {x.base_x, x.base_y, x.base_yaw}) row.push_back(v);
-      if (r.base_drives) for (double v : {x.v, x.omega, x.wheel_torque_L, x.wheel_torque_R}) row.push_back(v);
+      if (r.base_drives)
+        for (double v : {x.v, x.omega, x.wheel_torque_L, x.wheel_torque_R}) row.push_back(v);
     }
     t.rows.push_back(std::move(row));
   }

@@ -100,7 +100,10 @@ std::pair<double, std::string> coveredLimit(double F, double mu, const Cover& c,
   const double ks = seriesStiffness(c.stiffness, kb), Fb = c.stiffness * c.thickness;
   double v = F <= Fb ? F / std::sqrt(mu * ks) : std::sqrt((Fb * Fb / ks + (F * F - Fb * Fb) / kb) / mu);
   std::string by = F <= Fb ? "force" : "force (cover bottoms out at " + fmtNum(Fb) + " N)";
-  if (c.damping > 0 && F / c.damping < v) { v = F / c.damping; by = "damping jump c v at first touch"; }
+  if (c.damping > 0 && F / c.damping < v) {
+    v = F / c.damping;
+    by = "damping jump c v at first touch";
+  }
   return {v, by};
 }
 }  // namespace
@@ -131,14 +134,18 @@ std::vector<SpeedLimitRow> SpeedLimitAnalysis::rows(const RobotState& state, int
     Eigen::Vector3d vel = mb.pointVelocityInWorld(p.link, p.point_link);
     Eigen::Vector3d u;
     const std::string row_text = in_trajectory ? " in trajectory row " + std::to_string(si + 1) : std::string();
-    if (p.normal_world) u = *p.normal_world;
-    else if (vel.norm() > 1e-12) u = vel.normalized();
+    if (p.normal_world)
+      u = *p.normal_world;
+    else if (vel.norm() > 1e-12)
+      u = vel.normalized();
     else if (o.points_given)
       throw InputError(o.file, "/speed_limit/points/" + std::to_string(pi),
                        "point '" + p.name + "' is at rest" + row_text + ": give \"normal_world\" for its contact direction");
     else
-      throw InputError(o.file, "", "the tool point (the default speed-limit point) is at rest" + row_text +
-                                       ": give the robot a velocity (qdot) or a scenario with \"speed_limit\": {\"points\": [{\"normal_world\": [x, y, z]}]}");
+      throw InputError(
+          o.file, "",
+          "the tool point (the default speed-limit point) is at rest" + row_text +
+              ": give the robot a velocity (qdot) or a scenario with \"speed_limit\": {\"points\": [{\"normal_world\": [x, y, z]}]}");
     std::optional<double> mR = mb.effectiveMassAt(p.link, p.point_link, u, o.locked_joints, o.base_free);
     // !mR: no joint can move the point along u; the robot is a wall there and the person's mass
     // alone is the reduced mass (review of issue 14, finding 9: was an error)
@@ -196,7 +203,9 @@ SpeedLimitResult analyseSpeedLimit(const RobotModel& robot, const std::vector<Ro
 }
 
 TrajectoryReader::TrajectoryReader(const std::string& path, const RobotModel& robot, const RobotState& base)
-    : robot_(robot), base_(base), csv_(std::make_unique<CsvReader>(path, "t_s,q_<joint>,...,qdot_<joint>,... (t_s and qdot optional)")),
+    : robot_(robot),
+      base_(base),
+      csv_(std::make_unique<CsvReader>(path, "t_s,q_<joint>,...,qdot_<joint>,... (t_s and qdot optional)")),
       t_prev_(-std::numeric_limits<double>::infinity()) {
   CsvReader& csv = *csv_;
   const std::vector<std::string>& header = csv.header();
@@ -244,7 +253,8 @@ bool TrajectoryReader::next(RobotState& s) {
     s.q[J] = csv.number(cells_, static_cast<size_t>(qcol_[j]));
     const JointLimits& L = robot_.joints[j].limits;
     if (s.q[J] < L.lower - 1e-12 || s.q[J] > L.upper + 1e-12)
-      csv.fail("joint '" + robot_.joints[j].name + "' at " + fmtNum(s.q[J]) + " is outside its limits [" + fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]");
+      csv.fail("joint '" + robot_.joints[j].name + "' at " + fmtNum(s.q[J]) + " is outside its limits [" + fmtNum(L.lower) + ", " +
+               fmtNum(L.upper) + "]");
     if (qdcol_[j] >= 0) s.qdot[J] = csv.number(cells_, static_cast<size_t>(qdcol_[j]));
   }
   return true;
@@ -257,7 +267,6 @@ std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotMo
   while (r.next(s)) out.push_back(s);
   return out;
 }
-
 
 OJson speedLimitRowToJson(const SpeedLimitRow& x) {
   OJson j;
@@ -280,8 +289,10 @@ OJson speedLimitRowToJson(const SpeedLimitRow& x) {
   j["speed_m_per_s"] = x.speed_m_per_s;
   j["energy_J"] = x.energy_J;
   j["verdict"] = x.verdict;
-  if (x.verdict == "not-permitted" || !x.f_transient_N) j["note"] = "no transient contact permitted (ISO/TS 15066 Table A.2)";
-  else if (!x.m_R_kg) j["note"] = "no joint can move the point along the contact direction: m_R infinite (null), mu = m_H";
+  if (x.verdict == "not-permitted" || !x.f_transient_N)
+    j["note"] = "no transient contact permitted (ISO/TS 15066 Table A.2)";
+  else if (!x.m_R_kg)
+    j["note"] = "no joint can move the point along the contact direction: m_R infinite (null), mu = m_H";
   return j;
 }
 
@@ -295,16 +306,45 @@ OJson speedLimitToJson(const SpeedLimitResult& r) {
 }
 
 std::vector<std::string> speedLimitCsvHeader() {
-  return {"sample", "point", "region", "m_R_kg", "m_R_simple_kg", "m_H_kg", "mu_kg", "k_body_N_per_m", "k_covered_N_per_m",
-          "f_transient_N", "v_max_bare_m_per_s", "v_max_covered_m_per_s", "v_max_pressure_m_per_s", "v_max_m_per_s",
-          "energy_limit_J", "speed_m_per_s", "energy_J", "verdict"};
+  return {"sample",
+          "point",
+          "region",
+          "m_R_kg",
+          "m_R_simple_kg",
+          "m_H_kg",
+          "mu_kg",
+          "k_body_N_per_m",
+          "k_covered_N_per_m",
+          "f_transient_N",
+          "v_max_bare_m_per_s",
+          "v_max_covered_m_per_s",
+          "v_max_pressure_m_per_s",
+          "v_max_m_per_s",
+          "energy_limit_J",
+          "speed_m_per_s",
+          "energy_J",
+          "verdict"};
 }
 
 std::vector<Table::Cell> speedLimitCsvRow(const SpeedLimitRow& x) {
-  return {static_cast<double>(x.sample), x.point, x.region, optCell(x.m_R_kg), x.m_R_simple_kg, x.m_H_kg, x.mu_kg,
-          x.k_body_N_per_m, optCell(x.k_covered_N_per_m), optCell(x.f_transient_N), optCell(x.v_max_bare),
-          optCell(x.v_max_covered), optCell(x.v_max_pressure), optCell(x.v_max), optCell(x.energy_limit_J),
-          x.speed_m_per_s, x.energy_J, x.verdict};
+  return {static_cast<double>(x.sample),
+          x.point,
+          x.region,
+          optCell(x.m_R_kg),
+          x.m_R_simple_kg,
+          x.m_H_kg,
+          x.mu_kg,
+          x.k_body_N_per_m,
+          optCell(x.k_covered_N_per_m),
+          optCell(x.f_transient_N),
+          optCell(x.v_max_bare),
+          optCell(x.v_max_covered),
+          optCell(x.v_max_pressure),
+          optCell(x.v_max),
+          optCell(x.energy_limit_J),
+          x.speed_m_per_s,
+          x.energy_J,
+          x.verdict};
 }
 
 Table speedLimitToTable(const SpeedLimitResult& r) {
