@@ -34,9 +34,9 @@ Command registerCoverThickness(CLI::App& app) {
             Scenario sc = loadChecked(o->c);
             CoverThicknessOptions opts = parseCoverThicknessOptions(sc, o->jobs);
             CoverThicknessResult r = analyseCoverThickness(sc.robot, sc.state, opts);
-            writeText(o->c.format == "csv" ? toCsvText(coverToTable(r)) : toJsonText(coverToJson(r)), o->c.output);
-            if (!o->series.empty()) writeText(coverSeriesCsv(r), o->series);
-            if (!o->plot.empty()) writeText(coverPlotSvg(r), o->plot);
+            writeText(o->c.format == "csv" ? toCsvText(toTable(r)) : toJsonText(toJson(r)), o->c.output);
+            if (!o->series.empty()) writeText(seriesCsv(r), o->series);
+            if (!o->plot.empty()) writeText(plotSvg(r), o->plot);
             bool fail = false;
             for (const auto& l : r.links) {
               fail = fail || l.verdict != "pass";

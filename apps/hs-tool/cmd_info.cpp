@@ -22,7 +22,7 @@ Command registerInfo(CLI::App& app) {
             Scenario sc = loadWithOverrides(o->c);
             applyQOption(sc, o->q, o->q_deg, /*check_limits=*/false);
             InfoResult r = analyseInfo(sc.robot, sc.state);
-            writeText(o->c.format == "csv" ? toCsvText(infoToTable(r)) : toJsonText(infoToJson(sc.robot, r)), o->c.output);
+            writeText(o->c.format == "csv" ? toCsvText(toTable(r)) : toJsonText(toJson(sc.robot, r)), o->c.output);
             return 0;
           }};
 }

@@ -60,7 +60,7 @@ Command registerSpeedLimit(CLI::App& app) {
               t.rows.push_back(speedLimitCsvRow(row));
               text += toCsvText(t, false);
             } else {
-              text += (first ? "" : ",\n") + toJsonElementText(speedLimitRowToJson(row), 2, "/rows/" + std::to_string(index++));
+              text += (first ? "" : ",\n") + toJsonElementText(toJson(row), 2, "/rows/" + std::to_string(index++));
               first = false;
             }
           }

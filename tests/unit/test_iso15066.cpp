@@ -251,7 +251,7 @@ TEST(SpeedLimit, ADirectionNoJointCanMoveIsAWallAndMuIsThePersonsMass) {
   EXPECT_DOUBLE_EQ(r.rows[0].mu_kg, 40.0);
   ASSERT_TRUE(r.rows[0].v_max_bare.has_value());
   EXPECT_NEAR(*r.rows[0].v_max_bare, 0.28, 1e-12);
-  EXPECT_TRUE(speedLimitToJson(r)["rows"][0]["m_R_kg"].is_null());
+  EXPECT_TRUE(toJson(r)["rows"][0]["m_R_kg"].is_null());
 }
 
 TEST(Config, ADiffDriveBaseVelocityAlongTheAxleIsRefused) {

@@ -72,10 +72,10 @@ struct CoverThicknessResult {
 
 CoverThicknessResult analyseCoverThickness(const RobotModel& robot, const RobotState& state, const CoverThicknessOptions& o);
 
-OJson coverToJson(const CoverThicknessResult& r);
-Table coverToTable(const CoverThicknessResult& r);
+OJson toJson(const CoverThicknessResult& r);
+Table toTable(const CoverThicknessResult& r);
 /// Required thickness against speed (max over the other parameters), one column per link.
-std::string coverSeriesCsv(const CoverThicknessResult& r);
-std::string coverPlotSvg(const CoverThicknessResult& r);
+std::string seriesCsv(const CoverThicknessResult& r);
+std::string plotSvg(const CoverThicknessResult& r);
 
 }  // namespace hstool

@@ -25,8 +25,8 @@ struct InfoResult {
 
 InfoResult analyseInfo(const RobotModel& robot, const RobotState& state);
 
-OJson infoToJson(const RobotModel& robot, const InfoResult& r);
+OJson toJson(const RobotModel& robot, const InfoResult& r);
 /// One row per mobility: gravity torque, the mass-matrix row, the tool-Jacobian column.
-Table infoToTable(const InfoResult& r);
+Table toTable(const InfoResult& r);
 
 }  // namespace hstool

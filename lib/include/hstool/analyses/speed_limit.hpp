@@ -108,10 +108,10 @@ class TrajectoryReader {
 /// The whole trajectory (for short ones; speed-limit streams it through TrajectoryReader).
 std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotModel& robot, const RobotState& base);
 
-OJson speedLimitRowToJson(const SpeedLimitRow& x);
+OJson toJson(const SpeedLimitRow& x);
 std::vector<std::string> speedLimitCsvHeader();
 std::vector<Table::Cell> speedLimitCsvRow(const SpeedLimitRow& x);
-OJson speedLimitToJson(const SpeedLimitResult& r);
-Table speedLimitToTable(const SpeedLimitResult& r);
+OJson toJson(const SpeedLimitResult& r);
+Table toTable(const SpeedLimitResult& r);
 
 }  // namespace hstool

@@ -18,7 +18,7 @@ OJson caseJson(const CoverCase& c) {
 }
 }  // namespace
 
-OJson coverToJson(const CoverThicknessResult& r) {
+OJson toJson(const CoverThicknessResult& r) {
   OJson out;
   out["usable_ratio"] = r.usable_ratio;
   out["margin_m"] = r.margin;
@@ -49,7 +49,7 @@ OJson coverToJson(const CoverThicknessResult& r) {
   return out;
 }
 
-Table coverToTable(const CoverThicknessResult& r) {
+Table toTable(const CoverThicknessResult& r) {
   Table t;
   t.header = {"link",
               "kinematic_thickness_m",
@@ -73,7 +73,7 @@ Table coverToTable(const CoverThicknessResult& r) {
   return t;
 }
 
-std::string coverSeriesCsv(const CoverThicknessResult& r) {
+std::string seriesCsv(const CoverThicknessResult& r) {
   std::set<double> speeds;
   for (const auto& l : r.links)
     for (const auto& c : l.cases) speeds.insert(c.speed);
@@ -93,7 +93,7 @@ std::string coverSeriesCsv(const CoverThicknessResult& r) {
   return toCsvText(t);
 }
 
-std::string coverPlotSvg(const CoverThicknessResult& r) {
+std::string plotSvg(const CoverThicknessResult& r) {
   std::set<double> speeds;
   double ymax = 0;
   for (const auto& l : r.links)

@@ -31,7 +31,7 @@ OJson transformJson(const Transform& X) {
 }
 }  // namespace
 
-OJson infoToJson(const RobotModel& robot, const InfoResult& r) {
+OJson toJson(const RobotModel& robot, const InfoResult& r) {
   OJson j;
   j["robot"] = robot.name;
   j["source"] = robot.source;
@@ -109,7 +109,7 @@ OJson infoToJson(const RobotModel& robot, const InfoResult& r) {
   return j;
 }
 
-Table infoToTable(const InfoResult& r) {
+Table toTable(const InfoResult& r) {
   Table t;
   t.header = {"coordinate", "gravity_torque"};
   for (const auto& c : r.coordinates) t.header.push_back("M_" + c);

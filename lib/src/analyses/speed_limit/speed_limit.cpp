@@ -268,7 +268,7 @@ std::vector<RobotState> readTrajectoryCsv(const std::string& path, const RobotMo
   return out;
 }
 
-OJson speedLimitRowToJson(const SpeedLimitRow& x) {
+OJson toJson(const SpeedLimitRow& x) {
   OJson j;
   j["sample"] = x.sample;
   j["point"] = x.point;
@@ -296,9 +296,9 @@ OJson speedLimitRowToJson(const SpeedLimitRow& x) {
   return j;
 }
 
-OJson speedLimitToJson(const SpeedLimitResult& r) {
+OJson toJson(const SpeedLimitResult& r) {
   OJson rows = OJson::array();
-  for (const auto& x : r.rows) rows.push_back(speedLimitRowToJson(x));
+  for (const auto& x : r.rows) rows.push_back(toJson(x));
   OJson out;
   out["source"] = kIso15066Source;
   out["rows"] = rows;
@@ -347,7 +347,7 @@ std::vector<Table::Cell> speedLimitCsvRow(const SpeedLimitRow& x) {
           x.verdict};
 }
 
-Table speedLimitToTable(const SpeedLimitResult& r) {
+Table toTable(const SpeedLimitResult& r) {
   Table t;
   t.header = speedLimitCsvHeader();
   for (const auto& x : r.rows) t.rows.push_back(speedLimitCsvRow(x));
