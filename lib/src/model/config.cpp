@@ -35,8 +35,8 @@ const std::vector<std::string>& knownScenarioBlocks() {
 
 const std::vector<std::string>& scenarioTopLevelKeys() {
   static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k = {"format", "robot", "name",  "description", "source",   "$schema",
-                                  "notes",  "q",     "q_deg", "qdot",        "qdot_deg", "base"};
+    std::vector<std::string> k = {"format", "robot", "name", "description", "source", "$schema", "notes",
+                                  "q",      "q_deg", "qdot", "qdot_deg",    "base",   "payload"};
     for (const auto& b : knownScenarioBlocks()) k.push_back(b);
     return k;
   }();
@@ -190,6 +190,7 @@ constexpr Range kGravityR{0, 100, "m/s^2"};
 constexpr Range kRateR{0, 1e3, "rad/s or m/s"};
 constexpr Range kEffortR{0, 1e6, "N m or N"};
 constexpr Range kBasePositionR{0, 1e6, "m"};
+constexpr Range kGearRatioR{0, 1e5, "(motor turns per joint turn)"};
 
 void checkRange(const JsonView& node, double x, const Range& r) {
   if (r.lo > 0 && x > 0 && x < r.lo)
@@ -353,6 +354,31 @@ JointLimits readLimits(const JsonView& v, JointType type) {
   return L;
 }
 
+/// A joint's `drive` block (issue 17): rotor_inertia with gear_ratio, or reflected_inertia.
+Drive readDrive(const JsonView& v) {
+  v.requireObject();
+  Drive d;
+  const bool direct = v.has("reflected_inertia");
+  if (direct && (v.has("rotor_inertia") || v.has("gear_ratio")))
+    v.failKey("reflected_inertia", "give either reflected_inertia (joint side) or rotor_inertia with gear_ratio, not both");
+  if (direct) {
+    d.reflected_inertia = ranged(v, "reflected_inertia", kInertiaR, Check::NonNegative);
+  } else {
+    if (!v.has("rotor_inertia") || !v.has("gear_ratio"))
+      v.fail(
+          "a drive needs \"rotor_inertia\" (kg m^2, motor side) and \"gear_ratio\" (> 0), or \"reflected_inertia\" (kg m^2, joint side)");
+    d.rotor_inertia = ranged(v, "rotor_inertia", kInertiaR, Check::NonNegative);
+    d.gear_ratio = ranged(v, "gear_ratio", kGearRatioR, Check::Positive);
+    d.reflected_inertia = d.gear_ratio * d.gear_ratio * d.rotor_inertia;  // n^2 I_r
+    checkRange(v.child("rotor_inertia"), d.reflected_inertia, kInertiaR);
+  }
+  d.friction = ranged(v, "friction", 0.0, kEffortR, Check::NonNegative);
+  d.viscous = ranged(v, "viscous", 0.0, kDampingR, Check::NonNegative);
+  d.source = v.string("source", "");
+  v.finish();
+  return d;
+}
+
 Joint readJoint(const JsonView& v, bool dh) {
   v.requireObject();
   Joint j;
@@ -388,6 +414,15 @@ Joint readJoint(const JsonView& v, bool dh) {
     v.failKey("stiffness", "only compliant joints have a stiffness (mode is '" + m + "')");
   }
   j.damping = ranged(v, "damping", 0.0, kDampingR, Check::NonNegative);
+  if (auto d = v.get("drive")) {
+    // Decision (docs/formats.md): a passive joint has no motor engaged, so a drive there would be
+    // silently unused: refused. A hybrid joint's clutch is what disconnects its drive.
+    if (j.mode == JointMode::Passive)
+      v.failKey("drive",
+                "a passive joint carries no drive (no motor is engaged): remove \"drive\", or make the joint \"hybrid\" if a clutch "
+                "disconnects its motor");
+    j.drive = readDrive(*d);
+  }
   if (auto l = v.get("limits")) j.limits = readLimits(*l, j.type);
   v.finish();
   return j;
@@ -770,6 +805,21 @@ Json resolveRobot(Json& doc, const std::string& path, const std::vector<Override
   return robot_doc;
 }
 
+/// A scenario's `payload` (issue 17): fixed to the tool frame.
+Payload readPayload(const JsonView& v, const RobotModel& r) {
+  v.requireObject();
+  if (!r.tool) v.fail("a payload is fixed to the tool frame, and the robot has no \"tool\": add one to the robot");
+  Payload p;
+  p.mass = ranged(v, "mass", kMassR, Check::Positive);
+  p.com = rangedVec3(v, "com", Eigen::Vector3d::Zero(), kLengthR);
+  if (auto in = v.get("inertia")) p.inertia = readInertia(*in);
+  v.allow({"name", "source"});
+  if (auto n = v.get("name")) n->string();
+  if (auto s = v.get("source")) s->string();
+  v.finish();
+  return p;
+}
+
 }  // namespace
 
 Scenario loadConfig(const std::string& path, const std::vector<Override>& overrides) {
@@ -797,6 +847,7 @@ Scenario loadConfig(const std::string& path, const std::vector<Override>& overri
   sc.name = v.string("name", sc.robot.name);
   v.allow(scenarioTopLevelKeys());  // the one table of the format's top-level keys (each is read here)
   sc.state = readState(v, sc.robot);
+  if (auto p = v.get("payload")) sc.robot.addPayload(readPayload(*p, sc.robot));
   for (const auto& b : knownScenarioBlocks())
     if (v.has(b)) sc.blocks[b] = doc[b];
   v.finish();

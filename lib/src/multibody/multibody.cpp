@@ -86,6 +86,19 @@ void MultibodyImpl::addBaseNoSlipConstraint() {
   st::Constraint::NoSlip1D(baseBody, st::Vec3(0), st::UnitVec3(st::YAxis), matter.updGround(), baseBody);
 }
 
+st::Constraint MultibodyImpl::addDriveRotor(size_t j, st::MobilizedBody& rotor_out) {
+  const double B = model.joints.at(j).drive->reflected_inertia;
+  // The rotor's centre is on its fixed axis, so gravity does no work on it; its mass is immaterial.
+  st::Body::Rigid body(st::MassProperties(1.0, st::Vec3(0), st::Inertia(B, B, B)));
+  st::MobilizedBody::Pin rotor(matter.updGround(), st::Transform(), body, st::Transform());
+  st::Vector c(3);
+  c[0] = 1, c[1] = -1, c[2] = 0;  // f(q_j, q_rotor) = q_j - q_rotor = 0
+  const std::vector<st::MobilizedBodyIndex> bodies{joints[j].getMobilizedBodyIndex(), rotor.getMobilizedBodyIndex()};
+  const std::vector<st::MobilizerQIndex> qs{st::MobilizerQIndex(0), st::MobilizerQIndex(0)};
+  rotor_out = rotor;
+  return st::Constraint::CoordinateCoupler(matter, new st::Function::Linear(c), bodies, qs);
+}
+
 void MultibodyImpl::finalize() {
   system.realizeTopology();
   state = system.getDefaultState();
@@ -112,6 +125,7 @@ void MultibodyImpl::finalize() {
       baseU.push_back(u0 + static_cast<int>(k));
     }
   }
+  nu_robot = static_cast<int>(baseU.size() + joints.size() + wheels.size());
   jointU.clear();
   for (size_t j = 0; j < joints.size(); ++j) {
     int u = joints[j].getFirstUIndex(state);
@@ -182,6 +196,7 @@ Multibody::~Multibody() = default;
 
 const RobotModel& Multibody::model() const { return impl_->model; }
 int Multibody::nu() const { return impl_->state.getNU(); }
+int Multibody::nuRobot() const { return impl_->nu_robot; }
 const std::vector<std::string>& Multibody::coordinateNames() const { return impl_->coordNames; }
 int Multibody::jointU(int joint) const { return impl_->jointU.at(static_cast<size_t>(joint)); }
 std::vector<int> Multibody::baseU() const { return impl_->baseU; }
@@ -332,11 +347,28 @@ std::optional<double> Multibody::effectiveMassAt(const std::string& link, const 
   return effectiveMass(massMatrix(), stationJacobian(link, p), u, allowedVelocities(free));
 }
 
-Eigen::MatrixXd Multibody::massMatrix() const {
+Eigen::MatrixXd Multibody::rigidMassMatrix() const {
   st::Matrix M;
   impl_->matter.calcM(impl_->state, M);
-  return toEigen(M);
+  return toEigen(M).topLeftCorner(nuRobot(), nuRobot());
 }
+
+std::vector<bool> drivesEngagedByMode(const RobotModel& r) {
+  std::vector<bool> e(r.joints.size(), false);
+  for (size_t j = 0; j < r.joints.size(); ++j) e[j] = r.joints[j].mode == JointMode::Active || r.joints[j].mode == JointMode::Hybrid;
+  return e;
+}
+
+Eigen::MatrixXd Multibody::massMatrix(const std::vector<bool>& engaged) const {
+  Eigen::MatrixXd M = rigidMassMatrix();
+  const RobotModel& r = impl_->model;
+  for (size_t j = 0; j < r.joints.size(); ++j)
+    if (j < engaged.size() && engaged[j] && r.joints[j].drive)
+      M(impl_->jointU[j], impl_->jointU[j]) += r.joints[j].drive->reflected_inertia;
+  return M;
+}
+
+Eigen::MatrixXd Multibody::massMatrix() const { return massMatrix(drivesEngagedByMode(impl_->model)); }
 
 Eigen::MatrixXd Multibody::stationJacobian(const std::string& link, const Eigen::Vector3d& p) const {
   const MultibodyImpl& m = *impl_;

@@ -74,6 +74,13 @@ struct MultibodyImpl {
   /// along the base y axis (the axle) — the constraint whose allowed motions are
   /// Multibody::diffDriveBasis() (seed 000 eq. 6-7, seed 003 eq. 2).
   void addBaseNoSlipConstraint();
+  /// Adds arm joint j's drive rotor (in an `extend` callback; issue 17): a body with the drive's
+  /// reflected inertia B on a pin in Ground, its angle tied to the joint's by a coordinate coupler
+  /// (q_rotor = q_j). Its kinetic energy is B q_j'^2 / 2: exactly the diagonal term M_jj + B of
+  /// Multibody::massMatrix. Disable the returned constraint when a clutch opens (the rotor then spins
+  /// on alone). Its mobility is numbered after the robot's (nuRobot); `rotor` receives its body.
+  SimTK::Constraint addDriveRotor(size_t j, SimTK::MobilizedBody& rotor);
+  int nu_robot = 0;  ///< mobilities of the base, the arm joints and the reaction wheels
   /// Realizes the topology, makes the default state and fills coordinate bookkeeping.
   void finalize();
 };

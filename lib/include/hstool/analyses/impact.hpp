@@ -47,6 +47,12 @@ struct ImpactOptions {
   double detection_delay_s = 0;  ///< from first touch to the release command
   BaseMode base_mode = BaseMode::Braked;
   bool gravity_compensation = true;  ///< compliant joints' servos cancel g(q) (they hold their set-point)
+  /// "held_joints": false = "locked" (a held joint does not move: the servo's infinite stiffness, the
+  /// upper bound of the force); true = "backdriven": a held joint WITH a drive moves with its links'
+  /// inertia plus the drive's reflected inertia, its servo's reaction over the contact neglected
+  /// (ISO/TS 15066's free-mass view; a lower estimate than locked). Held joints without a drive stay
+  /// locked either way. A hybrid joint's drive is disconnected when its clutch opens.
+  bool held_backdriven = false;
   // verdict
   double force_limit_N = 50;
   std::string force_limit_source = "seed000-pain";

@@ -77,7 +77,8 @@ class SpeedLimitAnalysis {
   const RobotModel& robot_;
   const SpeedLimitOptions& o_;
   std::unique_ptr<Multibody> mb_;
-  double moving_mass_ = 0;
+  double moving_mass_ = 0;   ///< M: the moving links (without the payload), plus a free base
+  double payload_mass_ = 0;  ///< the scenario's payload when it moves: m_L (with payload_kg)
 };
 
 /// One configuration (the scenario's state) or each of `trajectory` (rows of q, optional qdot).

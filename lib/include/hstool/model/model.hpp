@@ -66,6 +66,18 @@ enum class JointMode { Active, Hybrid, Passive, Compliant };
 const char* toString(JointType t);
 const char* toString(JointMode m);
 
+/// A joint's drive: motor and gearbox (issue 17). Its reflected inertia n^2 I_r is added to the
+/// joint's diagonal entry of M(q) while the drive is engaged (the standard diagonal approximation: the
+/// rotor's gyroscopic coupling to the other joints, of order I_r n, is left out; docs/formats.md).
+struct Drive {
+  double reflected_inertia = 0;  ///< joint side, kg m^2 (kg for a prismatic joint): n^2 I_r
+  double rotor_inertia = 0;      ///< motor side, kg m^2, as given (0: reflected_inertia given directly)
+  double gear_ratio = 0;         ///< n > 0, as given (0: reflected_inertia given directly)
+  double friction = 0;           ///< Coulomb friction at the joint, N m (N)
+  double viscous = 0;            ///< viscous friction at the joint, N m s/rad (N s/m)
+  std::string source;            ///< where the numbers come from
+};
+
 struct JointLimits {
   double lower = -1e9, upper = 1e9;  ///< rad or m
   double velocity = 0;               ///< rad/s or m/s; 0 = not given
@@ -84,10 +96,10 @@ struct Joint {
   Transform origin, post;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   JointMode mode = JointMode::Active;
-  double release_time = 0;   ///< s, hybrid joints: clutch release time
-  double stiffness = 0;      ///< N m/rad (or N/m), compliant joints
-  double damping = 0;        ///< N m s/rad (or N s/m), compliant and passive joints (viscous friction)
-  double rotor_inertia = 0;  ///< reflected rotor inertia (kg m^2), removed when a clutch opens
+  double release_time = 0;     ///< s, hybrid joints: clutch release time
+  double stiffness = 0;        ///< N m/rad (or N/m), compliant joints
+  double damping = 0;          ///< N m s/rad (or N s/m), compliant and passive joints (viscous friction)
+  std::optional<Drive> drive;  ///< motor and gearbox; a hybrid joint's clutch disconnects it; none on passive joints
   JointLimits limits;
 };
 
@@ -132,6 +144,16 @@ struct Tool {
   Transform offset;  ///< tool frame in the link frame
 };
 
+/// A payload fixed to the tool frame (a scenario's `payload`, issue 17). The loader merges it into
+/// the tool link's mass properties, so it is part of M(q) and g(q) everywhere; it is kept here too
+/// for ISO/TS 15066's m_L (speed-limit) and for the reports.
+struct Payload {
+  double mass = 0;                                ///< kg
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< m, tool frame
+  Inertia inertia;                                ///< about its COM, tool frame axes
+  std::string link;                               ///< the tool link it was merged into
+};
+
 /// The validated robot. Joints are stored in topological order (every parent before its child);
 /// link 0 is the implicit "base" link (the arm mount), not listed in `links`.
 struct RobotModel {
@@ -141,6 +163,7 @@ struct RobotModel {
   std::vector<Link> links;
   std::vector<Joint> joints;
   std::optional<Tool> tool;
+  std::optional<Payload> payload;  ///< already merged into the tool link's mass properties
 
   int linkIndex(const std::string& name) const;     ///< -1 if unknown; "base" is not a link
   int jointIndex(const std::string& name) const;    ///< -1 if unknown
@@ -155,7 +178,10 @@ struct RobotModel {
   std::vector<int> chainToBase(int j) const;  ///< j, its parent joint, ..., the joint on the base (empty for -1)
   std::vector<std::string> linkNames() const;
   std::vector<std::string> jointNames() const;
-  double totalMass() const;  ///< links + moving base + wheels
+  double totalMass() const;  ///< links (a payload included) + moving base + wheels
+  /// Merges a payload into the tool link (mass, COM, inertia by the parallel-axis theorem) and records
+  /// it in `payload`. Requires a tool; call once.
+  void addPayload(const Payload& p);
   size_t dof() const { return joints.size(); }
 };
 

@@ -37,6 +37,11 @@ std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::Matri
 /// Multibody::diffDriveBasis, recovery-plan's and impedance's platforms use it.
 Eigen::Matrix<double, 3, 2> diffDriveMap(double yaw);
 
+/// Per joint (model order): is its drive engaged when the joint works in its mode? Active and hybrid
+/// (clutch closed) joints: yes; passive: no drive; compliant: the rotor sits behind the spring, not on
+/// M's diagonal (issue 17, docs/formats.md).
+std::vector<bool> drivesEngagedByMode(const RobotModel& r);
+
 class Multibody {
  public:
   /// Builds the Simbody system. `extend` (internal use by analyses in lib/src) may add bodies and
@@ -92,8 +97,17 @@ class Multibody {
   void requireInertiaAboutFreeJoints(const std::vector<int>& free_u, const std::string& role) const;
   std::optional<double> effectiveMassAt(const std::string& link, const Eigen::Vector3d& p_link, const Eigen::Vector3d& u,
                                         const std::vector<int>& locked_joints, bool base_free) const;
-  /// Joint-space mass matrix M(q), nu x nu.
+  /// Joint-space mass matrix of the robot as built, nu x nu: M(q) + B, B the reflected inertias n^2 I_r
+  /// of the drives engaged by the joints' modes (drivesEngagedByMode) on the diagonal (issue 17; the
+  /// standard diagonal approximation, docs/formats.md "drive").
   Eigen::MatrixXd massMatrix() const;
+  /// The same with the drives of the joints flagged in `engaged` (model order) engaged.
+  Eigen::MatrixXd massMatrix(const std::vector<bool>& engaged) const;
+  /// M(q) of the rigid bodies alone (no drive inertia).
+  Eigen::MatrixXd rigidMassMatrix() const;
+  /// Mobilities of the robot (base, arm joints, reaction wheels): nu() less the bodies an analysis
+  /// added through `extend` (impact's person and drive rotors), which are numbered after them.
+  int nuRobot() const;
   /// Station (point) Jacobian, 3 x nu, world frame: v_point = J u.
   Eigen::MatrixXd stationJacobian(const std::string& link, const Eigen::Vector3d& p_link) const;
   /// Frame Jacobian at a point of a link, 6 x nu, rows [v; w] in the world frame.

@@ -98,8 +98,15 @@ Roles jointRoles(const RobotModel& robot, const ImpactOptions& o) {
     else
       r.role[j] = JointRole::Held;
   }
+  r.backdriven.assign(nj, false);
+  for (size_t j = 0; j < nj; ++j) {
+    const bool clutch_closed = r.role[j] == JointRole::Held || (r.role[j] == JointRole::Released && r.t_rel > 0);
+    r.backdriven[j] = o.held_backdriven && clutch_closed && robot.joints[j].drive.has_value();
+  }
   return r;
 }
+
+bool Roles::anyBackdriven() const { return std::find(backdriven.begin(), backdriven.end(), true) != backdriven.end(); }
 
 // The contact point and the outward normal at first touch (robot alone), and the approach speed
 // along it for the time-scale estimate (the reported approach speed comes from the locked state of
@@ -188,7 +195,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
 
   // the contact phase: the reduced 2-DOF integrator when the hit allows it, else Simbody
   ReducedModel reduced_model;
-  if (o.integrator != "simbody") reduced_model = reducedModel(robot, state, o, roles.role, roles.rel, roles.t_rel, probe);
+  if (o.integrator != "simbody") reduced_model = reducedModel(robot, state, o, roles, probe);
   if (o.integrator == "reduced" && !reduced_model.ok)
     throw InputError(o.source_file, "/impact/integrator",
                      "\"reduced\" needs at most the released joint free and a person: not with " + reduced_model.why);

@@ -38,6 +38,11 @@ struct Roles {
   int rel = -1;       ///< the released joint (-1: none)
   double t_rel = -1;  ///< s, when its clutch opens (-1: never; 0: instant)
   std::vector<JointRole> role;
+  /// Per joint: its drive moves with it while the clutch is closed (held_joints = backdriven, a held
+  /// joint, or the released joint before its clutch opens, with a drive): the joint is not locked but
+  /// carries the drive's reflected inertia and viscous friction.
+  std::vector<bool> backdriven;
+  bool anyBackdriven() const;
 };
 
 /// The contact point, the normal and the approach at first touch (robot alone, state as given).
@@ -84,6 +89,8 @@ struct ReducedModel {
   int rel = -1;
   Eigen::Vector3d O = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::UnitZ();  // released axis (world)
   double I = 0, damping = 0, m_sub = 0;
+  bool drive_engaged = false;                    // the moving joint is backdriven until its clutch opens (issue 17)
+  double I_drive = 0, c_drive = 0;               // its drive's reflected inertia and viscous friction
   Eigen::Vector3d G0 = Eigen::Vector3d::Zero();  // subtree COM at touch
   Eigen::Vector3d c0 = Eigen::Vector3d::Zero();  // contact station at touch
   bool contact_moves = false;
@@ -141,8 +148,8 @@ ReducedMasses reducedMasses(const ImpactOptions& o, const Mobility& mob);
 ContactScales contactScales(const ImpactOptions& o, double mu_touch, double mu_after, double approach, Mobility& mob);
 /// An explicit integrator needs more than duration * rate / 3 steps: refuse a run over the budget.
 void checkStiffness(const ImpactOptions& o, const Mobility& mob, bool reduced);
-ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const std::vector<JointRole>& role,
-                          int rel, double t_rel, const Multibody& probe);
+ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                          const Multibody& probe);
 ContactRun runReduced(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const ReducedModel& M, double t_rel,
                       double h, const Eigen::Vector3d& n0);
 ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles, const Multibody& probe,

@@ -28,8 +28,8 @@ std::pair<std::vector<int>, std::vector<int>> freeMobilities(const RobotModel& r
   for (size_t j = 0; j < robot.joints.size(); ++j) {
     int u = probe.jointU(static_cast<int>(j));
     const JointRole r = roles.role[j];
-    bool mobile = r == JointRole::Passive || r == JointRole::Compliant;
-    if (mobile || (r == JointRole::Released && roles.t_rel == 0)) free_touch.push_back(u);
+    bool mobile = r == JointRole::Passive || r == JointRole::Compliant || (r == JointRole::Held && roles.backdriven[j]);
+    if (mobile || (r == JointRole::Released && (roles.t_rel == 0 || roles.backdriven[j]))) free_touch.push_back(u);
     if (mobile || r == JointRole::Released) free_after.push_back(u);
   }
   if (o.base_mode == BaseMode::Free)
@@ -58,7 +58,7 @@ double driveApproachSpeed(const RobotModel& robot, const RobotState& state, cons
   if (robot.base.moving() && o.base_mode == BaseMode::Driven)
     for (int k : probe.baseU()) ud[k] = u[k];
   for (size_t j = 0; j < robot.joints.size(); ++j)
-    if (roles.role[j] == JointRole::Held && state.qdot[static_cast<Eigen::Index>(j)] != 0) {
+    if (roles.role[j] == JointRole::Held && !roles.backdriven[j] && state.qdot[static_cast<Eigen::Index>(j)] != 0) {
       const int k = probe.jointU(static_cast<int>(j));
       ud[k] = u[k];
     }
@@ -79,8 +79,9 @@ void jointRates(const RobotModel& robot, const Roles& roles, const Multibody& pr
     if (std::find(free_after.begin(), free_after.end(), u) == free_after.end()) continue;
     const Joint& J = robot.joints[j];
     const double inv = Minv(u, u);
-    if (J.damping > 0 && J.damping * inv > mob.fastest_rate_per_s)
-      mob.fastest_rate_per_s = J.damping * inv, mob.fastest_why = "joint '" + J.name + "''s damping " + fmtNum(J.damping);
+    const double c = J.damping + (roles.backdriven[j] && J.drive ? J.drive->viscous : 0.0);
+    if (c > 0 && c * inv > mob.fastest_rate_per_s)
+      mob.fastest_rate_per_s = c * inv, mob.fastest_why = "joint '" + J.name + "''s damping " + fmtNum(c);
     if (roles.role[j] == JointRole::Compliant && std::sqrt(J.stiffness * inv) > mob.fastest_rate_per_s)
       mob.fastest_rate_per_s = std::sqrt(J.stiffness * inv), mob.fastest_why = "joint '" + J.name + "''s stiffness " + fmtNum(J.stiffness);
   }
@@ -91,16 +92,20 @@ void jointRates(const RobotModel& robot, const Roles& roles, const Multibody& pr
 Mobility mobilityAtTouch(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
                          const Multibody& probe, const Eigen::Vector3d& n0) {
   Mobility mob;
-  Eigen::MatrixXd M = probe.massMatrix();
+  // Drive inertia (issue 17): on M's diagonal for the backdriven joints, the released joint's only
+  // until its clutch opens; a locked joint's drive does not move, a released or passive one has none.
+  std::vector<bool> engaged_after = roles.backdriven;
+  if (roles.rel >= 0) engaged_after[static_cast<size_t>(roles.rel)] = false;
+  const Eigen::MatrixXd M_touch = probe.massMatrix(roles.backdriven), M_after = probe.massMatrix(engaged_after);
   Eigen::MatrixXd J = probe.stationJacobian(o.link, o.point_link);
   const auto [free_touch, free_after] = freeMobilities(robot, o, roles, probe);
   // A free joint whose outboard links have no inertia about it makes the dynamics singular.
   probe.requireInertiaAboutFreeJoints(free_after, "free in this impact");
   // allowedVelocities applies a diff-drive base's no-slip constraint when the base is free
-  mob.effective_mass_at_touch_kg = effectiveMass(M, J, n0, probe.allowedVelocities(free_touch));
-  mob.effective_mass_after_release_kg = effectiveMass(M, J, n0, probe.allowedVelocities(free_after));
+  mob.effective_mass_at_touch_kg = effectiveMass(M_touch, J, n0, probe.allowedVelocities(free_touch));
+  mob.effective_mass_after_release_kg = effectiveMass(M_after, J, n0, probe.allowedVelocities(free_after));
   mob.drive_approach_speed_m_per_s = driveApproachSpeed(robot, state, o, roles, probe, J, n0);
-  jointRates(robot, roles, probe, M, free_after, mob);
+  jointRates(robot, roles, probe, M_after, free_after, mob);
   return mob;
 }
 

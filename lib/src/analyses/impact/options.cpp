@@ -176,6 +176,9 @@ void readBase(const JsonView& v, const Scenario& sc, ImpactOptions& o) {
                            " m/s (along its wheel axle): a differential-drive base cannot slide; give vx, vy along the heading (yaw)");
   }
   o.gravity_compensation = v.boolean("gravity_compensation", true);
+  // issue 17: a held joint with a drive either stays locked by its servo (the upper bound) or is
+  // backdriven through its gearbox, moving with its links plus the drive's reflected inertia
+  o.held_backdriven = v.choice("held_joints", {"locked", "backdriven"}, "locked") == "backdriven";
 }
 
 /// "force_limit": a number, "seed000-pain", or "iso15066:<region>"; a body region gives its own by

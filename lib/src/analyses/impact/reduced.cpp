@@ -41,14 +41,37 @@ void jointAxesAtTouch(const RobotModel& robot, const Multibody& probe, int rel, 
 
 /// The 2-DOF model at touch: the released joint's axis, the subtree's inertia about it (parallel-axis
 /// sum), mass and COM, each body's pose and inboard joints, the contact point (seed 000 sec. 4.2).
-ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const std::vector<JointRole>& role,
-                          int rel, double t_rel, const Multibody& probe) {
+namespace {
+/// The one joint that moves in the reduced model: the released one, else the one backdriven held
+/// joint (issue 17); -1 with `why` when two would move.
+int movingJoint(const RobotModel& robot, const Roles& roles, std::string& why) {
+  int mover = roles.rel;
+  for (size_t j = 0; j < robot.dof(); ++j) {
+    if (!roles.backdriven[j] || static_cast<int>(j) == mover) continue;
+    if (mover >= 0) {
+      why = "joint '" + robot.joints[j].name + "' is backdriven besides joint '" + robot.joints[static_cast<size_t>(mover)].name + "'";
+      return -2;
+    }
+    mover = static_cast<int>(j);
+  }
+  return mover;
+}
+}  // namespace
+
+ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                          const Multibody& probe) {
   ReducedModel M;
   const size_t nj = robot.dof();
+  const std::vector<JointRole>& role = roles.role;
   auto no = [&](const std::string& w) {
     M.why = w;
     return M;
   };
+  std::string why;
+  const int rel = movingJoint(robot, roles, why);
+  if (rel == -2) return no(why);
+  const bool drive = rel >= 0 && roles.backdriven[static_cast<size_t>(rel)];
+  const bool moves_at_touch = rel >= 0 && (roles.t_rel == 0 || drive);
   if (o.barrier) return no("a barrier (the robot would have to move into it)");
   if (robot.base.moving() && o.base_mode != BaseMode::Braked) return no("the base moves");
   if (!robot.base.reaction_wheels.empty()) return no("reaction wheels");
@@ -56,7 +79,7 @@ ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, cons
     if (role[j] == JointRole::Passive || role[j] == JointRole::Compliant)
       return no("joint '" + robot.joints[j].name + "' is " + toString(role[j]));
     const double qd = state.qdot[static_cast<Eigen::Index>(j)];
-    if (qd != 0 && !(static_cast<int>(j) == rel && t_rel == 0)) return no("joint '" + robot.joints[j].name + "' moves at touch");
+    if (qd != 0 && !(static_cast<int>(j) == rel && moves_at_touch)) return no("joint '" + robot.joints[j].name + "' moves at touch");
   }
   for (size_t j = 0; j < nj; ++j)
     if (robot.joints[j].type != JointType::Revolute) return no("a prismatic joint ('" + robot.joints[j].name + "')");
@@ -65,8 +88,14 @@ ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, cons
   if (rel >= 0) {
     M.O = M.p0[static_cast<size_t>(rel)];
     M.a = M.a0[static_cast<size_t>(rel)];
-    M.damping = robot.joints[static_cast<size_t>(rel)].damping;
+    const Joint& J = robot.joints[static_cast<size_t>(rel)];
+    M.damping = J.damping;
     M.w0 = state.qdot[rel];
+    if (drive) {  // backdriven until its clutch opens (never, for a held joint): the drive's inertia and friction
+      M.drive_engaged = true;
+      M.I_drive = J.drive->reflected_inertia;
+      M.c_drive = J.drive->viscous;
+    }
   }
   Eigen::Matrix3d IO = Eigen::Matrix3d::Zero();
   for (size_t j = 0; j < nj; ++j) {
@@ -113,6 +142,10 @@ struct ReducedDynamics {
   Eigen::Vector3d n0, g;
   double mh = 0;           // the person's mass
   const double d_off = 0;  // the person starts touching the cover: h0 = c0 + thickness n0
+  bool engaged = false;    // the moving joint's drive is attached (backdriven, clutch closed)
+
+  double inertia() const { return M.I + (engaged ? M.I_drive : 0.0); }
+  double damping() const { return M.damping + (engaged ? M.c_drive : 0.0); }
 
   struct Eval {
     double d, dd, F, thdd, sdd, ddd;
@@ -136,13 +169,13 @@ struct ReducedDynamics {
     e.sdd = -e.F / mh;
     e.thdd = 0;
     if (free) {
-      double tau = -M.damping * y.w;
+      double tau = -damping() * y.w;
       if (M.contact_moves) tau += M.a.dot((e.c - M.O).cross(Eigen::Vector3d(-e.F * n0)));
       if (g.squaredNorm() > 0) {
         const Eigen::Vector3d G = y.th == 0 ? M.G0 : Eigen::Vector3d(M.O + rotAbout(M.a, y.th) * (M.G0 - M.O));
         tau += M.a.dot((G - M.O).cross(Eigen::Vector3d(M.m_sub * g)));
       }
-      e.thdd = tau / M.I;
+      e.thdd = tau / inertia();
     }
     Eigen::Vector3d cdd = Eigen::Vector3d::Zero();
     if (M.contact_moves && free) cdd = e.thdd * M.a.cross(e.c - M.O) + y.w * y.w * M.a.cross(M.a.cross(e.c - M.O));
@@ -180,8 +213,8 @@ struct ReducedDynamics {
     }
     const Eigen::Vector3d Fc = -e.F * n0;
     for (size_t j = 0; j < nj; ++j) {
-      if (static_cast<int>(j) == M.rel && free) {
-        tau[j] = M.damping * y.w;
+      if (static_cast<int>(j) == M.rel && free) {  // its damper, and its drive's reaction while attached
+        tau[j] = damping() * y.w + (engaged ? M.I_drive * e.thdd : 0.0);
         continue;
       }
       const Eigen::Vector3d pj = M.joint_moves[j] && free ? Eigen::Vector3d(M.O + R * (M.p0[j] - M.O)) : M.p0[j];
@@ -238,12 +271,14 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
   ContactRun run;
   run.peak_tau.assign(robot.dof(), 0.0);
   run.excursion.assign(robot.dof(), 0.0);
-  const ReducedDynamics dyn{M, o.law, n0, robot.gravity, o.human_mass_kg};
+  ReducedDynamics dyn{M, o.law, n0, robot.gravity, o.human_mass_kg};
   bool released = t_rel == 0;
+  dyn.engaged = M.drive_engaged && !released;
+  auto moving = [&] { return released || M.drive_engaged; };  // a backdriven joint moves before its release too
   ReducedState y;
   y.v = o.human_speed_m_per_s;
-  y.w = released ? M.w0 : 0.0;
-  const ReducedDynamics::Eval e0 = dyn.eval(y, released);
+  y.w = moving() ? M.w0 : 0.0;
+  const ReducedDynamics::Eval e0 = dyn.eval(y, moving());
   if (!(e0.dd > 1e-12))
     throw AnalysisError("the contact point on '" + o.link + "' is not approaching the person (relative normal speed " + fmtNum(e0.dd) +
                         " m/s once the joints are held as their roles say)");
@@ -255,12 +290,12 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
   const double arm = std::max(1e-3, (M.c0 - M.O).norm());
   const DP dp(o.accuracy, DP::State{len / arm, vel / arm, len, vel});
   double t = 0, hs = std::min(h, 1e-4);
-  sampleReduced(run, dyn, state.q, 0, y, released);
+  sampleReduced(run, dyn, state.q, 0, y, moving());
   SeparationWatch sep;
   sep.started = run.series.force.back() > 0;
   run.ended_by = "duration";
   while (t < o.duration_s - 1e-15) {
-    const bool free = released;
+    const bool free = moving();
     double limit = o.duration_s;
     if (!released && t_rel > 0) limit = std::min(limit, t_rel);
     DP::State ya{y.th, y.w, y.s, y.v};
@@ -282,11 +317,12 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
       throw AnalysisError("more than " + fmtNum(static_cast<double>(kReducedStepBudget)) + " integrator steps before t = " + fmtNum(t) +
                           " s: shorten duration or raise max_step");
     if (!released && t_rel > 0 && t >= t_rel) {
-      sampleReduced(run, dyn, state.q, t, y, false);  // the held state at t_rel
+      sampleReduced(run, dyn, state.q, t, y, free);  // the held (or backdriven) state at t_rel
       released = true;
-      y.w = 0;
+      dyn.engaged = false;            // the clutch opens: the link keeps its rate and leaves its drive
+      if (!M.drive_engaged) y.w = 0;  // a locked joint had none
     } else {
-      sampleReduced(run, dyn, state.q, t, y, released);
+      sampleReduced(run, dyn, state.q, t, y, free);
     }
     if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time_s)) {
       run.ended_by = "separation";

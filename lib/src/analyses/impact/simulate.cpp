@@ -43,6 +43,47 @@ struct ContactGeometry {
   }
 };
 
+/// The backdriven joints' drives (issue 17), per joint (invalid handles where none): the rotor's
+/// coupler (its reflected inertia on the joint) and the drive's viscous damper, both disabled when the
+/// joint's clutch opens.
+struct DriveElements {
+  std::vector<st::Constraint> rotor;
+  std::vector<st::MobilizedBody> rotor_body;
+  std::vector<st::Force> viscous;
+  std::vector<double> inertia;  ///< B of the rotor, 0 where none
+  /// Joint j's drive still acts on it (its clutch is closed).
+  bool connected(const st::State& s, size_t j) const {
+    if (!rotor[j].isEmptyHandle()) return !rotor[j].isDisabled(s);
+    if (!viscous[j].isEmptyHandle()) return !viscous[j].isDisabled(s);
+    return true;  // a drive with neither inertia nor friction: nothing to disconnect
+  }
+  /// Opens joint j's clutch: the rotor and the drive's friction no longer act on the joint.
+  void disconnect(st::State& s, size_t j) const {
+    if (!rotor[j].isEmptyHandle()) rotor[j].disable(s);
+    if (!viscous[j].isEmptyHandle()) viscous[j].disable(s);
+  }
+};
+
+/// Adds the backdriven joints' rotors and viscous dampers (Roles::backdriven).
+DriveElements addDrives(MultibodyImpl& m, const RobotModel& robot, const Roles& roles) {
+  DriveElements d;
+  const size_t nj = robot.joints.size();
+  d.rotor.resize(nj);
+  d.rotor_body.resize(nj);
+  d.viscous.resize(nj);
+  d.inertia.assign(nj, 0.0);
+  for (size_t j = 0; j < nj; ++j) {
+    if (!roles.backdriven[j]) continue;
+    const Drive& D = *robot.joints[j].drive;
+    if (D.reflected_inertia > 0) {
+      d.rotor[j] = m.addDriveRotor(j, d.rotor_body[j]);
+      d.inertia[j] = D.reflected_inertia;
+    }
+    if (D.viscous > 0) d.viscous[j] = st::Force::MobilityLinearDamper(m.forces, m.joints[j], st::MobilizerUIndex(0), D.viscous);
+  }
+  return d;
+}
+
 class ContactForceImpl : public st::Force::Custom::Implementation {
  public:
   ContactForceImpl(ContactGeometry g, ContactLaw law, st::Vec3 person_weight)
@@ -98,19 +139,22 @@ ContactGeometry contactGeometry(const ImpactOptions& o, const Touch& touch) {
   return geo;
 }
 
-/// The simulation system's extension of the robot: joint springs and dampers by role, a free
+/// The simulation system's extension of the robot: joint springs and dampers by role, the
+/// backdriven joints' drives, a free
 /// diff-drive base's no-slip constraint, the person's slider, the contact force and the compliant
 /// joints' gravity compensation. Sets geo.link and geo.human.
-void addImpactElements(MultibodyImpl& m, const RobotModel& robot, const RobotState& state, const ImpactOptions& o,
-                       const std::vector<JointRole>& role, const Multibody& probe, bool sim_noslip, const Eigen::Vector3d& n0,
-                       ContactGeometry& geo) {
+void addImpactElements(MultibodyImpl& m, const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                       const Multibody& probe, bool sim_noslip, const Eigen::Vector3d& n0, ContactGeometry& geo, DriveElements& drives) {
+  const std::vector<JointRole>& role = roles.role;
   const size_t nj = robot.joints.size();
+  drives = addDrives(m, robot, roles);
   for (size_t j = 0; j < nj; ++j) {
     const Joint& J = robot.joints[j];
     if (role[j] == JointRole::Compliant)
       st::Force::MobilityLinearSpring(m.forces, m.joints[j], st::MobilizerUIndex(0), J.stiffness, state.q[static_cast<Eigen::Index>(j)]);
-    if (J.damping > 0 && (role[j] == JointRole::Compliant || role[j] == JointRole::Passive || role[j] == JointRole::Released))
-      st::Force::MobilityLinearDamper(m.forces, m.joints[j], st::MobilizerUIndex(0), J.damping);
+    const bool moves =
+        role[j] == JointRole::Compliant || role[j] == JointRole::Passive || role[j] == JointRole::Released || roles.backdriven[j];
+    if (J.damping > 0 && moves) st::Force::MobilityLinearDamper(m.forces, m.joints[j], st::MobilizerUIndex(0), J.damping);
   }
   // a free diff-drive base rolls on its wheels: forward and in yaw, never along its axle
   if (o.base_mode == BaseMode::Free && sim_noslip) m.addBaseNoSlipConstraint();
@@ -133,7 +177,7 @@ void addImpactElements(MultibodyImpl& m, const RobotModel& robot, const RobotSta
 /// opens) servoed, at velocity level when the scenario gives them a rate; blocked joints braked (their
 /// rate stops at touch, with a warning); a braked base locked, a driven one at its velocity.
 void lockByRoles(MultibodyImpl& m, const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
-                 const ContactGeometry& geo, ContactRun& run) {
+                 const ContactGeometry& geo, const DriveElements& drives, ContactRun& run) {
   st::State& s0 = m.state;
   if (!o.barrier) {
     geo.human.setOneQ(s0, 0, 0.0);
@@ -142,6 +186,13 @@ void lockByRoles(MultibodyImpl& m, const RobotModel& robot, const RobotState& st
   const auto& role = roles.role;
   for (size_t j = 0; j < robot.joints.size(); ++j) {
     bool lock = role[j] == JointRole::Held || role[j] == JointRole::Blocked || (role[j] == JointRole::Released && roles.t_rel > 0);
+    if (roles.backdriven[j]) {  // free, with its drive: the rotor starts where the joint is, at its rate
+      if (!drives.rotor[j].isEmptyHandle()) {
+        drives.rotor_body[j].setOneQ(s0, 0, m.joints[j].getOneQ(s0, 0));
+        drives.rotor_body[j].setOneU(s0, 0, m.joints[j].getOneU(s0, 0));
+      }
+      continue;
+    }
     if (!lock) continue;
     const double qd = state.qdot[static_cast<Eigen::Index>(j)];
     bool moving = (role[j] == JointRole::Held || role[j] == JointRole::Released) && qd != 0;
@@ -169,9 +220,9 @@ void lockByRoles(MultibodyImpl& m, const RobotModel& robot, const RobotState& st
 /// joint's load is its motion force; a free one's its spring and damper).
 class SimbodySampler {
  public:
-  SimbodySampler(MultibodyImpl& m, const RobotModel& robot, const RobotState& state, const ImpactOptions& o,
-                 const std::vector<JointRole>& role, const ContactGeometry& geo, ContactRun& run)
-      : m_(m), robot_(robot), state_(state), o_(o), role_(role), geo_(geo), run_(run) {}
+  SimbodySampler(MultibodyImpl& m, const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                 const ContactGeometry& geo, const DriveElements& drives, ContactRun& run)
+      : m_(m), robot_(robot), state_(state), o_(o), roles_(roles), role_(roles.role), geo_(geo), drives_(drives), run_(run) {}
   void operator()(const st::State& sIn) {
     if (!run_.series.t.empty() && sIn.getTime() == run_.series.t.back()) return;  // one row per instant
     const st::State* sp = &sIn;
@@ -197,6 +248,8 @@ class SimbodySampler {
       double tau = 0;
       if (m_.joints[j].isLocked(s))
         tau = mf_[m_.joints[j].getFirstUIndex(s)];
+      else if (roles_.backdriven[j] && drives_.connected(s, j))  // the drive's reaction
+        tau = drives_.inertia[j] * m_.joints[j].getOneUDot(s, 0) + (J.damping + J.drive->viscous) * qd[j];
       else if (role_[j] == JointRole::Compliant)
         tau = J.stiffness * (q[j] - state_.q[static_cast<Eigen::Index>(j)]) + J.damping * qd[j];
       else
@@ -218,8 +271,10 @@ class SimbodySampler {
   const RobotModel& robot_;
   const RobotState& state_;
   const ImpactOptions& o_;
+  const Roles& roles_;
   const std::vector<JointRole>& role_;
   const ContactGeometry& geo_;
+  const DriveElements& drives_;
   ContactRun& run_;
   st::Vector mf_;
   st::State scratch_;
@@ -229,7 +284,7 @@ class SimbodySampler {
 /// sample at every internal step of the integrator (at most h apart) and at the release instant,
 /// which is a scheduled event so that no step crosses it. Returns the end time.
 double integrateSimbody(MultibodyImpl& m, st::RungeKuttaMersonIntegrator& integ, const ImpactOptions& o, const Roles& roles,
-                        SimbodySampler& sample, SeparationWatch& sep, ContactRun& run) {
+                        const DriveElements& drives, SimbodySampler& sample, SeparationWatch& sep, ContactRun& run) {
   bool released = roles.t_rel == 0;  // instant: never locked
   double t = 0;
   while (t < o.duration_s - 1e-15) {
@@ -244,7 +299,11 @@ double integrateSimbody(MultibodyImpl& m, st::RungeKuttaMersonIntegrator& integ,
       sample(integ.getState());  // the held state at t_rel: the force and the held torques peak here
       st::State s = integ.getState();
       run.steps += integ.getNumStepsTaken();
-      m.joints[static_cast<size_t>(roles.rel)].unlock(s);  // the clutch opens: joint i goes passive
+      const size_t rel = static_cast<size_t>(roles.rel);
+      if (roles.backdriven[rel])
+        drives.disconnect(s, rel);  // the clutch opens: the link leaves its rotor and gearbox behind
+      else
+        m.joints[rel].unlock(s);  // the clutch opens: joint i goes passive
       integ.initialize(s);
       released = true;
     } else {
@@ -267,23 +326,24 @@ ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const Im
   run.excursion.assign(robot.joints.size(), 0.0);
   ContactGeometry geo = contactGeometry(o, touch);
   const bool sim_noslip = probe.baseHasNoSlip();
-  Multibody sim(robot, [&](MultibodyImpl& m) { addImpactElements(m, robot, state, o, roles.role, probe, sim_noslip, touch.n0, geo); });
+  DriveElements drives;
+  Multibody sim(robot, [&](MultibodyImpl& m) { addImpactElements(m, robot, state, o, roles, probe, sim_noslip, touch.n0, geo, drives); });
   MultibodyImpl& m = sim.impl();
   sim.setState(state);
-  lockByRoles(m, robot, state, o, roles, geo, run);
+  lockByRoles(m, robot, state, o, roles, geo, drives, run);
   st::RungeKuttaMersonIntegrator integ(m.system);
   integ.setAccuracy(o.accuracy);
   integ.setMaximumStepSize(h);
   integ.setReturnEveryInternalStep(true);
   integ.initialize(m.state);
   run.integrator = "RungeKuttaMerson";
-  SimbodySampler sample(m, robot, state, o, roles.role, geo, run);
+  SimbodySampler sample(m, robot, state, o, roles, geo, drives, run);
   sample(integ.getState());
   SeparationWatch sep;
   sep.started = run.series.force.back() > 0;
   run.ended_by = "duration";
   try {
-    run.end_time_s = integrateSimbody(m, integ, o, roles, sample, sep, run);
+    run.end_time_s = integrateSimbody(m, integ, o, roles, drives, sample, sep, run);
   } catch (const AnalysisError&) {
     throw;
   } catch (const std::exception& e) {

@@ -176,14 +176,38 @@ void verdictWarnings(const ImpactOptions& o, ImpactResult& res) {
 }
 
 /// The joints' peak loads and excursions (with their roles) and the small-rotation warning.
+namespace {
+
+/// What the backdriven model leaves out (issue 17): the servos' reaction and the drives' Coulomb
+/// friction, both of which would stiffen the arm, so the force can be lower than on the robot.
+void driveWarnings(const RobotModel& robot, const Roles& roles, ImpactResult& res) {
+  if (!roles.anyBackdriven()) return;
+  std::string names;
+  for (size_t j = 0; j < robot.joints.size(); ++j)
+    if (roles.backdriven[j]) names += (names.empty() ? "'" : ", '") + robot.joints[j].name + "'";
+  res.warnings.push_back("held_joints = backdriven: joint(s) " + names +
+                         " move with their drives' reflected inertia and their servos' reaction over the contact is neglected, so the "
+                         "force can be lower than on the robot (held_joints = locked is the upper bound)");
+  for (size_t j = 0; j < robot.joints.size(); ++j)
+    if (roles.backdriven[j] && robot.joints[j].drive->friction > 0)
+      res.warnings.push_back("joint '" + robot.joints[j].name + "': its drive's Coulomb friction " +
+                             fmtNum(robot.joints[j].drive->friction) +
+                             " N m is not simulated (it would resist the backdriving and raise the force)");
+}
+
+}  // namespace
+
 void jointSummary(const RobotModel& robot, const Roles& roles, const ContactRun& run, ImpactResult& res) {
   const size_t nj = robot.joints.size();
   const auto& role = roles.role;
   const auto& peak_tau = run.peak_tau;
   const auto& excursion = run.excursion;
   const auto& Fv = res.series.force;
-  for (size_t j = 0; j < nj; ++j)
-    res.joints.push_back({robot.joints[j].name, toString(role[j]), robot.joints[j].type == JointType::Revolute, peak_tau[j], excursion[j]});
+  for (size_t j = 0; j < nj; ++j) {
+    const std::string r = std::string(toString(role[j])) + (roles.backdriven[j] ? " (backdriven)" : "");
+    res.joints.push_back({robot.joints[j].name, r, robot.joints[j].type == JointType::Revolute, peak_tau[j], excursion[j]});
+  }
+  driveWarnings(robot, roles, res);
   // The contact is a material point of the link against a plane moving along the world-fixed normal
   // (the small-rotation reading of seed 000 eq. 4-5); say so when a joint swung far during contact.
   for (const auto& jt : res.joints)

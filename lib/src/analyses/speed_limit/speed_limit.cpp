@@ -116,7 +116,12 @@ SpeedLimitAnalysis::SpeedLimitAnalysis(const RobotModel& robot, const SpeedLimit
     bool moves = false;
     for (int j : robot.chainToBase(robot.jointOfChild(l.name)))
       moves = moves || std::find(o.locked_joints.begin(), o.locked_joints.end(), j) == o.locked_joints.end();
-    if (moves || o.base_free) moving_mass_ += l.mass;  // a free base carries every link
+    // a scenario's payload (merged into the tool link, issue 17) is the standard's m_L, not part of M
+    const double m_payload = robot.payload && robot.payload->link == l.name ? robot.payload->mass : 0.0;
+    if (moves || o.base_free) {
+      moving_mass_ += l.mass - m_payload;  // a free base carries every link
+      payload_mass_ += m_payload;
+    }
   }
   if (o.base_free) moving_mass_ += robot.base.mass;  // and itself (review of issue 14, finding 9)
 }
@@ -157,7 +162,7 @@ std::vector<SpeedLimitRow> SpeedLimitAnalysis::rows(const RobotState& state, int
       row.point = p.name;
       row.region = b->id;
       if (mR) row.m_R_kg = *mR + o.payload_kg;
-      row.m_R_simple_kg = moving_mass_ / 2 + o.payload_kg;
+      row.m_R_simple_kg = moving_mass_ / 2 + payload_mass_ + o.payload_kg;  // ISO/TS 15066 A.3: M/2 + m_L
       row.m_H_kg = b->m_H_kg;
       row.mu_kg = row.m_R_kg ? 1.0 / (1.0 / b->m_H_kg + 1.0 / *row.m_R_kg) : b->m_H_kg;  // A.3 reduced mass
       row.k_body_N_per_m = b->kNperM();
