@@ -19,6 +19,7 @@ add_executable(hstool_unit
   unit/test_numerics.cpp
   unit/test_sweep_runner.cpp
   unit/test_json_reader.cpp
+  unit/test_ur3e_published_inertia.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
