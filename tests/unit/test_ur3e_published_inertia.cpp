@@ -111,7 +111,7 @@ HsTool hsTool(const Eigen::VectorXd& q) {
   RobotState s = sc.state;
   s.q = q;
   mb.setState(s);
-  return {mb.massMatrix(), mb.gravityTorques(), mb.worldToArmBase(mb.toolInWorld())};
+  return {mb.rigidMassMatrix(), mb.gravityTorques(), mb.worldToArmBase(mb.toolInWorld())};  // the links alone (no drive)
 }
 
 std::vector<Eigen::VectorXd> postures() {

@@ -11,7 +11,8 @@ InfoResult analyseInfo(const RobotModel& robot, const RobotState& state) {
   r.coordinates = mb.coordinateNames();
   r.q = state.q;
   r.total_mass_kg = robot.totalMass();
-  r.mass_matrix = mb.massMatrix();
+  r.mass_matrix = mb.rigidMassMatrix();
+  r.mass_matrix_with_drives = mb.massMatrix();
   r.gravity_torques = mb.gravityTorques();
   if (robot.tool) {
     r.has_tool = true;
@@ -93,6 +94,7 @@ OJson toJson(const RobotModel& robot, const InfoResult& r) {
     if (jt.mode == JointMode::Compliant) o[rev ? "stiffness_Nm_per_rad" : "stiffness_N_per_m"] = jt.stiffness;
     if (jt.damping > 0) o[rev ? "damping_Nms_per_rad" : "damping_Ns_per_m"] = jt.damping;
     if (jt.limits.torque > 0) o[rev ? "torque_limit_Nm" : "force_limit_N"] = jt.limits.torque;
+    if (jt.drive) o["drive_reflected_inertia_kg_m2"] = jt.drive->reflected_inertia;
     joints.push_back(o);
   }
   j["joints"] = joints;
@@ -104,8 +106,11 @@ OJson toJson(const RobotModel& robot, const InfoResult& r) {
                       {"jacobian", toJson(r.tool_jacobian)}};
   }
   j["mass_matrix"] = toJson(r.mass_matrix);
+  j["mass_matrix_with_drives"] = toJson(r.mass_matrix_with_drives);
   j["gravity_torques"] = toJson(r.gravity_torques);
-  j["units"] = "SI: rad, m, kg, N m (revolute) / N (prismatic); mass_matrix in kg m^2, kg m or kg by coordinate pair";
+  j["units"] =
+      "SI: rad, m, kg, N m (revolute) / N (prismatic); mass_matrix (the links alone; mass_matrix_with_drives adds the reflected inertia "
+      "n^2 I_r of each active or hybrid joint's drive on its diagonal) in kg m^2, kg m or kg by coordinate pair";
   return j;
 }
 
