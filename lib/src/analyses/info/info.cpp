@@ -30,6 +30,28 @@ OJson transformJson(const Transform& X) {
   Eigen::Vector3d rpy = X.R.eulerAngles(2, 1, 0).reverse();  // URDF roll, pitch, yaw
   return OJson{{"xyz_m", vec3(X.p)}, {"rpy_rad", vec3(rpy)}};
 }
+/// The joints' part of `hs-tool info`'s JSON.
+OJson jointsJson(const RobotModel& robot, const InfoResult& r) {
+  OJson joints = OJson::array();
+  for (size_t i = 0; i < robot.joints.size(); ++i) {
+    const Joint& jt = robot.joints[i];
+    bool rev = jt.type == JointType::Revolute;
+    OJson o{{"name", jt.name},
+            {"type", toString(jt.type)},
+            {"mode", toString(jt.mode)},
+            {"parent", jt.parent},
+            {"child", jt.child},
+            {"axis", vec3(jt.axis)},
+            {rev ? "q_rad" : "q_m", r.q[static_cast<Eigen::Index>(i)]}};
+    if (jt.mode == JointMode::Hybrid) o["release_time_s"] = jt.release_time;
+    if (jt.mode == JointMode::Compliant) o[rev ? "stiffness_Nm_per_rad" : "stiffness_N_per_m"] = jt.stiffness;
+    if (jt.damping > 0) o[rev ? "damping_Nms_per_rad" : "damping_Ns_per_m"] = jt.damping;
+    if (jt.limits.torque > 0) o[rev ? "torque_limit_Nm" : "force_limit_N"] = jt.limits.torque;
+    if (jt.drive) o["drive_reflected_inertia_kg_m2"] = jt.drive->reflected_inertia;
+    joints.push_back(o);
+  }
+  return joints;
+}
 }  // namespace
 
 OJson toJson(const RobotModel& robot, const InfoResult& r) {
@@ -79,25 +101,7 @@ OJson toJson(const RobotModel& robot, const InfoResult& r) {
     links.push_back(lj);
   }
   j["links"] = links;
-  OJson joints = OJson::array();
-  for (size_t i = 0; i < robot.joints.size(); ++i) {
-    const Joint& jt = robot.joints[i];
-    bool rev = jt.type == JointType::Revolute;
-    OJson o{{"name", jt.name},
-            {"type", toString(jt.type)},
-            {"mode", toString(jt.mode)},
-            {"parent", jt.parent},
-            {"child", jt.child},
-            {"axis", vec3(jt.axis)},
-            {rev ? "q_rad" : "q_m", r.q[static_cast<Eigen::Index>(i)]}};
-    if (jt.mode == JointMode::Hybrid) o["release_time_s"] = jt.release_time;
-    if (jt.mode == JointMode::Compliant) o[rev ? "stiffness_Nm_per_rad" : "stiffness_N_per_m"] = jt.stiffness;
-    if (jt.damping > 0) o[rev ? "damping_Nms_per_rad" : "damping_Ns_per_m"] = jt.damping;
-    if (jt.limits.torque > 0) o[rev ? "torque_limit_Nm" : "force_limit_N"] = jt.limits.torque;
-    if (jt.drive) o["drive_reflected_inertia_kg_m2"] = jt.drive->reflected_inertia;
-    joints.push_back(o);
-  }
-  j["joints"] = joints;
+  j["joints"] = jointsJson(robot, r);
   if (r.has_tool) {
     j["tool"] = OJson{{"link", robot.tool->link},
                       {"position_world_m", vec3(r.tool_world_m)},
