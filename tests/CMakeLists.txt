@@ -15,6 +15,7 @@ add_executable(hstool_unit
   unit/test_impedance.cpp
   unit/test_task_axes.cpp
   unit/test_impact_reduced.cpp
+  unit/test_impact_bottoming.cpp
   unit/test_robustness.cpp
   unit/test_numerics.cpp
   unit/test_sweep_runner.cpp

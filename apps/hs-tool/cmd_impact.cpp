@@ -157,7 +157,8 @@ int runImpact(const ImpactCliOptions& o) {
   out.close();
   if (any_fail) {
     std::cerr << "hs-tool: " << (ro.grid_n > 1 ? "some scenarios fail" : "verdict fail")
-              << " (the force exceeds the force limit, the cover bottomed out, the run ended still in contact, or a drive pushes on "
+              << " (the force exceeds the force limit (a bottomed-out cover: the hit on the hard core), the run ended still in contact, or "
+                 "a drive pushes on "
                  "into the contact: see verdict_basis and the warnings)\n";
     if (o.check) return static_cast<int>(kExitLimitExceeded);
   }

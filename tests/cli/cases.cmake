@@ -93,6 +93,7 @@ hs_cli_test(impact.seed000.l05-instant.json ARGS impact --config ${S000} --set i
 hs_cli_test(impact.seed000.diffdrive-free-sideways.json
             ARGS impact --config ${S000} --set robot=../robots/seed000-planar3-diffdrive.json --set impact.base=free
                  --set impact.strategy=rigid --set impact.contact.link=link1 --set impact.contact.distance=0.1
+                 --set impact.cover.thickness=0.3
             EXPECTED tests/cli/expected/impact-seed000-diffdrive-free-sideways.json REL 1e-4 ABS 1e-9)
 # issue 14: a driven push into a barrier cut by duration says so, and fails
 hs_cli_test(impact.seed001.rising-at-end ARGS impact --config configs/scenarios/seed001-config1-solid.json

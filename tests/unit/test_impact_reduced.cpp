@@ -50,7 +50,9 @@ TEST(ImpactReduced, Seed000LinkThreeAllStrategiesAndPoints) {
 
 TEST(ImpactReduced, HuntCrossleyAndSlowAndFastPeople) {
   compare("seed000-link3-hybrid.json", {{"impact.human.speed", "0.05"}}, "0.05 m/s");
-  compare("seed000-link3-hybrid.json", {{"impact.human.speed", "2"}, {"impact.strategy", "instant"}}, "2 m/s");
+  // a 0.3 m cover: the soft law throughout (the 0.06 m one bottoms out at 2 m/s: ImpactBottoming.*)
+  compare("seed000-link3-hybrid.json", {{"impact.human.speed", "2"}, {"impact.strategy", "instant"}, {"impact.cover.thickness", "0.3"}},
+          "2 m/s");
   compare("seed000-link3-hybrid.json", {{"impact.law", "hunt-crossley"}, {"impact.hc_stiffness", "2e5"}, {"impact.hc_damping", "0.5"}},
           "Hunt-Crossley");
 }

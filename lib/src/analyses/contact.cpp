@@ -14,6 +14,7 @@ double contactForce(const ContactLaw& law, double delta, double delta_dot) {
   } else {
     f = law.stiffness * std::pow(delta, law.exponent) * (1.0 + 1.5 * law.hc_damping * delta_dot);
   }
+  if (delta > law.bottom_compression) f += law.bottom_stiffness * (delta - law.bottom_compression);  // the hard core
   return std::max(0.0, f);
 }
 

@@ -8,16 +8,22 @@ hybrid: mu = m until the clutch opens at t_r = 0.045 s, then mu_free, with s and
 (the link starts from rest, and s'' = -F (1/m + 1/me) holds whatever the velocities).
 The loaded phase ends when F = k s + c s' reaches 0. Peaks are found by dense evaluation of the
 analytic solution and golden-section refinement. Writes seed000-sec42-sweep.csv.
+Issue 17: the 0.06 m cover bottoms out (s = tc) in the rigid rows; past it the person meets the
+link's hard core through the body: mu s'' + c s' + k s + kb (s - tc) = 0 with kb = 150 N/mm (the
+hard default, the largest K of ISO/TS 15066 Table A.2). That phase is again a damped linear
+oscillator, about the shifted rest point kb tc / (k + kb); its start (s = tc) is found by bisection
+on the analytic solution, s and s' continuous there.
 Run: python3 tests/cli/expected/closed_form_seed000.py  (pure Python, no packages)
 """
 import math, os
 
 k, c, m, v, tr = 800.0, 100.0, 50.0, 0.5, 0.045
+kb, tc = 150000.0, 0.06  # issue 17: the hard body past the bottomed-out cover
 M3, L3 = 5.0, 1.0
 I3 = M3 * L3 * L3 / 3  # uniform rod about its end
 
 
-def free_response(mu, s0, sd0, t):
+def free_response(mu, s0, sd0, t, k=k):
     """Analytic solution of mu s'' + c s' + k s = 0 from (s0, sd0)."""
     wn, z = math.sqrt(k / mu), c / (2 * math.sqrt(k * mu))
     if z < 1:
@@ -35,9 +41,49 @@ def free_response(mu, s0, sd0, t):
     return s, sd
 
 
+_t1 = {}
+
+
+def bottoming_time(mu):
+    """When s first reaches tc on the soft law (None: never), by bisection; cached per mu."""
+    if mu in _t1:
+        return _t1[mu]
+    t1 = None
+    T, N = 3.0, 30000
+    for i in range(1, N + 1):
+        if free_response(mu, 0.0, v, T * i / N)[0] >= tc:
+            a, b = T * (i - 1) / N, T * i / N
+            for _ in range(200):
+                mid = 0.5 * (a + b)
+                a, b = (mid, b) if free_response(mu, 0.0, v, mid)[0] < tc else (a, mid)
+            t1 = 0.5 * (a + b)
+            break
+        if free_response(mu, 0.0, v, T * i / N)[1] < 0:
+            break
+    _t1[mu] = t1
+    return t1
+
+
+def bottomed_response(mu, t):
+    """From touch (s = 0, s' = v) on the soft law until s = tc, then the stiff one about its rest point."""
+    t1 = bottoming_time(mu)
+    if t1 is None or t < t1:
+        return free_response(mu, 0.0, v, t)
+    s1, sd1 = free_response(mu, 0.0, v, t1)
+    se = kb * tc / (k + kb)  # rest point of k s + kb (s - tc)
+    y, yd = free_response(mu, s1 - se, sd1, t - t1, k + kb)
+    if y + se < tc:  # back below tc: the unloading soft phase (after the peak; not needed for the peaks)
+        return y + se, yd
+    return y + se, yd
+
+
+def force(s, sd):
+    return k * s + c * sd + (kb * (s - tc) if s > tc else 0.0)
+
+
 def state(strategy, mu_free, t):
     if strategy == "rigid":
-        return free_response(m, 0.0, v, t)
+        return bottomed_response(m, t)
     if strategy == "instant":
         return free_response(mu_free, 0.0, v, t)
     if t < tr:
@@ -49,7 +95,7 @@ def state(strategy, mu_free, t):
 def peaks(strategy, l):
     me = I3 / (l * l)
     mu = m * me / (m + me)
-    F = lambda t: (lambda s: k * s[0] + c * s[1])(state(strategy, mu, t))
+    F = lambda t: force(*state(strategy, mu, t))
     S = lambda t: state(strategy, mu, t)[0]
     T, N = 3.0, 300000
     def maximize(f):
@@ -103,7 +149,7 @@ for l in (0.3, 0.5, 0.7):
         rows.append(",".join([g(l), st, "link3", g(l), st, rel, trs, g(Fm), g(tF), g(Fm), g(tF), "false", "false",
                               at_touch, "false", "false", "*", "*", "*", g(Sm), "0.06",
                               "true" if Sm >= 0.06 else "false", "50", "transient", "", "", "*",
-                              "pass" if Fm <= 50 and Sm < 0.06 else "fail", "0.5"] +
+                              "pass" if Fm <= 50 else "fail", "0.5"] +
                              masses(st == "instant") + masses(st != "rigid") +
                              # statics: while the arm is locked (rigid: always; hybrid: until the clutch opens at the
                              # force peak) the held joints carry F times their lever arm to the contact point

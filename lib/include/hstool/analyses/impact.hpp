@@ -32,6 +32,14 @@ struct ImpactOptions {
   ContactLaw law;                      ///< cover law; for Kelvin-Voigt the stiffness is the series stiffness
   double cover_stiffness_N_per_m = 0;  ///< the cover alone
   double body_stiffness_N_per_m = 0;   ///< body region in series (0 = rigid body)
+  /// The cover's usable compression t_c (m): the compression of the cover itself at which it is solid
+  /// (default its thickness). The law's bottom_compression is the delta at which the cover reaches it.
+  double usable_compression_m = 0;
+  /// The stiffness (N/m) added past the bottoming kink: the body's tissue against the link's hard
+  /// core ("bottom_stiffness"; default the body stiffness in series, else kHardBodyStiffness).
+  double bottom_stiffness_N_per_m = 0;
+  std::string bottom_stiffness_source;       ///< where it came from (the output's bottom_stiffness_source)
+  bool bottom_stiffness_is_default = false;  ///< the hard default: warned about when the cover bottoms out
   // other party
   bool barrier = false;
   double human_mass_kg = 0;
@@ -69,6 +77,11 @@ struct ImpactOptions {
   std::string integrator = "auto";
   std::string source_file;  ///< the scenario file (for messages)
 };
+
+/// The hard default of the stiffness past a bottomed-out cover when no body region (or stiffness) is
+/// given: the largest effective spring constant K of ISO/TS 15066 Table A.2 (skull/forehead,
+/// 150 N/mm), the stiffest body the hard core can meet (the safe side: the highest force).
+double hardBodyStiffnessNperM();
 
 /// Reads the scenario's "impact" block (errors name the scenario file and /impact/...).
 ImpactOptions parseImpactOptions(const Scenario& sc);
@@ -123,7 +136,13 @@ struct ImpactResult {
   std::string contact_type;         ///< "transient" (a person) or "quasi-static" (a barrier)
   std::string verdict_basis;        ///< what the verdict compared, in words
   double max_compression_m = 0, cover_thickness_m = 0;
+  /// The cover's compression reached its usable compression (max_compression_m >= bottoming_compression_m):
+  /// the force past it is the continued law with bottom_stiffness_N_per_m (a warning; the verdict is
+  /// the force's, see docs/formats.md).
   bool bottomed_out = false;
+  double bottoming_compression_m = 0;   ///< delta at which the cover is solid (t_c; with a body in series t_c k_c / k_s)
+  double bottom_stiffness_N_per_m = 0;  ///< added past it (N/m)
+  std::string bottom_stiffness_source;
   double time_above_limit_s = 0, force_limit_N = 0;
   std::string force_limit_source;
   bool contact_permitted = true;

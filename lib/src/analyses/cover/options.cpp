@@ -2,6 +2,7 @@
 // impact block validated by the impact parser (so its errors name the file and path as impact's do).
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "cover_internal.hpp"
 #include "hstool/core/error.hpp"
@@ -82,6 +83,9 @@ std::vector<CoverHit> hitGrid(const Scenario& sc, const CoverThicknessOptions& o
             CoverHit h;
             h.link = li;
             h.io = parseImpactOptions(hs);
+            // the compression the foam needs, as if thick enough: the cover being sized must not bottom
+            // out (its bottoming would cap the compression by the body's stiffness and undersize it)
+            h.io.law.bottom_compression = std::numeric_limits<double>::infinity();
             h.c.speed = v;
             h.c.distance = d;
             h.c.mass = h.io.human_mass_kg;

@@ -65,16 +65,33 @@ int findHybridAtOrProximal(const RobotModel& r, int j) {
 }
 
 double unclippedLaw(const ContactLaw& law, double delta, double delta_dot) {
-  if (law.type == ContactLawType::KelvinVoigt) return law.stiffness * delta + law.damping * delta_dot;
-  double p = std::copysign(std::pow(std::abs(delta), law.exponent), delta);
-  return law.stiffness * p * (1.0 + 1.5 * law.hc_damping * delta_dot);
+  double f = 0;
+  if (law.type == ContactLawType::KelvinVoigt) {
+    f = law.stiffness * delta + law.damping * delta_dot;
+  } else {
+    double p = std::copysign(std::pow(std::abs(delta), law.exponent), delta);
+    f = law.stiffness * p * (1.0 + 1.5 * law.hc_damping * delta_dot);
+  }
+  if (delta > law.bottom_compression) f += law.bottom_stiffness * (delta - law.bottom_compression);
+  return f;
 }
 
-double lawRate(const ContactLaw& law, double d, double dd, double ddd) {
-  if (law.type == ContactLawType::KelvinVoigt) return law.stiffness * dd + law.damping * ddd;
+double bottomedMaxStep(const ContactLaw& law, double h) {
+  if (!std::isfinite(law.bottom_compression) || !(law.bottom_stiffness > 0)) return h;
+  const double k_soft = law.type == ContactLawType::KelvinVoigt
+                            ? law.stiffness
+                            : law.exponent * law.stiffness * std::pow(law.bottom_compression, law.exponent - 1);
+  return h * std::sqrt(k_soft / (k_soft + law.bottom_stiffness));
+}
+
+bool pastBottom(const ContactLaw& law, double d, double dd, bool at_kink) { return at_kink ? dd > 0 : d > law.bottom_compression; }
+
+double lawRate(const ContactLaw& law, double d, double dd, double ddd, bool past_bottom) {
+  const double hard = past_bottom ? law.bottom_stiffness * dd : 0.0;
+  if (law.type == ContactLawType::KelvinVoigt) return law.stiffness * dd + law.damping * ddd + hard;
   if (d <= 0) return 0;
   double n = law.exponent, c = law.hc_damping;
-  return law.stiffness * (n * std::pow(d, n - 1) * dd * (1 + 1.5 * c * dd) + std::pow(d, n) * 1.5 * c * ddd);
+  return law.stiffness * (n * std::pow(d, n - 1) * dd * (1 + 1.5 * c * dd) + std::pow(d, n) * 1.5 * c * ddd) + hard;
 }
 
 // Roles of the joints (seed 000 sec. 3.2: released joint passive, distal blocked, proximal held).
@@ -144,6 +161,9 @@ ImpactResult echoOptions(const ImpactOptions& o) {
   res.body_region = o.body_region;
   res.body_area = o.body_area;
   res.body_stiffness_N_per_m = o.body_stiffness_N_per_m;
+  res.bottoming_compression_m = o.law.bottom_compression;
+  res.bottom_stiffness_N_per_m = o.bottom_stiffness_N_per_m;
+  res.bottom_stiffness_source = o.bottom_stiffness_source;
   res.contact_area_cm2 = o.contact_area_cm2;
   res.pressure_limit_N_per_cm2 = o.pressure_limit_N_per_cm2;
   return res;

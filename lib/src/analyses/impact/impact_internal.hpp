@@ -97,8 +97,17 @@ struct ReducedModel {
 /// The contact law evaluated without its no-tension clip (negative once the bodies pull apart);
 /// continuous through the loss of contact, unlike the force itself (seed 000 eq. 4-5).
 double unclippedLaw(const ContactLaw& law, double delta, double delta_dot);
-/// dF/dt of the (unclipped) law along a trajectory with delta, delta', delta''.
-double lawRate(const ContactLaw& law, double d, double dd, double ddd);
+/// dF/dt of the (unclipped) law along a trajectory with delta, delta', delta''; past_bottom: on the
+/// hard-core side of the cover's bottoming kink (delta > law.bottom_compression).
+double lawRate(const ContactLaw& law, double d, double dd, double ddd, bool past_bottom);
+/// Which side of the bottoming kink a sample's rate belongs to: at the kink (a step boundary that
+/// both integrators land on) the side the motion goes into, so that the interpolant of the next step
+/// uses that side's slope; elsewhere delta > delta_b.
+bool pastBottom(const ContactLaw& law, double d, double dd, bool at_kink);
+/// The largest step past the bottoming kink: h scaled by the ratio of the contact periods,
+/// sqrt(k / (k + k_bottom)) (k: the soft law's stiffness at the kink), so that the short hard hump is
+/// sampled as densely as the soft contact (its peak loads are sampled maxima).
+double bottomedMaxStep(const ContactLaw& law, double h);
 
 /// The end of a contact: force and compression at zero for settle_time after the contact began.
 struct SeparationWatch {

@@ -1,5 +1,6 @@
 // Reading and validating the scenario's "impact" block (docs/formats.md, "impact"; errors name the
 // scenario file and /impact/...). One reader per part of the block, in the block's order.
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -98,6 +99,28 @@ const BodyRegion* readOtherParty(const JsonView& v, ImpactOptions& o) {
   return region;
 }
 
+/// The bottoming kink (issue 17): the cover is solid once its own compression reaches the usable
+/// compression t_c, at delta_b = t_c without a body in series and t_c k_c / k_s with one (the series
+/// spring force k_s delta equals k_c t_c there, as in speed-limit's F_b = k_c t). Past it the law goes
+/// on with the body's stiffness added: "bottom_stiffness", else the body stiffness in series (given or
+/// the region's K), else the hard default (the largest K of ISO/TS 15066 Table A.2).
+void readBottoming(const JsonView& v, const BodyRegion* region, ImpactOptions& o) {
+  const bool series = o.law.type == ContactLawType::KelvinVoigt && o.body_stiffness_N_per_m > 0;
+  o.law.bottom_compression = series ? o.usable_compression_m * o.cover_stiffness_N_per_m / o.law.stiffness : o.usable_compression_m;
+  if (v.has("bottom_stiffness")) {
+    o.bottom_stiffness_N_per_m = v.number("bottom_stiffness", Check::Positive);
+    o.bottom_stiffness_source = "bottom_stiffness";
+  } else if (o.body_stiffness_N_per_m > 0) {
+    o.bottom_stiffness_N_per_m = o.body_stiffness_N_per_m;
+    o.bottom_stiffness_source = region && !v.has("body_stiffness") ? "iso15066:" + region->id + " (Table A.2 K)" : "body_stiffness";
+  } else {
+    o.bottom_stiffness_N_per_m = hardBodyStiffnessNperM();
+    o.bottom_stiffness_source = "default: the largest K of ISO/TS 15066 Table A.2 (skull/forehead)";
+    o.bottom_stiffness_is_default = true;
+  }
+  o.law.bottom_stiffness = o.bottom_stiffness_N_per_m;
+}
+
 /// "cover" (overrides of the robot file's cover), "body_stiffness" (in series, seed 000 eq. 5) and
 /// the contact "law" with its parameters.
 void readCoverAndLaw(const JsonView& v, const Link& link, const BodyRegion* region, ImpactOptions& o) {
@@ -109,11 +132,16 @@ void readCoverAndLaw(const JsonView& v, const Link& link, const BodyRegion* regi
     cc.stiffness = cv->number("stiffness", cover ? cover->stiffness : 0.0, Check::Positive);
     cc.damping = cv->number("damping", cover ? cover->damping : 0.0, Check::NonNegative);
     if (!(cc.thickness > 0 && cc.stiffness > 0)) cv->fail("link '" + o.link + "' has no cover: give thickness (m) and stiffness (N/m)");
+    o.usable_compression_m = cv->number("usable_compression", cc.thickness, Check::Positive);
+    if (o.usable_compression_m > cc.thickness)
+      cv->failKey("usable_compression",
+                  "must not exceed the cover's thickness " + fmtNum(cc.thickness) + " m (got " + fmtNum(o.usable_compression_m) + " m)");
     cv->finish();
     cover = cc;
   }
   if (!cover) v.failKey("cover", "link '" + o.link + "' has no cover in the robot file; give \"cover\": {thickness, stiffness, damping}");
   o.cover_thickness_m = cover->thickness;
+  if (!(o.usable_compression_m > 0)) o.usable_compression_m = cover->thickness;
   o.cover_stiffness_N_per_m = cover->stiffness;
   o.body_stiffness_N_per_m = v.number("body_stiffness", region ? region->kNperM() : 0.0, Check::NonNegative);
   std::string law = v.choice("law", {"kelvin-voigt", "hunt-crossley"}, "kelvin-voigt");
@@ -133,6 +161,7 @@ void readCoverAndLaw(const JsonView& v, const Link& link, const BodyRegion* regi
                 "a series body stiffness (given, or from a body region) is defined for the linear (kelvin-voigt) law only");
     o.body_stiffness_N_per_m = 0;
   }
+  readBottoming(v, region, o);
 }
 
 /// "strategy" and "release_joint" (the hybrid joint at or proximal to the contact link; seed 000
@@ -220,6 +249,12 @@ void readIntegration(const JsonView& v, const Scenario& sc, ImpactOptions& o) {
 }
 
 }  // namespace
+
+double hardBodyStiffnessNperM() {
+  double k = 0;
+  for (const std::string& id : bodyRegionIds()) k = std::max(k, findBodyRegion(id)->kNperM());
+  return k;
+}
 
 ImpactOptions parseImpactOptions(const Scenario& sc) {
   auto it = sc.blocks.find("impact");

@@ -202,12 +202,13 @@ struct ReducedDynamics {
 
 /// One sample of the reduced run at time t (one row per instant): force, compression, the law's
 /// rates, the joints' angles and rates and, while in contact, their peak loads.
-void sampleReduced(ContactRun& run, const ReducedDynamics& dyn, const Eigen::VectorXd& q0, double t, const ReducedState& s, bool free) {
+void sampleReduced(ContactRun& run, const ReducedDynamics& dyn, const Eigen::VectorXd& q0, double t, const ReducedState& s, bool free,
+                   bool at_kink = false) {
   if (!run.series.t.empty() && t == run.series.t.back()) return;
   const size_t nj = run.peak_tau.size();
   const ReducedDynamics::Eval e = dyn.eval(s, free);
   run.raw.push_back(e.F > 0 ? e.F : unclippedLaw(dyn.law, e.d, e.dd));
-  run.dF.push_back(lawRate(dyn.law, e.d, e.dd, e.ddd));
+  run.dF.push_back(lawRate(dyn.law, e.d, e.dd, e.ddd, pastBottom(dyn.law, e.d, e.dd, at_kink)));
   run.dDelta.push_back(e.dd);
   const std::vector<double> tau = dyn.torques(s, e, free, nj);
   std::vector<double> q(nj), qd(nj);
@@ -230,11 +231,50 @@ void sampleReduced(ContactRun& run, const ReducedDynamics& dyn, const Eigen::Vec
   run.series.qdot.push_back(std::move(qd));
 }
 
+using DP = DormandPrince45<4>;
+
+/// The bottoming kink (delta = law.bottom_compression) as a step boundary: when the step from y0
+/// (taken) crossed it, the step is retaken from y0 with the length that ends on the kink, found by
+/// regula falsi (Illinois) on the step length, to |delta - delta_b| <= 1e-13 m. The retaken steps are
+/// shorter than the accepted one and lie on one smooth side of the kink: `fixed` takes them at the
+/// length asked (no error control, which across a kink is not monotone in the length). Returns the
+/// length of the step to keep (taken when it did not cross) and y its end state.
+double landOnKink(const DP& fixed, const ReducedDynamics& dyn, bool free, const ReducedState& y0, double taken, ReducedState& y) {
+  const double db = dyn.law.bottom_compression, tol = 1e-13;
+  if (!std::isfinite(db)) return taken;
+  auto gap = [&](const ReducedState& s) { return dyn.eval(s, free).d - db; };
+  double lo = 0, g_lo = gap(y0), hi = taken, g_hi = gap(y);
+  if (std::abs(g_lo) <= tol || !(g_lo * g_hi < 0)) return taken;  // starts on the kink, or no crossing
+  auto f = [&](const DP::State& s) { return dyn.deriv(ReducedState{s[0], s[1], s[2], s[3]}, free); };
+  int side = 0;
+  for (int it = 0; it < 100; ++it) {
+    double h = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+    if (!(h > lo && h < hi)) h = 0.5 * (lo + hi);
+    DP::State ya{y0.th, y0.w, y0.s, y0.v};
+    if (fixed.step(f, ya, h).status != DP::Status::Accepted) break;
+    const ReducedState ys{ya[0], ya[1], ya[2], ya[3]};
+    const double g = gap(ys);
+    if (std::abs(g) <= tol || hi - lo < 1e-15) {
+      y = ys;
+      return h;
+    }
+    if ((g < 0) == (g_lo < 0)) {
+      lo = h, g_lo = g;
+      if (side == -1) g_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = h, g_hi = g;
+      if (side == 1) g_lo *= 0.5;
+      side = 1;
+    }
+  }
+  throw AnalysisError("the reduced impact integrator could not locate the cover's bottoming (delta = " + fmtNum(db) + " m)");
+}
+
 }  // namespace
 
 ContactRun runReduced(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const ReducedModel& M, double t_rel,
                       double h, const Eigen::Vector3d& n0) {
-  using DP = DormandPrince45<4>;
   ContactRun run;
   run.peak_tau.assign(robot.dof(), 0.0);
   run.excursion.assign(robot.dof(), 0.0);
@@ -254,12 +294,15 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
   const double len = std::max(o.cover_thickness_m, 1e-3), vel = std::max(o.human_speed_m_per_s, 1e-3);
   const double arm = std::max(1e-3, (M.c0 - M.O).norm());
   const DP dp(o.accuracy, DP::State{len / arm, vel / arm, len, vel});
+  const DP fixed(1e300, DP::State{1, 1, 1, 1});  // steps of the length asked (the bottoming kink's landing)
   double t = 0, hs = std::min(h, 1e-4);
   sampleReduced(run, dyn, state.q, 0, y, released);
   SeparationWatch sep;
   sep.started = run.series.force.back() > 0;
   run.ended_by = "duration";
+  const double h_hard = bottomedMaxStep(o.law, h);
   while (t < o.duration_s - 1e-15) {
+    const bool hard = run.series.compression.back() >= o.law.bottom_compression - 1e-12;  // on the core
     const bool free = released;
     double limit = o.duration_s;
     if (!released && t_rel > 0) limit = std::min(limit, t_rel);
@@ -268,14 +311,17 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
         [&](const DP::State& s) {
           return dyn.deriv(ReducedState{s[0], s[1], s[2], s[3]}, free);
         },
-        ya, std::min({hs, h, limit - t}));
+        ya, std::min({hs, hard ? h_hard : h, limit - t}));
     if (st.status == DP::Status::NonFinite) throw AnalysisError("the reduced impact integrator failed at t = " + fmtNum(t) + " s");
     if (st.status == DP::Status::StepTooSmall)
       throw AnalysisError("the reduced impact integrator cannot meet accuracy " + fmtNum(o.accuracy) + " at t = " + fmtNum(t) +
                           " s (step below 1e-12 s): raise impact.accuracy or use impact.integrator = simbody");
-    t += st.taken;
-    if (limit - t < 1e-13) t = limit;
-    y = ReducedState{ya[0], ya[1], ya[2], ya[3]};
+    ReducedState yn{ya[0], ya[1], ya[2], ya[3]};
+    const double taken = landOnKink(fixed, dyn, free, y, st.taken, yn);
+    const bool at_kink = taken < st.taken;
+    t += taken;
+    if (!at_kink && limit - t < 1e-13) t = limit;
+    y = yn;
     ++run.steps;
     hs = st.next;
     if (run.steps > kReducedStepBudget)
@@ -286,7 +332,7 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
       released = true;
       y.w = 0;
     } else {
-      sampleReduced(run, dyn, state.q, t, y, released);
+      sampleReduced(run, dyn, state.q, t, y, released, at_kink);
     }
     if (sep.separated(run.series.force.back(), run.series.compression.back(), t, o.settle_time_s)) {
       run.ended_by = "separation";

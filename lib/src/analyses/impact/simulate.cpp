@@ -35,6 +35,12 @@ struct ContactGeometry {
     delta = st::dot(c - c0, n0) - st::dot(h - h0, n0);
     delta_dot = -st::dot(hd - cd, n0);
   }
+  /// delta alone (needs positions only: the bottoming witness is evaluated at Stage::Position).
+  void evalPosition(const st::State& s, double& delta) const {
+    st::Vec3 c = link.findStationLocationInGround(s, station);
+    st::Vec3 h = barrier ? h0 : human.getBodyOriginLocation(s);
+    delta = st::dot(c - c0, n0) - st::dot(h - h0, n0);
+  }
   /// d^2 delta / dt^2 (needs the state realized through accelerations).
   double deltaDdot(const st::State& s) const {
     st::Vec3 ca = link.findStationAccelerationInGround(s, station);
@@ -64,6 +70,28 @@ class ContactForceImpl : public st::Force::Custom::Implementation {
   ContactGeometry g_;
   ContactLaw law_;
   st::Vec3 person_weight_;
+};
+
+/// The cover's bottoming kink delta = law.bottom_compression as a witness: the integrator localizes
+/// its crossing (either way) and returns there, so that no step crosses it (the kink is a step
+/// boundary, like the release instant). Its handler does nothing: the law itself changes branch.
+class BottomingWitness : public st::TriggeredEventHandler {
+ public:
+  BottomingWitness(ContactGeometry g, double delta_b) : st::TriggeredEventHandler(st::Stage::Position), g_(std::move(g)), db_(delta_b) {
+    getTriggerInfo().setTriggerOnRisingSignTransition(true);
+    getTriggerInfo().setTriggerOnFallingSignTransition(true);
+    getTriggerInfo().setRequiredLocalizationTimeWindow(1e-3);  // x accuracy x the time scale
+  }
+  st::Real getValue(const st::State& s) const override {
+    double d = 0;
+    g_.evalPosition(s, d);
+    return d - db_;
+  }
+  void handleEvent(st::State&, st::Real, bool&) const override {}
+
+ private:
+  ContactGeometry g_;
+  double db_;
 };
 
 /// Ideal gravity feed-forward of compliant joints: tau_j = g_j(q) for the listed mobilities, so a
@@ -121,6 +149,7 @@ void addImpactElements(MultibodyImpl& m, const RobotModel& robot, const RobotSta
     geo.human = st::MobilizedBody::Slider(m.matter.updGround(), X_GF, body, st::Transform());
   }
   st::Force::Custom(m.forces, new ContactForceImpl(geo, o.law, toSim(Eigen::Vector3d(o.human_mass_kg * robot.gravity))));
+  if (std::isfinite(o.law.bottom_compression)) m.system.addEventHandler(new BottomingWitness(geo, o.law.bottom_compression));
   if (o.gravity_compensation && robot.gravity.norm() > 0) {
     std::vector<int> us;
     for (size_t j = 0; j < nj; ++j)
@@ -172,7 +201,7 @@ class SimbodySampler {
   SimbodySampler(MultibodyImpl& m, const RobotModel& robot, const RobotState& state, const ImpactOptions& o,
                  const std::vector<JointRole>& role, const ContactGeometry& geo, ContactRun& run)
       : m_(m), robot_(robot), state_(state), o_(o), role_(role), geo_(geo), run_(run) {}
-  void operator()(const st::State& sIn) {
+  void operator()(const st::State& sIn, bool at_kink = false) {
     if (!run_.series.t.empty() && sIn.getTime() == run_.series.t.back()) return;  // one row per instant
     const st::State* sp = &sIn;
     if (sIn.getSystemStage() < st::Stage::Acceleration) {  // motion forces need accelerations
@@ -185,7 +214,7 @@ class SimbodySampler {
     geo_.eval(s, d, dd);
     double F = contactForce(o_.law, d, dd);
     run_.raw.push_back(F > 0 ? F : unclippedLaw(o_.law, d, dd));
-    run_.dF.push_back(lawRate(o_.law, d, dd, geo_.deltaDdot(s)));
+    run_.dF.push_back(lawRate(o_.law, d, dd, geo_.deltaDdot(s), pastBottom(o_.law, d, dd, at_kink)));
     run_.dDelta.push_back(dd);
     m_.matter.findMotionForces(s, mf_);
     const size_t nj = robot_.joints.size();
@@ -229,7 +258,8 @@ class SimbodySampler {
 /// sample at every internal step of the integrator (at most h apart) and at the release instant,
 /// which is a scheduled event so that no step crosses it. Returns the end time.
 double integrateSimbody(MultibodyImpl& m, st::RungeKuttaMersonIntegrator& integ, const ImpactOptions& o, const Roles& roles,
-                        SimbodySampler& sample, SeparationWatch& sep, ContactRun& run) {
+                        const ContactGeometry& geo, double h, SimbodySampler& sample, SeparationWatch& sep, ContactRun& run) {
+  const double h_hard = bottomedMaxStep(o.law, h);
   bool released = roles.t_rel == 0;  // instant: never locked
   double t = 0;
   while (t < o.duration_s - 1e-15) {
@@ -247,6 +277,17 @@ double integrateSimbody(MultibodyImpl& m, st::RungeKuttaMersonIntegrator& integ,
       m.joints[static_cast<size_t>(roles.rel)].unlock(s);  // the clutch opens: joint i goes passive
       integ.initialize(s);
       released = true;
+    } else if (status == st::Integrator::ReachedEventTrigger) {
+      // the cover's bottoming kink (the only witness): the state just before it, then on from the
+      // state just past it (the event window is accuracy x 1e-3 of the time scale wide)
+      sample(integ.getState(), true);
+      st::State s = integ.getAdvancedState();
+      run.steps += integ.getNumStepsTaken();
+      double d = 0;
+      m.system.realize(s, st::Stage::Position);
+      geo.evalPosition(s, d);
+      integ.setMaximumStepSize(d > o.law.bottom_compression ? h_hard : h);  // the hard hump sampled as densely
+      integ.initialize(s);
     } else {
       sample(integ.getState());
     }
@@ -283,7 +324,7 @@ ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const Im
   sep.started = run.series.force.back() > 0;
   run.ended_by = "duration";
   try {
-    run.end_time_s = integrateSimbody(m, integ, o, roles, sample, sep, run);
+    run.end_time_s = integrateSimbody(m, integ, o, roles, geo, h, sample, sep, run);
   } catch (const AnalysisError&) {
     throw;
   } catch (const std::exception& e) {

@@ -50,7 +50,7 @@ size_t summarisePeaks(const ImpactOptions& o, const ContactRun& run, double t_ki
   res.peak_at_end_of_window =
       res.force_rising_at_end && static_cast<size_t>(std::max_element(Fv.begin(), Fv.end()) - Fv.begin()) + 1 == Fv.size();
   res.max_compression_m = std::max(0.0, refinedMaximum(T, res.series.compression, dDelta, t_kink).second);
-  res.bottomed_out = res.max_compression_m >= o.cover_thickness_m;
+  res.bottomed_out = res.max_compression_m >= o.law.bottom_compression;
   for (size_t k = 1; k < T.size(); ++k) {
     double dt = T[k] - T[k - 1], f0 = Fv[k - 1], f1 = Fv[k];
     res.impulse_Ns += 0.5 * (f0 + f1) * dt;
@@ -164,10 +164,18 @@ void verdictWarnings(const ImpactOptions& o, ImpactResult& res) {
                            fmtNum(o.settle_time_s) + " s after the contact was lost: a later contact is not covered");
   }
   if (res.bottomed_out) {
-    // Past its thickness the cover no longer acts: the link itself hits and the force law is void.
-    res.pass = false;
-    res.warnings.push_back("the cover bottomed out (compression " + fmtNum(res.max_compression_m) + " m >= thickness " +
-                           fmtNum(o.cover_thickness_m) + " m): the contact law no longer holds; verdict fail");
+    // Past its usable compression the cover is solid: the law goes on with the body's stiffness added
+    // (issue 17), so the force, the impulse and the verdict are those of the hit on the hard core.
+    res.warnings.push_back("the cover bottomed out (compression " + fmtNum(res.max_compression_m) +
+                           " m >= " + fmtNum(o.law.bottom_compression) + " m, usable compression " + fmtNum(o.usable_compression_m) +
+                           " m of thickness " + fmtNum(o.cover_thickness_m) + " m): past it the person meets the link's hard core, " +
+                           "the force law continues with " + fmtNum(o.bottom_stiffness_N_per_m) + " N/m added (" +
+                           o.bottom_stiffness_source + ")");
+    if (o.bottom_stiffness_is_default)
+      res.warnings.push_back("no body region or stiffness given: the stiffness past the bottomed-out cover is the hard default " +
+                             fmtNum(o.bottom_stiffness_N_per_m) +
+                             " N/m (the stiffest region of ISO/TS 15066 Table A.2, skull/forehead: the safe side); give " +
+                             "human.region or impact.bottom_stiffness for the body part that is hit");
   }
   if (o.contact_area_cm2 > 0) {
     res.peak_pressure_N_per_cm2 = res.peak_force_N / o.contact_area_cm2;  // uniform over the contact area

@@ -39,6 +39,9 @@ OJson toJson(const ImpactResult& r) {
   j["max_compression_m"] = r.max_compression_m;
   j["cover_thickness_m"] = r.cover_thickness_m;
   j["bottomed_out"] = r.bottomed_out;
+  j["bottoming_compression_m"] = r.bottoming_compression_m;
+  j["bottom_stiffness_N_per_m"] = r.bottom_stiffness_N_per_m;
+  j["bottom_stiffness_source"] = r.bottom_stiffness_source;
   addLimitsAndVerdict(r, j);
   addMassesJointsIntegrator(r, j);
   return j;
