@@ -120,41 +120,46 @@ def peaks(strategy, l):
     return Fm, tF, Sm, me, mu
 
 
-here = os.path.dirname(os.path.abspath(__file__))
-rows = []
-header = ("impact.contact.distance,impact.strategy,link,contact_distance_m,strategy,released_joint,release_time_s,"
-          "first_peak_N,time_of_first_peak_s,peak_force_N,time_of_peak_s,peak_at_end_of_window,force_rising_at_end,"
-          "first_peak_at_touch,in_contact_at_end,driven_into_contact,mean_force_N,impulse_Ns,contact_duration_s,max_compression_m,cover_thickness_m,bottomed_out,"
-          "force_limit_N,contact_type,quasi_static_force_N,quasi_static_limit_N,time_above_limit_s,verdict,approach_speed_m_per_s,"
-          "effective_mass_at_touch_kg,reduced_mass_at_touch_kg,energy_at_touch_J,"
-          "effective_mass_after_release_kg,reduced_mass_after_release_kg,energy_after_release_J,"
-          "peak_torque_j1_Nm,peak_torque_j2_Nm,peak_torque_j3_Nm")
-HELD = "held: the arm does not yield"  # the effective mass of an arm that does not move along the normal
-for l in (0.3, 0.5, 0.7):
-    for st in ("instant", "hybrid", "rigid"):
-        Fm, tF, Sm, me, mu = peaks(st, l)
-        rel = "j3" if st != "rigid" else ""
-        trs = {"instant": "0", "hybrid": "0.045", "rigid": ""}[st]
-        g = lambda x: "%.10g" % x
-        # masses of the approach: at touch the clutch is closed unless the release is instant (the arm
-        # held: m_e unbounded, mu = m); after the release the released link swings (rigid: no release)
-        def masses(free):
-            return [g(me), g(mu), g(0.5 * mu * v * v)] if free else [HELD, g(m), g(0.5 * m * v * v)]
-        # the force has one hump (a loaded phase that ends in separation): its first local maximum is
-        # its maximum, and the run ends by separation, not at the end of the window
-        # the mass the person meets at touch: mu (instant release) or m (the arm held); F(0) = c v and
-        # dF/dt(0) = v (k - c^2 / mu_touch): the first maximum is the damping jump at touch iff c^2 > k mu_touch.
-        # Not in contact at the end (separation), and nothing drives the fixed arm into the person.
-        at_touch = "true" if c * c > k * (mu if st == "instant" else m) else "false"
-        rows.append(",".join([g(l), st, "link3", g(l), st, rel, trs, g(Fm), g(tF), g(Fm), g(tF), "false", "false",
-                              at_touch, "false", "false", "*", "*", "*", g(Sm), "0.06",
-                              "true" if Sm >= 0.06 else "false", "50", "transient", "", "", "*",
-                              "pass" if Fm <= 50 else "fail", "0.5"] +
-                             masses(st == "instant") + masses(st != "rigid") +
-                             # statics: while the arm is locked (rigid: always; hybrid: until the clutch opens at the
-                             # force peak) the held joints carry F times their lever arm to the contact point
-                             (["*", "*", "0"] if st == "instant" else [g(Fm * (2.5 + l)), g(Fm * (1.0 + l)), g(Fm * l)])))
-with open(os.path.join(here, "seed000-sec42-sweep.csv"), "w") as f:
-    f.write(header + "\n" + "\n".join(rows) + "\n")
-print(header)
-print("\n".join(rows))
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    rows = []
+    header = ("impact.contact.distance,impact.strategy,link,contact_distance_m,strategy,released_joint,release_time_s,"
+              "first_peak_N,time_of_first_peak_s,peak_force_N,time_of_peak_s,peak_at_end_of_window,force_rising_at_end,"
+              "first_peak_at_touch,in_contact_at_end,driven_into_contact,mean_force_N,impulse_Ns,contact_duration_s,max_compression_m,cover_thickness_m,bottomed_out,"
+              "force_limit_N,contact_type,quasi_static_force_N,quasi_static_limit_N,time_above_limit_s,verdict,approach_speed_m_per_s,"
+              "effective_mass_at_touch_kg,reduced_mass_at_touch_kg,energy_at_touch_J,"
+              "effective_mass_after_release_kg,reduced_mass_after_release_kg,energy_after_release_J,"
+              "peak_torque_j1_Nm,peak_torque_j2_Nm,peak_torque_j3_Nm")
+    HELD = "held: the arm does not yield"  # the effective mass of an arm that does not move along the normal
+    for l in (0.3, 0.5, 0.7):
+        for st in ("instant", "hybrid", "rigid"):
+            Fm, tF, Sm, me, mu = peaks(st, l)
+            rel = "j3" if st != "rigid" else ""
+            trs = {"instant": "0", "hybrid": "0.045", "rigid": ""}[st]
+            g = lambda x: "%.10g" % x
+            # masses of the approach: at touch the clutch is closed unless the release is instant (the arm
+            # held: m_e unbounded, mu = m); after the release the released link swings (rigid: no release)
+            def masses(free):
+                return [g(me), g(mu), g(0.5 * mu * v * v)] if free else [HELD, g(m), g(0.5 * m * v * v)]
+            # the force has one hump (a loaded phase that ends in separation): its first local maximum is
+            # its maximum, and the run ends by separation, not at the end of the window
+            # the mass the person meets at touch: mu (instant release) or m (the arm held); F(0) = c v and
+            # dF/dt(0) = v (k - c^2 / mu_touch): the first maximum is the damping jump at touch iff c^2 > k mu_touch.
+            # Not in contact at the end (separation), and nothing drives the fixed arm into the person.
+            at_touch = "true" if c * c > k * (mu if st == "instant" else m) else "false"
+            rows.append(",".join([g(l), st, "link3", g(l), st, rel, trs, g(Fm), g(tF), g(Fm), g(tF), "false", "false",
+                                  at_touch, "false", "false", "*", "*", "*", g(Sm), "0.06",
+                                  "true" if Sm >= 0.06 else "false", "50", "transient", "", "", "*",
+                                  "pass" if Fm <= 50 else "fail", "0.5"] +
+                                 masses(st == "instant") + masses(st != "rigid") +
+                                 # statics: while the arm is locked (rigid: always; hybrid: until the clutch opens at the
+                                 # force peak) the held joints carry F times their lever arm to the contact point
+                                 (["*", "*", "0"] if st == "instant" else [g(Fm * (2.5 + l)), g(Fm * (1.0 + l)), g(Fm * l)])))
+    with open(os.path.join(here, "seed000-sec42-sweep.csv"), "w") as f:
+        f.write(header + "\n" + "\n".join(rows) + "\n")
+    print(header)
+    print("\n".join(rows))
+
+
+if __name__ == "__main__":
+    main()
