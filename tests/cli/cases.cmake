@@ -108,6 +108,13 @@ hs_cli_test(impact.check-fails ARGS impact --config ${S000} --check EXIT 4 STDER
 hs_cli_test(impact.check-passes ARGS impact --config ${S000} --set impact.strategy=instant --check EXIT 0)
 hs_cli_test(impact.series-plot ARGS impact --config ${S000} --series ${CLI_OUT}/impact-series.csv --plot ${CLI_OUT}/impact.svg)
 hs_cli_test(impact.experiment ARGS impact --config configs/scenarios/seed000-experiment.json)
+# issue 17: a cover that bottoms out (shipped scenario; bad bottoming keys exit 3 with the path)
+hs_cli_test(impact.bottoming.check ARGS impact --config configs/scenarios/seed000-link3-bottoming.json --check EXIT 4
+            STDERR_HAS "the cover bottomed out" "upper-arm-elbow")
+hs_cli_test(bad.impact.bottom-stiffness ARGS impact --config ${S000} --set impact.bottom_stiffness=-1 EXIT 3
+            STDERR_HAS "seed000-link3-hybrid.json: /impact/bottom_stiffness: must be > 0")
+hs_cli_test(bad.impact.usable-compression ARGS impact --config ${S000} --set impact.cover.thickness=0.06
+            --set impact.cover.usable_compression=0.1 EXIT 3 STDERR_HAS "/impact/cover/usable_compression: must not exceed")
 hs_cli_same(impact.jobs-deterministic
             ARGS1 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.0:0.1 --jobs 1
             ARGS2 impact --config ${S000} --format csv --sweep impact.human.speed=0.1:1.0:0.1 --jobs 2)
