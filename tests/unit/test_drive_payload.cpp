@@ -23,7 +23,7 @@ const char* kOneLink = R"({
   "robot": {
     "format": "hs-tool/robot/1", "name": "one-link",
     "links": [ {"name": "l1", "mass": 3.0, "shape": {"type": "rod", "length": 1.0},
-                "cover": {"thickness": 0.05, "stiffness": 800, "damping": 0}} ],
+                "cover": {"thickness": 0.2, "stiffness": 800, "damping": 0}} ],
     "joints": [ {"name": "j1", "parent": "base", "child": "l1", "mode": "hybrid", "clutch": {"release_time": 0.02},
                  "drive": {"rotor_inertia": 1e-4, "gear_ratio": 100, "source": "test value"}} ]
   },
@@ -90,7 +90,7 @@ TEST(Drive, RigidBackdrivenPeakIsTheUndampedOscillatorsOnBothIntegrators) {
     const ImpactResult r = analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
     const double me = (I_O + B) / (l * l), mu = mH * me / (mH + me);
     EXPECT_NEAR(r.first_peak_N, v * std::sqrt(k * mu), 1e-3 * v * std::sqrt(k * mu)) << integ;
-    // locked (the default): the robot does not yield, mu = m_H
+    // locked (the default): the robot does not yield, mu = m_H (compression 0.125 m: the 0.2 m cover does not bottom out)
     const Scenario sl = oneLink({{"impact.strategy", "rigid"}, {"impact.integrator", integ}, {"impact.held_joints", "locked"}});
     const ImpactResult rl = analyseImpact(sl.robot, sl.state, parseImpactOptions(sl));
     EXPECT_NEAR(rl.first_peak_N, v * std::sqrt(k * mH), 1e-6 * v * std::sqrt(k * mH)) << integ;
