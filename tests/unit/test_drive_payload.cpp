@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "hstool/analyses/impact.hpp"
+#include "hstool/analyses/impedance.hpp"
+#include "hstool/analyses/recovery.hpp"
 #include "hstool/analyses/speed_limit.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/model/config.hpp"
@@ -200,4 +202,71 @@ TEST(Payload, BadInputNamesThePath) {
   EXPECT_NE(err({{"payload.mass", "-1"}}).find("/payload/mass: must be > 0"), std::string::npos);
   EXPECT_NE(err({{"payload.inertia.ixx", "-0.01"}}).find("/payload/inertia/ixx: must be >= 0"), std::string::npos);
   EXPECT_NE(err({{"payload.colour", "\"red\""}}).find("/payload"), std::string::npos);
+}
+
+TEST(Drive, ImpedanceTaskInertiaCarriesTheDrives) {
+  // a horizontal 2R arm of point masses (m1 at l1 on link 1, m2 at l2 on link 2, the tool there) with
+  // drives B1, B2: hand derivation M = [m1 l1^2 + m2 (l1^2 + l2^2 + 2 l1 l2 c2), m2 (l2^2 + l1 l2 c2);
+  // ., m2 l2^2] + diag(B), J = [-l1 s1 - l2 s12, -l2 s12; l1 c1 + l2 c12, l2 c12], Lambda = (J M^-1 J^T)^-1
+  // (seed 002 eq. 4)
+  const char* text = R"({
+    "format": "hs-tool/scenario/1", "name": "2r-drives",
+    "robot": {"format": "hs-tool/robot/1", "name": "2r",
+      "links": [ {"name": "l1", "mass": 2.0, "com": [0.8, 0, 0], "inertia": {}},
+                 {"name": "l2", "mass": 1.5, "com": [0.6, 0, 0], "inertia": {}} ],
+      "joints": [ {"name": "j1", "parent": "base", "child": "l1", "drive": {"reflected_inertia": 0.3}},
+                  {"name": "j2", "parent": "l1", "child": "l2", "origin": {"xyz": [0.8, 0, 0]}, "drive": {"reflected_inertia": 0.2}} ],
+      "tool": {"link": "l2", "xyz": [0.6, 0, 0]}},
+    "q": [0.3, 0.7],
+    "impedance": {"axes": "xy", "stiffness_N_per_m": 500, "damping_ratio": 0.7, "step": {"translation_m": [0.01, 0, 0]}, "duration_s": 0.2}
+  })";
+  const Scenario sc = loadConfig(writeTemp("2r-drives.json", text));
+  const ImpedanceOptions o = parseImpedanceOptions(sc);
+  const ImpedanceResult r = analyseImpedance(sc.robot, sc.state, o);
+  const double m1 = 2, m2 = 1.5, l1 = 0.8, l2 = 0.6, q1 = 0.3, q2 = 0.7, c2 = std::cos(q2);
+  Eigen::Matrix2d M, J;
+  M << m1 * l1 * l1 + m2 * (l1 * l1 + l2 * l2 + 2 * l1 * l2 * c2) + 0.3, m2 * (l2 * l2 + l1 * l2 * c2), m2 * (l2 * l2 + l1 * l2 * c2),
+      m2 * l2 * l2 + 0.2;
+  J << -l1 * std::sin(q1) - l2 * std::sin(q1 + q2), -l2 * std::sin(q1 + q2), l1 * std::cos(q1) + l2 * std::cos(q1 + q2),
+      l2 * std::cos(q1 + q2);
+  const Eigen::Matrix2d L = (J * M.inverse() * J.transpose()).inverse();
+  ASSERT_EQ(r.Lambda.rows(), 2);
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) EXPECT_NEAR(r.Lambda(i, j), L(i, j), 1e-9 * L.norm()) << i << "," << j;
+}
+
+TEST(Drive, RecoveryTorquesCarryTheDrivesInertiaAndFriction) {
+  // The recovery's drivers are prescribed (seed 000 eq. 18), so a drive leaves the motion unchanged and
+  // adds to each active joint's torque exactly n^2 I_r q'' + viscous q' (+ Coulomb sign q'); checked
+  // against q'' and q' by central differences of the sampled joint angle (hand: the drive's torque at
+  // the joint is B q'' + c q').
+  const std::string f = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-simulation1-recovery.json";
+  const double B = 0.4, c = 0.3;
+  auto run = [&](bool drive) {
+    std::vector<Override> ov;
+    if (drive) ov = {{"robot.joints.0.drive.reflected_inertia", std::to_string(B)}, {"robot.joints.0.drive.viscous", std::to_string(c)}};
+    const Scenario sc = loadConfig(f, ov);
+    return planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  };
+  const RecoveryResult a = run(false), b = run(true);
+  ASSERT_EQ(a.series.size(), b.series.size());
+  ASSERT_GT(a.series.size(), 10u);
+  int checked = 0;
+  auto qdd = [&](size_t i) {
+    const auto &p = a.series[i - 1], &x = a.series[i], &n = a.series[i + 1];
+    return (n.q_active[0] - 2 * x.q_active[0] + p.q_active[0]) / ((x.t - p.t) * (n.t - x.t));
+  };
+  for (size_t i = 2; i + 2 < a.series.size(); ++i) {
+    const auto &p = a.series[i - 1], &x = a.series[i], &n = a.series[i + 1];
+    const double h1 = x.t - p.t, h2 = n.t - x.t;
+    if (x.phase != p.phase || x.phase != n.phase || std::abs(h1 - h2) > 1e-12 || h1 <= 0) continue;  // smooth stretches only
+    // skip where q'' jumps (the bang-bang switch of eq. 27 inside a translation): differences do not resolve it
+    if (std::abs(qdd(i - 1) - qdd(i)) + std::abs(qdd(i + 1) - qdd(i)) > 1e-3 + 0.05 * std::abs(qdd(i))) continue;
+    EXPECT_NEAR(b.series[i].q_active[0], x.q_active[0], 1e-9);  // the same prescribed motion
+    const double qd = (n.q_active[0] - p.q_active[0]) / (2 * h1);
+    const double extra = b.series[i].tau_active[0] - x.tau_active[0];
+    EXPECT_NEAR(extra, B * qdd(i) + c * qd, 2e-3 + 1e-2 * std::abs(B * qdd(i) + c * qd)) << "t = " << x.t;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
 }

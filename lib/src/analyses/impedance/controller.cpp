@@ -10,6 +10,7 @@
 
 #include "analyses/impedance/impedance_impl.hpp"
 #include "hstool/core/error.hpp"
+#include "hstool/multibody/multibody.hpp"
 
 namespace hstool {
 namespace impedance {
@@ -38,13 +39,16 @@ Eigen::Vector3d basePose(const MultibodyImpl& m, const st::State& s) {
   return Eigen::Vector3d(X.p()[0], X.p()[1], yaw);
 }
 
-Eigen::MatrixXd armMassMatrix(const st::SimbodyMatterSubsystem& matter, const st::State& s, const std::vector<int>& arm_u) {
+Eigen::MatrixXd armMassMatrix(const st::SimbodyMatterSubsystem& matter, const st::State& s, const std::vector<int>& arm_u,
+                              const std::vector<double>& drive_B) {
   st::Matrix Ms;
   matter.calcM(s, Ms);
   const auto na = static_cast<Eigen::Index>(arm_u.size());
   Eigen::MatrixXd Ma(na, na);
   for (Eigen::Index a = 0; a < na; ++a)
     for (Eigen::Index b = 0; b < na; ++b) Ma(a, b) = Ms(arm_u[static_cast<size_t>(a)], arm_u[static_cast<size_t>(b)]);
+  for (size_t a = 0; a < drive_B.size() && a < arm_u.size(); ++a)
+    Ma(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(a)) += drive_B[a];
   return Ma;
 }
 
@@ -70,7 +74,7 @@ Controller::TaskJacobians Controller::taskJacobians(const st::State& s) const {
   tj.Ja.resize(nt, na);
   for (Eigen::Index r = 0; r < nt; ++r) tj.J.row(r) = J6.row(rows[static_cast<size_t>(r)]);
   for (Eigen::Index c = 0; c < na; ++c) tj.Ja.col(c) = tj.J.col(arm_u[static_cast<size_t>(c)]);
-  const Eigen::MatrixXd Ma = armMassMatrix(m->matter, s, arm_u);
+  const Eigen::MatrixXd Ma = armMassMatrix(m->matter, s, arm_u, drive_B);
   Eigen::LDLT<Eigen::MatrixXd> Ml(Ma);
   tj.MiJt = Ml.solve(tj.Ja.transpose());
   tj.Li = tj.Ja * tj.MiJt;
@@ -211,6 +215,17 @@ class PlatformMotion : public st::Motion::Custom::Implementation {
 
 void addControllerElements(MultibodyImpl& m, const std::shared_ptr<Controller>& ctl, const RobotModel& robot, bool platform) {
   st::Force::Custom(m.forces, new ImpedanceForce(ctl, m.matter, toSim(robot.gravity)));
+  // the engaged drives (active and hybrid joints) turn with their joints: their rotors in the plant,
+  // their n^2 I_r in the controller's M and hence in Lambda (issue 17)
+  const std::vector<bool> engaged = drivesEngagedByMode(robot);
+  ctl->drive_B.assign(robot.dof(), 0.0);
+  for (size_t j = 0; j < robot.dof(); ++j) {
+    if (!engaged[j] || !robot.joints[j].drive || !(robot.joints[j].drive->reflected_inertia > 0)) continue;
+    ctl->drive_B[j] = robot.joints[j].drive->reflected_inertia;
+    st::MobilizedBody rotor;
+    m.addDriveRotor(j, rotor);
+    ctl->rotors.emplace_back(j, rotor);
+  }
   if (platform) st::Motion::Custom(m.baseBody, new PlatformMotion(ctl));
 }
 

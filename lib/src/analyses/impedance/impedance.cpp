@@ -109,6 +109,10 @@ StartPose startPose(Multibody& sim, Controller& ctl, const RobotModel& robot, co
     if (J.mode == JointMode::Passive || J.mode == JointMode::Compliant)
       res.warnings.push_back("joint '" + J.name + "' is " + toString(J.mode) + ": the impedance commands it like an active joint");
   sim.setState(state);
+  for (const auto& [j, rotor] : ctl.rotors) {  // the drive rotors start with their joints
+    rotor.setOneQ(m.state, 0, m.joints[j].getOneQ(m.state, 0));
+    rotor.setOneU(m.state, 0, m.joints[j].getOneU(m.state, 0));
+  }
   StartPose p;
   p.s0 = m.state;
   if (robot.base.moving() && !o.platform) m.baseBody.lock(p.s0, st::Motion::Position);

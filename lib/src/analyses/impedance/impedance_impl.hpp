@@ -22,7 +22,10 @@ Eigen::Vector3d rotationVector(const Eigen::Matrix3d& R);
 /// The base's planar pose [x, y, yaw] in the world (zero for a fixed base).
 Eigen::Vector3d basePose(const MultibodyImpl& m, const SimTK::State& s);
 /// The arm's block of the mass matrix M(q) (rows and columns arm_u).
-Eigen::MatrixXd armMassMatrix(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s, const std::vector<int>& arm_u);
+/// The arm's joint-space mass matrix at s, with the engaged drives' reflected inertia `drive_B` (per arm
+/// joint; the plant carries the same as rotors, addControllerElements) on its diagonal (issue 17).
+Eigen::MatrixXd armMassMatrix(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s, const std::vector<int>& arm_u,
+                              const std::vector<double>& drive_B);
 
 /// The controller: impedance torques on the arm (eq. 3-8, 20-25) and the platform admittance (eq. 2),
 /// computed once per state (Simbody calls the force and the motion several times an evaluation).
@@ -39,6 +42,8 @@ struct Controller {
   std::vector<int> rows;  // task rows of [v; w]
   Eigen::MatrixXd K;
   std::vector<int> arm_u, base_u;
+  std::vector<double> drive_B;                                  ///< per arm joint: engaged drive's n^2 I_r (0: none)
+  std::vector<std::pair<size_t, SimTK::MobilizedBody>> rotors;  ///< the plant's drive rotors (joint, body)
   mutable StateKey key;
   mutable Eigen::VectorXd tau_arm, base_udot, null_speed;
   mutable Eigen::MatrixXd Lambda, D;

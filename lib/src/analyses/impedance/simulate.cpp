@@ -30,7 +30,7 @@ StepBudget stepBudget(const MultibodyImpl& m, const st::State& s0, const Control
     rate_task = std::max(rate_task, z <= 1 ? w : w * (z + std::sqrt(z * z - 1)));
   }
   if (res.redundant) {
-    const Eigen::MatrixXd Ma = armMassMatrix(m.matter, s0, ctl.arm_u);
+    const Eigen::MatrixXd Ma = armMassMatrix(m.matter, s0, ctl.arm_u, ctl.drive_B);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ma, Eigen::EigenvaluesOnly);
     const double lightest = es.eigenvalues().minCoeff();
     rate_null = lightest > 0 ? o.null_damping_Nms_per_rad / lightest : std::numeric_limits<double>::infinity();

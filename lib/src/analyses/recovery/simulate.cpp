@@ -406,7 +406,13 @@ class RecoverySimulation {
     const double t = s.getTime();
     for (size_t k = 0; k < roles_.active.size(); ++k) {
       const auto& mob = m_.joints[static_cast<size_t>(roles_.active[k])];
-      const double tau = -mf_[mob.getFirstUIndex(s)];  // findMotionForces: M u' + f_m = f, the actuator applies -f_m
+      // findMotionForces: M u' + f_m = f, the actuator applies -f_m; a drive (issue 17) also turns its
+      // rotor and overcomes its friction: + n^2 I_r q'' + viscous q' + Coulomb sign(q')
+      double tau = -mf_[mob.getFirstUIndex(s)];
+      if (const auto& d = robot_.joints[static_cast<size_t>(roles_.active[k])].drive) {
+        const double qd = mob.getOneU(s, 0);
+        tau += d->reflected_inertia * mob.getOneUDot(s, 0) + d->viscous * qd + (qd > 0 ? d->friction : qd < 0 ? -d->friction : 0.0);
+      }
       if (smp) {
         smp->q_active.push_back(mob.getOneQ(s, 0));
         smp->tau_active.push_back(tau);
