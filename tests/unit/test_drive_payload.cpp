@@ -8,6 +8,7 @@
 
 #include "hstool/analyses/impact.hpp"
 #include "hstool/analyses/impedance.hpp"
+#include "hstool/analyses/passive_select.hpp"
 #include "hstool/analyses/recovery.hpp"
 #include "hstool/analyses/speed_limit.hpp"
 #include "hstool/core/error.hpp"
@@ -77,7 +78,7 @@ TEST(Drive, EffectiveMassHeldAndAfterTheRelease) {
   ASSERT_TRUE(r.effective_mass_at_touch_kg && r.effective_mass_after_release_kg);
   EXPECT_NEAR(*r.effective_mass_at_touch_kg, (I_O + B) / (l * l), 1e-9);
   EXPECT_NEAR(*r.effective_mass_after_release_kg, I_O / (l * l), 1e-9);
-  // a passive joint or a compliant one: no drive on M's diagonal (the rotor is behind the spring)
+  // a drive not engaged (a released clutch): none on M's diagonal
   const std::vector<bool> none{false};
   EXPECT_NEAR(mb.massMatrix(none)(0, 0), I_O, 1e-12);
 }
@@ -269,4 +270,50 @@ TEST(Drive, RecoveryTorquesCarryTheDrivesInertiaAndFriction) {
     ++checked;
   }
   EXPECT_GT(checked, 10);
+}
+
+TEST(Drive, ACompliantJointsDriveCountsInTheEffectiveMass) {
+  // review of issue 17, finding 4: the rotor behind a compliant joint's spring takes part over a
+  // contact through a stiff spring; the effective masses count it (the upper bound): (I_O + B) / l^2
+  std::string text = kOneLink;
+  const std::string hybrid = R"("mode": "hybrid", "clutch": {"release_time": 0.02},)";
+  text.replace(text.find(hybrid), hybrid.size(), R"("mode": "compliant", "stiffness": 5000,)");
+  const Scenario sc = loadConfig(writeTemp("one-link-compliant.json", text), {{"impact.strategy", "rigid"}});
+  Multibody mb(sc.robot);
+  mb.setState(sc.state);
+  const auto m = mb.effectiveMassAt("l1", Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d::UnitY(), {}, false);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_NEAR(*m, (1.0 + 1.0) / 0.25, 1e-9);
+}
+
+TEST(Drive, ABackdrivenJointsServoHoldsGravityUntilTheClutchOpens) {
+  // review of issue 17, finding 1: with gravity_compensation the servo of a backdriven joint cancels
+  // g(q) exactly, so the hit is the gravity-free one (the same run with gravity zero), on both paths
+  // (rigid: the clutch never opens). The link hangs in a vertical plane (gravity along -x, the link
+  // along +x at q = 0 would feel none: turn it to q = 90 deg, along +y, the person along -x).
+  for (const char* integ : {"reduced", "simbody"}) {
+    auto peak = [&](bool gravity) {
+      std::vector<Override> ov = {{"impact.strategy", "rigid"}, {"impact.integrator", integ}, {"q.0", "1.5707963267948966"}};
+      if (gravity) ov.insert(ov.end(), {{"robot.gravity.0", "-9.81"}, {"robot.gravity.1", "0"}, {"robot.gravity.2", "0"}});
+      const Scenario sc = oneLink(ov);
+      EXPECT_EQ(sc.robot.gravity.x(), gravity ? -9.81 : 0.0);
+      return analyseImpact(sc.robot, sc.state, parseImpactOptions(sc)).first_peak_N;
+    };
+    const double with_g = peak(true), without = peak(false);
+    EXPECT_NEAR(with_g, without, 1e-6 * without) << integ;
+  }
+}
+
+TEST(Drive, PassiveSelectIgnoresTheDrivesOfTheJointsItFrees) {
+  // review of issue 17, finding 2: a candidate passive joint has no drive (its motor is disconnected)
+  // and the active ones are ideal (infinite inertia, seed 004): a drive changes nothing
+  const std::string f = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-passive-select.json";
+  const Scenario a = loadConfig(f), b = loadConfig(f, {{"robot.joints.2.drive.reflected_inertia", "5"}});
+  const PassiveSelectResult ra = analysePassiveSelect(a, parsePassiveSelectOptions(a));
+  const PassiveSelectResult rb = analysePassiveSelect(b, parsePassiveSelectOptions(b));
+  ASSERT_EQ(ra.candidates.size(), rb.candidates.size());
+  for (size_t i = 0; i < ra.candidates.size(); ++i) {
+    EXPECT_DOUBLE_EQ(ra.candidates[i].reaction_worst, rb.candidates[i].reaction_worst) << i;
+    EXPECT_DOUBLE_EQ(ra.candidates[i].deformation_worst, rb.candidates[i].deformation_worst) << i;
+  }
 }

@@ -355,7 +355,7 @@ Eigen::MatrixXd Multibody::rigidMassMatrix() const {
 
 std::vector<bool> drivesEngagedByMode(const RobotModel& r) {
   std::vector<bool> e(r.joints.size(), false);
-  for (size_t j = 0; j < r.joints.size(); ++j) e[j] = r.joints[j].mode == JointMode::Active || r.joints[j].mode == JointMode::Hybrid;
+  for (size_t j = 0; j < r.joints.size(); ++j) e[j] = r.joints[j].mode != JointMode::Passive;
   return e;
 }
 

@@ -35,6 +35,7 @@ struct ImpactOptions {
   /// The cover's usable compression t_c (m): the compression of the cover itself at which it is solid
   /// (default its thickness). The law's bottom_compression is the delta at which the cover reaches it.
   double usable_compression_m = 0;
+  bool usable_compression_given = false;  ///< else the thickness: warned about past 70 % of it (foams densify)
   /// The stiffness (N/m) added past the bottoming kink: the body's tissue against the link's hard
   /// core ("bottom_stiffness"; default the body stiffness in series, else kHardBodyStiffness).
   double bottom_stiffness_N_per_m = 0;

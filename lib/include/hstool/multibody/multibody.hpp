@@ -37,9 +37,11 @@ std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::Matri
 /// Multibody::diffDriveBasis, recovery-plan's and impedance's platforms use it.
 Eigen::Matrix<double, 3, 2> diffDriveMap(double yaw);
 
-/// Per joint (model order): is its drive engaged when the joint works in its mode? Active and hybrid
-/// (clutch closed) joints: yes; passive: no drive; compliant: the rotor sits behind the spring, not on
-/// M's diagonal (issue 17, docs/formats.md).
+/// Per joint (model order): is its drive engaged when the joint works in its mode? Active, hybrid
+/// (clutch closed) and compliant joints: yes (a compliant joint's rotor sits behind its spring, which a
+/// stiff spring lets it take part through over a contact: counted, the upper bound of the effective
+/// mass; impact simulates the spring and holds the rotor behind it instead); passive: no drive
+/// (review of issue 17, finding 4; docs/formats.md).
 std::vector<bool> drivesEngagedByMode(const RobotModel& r);
 
 class Multibody {

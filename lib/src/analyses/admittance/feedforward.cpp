@@ -21,7 +21,7 @@ FeedForwardModel feedForwardModel(const RobotModel& robot, const RobotState& sta
     mb.emplace(robot);
     mb->setState(state);
     J = mb->stationJacobian(robot.tool->link, robot.tool->offset.p);
-    M = mb->massMatrix();
+    M = mb->rigidMassMatrix();  // the links alone (docs/formats.md "drive")
   } catch (const AnalysisError&) {
     throw;
   } catch (const std::exception& e) {

@@ -133,6 +133,7 @@ void readCoverAndLaw(const JsonView& v, const Link& link, const BodyRegion* regi
     cc.damping = cv->number("damping", cover ? cover->damping : 0.0, Check::NonNegative);
     if (!(cc.thickness > 0 && cc.stiffness > 0)) cv->fail("link '" + o.link + "' has no cover: give thickness (m) and stiffness (N/m)");
     o.usable_compression_m = cv->number("usable_compression", cc.thickness, Check::Positive);
+    o.usable_compression_given = cv->has("usable_compression");
     if (o.usable_compression_m > cc.thickness)
       cv->failKey("usable_compression",
                   "must not exceed the cover's thickness " + fmtNum(cc.thickness) + " m (got " + fmtNum(o.usable_compression_m) + " m)");

@@ -140,9 +140,18 @@ struct ReducedDynamics {
   const ReducedModel& M;
   const ContactLaw& law;
   Eigen::Vector3d n0, g;
-  double mh = 0;           // the person's mass
-  const double d_off = 0;  // the person starts touching the cover: h0 = c0 + thickness n0
-  bool engaged = false;    // the moving joint's drive is attached (backdriven, clutch closed)
+  double mh = 0;              // the person's mass
+  const double d_off = 0;     // the person starts touching the cover: h0 = c0 + thickness n0
+  bool engaged = false;       // the moving joint's drive is attached (backdriven, clutch closed)
+  bool hold_gravity = false;  // ... and its servo holds gravity meanwhile (impact.gravity_compensation)
+
+  /// Gravity's torque about the moving joint's axis at angle change th.
+  double gravityTorque(double th) const {
+    if (g.squaredNorm() == 0) return 0;
+    const Eigen::Vector3d G = th == 0 ? M.G0 : Eigen::Vector3d(M.O + rotAbout(M.a, th) * (M.G0 - M.O));
+    return M.a.dot((G - M.O).cross(Eigen::Vector3d(M.m_sub * g)));
+  }
+  bool gravityHeld() const { return engaged && hold_gravity; }
 
   double inertia() const { return M.I + (engaged ? M.I_drive : 0.0); }
   double damping() const { return M.damping + (engaged ? M.c_drive : 0.0); }
@@ -171,10 +180,7 @@ struct ReducedDynamics {
     if (free) {
       double tau = -damping() * y.w;
       if (M.contact_moves) tau += M.a.dot((e.c - M.O).cross(Eigen::Vector3d(-e.F * n0)));
-      if (g.squaredNorm() > 0) {
-        const Eigen::Vector3d G = y.th == 0 ? M.G0 : Eigen::Vector3d(M.O + rotAbout(M.a, y.th) * (M.G0 - M.O));
-        tau += M.a.dot((G - M.O).cross(Eigen::Vector3d(M.m_sub * g)));
-      }
+      if (!gravityHeld()) tau += gravityTorque(y.th);  // a backdriven joint's servo holds gravity until its clutch opens
       e.thdd = tau / inertia();
     }
     Eigen::Vector3d cdd = Eigen::Vector3d::Zero();
@@ -214,7 +220,7 @@ struct ReducedDynamics {
     const Eigen::Vector3d Fc = -e.F * n0;
     for (size_t j = 0; j < nj; ++j) {
       if (static_cast<int>(j) == M.rel && free) {  // its damper, and its drive's reaction while attached
-        tau[j] = damping() * y.w + (engaged ? M.I_drive * e.thdd : 0.0);
+        tau[j] = damping() * y.w + (engaged ? M.I_drive * e.thdd : 0.0) + (gravityHeld() ? gravityTorque(y.th) : 0.0);
         continue;
       }
       const Eigen::Vector3d pj = M.joint_moves[j] && free ? Eigen::Vector3d(M.O + R * (M.p0[j] - M.O)) : M.p0[j];
@@ -314,6 +320,7 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
   ReducedDynamics dyn{M, o.law, n0, robot.gravity, o.human_mass_kg};
   bool released = t_rel == 0;
   dyn.engaged = M.drive_engaged && !released;
+  dyn.hold_gravity = o.gravity_compensation;
   auto moving = [&] { return released || M.drive_engaged; };  // a backdriven joint moves before its release too
   ReducedState y;
   y.v = o.human_speed_m_per_s;

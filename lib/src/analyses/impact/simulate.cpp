@@ -56,18 +56,23 @@ struct DriveElements {
   std::vector<st::Constraint> rotor;
   std::vector<st::MobilizedBody> rotor_body;
   std::vector<st::Force> viscous;
-  std::vector<double> inertia;  ///< B of the rotor, 0 where none
+  std::vector<st::Force> gravity;  ///< the servo's gravity hold while the clutch is closed (gravity_compensation)
+  std::vector<double> inertia;     ///< B of the rotor, 0 where none
   /// Joint j's drive still acts on it (its clutch is closed).
   bool connected(const st::State& s, size_t j) const {
     if (!rotor[j].isEmptyHandle()) return !rotor[j].isDisabled(s);
     if (!viscous[j].isEmptyHandle()) return !viscous[j].isDisabled(s);
+    if (!gravity[j].isEmptyHandle()) return !gravity[j].isDisabled(s);
     return true;  // a drive with neither inertia nor friction: nothing to disconnect
   }
   /// Opens joint j's clutch: the rotor and the drive's friction no longer act on the joint.
   void disconnect(st::State& s, size_t j) const {
     if (!rotor[j].isEmptyHandle()) rotor[j].disable(s);
     if (!viscous[j].isEmptyHandle()) viscous[j].disable(s);
+    if (!gravity[j].isEmptyHandle()) gravity[j].disable(s);
   }
+  /// The gravity hold acts on joint j now.
+  bool holdsGravity(const st::State& s, size_t j) const { return !gravity[j].isEmptyHandle() && !gravity[j].isDisabled(s); }
 };
 
 /// Adds the backdriven joints' rotors and viscous dampers (Roles::backdriven).
@@ -77,6 +82,7 @@ DriveElements addDrives(MultibodyImpl& m, const RobotModel& robot, const Roles& 
   d.rotor.resize(nj);
   d.rotor_body.resize(nj);
   d.viscous.resize(nj);
+  d.gravity.resize(nj);
   d.inertia.assign(nj, 0.0);
   for (size_t j = 0; j < nj; ++j) {
     if (!roles.backdriven[j]) continue;
@@ -194,6 +200,11 @@ void addImpactElements(MultibodyImpl& m, const RobotModel& robot, const RobotSta
   }
   st::Force::Custom(m.forces, new ContactForceImpl(geo, o.law, toSim(Eigen::Vector3d(o.human_mass_kg * robot.gravity))));
   if (std::isfinite(o.law.bottom_compression)) m.system.addEventHandler(new BottomingWitness(geo, o.law.bottom_compression));
+  if (o.gravity_compensation && robot.gravity.norm() > 0)  // a backdriven joint's servo holds gravity until its clutch opens
+    for (size_t j = 0; j < nj; ++j)
+      if (roles.backdriven[j])
+        drives.gravity[j] =
+            st::Force::Custom(m.forces, new GravityCompensationImpl(m.matter, toSim(robot.gravity), {probe.jointU(static_cast<int>(j))}));
   if (o.gravity_compensation && robot.gravity.norm() > 0) {
     std::vector<int> us;
     for (size_t j = 0; j < nj; ++j)
@@ -277,8 +288,8 @@ class SimbodySampler {
       double tau = 0;
       if (m_.joints[j].isLocked(s))
         tau = mf_[m_.joints[j].getFirstUIndex(s)];
-      else if (roles_.backdriven[j] && drives_.connected(s, j))  // the drive's reaction
-        tau = drives_.inertia[j] * m_.joints[j].getOneUDot(s, 0) + (J.damping + J.drive->viscous) * qd[j];
+      else if (roles_.backdriven[j] && drives_.connected(s, j))  // the drive's reaction and the servo's gravity hold
+        tau = drives_.inertia[j] * m_.joints[j].getOneUDot(s, 0) + (J.damping + J.drive->viscous) * qd[j] + gravityHold(s, j);
       else if (role_[j] == JointRole::Compliant)
         tau = J.stiffness * (q[j] - state_.q[static_cast<Eigen::Index>(j)]) + J.damping * qd[j];
       else
@@ -304,6 +315,13 @@ class SimbodySampler {
   const std::vector<JointRole>& role_;
   const ContactGeometry& geo_;
   const DriveElements& drives_;
+  /// The servo's gravity hold on backdriven joint j (the gravity generalized force it cancels).
+  double gravityHold(const st::State& s, size_t j) const {
+    if (!drives_.holdsGravity(s, j)) return 0;
+    st::Vector gen;
+    m_.matter.multiplyBySystemJacobianTranspose(s, gravityBodyForces(m_.matter, s, toSim(robot_.gravity)), gen);
+    return gen[m_.joints[j].getFirstUIndex(s)];
+  }
   ContactRun& run_;
   st::Vector mf_;
   st::State scratch_;

@@ -177,6 +177,13 @@ void verdictWarnings(const ImpactOptions& o, ImpactResult& res) {
                              " N/m (the stiffest region of ISO/TS 15066 Table A.2, skull/forehead: the safe side); give " +
                              "human.region or impact.bottom_stiffness for the body part that is hit");
   }
+  // review of issue 17, finding 5: a foam densifies at about 70 % strain (cover-thickness's usable_ratio),
+  // so with the thickness taken as usable the bottoming may come earlier than modelled
+  if (!res.bottomed_out && !o.usable_compression_given && o.cover_thickness_m > 0 && res.max_compression_m > 0.7 * o.law.bottom_compression)
+    res.warnings.push_back(
+        "the cover was compressed to " + fmtNum(std::round(100 * res.max_compression_m / o.law.bottom_compression)) +
+        " % of its usable compression (its thickness, by default): foams densify at about 70 % strain (cover-thickness's "
+        "usable_ratio), past which the force rises steeply; give impact.cover.usable_compression for this cover");
   if (o.contact_area_cm2 > 0) {
     res.peak_pressure_N_per_cm2 = res.peak_force_N / o.contact_area_cm2;  // uniform over the contact area
     if (o.pressure_limit_N_per_cm2 > 0 && res.peak_pressure_N_per_cm2 > o.pressure_limit_N_per_cm2) res.pass = false;

@@ -215,8 +215,8 @@ class PlatformMotion : public st::Motion::Custom::Implementation {
 
 void addControllerElements(MultibodyImpl& m, const std::shared_ptr<Controller>& ctl, const RobotModel& robot, bool platform) {
   st::Force::Custom(m.forces, new ImpedanceForce(ctl, m.matter, toSim(robot.gravity)));
-  // the engaged drives (active and hybrid joints) turn with their joints: their rotors in the plant,
-  // their n^2 I_r in the controller's M and hence in Lambda (issue 17)
+  // the engaged drives (active, hybrid and compliant joints, which impedance commands alike) turn with their joints: their rotors in the
+  // plant, their n^2 I_r in the controller's M and hence in Lambda (issue 17)
   const std::vector<bool> engaged = drivesEngagedByMode(robot);
   ctl->drive_B.assign(robot.dof(), 0.0);
   for (size_t j = 0; j < robot.dof(); ++j) {

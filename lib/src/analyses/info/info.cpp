@@ -114,7 +114,7 @@ OJson toJson(const RobotModel& robot, const InfoResult& r) {
   j["gravity_torques"] = toJson(r.gravity_torques);
   j["units"] =
       "SI: rad, m, kg, N m (revolute) / N (prismatic); mass_matrix (the links alone; mass_matrix_with_drives adds the reflected inertia "
-      "n^2 I_r of each active or hybrid joint's drive on its diagonal) in kg m^2, kg m or kg by coordinate pair";
+      "n^2 I_r of each active, hybrid or compliant joint's drive on its diagonal) in kg m^2, kg m or kg by coordinate pair";
   return j;
 }
 

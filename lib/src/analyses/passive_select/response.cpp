@@ -50,7 +50,7 @@ WrenchResponse wrenchResponse(const RobotModel& robot_in, const RobotState& stat
   s.qdot.setZero();  // the static response
   s.base_vx = s.base_vy = s.base_wz = 0;
   mb.setState(s);
-  const Eigen::MatrixXd M = mb.massMatrix();
+  const Eigen::MatrixXd M = mb.rigidMassMatrix();  // active joints are ideal (infinite inertia), passive ones carry no drive
   const Eigen::MatrixXd J = mb.frameJacobian(robot.tool->link, robot.tool->offset.p);  // rows [v; w]
   const Eigen::VectorXd f = J.transpose() * W;                                         // generalized force of the wrench
   const std::vector<int> bu = mb.baseU();                                              // [wx, wy, wz, vx, vy, vz]
