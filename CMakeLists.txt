@@ -21,6 +21,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
+# urdfdom: the URDF parser ROS uses (lib/src/model/urdf.cpp only). Its config has no version file.
+find_package(urdfdom REQUIRED)
 
 # Warnings for our own code only (third-party headers are included as SYSTEM).
 set(HSTOOL_WARNINGS -Wall -Wextra)

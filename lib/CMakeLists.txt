@@ -5,6 +5,7 @@ add_library(hstool
   src/model/json_reader.cpp
   src/model/model.cpp
   src/model/config.cpp
+  src/model/urdf.cpp
   src/multibody/multibody.cpp
   src/geometry/geometry.cpp
   src/numerics/peaks.cpp
@@ -56,7 +57,7 @@ add_library(hstool
 )
 target_include_directories(hstool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(hstool SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
-target_link_libraries(hstool PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${Simbody_LIBRARIES} Threads::Threads CGAL::CGAL)
+target_link_libraries(hstool PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${Simbody_LIBRARIES} Threads::Threads CGAL::CGAL urdfdom::urdfdom_model)
 target_compile_options(hstool PRIVATE ${HSTOOL_WARNINGS})
 target_compile_definitions(hstool PUBLIC HSTOOL_VERSION="${PROJECT_VERSION}")
 # GCC 12 reports -Warray-bounds inside SimTK::Rotation's inlined copy (a known false positive of

@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 
 PKGS=(build-essential cmake pkg-config
       libsimbody-dev libeigen3-dev libcli11-dev nlohmann-json3-dev libcgal-dev
+      liburdfdom-dev liborocos-kdl-dev
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       python3 python3-jsonschema clang-format)
 missing=()

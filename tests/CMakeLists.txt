@@ -22,11 +22,18 @@ add_executable(hstool_unit
   unit/test_json_reader.cpp
   unit/test_drive_payload.cpp
   unit/test_ur3e_published_inertia.cpp
+  unit/test_urdf.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(hstool_unit PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # tests of internal pieces (lib/src/*/…hpp)
 target_compile_options(hstool_unit PRIVATE ${HSTOOL_WARNINGS})
+# Orocos KDL: a test-only, independent dynamics library for the URDF cross-check (test_urdf.cpp). Its
+# CMake config has no imported target: a plain library name and the Eigen include directory.
+find_package(orocos_kdl REQUIRED)
+find_path(HSTOOL_KDL_INCLUDE_DIR kdl/tree.hpp REQUIRED)
+target_include_directories(hstool_unit SYSTEM PRIVATE ${HSTOOL_KDL_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(hstool_unit PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 gtest_discover_tests(hstool_unit TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 add_executable(hs-compare cli/compare.cpp)

@@ -12,6 +12,7 @@ add_executable(hs-tool
   cmd_recovery_plan.cpp
   cmd_admittance.cpp
   cmd_impedance.cpp
+  cmd_import_urdf.cpp
 )
 target_link_libraries(hs-tool PRIVATE hstool CLI11::CLI11)
 target_compile_options(hs-tool PRIVATE ${HSTOOL_WARNINGS})

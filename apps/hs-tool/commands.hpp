@@ -46,5 +46,6 @@ Command registerManipulability(CLI::App& app);
 Command registerRecoveryPlan(CLI::App& app);
 Command registerAdmittance(CLI::App& app);
 Command registerImpedance(CLI::App& app);
+Command registerImportUrdf(CLI::App& app);
 
 }  // namespace hstool::cli

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   std::vector<cli::Command> cmds = {cli::registerInfo(app),          cli::registerValidate(app),       cli::registerImpact(app),
                                     cli::registerSpeedLimit(app),    cli::registerLimits(app),         cli::registerCoverThickness(app),
                                     cli::registerPassiveSelect(app), cli::registerManipulability(app), cli::registerRecoveryPlan(app),
-                                    cli::registerAdmittance(app),    cli::registerImpedance(app)};
+                                    cli::registerAdmittance(app),    cli::registerImpedance(app),      cli::registerImportUrdf(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,341 @@
+// Robots from URDF (issue 18, docs/formats.md "Robots from URDF"). urdfdom parses the XML; this file
+// alone includes it. The result is a plain hs-tool robot document, so a URDF robot and its imported JSON
+// are the same model by construction.
+#include "hstool/model/urdf.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
+
+#include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
+
+namespace hstool {
+namespace {
+
+std::string linkPtr(const std::string& name) { return "/robot/link[@name='" + name + "']"; }
+std::string jointPtr(const std::string& name) { return "/robot/joint[@name='" + name + "']"; }
+
+/// console_bridge is urdfdom's logger: its messages are captured (never printed) and turned into an
+/// InputError (errors) or warnings. The handler is global, hence the mutex.
+struct Capture : console_bridge::OutputHandler {
+  std::vector<std::string> errors, warnings;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      errors.push_back(text);
+    else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN)
+      warnings.push_back(text);
+  }
+};
+
+urdf::ModelInterfaceSharedPtr parseFile(const std::string& path, std::vector<std::string>* warnings) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot read the URDF file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  Capture cap;
+  console_bridge::useOutputHandler(&cap);
+  urdf::ModelInterfaceSharedPtr m;
+  try {
+    m = urdf::parseURDF(ss.str());
+  } catch (const std::exception& e) {
+    cap.errors.push_back(e.what());
+  }
+  console_bridge::restorePreviousOutputHandler();
+  // Any error counts, even with a model returned: urdfdom keeps a link whose <inertial> failed to parse
+  // (with mass 0 or a zero tensor), which must not pass as data.
+  if (!cap.errors.empty() || !m) {
+    std::string msg = "invalid URDF";
+    for (const auto& e : cap.errors) msg += ": " + e;
+    throw InputError(path, "", msg);
+  }
+  if (warnings)
+    for (const auto& w : cap.warnings) warnings->push_back("urdfdom: " + w);
+  return m;
+}
+
+Transform toTransform(const urdf::Pose& p) {
+  Transform t;
+  t.R = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  t.p = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return t;
+}
+
+/// Roll, pitch, yaw with R = Rz(yaw) Ry(pitch) Rx(roll) (URDF, Transform::fromXyzRpy). At (or within
+/// 1e-9 of) pitch = +-pi/2 only roll - yaw is defined: yaw = 0 is taken, which reproduces R to ~1e-9 x
+/// |cos pitch| (the UR5's 1.57079632679 pitches: 1e-12).
+Eigen::Vector3d rpyOf(const Eigen::Matrix3d& R) {
+  const double cp = std::hypot(R(0, 0), R(1, 0));
+  const double pitch = std::atan2(-R(2, 0), cp);
+  if (cp < 1e-9) return {std::atan2(-R(1, 2), R(1, 1)), pitch, 0.0};
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+OJson vec(const Eigen::Vector3d& v) { return OJson::array({v.x(), v.y(), v.z()}); }
+OJson xyzRpy(const Transform& t) { return OJson{{"xyz", vec(t.p)}, {"rpy", vec(rpyOf(t.R))}}; }
+
+/// Mass properties accumulated in a body frame.
+struct MassProps {
+  double mass = 0;
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();    ///< sum m_i c_i
+  Eigen::Matrix3d inertia_origin = Eigen::Matrix3d::Zero();  ///< about the body origin
+  std::string first_link;                                    ///< the link that carries the body's name
+  void add(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic) {
+    // parallel-axis theorem: I_O = I_c + m (|c|^2 E - c c^T)
+    mass += m;
+    first_moment += m * c;
+    inertia_origin += Ic + m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  }
+  Eigen::Vector3d com() const { return mass > 0 ? Eigen::Vector3d(first_moment / mass) : Eigen::Vector3d::Zero(); }
+  Eigen::Matrix3d inertiaAboutCom() const {
+    const Eigen::Vector3d c = com();
+    return inertia_origin - mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  }
+};
+
+/// The same realizability rule as a JSON inertia (docs/formats.md, Links), naming the URDF link.
+void checkTensor(const std::string& file, const std::string& link, const Eigen::Matrix3d& I) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+  const Eigen::Vector3d e = es.eigenvalues();
+  const double tol = 1e-9 + 1e-6 * e.cwiseAbs().maxCoeff();
+  const std::string where = linkPtr(link) + "/inertial/inertia";
+  if (e.minCoeff() < -tol)
+    throw InputError(file, where,
+                     "inertia tensor is not positive semi-definite (principal moments " + fmtNum(e[0]) + ", " + fmtNum(e[1]) + ", " +
+                         fmtNum(e[2]) + ")");
+  if (e[0] + e[1] < e[2] - tol)
+    throw InputError(
+        file, where,
+        "principal moments violate the triangle inequality (" + fmtNum(e[0]) + " + " + fmtNum(e[1]) + " < " + fmtNum(e[2]) + ")");
+}
+
+/// A link's own mass properties in its link frame (URDF: the tensor about the CoM in the inertial
+/// frame `origin`; rotated into the link axes, R I R^T). Null inertial: nothing.
+void addInertial(const std::string& file, const urdf::Link& l, const Transform& X_body_link, MassProps& body) {
+  if (!l.inertial) return;
+  const urdf::Inertial& in = *l.inertial;
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!std::isfinite(in.mass) || in.mass < 0)
+    throw InputError(file, linkPtr(l.name) + "/inertial/mass", "mass must be >= 0, got " + fmtNum(in.mass));
+  if (!I.allFinite()) throw InputError(file, linkPtr(l.name) + "/inertial/inertia", "inertia entries must be finite numbers");
+  if (in.mass == 0 && I.cwiseAbs().maxCoeff() > 0)
+    throw InputError(file, linkPtr(l.name) + "/inertial", "an inertia tensor without mass (mass 0) is not physical");
+  checkTensor(file, l.name, I);
+  const Transform X_link_inertial = toTransform(in.origin);
+  const Eigen::Matrix3d R = X_body_link.R * X_link_inertial.R;
+  body.add(in.mass, X_body_link.apply(X_link_inertial.p), R * I * R.transpose());
+}
+
+/// What the import takes from the URDF tree: the links in depth-first order from the root, each with
+/// its body and frame in it, and the moving joints (parents first).
+struct Walk {
+  std::string file;
+  std::set<std::string> keep;  ///< links imported (all below the root, or the root -> tip chain)
+  std::vector<std::string> order;
+  std::map<std::string, Tool> frame;  ///< link -> (body, frame in the body)
+  std::map<std::string, MassProps> bodies;
+  std::vector<urdf::JointConstSharedPtr> joints;
+};
+
+void refuseJointKind(const std::string& file, const urdf::Joint& j) {
+  if (j.type == urdf::Joint::FLOATING)
+    throw InputError(file, jointPtr(j.name),
+                     "a floating joint is not imported: describe a free-flying base with \"base\": {\"type\": \"free-floating\"} "
+                     "in an hs-tool robot file and import the arm from its first link (--root)");
+  if (j.type == urdf::Joint::PLANAR)
+    throw InputError(file, jointPtr(j.name),
+                     "a planar joint is not imported: describe a planar base with \"base\": {\"type\": \"planar-free\"} (or "
+                     "\"omni\", \"diff-drive\") and import the arm from the link above it (--root)");
+  if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::PRISMATIC &&
+      j.type != urdf::Joint::FIXED)
+    throw InputError(file, jointPtr(j.name), "unknown joint type");
+  if (j.mimic)
+    throw InputError(file, jointPtr(j.name) + "/mimic",
+                     "mimic joints are not supported (hs-tool has no coupled joints): import a chain that leaves the joint "
+                     "out (--tip), or make the joint fixed at its working position in a copy of the URDF");
+}
+
+void walkLink(const urdf::ModelInterface& m, const urdf::Link& l, Walk& w) {
+  w.order.push_back(l.name);
+  const Tool& here = w.frame.at(l.name);
+  addInertial(w.file, l, here.offset, w.bodies[here.link]);
+  for (const auto& j : l.child_joints) {
+    if (!w.keep.count(j->child_link_name)) continue;
+    refuseJointKind(w.file, *j);
+    const Transform origin = here.offset * toTransform(j->parent_to_joint_origin_transform);
+    if (j->type == urdf::Joint::FIXED) {
+      w.frame[j->child_link_name] = Tool{here.link, origin};
+    } else {
+      if (j->child_link_name == "base")
+        throw InputError(w.file, linkPtr("base"), "a moving link may not be named \"base\" (hs-tool's name for the fixed base)");
+      w.frame[j->child_link_name] = Tool{j->child_link_name, Transform{}};
+      w.bodies[j->child_link_name].first_link = j->child_link_name;
+      w.joints.push_back(j);
+    }
+    walkLink(m, *m.getLink(j->child_link_name), w);
+  }
+}
+
+/// The links to import: everything below the root, or (with a tip) the chain from the root to it.
+std::set<std::string> linksToImport(const urdf::ModelInterface& m, const std::string& file, const std::string& root,
+                                    const std::string& tip) {
+  std::set<std::string> keep;
+  if (!tip.empty()) {
+    auto l = m.getLink(tip);
+    if (!l) throw InputError(file, linkPtr(tip), "--tip: no link of this name in the URDF");
+    for (; l && l->name != root; l = l->getParent()) keep.insert(l->name);
+    if (!l) throw InputError(file, linkPtr(tip), "the tip link is not below the root link '" + root + "'");
+    keep.insert(root);
+    return keep;
+  }
+  std::vector<urdf::LinkConstSharedPtr> stack{m.getLink(root)};
+  while (!stack.empty()) {
+    auto l = stack.back();
+    stack.pop_back();
+    keep.insert(l->name);
+    for (const auto& c : l->child_links) stack.push_back(c);
+  }
+  return keep;
+}
+
+/// Mass of the links the chain leaves out (beside or below it): the import warns, since a lighter model
+/// has lower effective masses than the robot.
+double massLeftOut(const urdf::ModelInterface& m, const std::set<std::string>& keep, const std::string& root) {
+  double left = 0;
+  std::vector<urdf::LinkConstSharedPtr> stack{m.getLink(root)};
+  while (!stack.empty()) {
+    auto l = stack.back();
+    stack.pop_back();
+    if (!keep.count(l->name) && l->inertial) left += l->inertial->mass;
+    for (const auto& c : l->child_links) stack.push_back(c);
+  }
+  return left;
+}
+
+OJson limitsJson(const urdf::Joint& j) {
+  OJson lim = OJson::object();
+  const bool prismatic = j.type == urdf::Joint::PRISMATIC;
+  if (!j.limits) return lim;  // continuous without <limit>
+  if (j.type != urdf::Joint::CONTINUOUS) {
+    lim["lower"] = j.limits->lower;
+    lim["upper"] = j.limits->upper;
+  }
+  lim["velocity"] = j.limits->velocity;
+  lim[prismatic ? "force" : "torque"] = j.limits->effort;
+  return lim;
+}
+
+OJson jointJson(const std::string& file, const urdf::Joint& j, const Walk& w) {
+  Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+  const double n = axis.norm();
+  if (!(std::abs(n - 1) <= 1e-6))
+    throw InputError(file, jointPtr(j.name) + "/axis", "the axis must be a unit vector (norm " + fmtNum(n) + ")");
+  if (j.limits) {
+    const auto& L = *j.limits;
+    if (j.type != urdf::Joint::CONTINUOUS && !(L.lower <= L.upper))
+      throw InputError(file, jointPtr(j.name) + "/limit", "lower (" + fmtNum(L.lower) + ") is above upper (" + fmtNum(L.upper) + ")");
+    if (!(L.velocity >= 0) || !(L.effort >= 0)) throw InputError(file, jointPtr(j.name) + "/limit", "velocity and effort must be >= 0");
+  }
+  OJson o{{"name", j.name},
+          {"type", j.type == urdf::Joint::PRISMATIC ? "prismatic" : "revolute"},
+          {"parent", w.frame.at(j.parent_link_name).link},
+          {"child", j.child_link_name}};
+  o["origin"] = xyzRpy(w.frame.at(j.parent_link_name).offset * toTransform(j.parent_to_joint_origin_transform));
+  o["axis"] = vec(axis / n);
+  const double damping = j.dynamics ? j.dynamics->damping : 0.0;
+  if (!(damping >= 0)) throw InputError(file, jointPtr(j.name) + "/dynamics", "damping must be >= 0");
+  if (damping > 0) o["damping"] = damping;
+  OJson lim = limitsJson(j);
+  if (!lim.empty()) o["limits"] = lim;
+  return o;
+}
+
+OJson linkJson(const std::string& file, const std::string& name, const MassProps& b, std::vector<std::string>& warnings) {
+  if (!(b.mass > 0))
+    throw InputError(file, linkPtr(name),
+                     "a moving link without mass: give it an <inertial> (its joint's dynamics would be singular), or make its "
+                     "joint fixed");
+  const Eigen::Matrix3d I = b.inertiaAboutCom();
+  if (I.cwiseAbs().maxCoeff() == 0)
+    warnings.push_back("link '" + name + "' is a point mass (" + fmtNum(b.mass) + " kg, zero inertia tensor): its rotational inertia is 0");
+  auto nz = [](double x) { return std::abs(x) < 1e-300 ? 0.0 : x; };
+  OJson inertia{{"ixx", std::max(0.0, I(0, 0))},
+                {"iyy", std::max(0.0, I(1, 1))},
+                {"izz", std::max(0.0, I(2, 2))},
+                {"ixy", nz(I(0, 1))},
+                {"ixz", nz(I(0, 2))},
+                {"iyz", nz(I(1, 2))}};
+  return OJson{{"name", name}, {"mass", b.mass}, {"com", vec(b.com())}, {"inertia", inertia}};
+}
+
+Walk walkUrdf(const urdf::ModelInterface& m, const std::string& path, const UrdfOptions& opt, std::vector<std::string>& warnings) {
+  Walk w;
+  w.file = path;
+  const std::string root = opt.root.empty() ? m.getRoot()->name : opt.root;
+  if (!m.getLink(root)) throw InputError(path, linkPtr(root), "--root: no link of this name in the URDF");
+  w.keep = linksToImport(m, path, root, opt.tip);
+  const double left = opt.tip.empty() ? 0.0 : massLeftOut(m, w.keep, root);
+  if (left > 0)
+    warnings.push_back("the chain '" + root + "' -> '" + opt.tip + "' leaves out links with " + fmtNum(left) +
+                       " kg beside or below it: the effective masses do not include them");
+  w.frame[root] = Tool{"base", Transform{}};
+  walkLink(m, *m.getLink(root), w);
+  if (w.joints.empty()) throw InputError(path, linkPtr(root), "no moving joint below the root link");
+  return w;
+}
+
+OJson buildDoc(const std::string& path, const UrdfOptions& opt, std::vector<std::string>& warnings, Walk& w) {
+  const urdf::ModelInterfaceSharedPtr m = parseFile(path, &warnings);
+  w = walkUrdf(*m, path, opt, warnings);
+  OJson doc{{"format", kRobotFormat}, {"name", m->getName()}};
+  doc["source"] = "imported from the URDF file " + path + " (hs-tool import-urdf; fixed joints merged into their parent links)";
+  doc["gravity"] = OJson::array({0.0, 0.0, -9.81});  // URDF has none: ROS's convention, z up
+  OJson links = OJson::array(), joints = OJson::array();
+  for (const auto& j : w.joints) {
+    links.push_back(linkJson(path, j->child_link_name, w.bodies.at(j->child_link_name), warnings));
+    joints.push_back(jointJson(path, *j, w));
+  }
+  doc["links"] = links;
+  doc["joints"] = joints;
+  if (!opt.tip.empty()) {
+    const Tool& t = w.frame.at(opt.tip);
+    if (t.link == "base") throw InputError(path, linkPtr(opt.tip), "the tip link is fixed to the root: it cannot be the tool");
+    const OJson xr = xyzRpy(t.offset);
+    doc["tool"] = OJson{{"link", t.link}, {"xyz", xr["xyz"]}, {"rpy", xr["rpy"]}};
+  }
+  return doc;
+}
+
+}  // namespace
+
+OJson urdfToRobotJson(const std::string& path, const UrdfOptions& opt, std::vector<std::string>* warnings_out) {
+  std::vector<std::string> warnings;
+  Walk w;
+  OJson doc = buildDoc(path, opt, warnings, w);
+  if (warnings_out) *warnings_out = warnings;
+  return doc;
+}
+
+RobotModel loadUrdf(const std::string& path, const UrdfOptions& opt, UrdfExtras* extras) {
+  std::vector<std::string> warnings;
+  Walk w;
+  const OJson doc = buildDoc(path, opt, warnings, w);
+  RobotModel r = parseRobot(Json::parse(doc.dump()), path);
+  if (extras) {
+    extras->warnings = warnings;
+    extras->frames = w.frame;  // every imported link's frame by name (the merged fixed frames included)
+  }
+  return r;
+}
+
+}  // namespace hstool

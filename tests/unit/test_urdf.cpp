@@ -1,0 +1,327 @@
+// URDF import (issue 18): cross-check against Orocos KDL (an independent dynamics library, test-only),
+// hand-derived merges, bad URDFs, and the import-urdf JSON round trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <urdf_parser/urdf_parser.h>
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/tree.hpp>
+
+#include "hstool/core/error.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/model/urdf.hpp"
+#include "hstool/multibody/multibody.hpp"
+
+using namespace hstool;
+
+namespace {
+
+std::string dataFile(const std::string& name) { return std::string(HSTOOL_SOURCE_DIR) + "/tests/data/urdf/" + name; }
+
+// ---- urdfdom -> KDL, written here from the URDF spec and KDL's conventions (as ros/kdl_parser does it,
+// research-17-18 sec. 4.3), not with any hs-tool code.
+KDL::Frame kdlFrame(const urdf::Pose& p) {
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+KDL::Joint kdlJoint(const urdf::Joint& j) {
+  const KDL::Frame F = kdlFrame(j.parent_to_joint_origin_transform);
+  const KDL::Vector axis(j.axis.x, j.axis.y, j.axis.z);
+  if (j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS) return KDL::Joint(j.name, F.p, F.M * axis, KDL::Joint::RotAxis);
+  if (j.type == urdf::Joint::PRISMATIC) return KDL::Joint(j.name, F.p, F.M * axis, KDL::Joint::TransAxis);
+  return KDL::Joint(j.name, KDL::Joint::None);
+}
+
+KDL::RigidBodyInertia kdlInertia(const urdf::InertialSharedPtr& i) {
+  if (!i) return KDL::RigidBodyInertia::Zero();
+  const KDL::Frame o = kdlFrame(i->origin);
+  // KDL's RotationalInertia takes the diagonal first; the tensor is about the CoM in the inertial frame
+  const KDL::RotationalInertia I_inertial(i->ixx, i->iyy, i->izz, i->ixy, i->ixz, i->iyz);
+  const KDL::RotationalInertia I_link = (o.M * KDL::RigidBodyInertia(0, KDL::Vector::Zero(), I_inertial)).getRotationalInertia();
+  return KDL::RigidBodyInertia(i->mass, o.p, I_link);
+}
+
+void addChildren(KDL::Tree& tree, const urdf::LinkConstSharedPtr& l) {
+  for (const auto& c : l->child_links) {
+    const urdf::Joint& j = *c->parent_joint;
+    ASSERT_TRUE(tree.addSegment(KDL::Segment(c->name, kdlJoint(j), kdlFrame(j.parent_to_joint_origin_transform), kdlInertia(c->inertial)),
+                                l->name));
+    addChildren(tree, c);
+  }
+}
+
+double relDiff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& ref) {
+  return (a - ref).cwiseAbs().maxCoeff() / std::max(ref.cwiseAbs().maxCoeff(), 1e-300);
+}
+
+struct Worst {
+  double M = 0, g = 0, J = 0, p = 0;
+};
+
+// 100 random configurations within the joint limits: M(q), g(q), the tool Jacobian and the tool position.
+Worst crossCheck(const std::string& file, const std::string& tip) {
+  const urdf::ModelInterfaceSharedPtr um = urdf::parseURDFFile(file);
+  EXPECT_TRUE(um);
+  KDL::Tree tree(um->getRoot()->name);
+  addChildren(tree, um->getRoot());
+  KDL::Chain chain;
+  EXPECT_TRUE(tree.getChain(um->getRoot()->name, tip, chain));
+  KDL::ChainDynParam dyn(chain, KDL::Vector(0, 0, -9.81));
+  KDL::ChainJntToJacSolver jac(chain);
+  KDL::ChainFkSolverPos_recursive fk(chain);
+
+  const RobotModel r = loadUrdf(file, UrdfOptions{"", tip});
+  EXPECT_EQ(r.dof(), chain.getNrOfJoints());
+  EXPECT_TRUE(r.tool.has_value());
+  Multibody mb(r);
+  std::mt19937 rng(18);
+  Worst w;
+  const size_t n = r.dof();
+  for (int k = 0; k < 100; ++k) {
+    Eigen::VectorXd q(n);
+    KDL::JntArray qk(n);
+    for (size_t i = 0; i < n; ++i) {
+      const auto& L = r.joints[i].limits;
+      std::uniform_real_distribution<double> d(std::max(L.lower, -M_PI), std::min(L.upper, M_PI));
+      q[i] = qk(i) = d(rng);
+    }
+    mb.setArmQ(q);
+    KDL::JntSpaceInertiaMatrix Mk(n);
+    KDL::JntArray gk(n);
+    KDL::Jacobian Jk(n);
+    KDL::Frame Fk;
+    EXPECT_EQ(dyn.JntToMass(qk, Mk), 0);
+    EXPECT_EQ(dyn.JntToGravity(qk, gk), 0);
+    EXPECT_EQ(jac.JntToJac(qk, Jk), 0);
+    EXPECT_GE(fk.JntToCart(qk, Fk), 0);
+    w.M = std::max(w.M, relDiff(mb.rigidMassMatrix(), Mk.data));
+    w.g = std::max(w.g, relDiff(mb.gravityTorques(), gk.data));
+    w.J = std::max(w.J, relDiff(mb.frameJacobian(r.tool->link, r.tool->offset.p), Jk.data));
+    w.p = std::max(w.p, relDiff(mb.toolInWorld(), Eigen::Vector3d(Fk.p.x(), Fk.p.y(), Fk.p.z())));
+  }
+  std::printf("KDL cross-check %s -> %s: worst relative difference M %.3g, g %.3g, J %.3g, tool position %.3g\n", file.c_str(), tip.c_str(),
+              w.M, w.g, w.J, w.p);
+  return w;
+}
+
+}  // namespace
+
+// Independent reference: Orocos KDL 1.5.1 (ChainDynParam CRBA/RNE, ChainJntToJacSolver) on a tree built
+// from urdfdom's model above.
+TEST(Urdf, Ur5MatchesKdl) {
+  const Worst w = crossCheck(dataFile("ur5_robot.urdf"), "tool0");
+  EXPECT_LT(w.M, 1e-9);
+  EXPECT_LT(w.g, 1e-9);
+  EXPECT_LT(w.J, 1e-9);
+  EXPECT_LT(w.p, 1e-9);
+}
+
+TEST(Urdf, PandaMatchesKdl) {
+  // to the hand: link8 and panda_hand are fixed (merged into link7, the hand's rpy -pi/4 included)
+  const Worst w = crossCheck(dataFile("panda.urdf"), "panda_hand");
+  EXPECT_LT(w.M, 1e-9);
+  EXPECT_LT(w.g, 1e-9);
+  EXPECT_LT(w.J, 1e-9);
+  EXPECT_LT(w.p, 1e-9);
+}
+
+TEST(Urdf, Ur5FramesAndLimits) {
+  UrdfExtras x;
+  const RobotModel r = loadUrdf(dataFile("ur5_robot.urdf"), UrdfOptions{"", "tool0"}, &x);
+  ASSERT_EQ(r.dof(), 6u);
+  EXPECT_EQ(r.tool->link, "wrist_3_link");
+  // tool0 is 0.0823 m along wrist_3's y (ur5_robot.urdf, wrist_3_link-tool0_fixed_joint)
+  EXPECT_NEAR(r.tool->offset.p.y(), 0.0823, 1e-15);
+  ASSERT_TRUE(x.frames.count("tool0"));
+  EXPECT_EQ(x.frames.at("tool0").link, "wrist_3_link");
+  EXPECT_EQ(x.frames.at("base_link").link, "base");
+  EXPECT_EQ(x.frames.at("world").link, "base");
+  // shoulder_pan_joint: +-6.28318530718 rad, 150 N m, 3.15 rad/s (ur5_robot.urdf)
+  EXPECT_DOUBLE_EQ(r.joints[0].limits.upper, 6.28318530718);
+  EXPECT_DOUBLE_EQ(r.joints[0].limits.torque, 150);
+  EXPECT_DOUBLE_EQ(r.joints[0].limits.velocity, 3.15);
+  // ee_link (massless, off the chain) leaves nothing out: no warning
+  EXPECT_TRUE(x.warnings.empty());
+}
+
+namespace {
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("hstool_urdf_" + name + ".urdf");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kInertial =
+    "<inertial><mass value=\"1\"/><inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+
+std::string robot(const std::string& body) { return "<robot name=\"r\">" + body + "</robot>"; }
+std::string link(const std::string& name, bool inertial = true) {
+  return "<link name=\"" + name + "\">" + (inertial ? kInertial : "") + "</link>";
+}
+std::string joint(const std::string& name, const std::string& type, const std::string& parent, const std::string& child,
+                  const std::string& extra = "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"1\"/>") {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" + child + "\"/>" + extra +
+         "</joint>";
+}
+
+// The InputError's text (file + element + message), or "" if the load passed.
+std::string loadError(const std::string& name, const std::string& xml, const UrdfOptions& opt = {}) {
+  const std::string f = writeTemp(name, xml);
+  try {
+    loadUrdf(f, opt);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), f);
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Urdf, BadUrdfsNameTheElement) {
+  const std::string ok = link("b") + link("l1") + joint("j1", "revolute", "b", "l1");
+  EXPECT_NE(loadError("malformed", "<robot name=\"r\"><link name=\"a\">").find("invalid URDF"), std::string::npos);
+  EXPECT_NE(loadError("noparent", robot(link("b") + link("l1") + joint("j1", "revolute", "zz", "l1"))).find("zz"), std::string::npos);
+  EXPECT_NE(
+      loadError("loop", robot(link("a") + link("c") + joint("j1", "revolute", "a", "c") + joint("j2", "revolute", "c", "a"))).find("root"),
+      std::string::npos);
+  EXPECT_NE(loadError("balltype", robot(link("b") + link("l1") + joint("jball", "ball", "b", "l1"))).find("jball"), std::string::npos);
+  EXPECT_NE(loadError("floating", robot(link("b") + link("l1") + joint("jf", "floating", "b", "l1", ""))).find("joint[@name='jf']"),
+            std::string::npos);
+  EXPECT_NE(
+      loadError("planar", robot(link("b") + link("l1") + joint("jp", "planar", "b", "l1", "<axis xyz=\"0 0 1\"/>"))).find("planar-free"),
+      std::string::npos);
+  EXPECT_NE(
+      loadError("mimic",
+                robot(ok + link("l2") +
+                      joint("j2", "revolute", "l1", "l2",
+                            "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/><mimic joint=\"j1\"/>")))
+          .find("joint[@name='j2']/mimic"),
+      std::string::npos);
+  EXPECT_NE(loadError("noinertial", robot(link("b") + link("l1", false) + joint("j1", "revolute", "b", "l1"))).find("link[@name='l1']"),
+            std::string::npos);
+  const std::string bad_tensor =
+      "<link name=\"l1\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.5\" ixy=\"0\" ixz=\"0\" "
+      "iyz=\"0\"/></inertial></link>";
+  EXPECT_NE(
+      loadError("triangle", robot(link("b") + bad_tensor + joint("j1", "revolute", "b", "l1"))).find("link[@name='l1']/inertial/inertia"),
+      std::string::npos);
+  const std::string neg_mass =
+      "<link name=\"l1\"><inertial><mass value=\"-1\"/><inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" "
+      "iyz=\"0\"/></inertial></link>";
+  EXPECT_NE(loadError("negmass", robot(link("b") + neg_mass + joint("j1", "revolute", "b", "l1"))).find("link[@name='l1']/inertial/mass"),
+            std::string::npos);
+  const std::string nan_mass = "<link name=\"l1\"><inertial><mass value=\"abc\"/></inertial></link>";
+  EXPECT_NE(loadError("badmass", robot(link("b") + nan_mass + joint("j1", "revolute", "b", "l1"))).find("invalid URDF"), std::string::npos);
+  EXPECT_NE(loadError("noroot", robot(ok), UrdfOptions{"nope", ""}).find("link[@name='nope']"), std::string::npos);
+  EXPECT_NE(loadError("tipnotbelow", robot(ok + link("l2") + joint("j2", "revolute", "b", "l2")), UrdfOptions{"l1", "l2"}).find("l2"),
+            std::string::npos);
+  EXPECT_NE(loadError("zeroaxis", robot(link("b") + link("l1") +
+                                        joint("j1", "revolute", "b", "l1",
+                                              "<axis xyz=\"0 0 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>")))
+                .find("joint[@name='j1']/axis"),
+            std::string::npos);
+  EXPECT_NE(loadError("lowerupper", robot(link("b") + link("l1") +
+                                          joint("j1", "revolute", "b", "l1",
+                                                "<axis xyz=\"0 0 1\"/><limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>")))
+                .find("joint[@name='j1']/limit"),
+            std::string::npos);
+  EXPECT_NE(loadError("movingbase", robot(link("w") + link("base") + joint("j1", "revolute", "w", "base"))).find("link[@name='base']"),
+            std::string::npos);
+  EXPECT_EQ(loadError("good", robot(ok)), "");
+}
+
+TEST(Urdf, PandaWholeTreeRefusesTheMimicFinger) {
+  // the fingers' second joint mimics the first (panda.urdf): refused, with the way out (--tip)
+  try {
+    loadUrdf(dataFile("panda.urdf"));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("panda_finger_joint2"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("--tip"), std::string::npos);
+  }
+}
+
+// Hand derivation: link l1 carries 1 kg with I = diag(0.1, 0.2, 0.3) in an inertial frame yawed by
+// +90 deg (R = Rz(pi/2): x_in = y_link) at CoM (0, 0, 0); a fixed child l2 at xyz (1, 0, 0) carries a
+// point mass of 2 kg at its origin. Merged: m = 3, CoM = (2/3, 0, 0); about that CoM, l1's rotated
+// tensor is diag(0.2, 0.1, 0.3) and the parallel-axis terms are m_i d_i^2 on yy and zz with
+// d_1 = 2/3, d_2 = 1/3: 1 (4/9) + 2 (1/9) = 2/3. So ixx 0.2, iyy 0.1 + 2/3, izz 0.3 + 2/3.
+TEST(Urdf, FixedChildMergedByParallelAxis) {
+  const std::string l1 =
+      "<link name=\"l1\"><inertial><origin xyz=\"0 0 0\" rpy=\"0 0 1.5707963267948966\"/><mass value=\"1\"/>"
+      "<inertia ixx=\"0.1\" iyy=\"0.2\" izz=\"0.3\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>";
+  const std::string l2 =
+      "<link name=\"l2\"><inertial><mass value=\"2\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\" ixy=\"0\" ixz=\"0\" "
+      "iyz=\"0\"/></inertial></link>";
+  const std::string f = writeTemp("merge", robot(link("b") + l1 + l2 + joint("j1", "continuous", "b", "l1", "<axis xyz=\"0 0 1\"/>") +
+                                                 joint("jf", "fixed", "l1", "l2", "<origin xyz=\"1 0 0\" rpy=\"0 0 0\"/>")));
+  UrdfExtras x;
+  const RobotModel r = loadUrdf(f, UrdfOptions{"", "l2"}, &x);
+  ASSERT_EQ(r.links.size(), 1u);
+  const Link& L = r.links[0];
+  EXPECT_NEAR(L.mass, 3.0, 1e-15);
+  EXPECT_NEAR(L.com.x(), 2.0 / 3.0, 1e-15);
+  EXPECT_NEAR(L.inertia.ixx, 0.2, 1e-15);
+  EXPECT_NEAR(L.inertia.iyy, 0.1 + 2.0 / 3.0, 1e-14);
+  EXPECT_NEAR(L.inertia.izz, 0.3 + 2.0 / 3.0, 1e-14);
+  EXPECT_NEAR(L.inertia.ixy, 0.0, 1e-15);
+  // continuous: no position limits
+  EXPECT_LE(r.joints[0].limits.lower, -1e9);
+  EXPECT_GE(r.joints[0].limits.upper, 1e9);
+  // the tool is l2's frame on l1; l2 alone is a point mass but merged it is not: no warning
+  EXPECT_EQ(r.tool->link, "l1");
+  EXPECT_NEAR(r.tool->offset.p.x(), 1.0, 1e-15);
+  EXPECT_TRUE(x.warnings.empty());
+}
+
+TEST(Urdf, PointMassAcceptedWithAWarning) {
+  const std::string pm =
+      "<link name=\"l1\"><inertial><origin xyz=\"0.5 0 0\"/><mass value=\"2\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\" ixy=\"0\" ixz=\"0\" "
+      "iyz=\"0\"/></inertial></link>";
+  const std::string f = writeTemp(
+      "pointmass",
+      robot(link("b") + pm +
+            joint("j1", "revolute", "b", "l1",
+                  "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/><dynamics damping=\"0.5\"/>")));
+  UrdfExtras x;
+  const RobotModel r = loadUrdf(f, {}, &x);
+  ASSERT_EQ(x.warnings.size(), 1u);
+  EXPECT_NE(x.warnings[0].find("point mass"), std::string::npos);
+  EXPECT_DOUBLE_EQ(r.joints[0].damping, 0.5);
+  EXPECT_DOUBLE_EQ(r.joints[0].limits.torque, 1.0);
+}
+
+// The import-urdf round trip: the written JSON, loaded by the JSON loader, is the same model.
+TEST(Urdf, ImportedJsonRoundTrip) {
+  for (const auto& [file, tip] : {std::pair<std::string, std::string>{"ur5_robot.urdf", "tool0"}, {"panda.urdf", "panda_link8"}}) {
+    const UrdfOptions opt{"", tip};
+    const RobotModel a = loadUrdf(dataFile(file), opt);
+    const auto out = std::filesystem::temp_directory_path() / ("hstool_roundtrip_" + tip + ".json");
+    std::ofstream(out) << urdfToRobotJson(dataFile(file), opt).dump(2);
+    const RobotModel b = loadRobot(out.string());
+    ASSERT_EQ(a.dof(), b.dof());
+    Multibody ma(a), mb(b);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> d(-1, 1);
+    for (int k = 0; k < 10; ++k) {
+      Eigen::VectorXd q(a.dof());
+      for (auto& x : q) x = d(rng);
+      ma.setArmQ(q);
+      mb.setArmQ(q);
+      EXPECT_EQ(relDiff(mb.rigidMassMatrix(), ma.rigidMassMatrix()), 0.0) << file;
+      EXPECT_EQ(relDiff(mb.gravityTorques(), ma.gravityTorques()), 0.0) << file;
+      EXPECT_EQ(relDiff(mb.toolInWorld(), ma.toolInWorld()), 0.0) << file;
+    }
+  }
+}
