@@ -447,4 +447,5 @@ hs_cli_test(bad.import-urdf-mimic ARGS import-urdf tests/data/urdf/panda.urdf EX
 hs_cli_test(bad.import-urdf-tip ARGS import-urdf tests/data/urdf/ur5_robot.urdf --tip nope EXIT 3
             STDERR_HAS "ur5_robot.urdf: /robot/link[@name='nope']: --tip: no link")
 hs_cli_test(bad.import-urdf-missing ARGS import-urdf tests/data/urdf/nope.urdf EXIT 3 STDERR_HAS "nope.urdf: cannot read the URDF file")
-hs_cli_test(bad.import-urdf-not-urdf ARGS import-urdf tests/cli/data/two-link.json EXIT 3 STDERR_HAS "two-link.json: invalid URDF")
+hs_cli_test(bad.import-urdf-not-urdf ARGS import-urdf tests/cli/data/two-link.json EXIT 3 STDERR_HAS "two-link.json: invalid URDF"
+            STDERR_NOT "urdf_parser/src" "at line")

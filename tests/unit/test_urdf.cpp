@@ -325,3 +325,35 @@ TEST(Urdf, ImportedJsonRoundTrip) {
     }
   }
 }
+
+// The UR5's kinematics against its standard DH parameters (UR's series-3 DH table: d1 0.089159,
+// a2 -0.425, a3 -0.39225, d4 0.10915, d5 0.09465, d6 0.0823; alpha pi/2, 0, 0, pi/2, -pi/2, 0; zero
+// joint offsets), written here: T = prod Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i) gives tool0 in UR's `base`
+// frame (research-17-18 sec. 5.1). hs-tool's base is base_link; `base` is a merged frame on it.
+TEST(Urdf, Ur5ToolMatchesDh) {
+  UrdfExtras x;
+  const RobotModel r = loadUrdf(dataFile("ur5_robot.urdf"), UrdfOptions{"", "tool0"}, &x);
+  const Transform base = x.frames.at("base").offset;  // UR's base frame in base_link (Rz(pi))
+  ASSERT_EQ(x.frames.at("base").link, "base");
+  const double d[6] = {0.089159, 0, 0, 0.10915, 0.09465, 0.0823}, a[6] = {0, -0.425, -0.39225, 0, 0, 0};
+  const double alpha[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
+  Multibody mb(r);
+  for (const Eigen::VectorXd& q :
+       {Eigen::VectorXd(Eigen::VectorXd::Zero(6)), Eigen::VectorXd((Eigen::VectorXd(6) << 0.3, -1.2, 1.7, -0.4, 2.1, -0.9).finished())}) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < 6; ++i)
+      T = T * Eigen::AngleAxisd(q[i], Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(a[i], 0, d[i]) *
+          Eigen::AngleAxisd(alpha[i], Eigen::Vector3d::UnitX());
+    mb.setArmQ(q);
+    const Eigen::Vector3d p_base = base.inverse().apply(mb.toolInWorld());
+    EXPECT_LT((p_base - T.translation()).norm(), 1e-10) << q.transpose();
+    const Eigen::Matrix3d R_base = base.R.transpose() * mb.linkRotation(r.tool->link) * r.tool->offset.R;
+    EXPECT_LT((R_base - T.rotation()).cwiseAbs().maxCoeff(), 1e-10) << q.transpose();
+  }
+  // at q = 0 tool0 in `base` is (-0.81725, -0.19145, -0.00549) m (the same table: a2 + a3, -(d4 + d6), d1 - d5)
+  mb.setArmQ(Eigen::VectorXd::Zero(6));
+  const Eigen::Vector3d p0 = base.inverse().apply(mb.toolInWorld());
+  EXPECT_NEAR(p0.x(), -0.81725, 1e-10);
+  EXPECT_NEAR(p0.y(), -0.19145, 1e-10);
+  EXPECT_NEAR(p0.z(), -0.005491, 1e-10);
+}

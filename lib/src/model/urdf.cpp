@@ -165,6 +165,17 @@ void refuseJointKind(const std::string& file, const urdf::Joint& j) {
                      "out (--tip), or make the joint fixed at its working position in a copy of the URDF");
 }
 
+/// Frames fixed to an imported body but off the chain (UR's `base`, `ee_link` with --tip tool0): kept by
+/// name, their mass left out (and counted in the warning).
+void walkFixedFrames(const urdf::ModelInterface& m, const urdf::Link& l, Walk& w) {
+  const Tool here = w.frame.at(l.name);
+  for (const auto& j : l.child_joints) {
+    if (j->type != urdf::Joint::FIXED || w.frame.count(j->child_link_name)) continue;
+    w.frame[j->child_link_name] = Tool{here.link, here.offset * toTransform(j->parent_to_joint_origin_transform)};
+    walkFixedFrames(m, *m.getLink(j->child_link_name), w);
+  }
+}
+
 void walkLink(const urdf::ModelInterface& m, const urdf::Link& l, Walk& w) {
   w.order.push_back(l.name);
   const Tool& here = w.frame.at(l.name);
@@ -290,6 +301,7 @@ Walk walkUrdf(const urdf::ModelInterface& m, const std::string& path, const Urdf
                        " kg beside or below it: the effective masses do not include them");
   w.frame[root] = Tool{"base", Transform{}};
   walkLink(m, *m.getLink(root), w);
+  for (const auto& name : std::vector<std::string>(w.order)) walkFixedFrames(m, *m.getLink(name), w);
   if (w.joints.empty()) throw InputError(path, linkPtr(root), "no moving joint below the root link");
   return w;
 }
