@@ -15,6 +15,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/tree.hpp>
 
+#include "hstool/analyses/info.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/model/config.hpp"
 #include "hstool/model/urdf.hpp"
@@ -322,6 +323,13 @@ TEST(Urdf, ImportedJsonRoundTrip) {
       EXPECT_EQ(relDiff(mb.rigidMassMatrix(), ma.rigidMassMatrix()), 0.0) << file;
       EXPECT_EQ(relDiff(mb.gravityTorques(), ma.gravityTorques()), 0.0) << file;
       EXPECT_EQ(relDiff(mb.toolInWorld(), ma.toolInWorld()), 0.0) << file;
+      // and hs-tool info's whole output (M, g, the tool pose and Jacobian, masses) is the same
+      RobotState st;
+      st.q = q;
+      st.qdot = Eigen::VectorXd::Zero(a.dof());
+      OJson ia = toJson(a, analyseInfo(a, st)), ib = toJson(b, analyseInfo(b, st));
+      for (OJson* j : {&ia, &ib}) j->erase("file");
+      EXPECT_EQ(ia.dump(), ib.dump()) << file;
     }
   }
 }
