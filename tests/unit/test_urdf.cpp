@@ -288,7 +288,8 @@ TEST(Urdf, FixedChildMergedByParallelAxis) {
 
 TEST(Urdf, PointMassAcceptedWithAWarning) {
   const std::string pm =
-      "<link name=\"l1\"><inertial><origin xyz=\"0.5 0 0\"/><mass value=\"2\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\" ixy=\"0\" ixz=\"0\" "
+      "<link name=\"l1\"><inertial><origin xyz=\"0.3 0.7 -0.2\" rpy=\"0.1 0.2 0.3\"/><mass value=\"2\"/><inertia ixx=\"0\" iyy=\"0\" "
+      "izz=\"0\" ixy=\"0\" ixz=\"0\" "
       "iyz=\"0\"/></inertial></link>";
   const std::string f = writeTemp(
       "pointmass",
@@ -299,6 +300,9 @@ TEST(Urdf, PointMassAcceptedWithAWarning) {
   const RobotModel r = loadUrdf(f, {}, &x);
   ASSERT_EQ(x.warnings.size(), 1u);
   EXPECT_NE(x.warnings[0].find("point mass"), std::string::npos);
+  // an offset, rotated point mass stays exactly a point mass at its offset
+  EXPECT_EQ(r.links[0].inertia.matrix(), Eigen::Matrix3d::Zero());
+  EXPECT_DOUBLE_EQ(r.links[0].com.y(), 0.7);
   EXPECT_DOUBLE_EQ(r.joints[0].damping, 0.5);
   EXPECT_DOUBLE_EQ(r.joints[0].limits.torque, 1.0);
 }

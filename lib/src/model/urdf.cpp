@@ -83,22 +83,34 @@ Eigen::Vector3d rpyOf(const Eigen::Matrix3d& R) {
 OJson vec(const Eigen::Vector3d& v) { return OJson::array({v.x(), v.y(), v.z()}); }
 OJson xyzRpy(const Transform& t) { return OJson{{"xyz", vec(t.p)}, {"rpy", vec(rpyOf(t.R))}}; }
 
-/// Mass properties accumulated in a body frame.
+/// Mass properties accumulated in a body frame: the parts (a link's own inertial each), combined by the
+/// parallel-axis theorem about the combined CoM (so a single point mass stays exactly a point mass).
 struct MassProps {
+  struct Part {
+    double m;
+    Eigen::Vector3d c;   ///< CoM in the body frame
+    Eigen::Matrix3d Ic;  ///< about the part's CoM, body axes
+  };
+  std::vector<Part> parts;
   double mass = 0;
-  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();    ///< sum m_i c_i
-  Eigen::Matrix3d inertia_origin = Eigen::Matrix3d::Zero();  ///< about the body origin
-  std::string first_link;                                    ///< the link that carries the body's name
   void add(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic) {
-    // parallel-axis theorem: I_O = I_c + m (|c|^2 E - c c^T)
+    parts.push_back({m, c, Ic});
     mass += m;
-    first_moment += m * c;
-    inertia_origin += Ic + m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
   }
-  Eigen::Vector3d com() const { return mass > 0 ? Eigen::Vector3d(first_moment / mass) : Eigen::Vector3d::Zero(); }
+  Eigen::Vector3d com() const {
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    for (const auto& p : parts) s += p.m * p.c;
+    return mass > 0 ? Eigen::Vector3d(s / mass) : Eigen::Vector3d::Zero();
+  }
   Eigen::Matrix3d inertiaAboutCom() const {
+    // parallel-axis theorem: I = sum I_i + m_i (|d_i|^2 E - d_i d_i^T), d_i = c_i - c
     const Eigen::Vector3d c = com();
-    return inertia_origin - mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+    for (const auto& p : parts) {
+      const Eigen::Vector3d d = p.c - c;
+      I += p.Ic + p.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+    }
+    return I;
   }
 };
 
@@ -190,7 +202,6 @@ void walkLink(const urdf::ModelInterface& m, const urdf::Link& l, Walk& w) {
       if (j->child_link_name == "base")
         throw InputError(w.file, linkPtr("base"), "a moving link may not be named \"base\" (hs-tool's name for the fixed base)");
       w.frame[j->child_link_name] = Tool{j->child_link_name, Transform{}};
-      w.bodies[j->child_link_name].first_link = j->child_link_name;
       w.joints.push_back(j);
     }
     walkLink(m, *m.getLink(j->child_link_name), w);
