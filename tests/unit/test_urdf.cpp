@@ -128,11 +128,13 @@ TEST(Urdf, Ur5MatchesKdl) {
 
 TEST(Urdf, PandaMatchesKdl) {
   // to the hand: link8 and panda_hand are fixed (merged into link7, the hand's rpy -pi/4 included)
-  const Worst w = crossCheck(dataFile("panda.urdf"), "panda_hand");
-  EXPECT_LT(w.M, 1e-9);
-  EXPECT_LT(w.g, 1e-9);
-  EXPECT_LT(w.J, 1e-9);
-  EXPECT_LT(w.p, 1e-9);
+  for (const char* tip : {"panda_hand", "panda_link8"}) {
+    const Worst w = crossCheck(dataFile("panda.urdf"), tip);
+    EXPECT_LT(w.M, 1e-9) << tip;
+    EXPECT_LT(w.g, 1e-9) << tip;
+    EXPECT_LT(w.J, 1e-9) << tip;
+    EXPECT_LT(w.p, 1e-9) << tip;
+  }
 }
 
 TEST(Urdf, Ur5FramesAndLimits) {
