@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 
 #include <urdf_parser/urdf_parser.h>
@@ -370,4 +371,174 @@ TEST(Urdf, Ur5ToolMatchesDh) {
   EXPECT_NEAR(p0.x(), -0.81725, 1e-10);
   EXPECT_NEAR(p0.y(), -0.19145, 1e-10);
   EXPECT_NEAR(p0.z(), -0.005491, 1e-10);
+}
+
+// ---- the robot overlay on a URDF (docs/formats.md, "Robot overlay on a URDF")
+
+namespace {
+
+std::string shippedFile(const std::string& name) { return std::string(HSTOOL_SOURCE_DIR) + "/configs/" + name; }
+
+/// A test overlay in the temporary directory (its "urdf" an absolute path; the shipped overlays test
+/// a relative one).
+std::string overlayPath(const std::string& tag) {
+  return (std::filesystem::temp_directory_path() / ("hstool_test_overlay_" + tag + ".json")).string();
+}
+std::string writeOverlay(const std::string& tag, const Json& overlay) {
+  const std::string path = overlayPath(tag);
+  std::ofstream(path) << overlay.dump(2);
+  return path;
+}
+
+Json ur5Overlay() {
+  return Json{{"format", "hs-tool/robot/1"}, {"name", "ur5-test"}, {"urdf", shippedFile("robots/urdf/ur5_robot.urdf")}, {"tip", "tool0"}};
+}
+
+/// The InputError of loading `overlay`: its file, pointer and message.
+InputError overlayError(const std::string& tag, const Json& overlay) {
+  const std::string path = writeOverlay(tag, overlay);
+  try {
+    loadRobot(path);
+  } catch (const InputError& e) {
+    std::filesystem::remove(path);
+    return e;
+  }
+  std::filesystem::remove(path);
+  ADD_FAILURE() << tag << ": no error";
+  return InputError("", "", "");
+}
+
+}  // namespace
+
+// The shipped UR5 overlay equals import-urdf's JSON with the same edits written by hand here.
+TEST(UrdfOverlay, EqualsTheImportWithTheSameEdits) {
+  const RobotModel a = loadRobot(shippedFile("robots/ur5.json"));
+  OJson doc = urdfToRobotJson(shippedFile("robots/urdf/ur5_robot.urdf"), UrdfOptions{"", "tool0"});
+  doc["name"] = "ur5";
+  for (auto& j : doc["joints"])
+    if (j["name"] == "elbow_joint") j["mode"] = "hybrid", j["clutch"] = OJson{{"release_time", 0.045}};
+  for (auto& l : doc["links"])
+    if (l["name"] == "forearm_link") l["cover"] = OJson{{"thickness", 0.06}, {"stiffness", 800}, {"damping", 100}};
+  const auto out = std::filesystem::temp_directory_path() / "hstool_overlay_ur5_expected.json";
+  std::ofstream(out) << doc.dump(2);
+  const RobotModel b = loadRobot(out.string());
+  ASSERT_EQ(a.dof(), 6u);
+  ASSERT_EQ(b.dof(), 6u);
+  EXPECT_EQ(a.joints[2].mode, JointMode::Hybrid);
+  EXPECT_EQ(a.joints[2].release_time, 0.045);
+  ASSERT_TRUE(a.links[2].cover.has_value());
+  EXPECT_EQ(a.links[2].cover->stiffness, 800.0);
+  EXPECT_EQ(a.file, shippedFile("robots/ur5.json"));
+  Multibody ma(a), mb(b);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> d(-1, 1);
+  for (int k = 0; k < 10; ++k) {
+    Eigen::VectorXd q(6);
+    for (auto& x : q) x = d(rng);
+    ma.setArmQ(q);
+    mb.setArmQ(q);
+    EXPECT_EQ(relDiff(ma.rigidMassMatrix(), mb.rigidMassMatrix()), 0.0);
+    EXPECT_EQ(relDiff(ma.massMatrix(), mb.massMatrix()), 0.0);
+    EXPECT_EQ(relDiff(ma.gravityTorques(), mb.gravityTorques()), 0.0);
+    EXPECT_EQ(relDiff(ma.toolInWorld(), mb.toolInWorld()), 0.0);
+  }
+}
+
+// Overlay limits merge key by key over the URDF's (elbow_joint: +-pi, 3.15 rad/s, 150 N m in the URDF).
+TEST(UrdfOverlay, LimitsMergeOverTheUrdfs) {
+  Json o = ur5Overlay();
+  o["joints"]["elbow_joint"]["limits"] = Json{{"upper_deg", 90}, {"torque", 100}};
+  const std::string path = writeOverlay("limits", o);
+  const RobotModel r = loadRobot(path);
+  std::filesystem::remove(path);
+  const JointLimits& L = r.joints[2].limits;
+  EXPECT_NEAR(L.upper, M_PI / 2, 1e-15);
+  EXPECT_EQ(L.torque, 100.0);
+  EXPECT_NEAR(L.lower, -M_PI, 1e-12);    // the URDF's lower="-3.14159265359"
+  EXPECT_NEAR(L.velocity, 3.15, 1e-12);  // the URDF's velocity="3.15"
+}
+
+TEST(UrdfOverlay, ErrorsNameTheOverlayAndItsPath) {
+  struct Case {
+    std::string tag;
+    std::function<void(Json&)> edit;
+    std::string pointer, says;
+  };
+  const std::vector<Case> cases = {
+      {"jname", [](Json& o) { o["joints"]["elbow_jiont"]["mode"] = "passive"; }, "/joints/elbow_jiont", "elbow_joint"},
+      {"mode", [](Json& o) { o["joints"]["elbow_joint"]["mode"] = "hybird"; }, "/joints/elbow_joint/mode", "hybrid"},
+      {"clutch", [](Json& o) { o["joints"]["elbow_joint"]["mode"] = "hybrid"; }, "/joints/elbow_joint/clutch", "release_time"},
+      {"key", [](Json& o) { o["joints"]["elbow_joint"]["mdoe"] = "passive"; }, "/joints/elbow_joint/mdoe", "mode"},
+      {"limit", [](Json& o) { o["joints"]["elbow_joint"]["limits"]["torqe"] = 1; }, "/joints/elbow_joint/limits/torqe", "torque"},
+      {"cname",
+       [](Json& o) {
+         o["covers"]["forearm_lnik"] = Json{{"thickness", 0.01}};
+       },
+       "/covers/forearm_lnik", "forearm_link"},
+      {"cfixed",
+       [](Json& o) {
+         o["covers"]["tool0"] = Json{{"thickness", 0.01}};
+       },
+       "/covers/tool0", "wrist_3_link"},
+      {"cvalue",
+       [](Json& o) {
+         o["covers"]["forearm_link"] = Json{{"thickness", -0.01}, {"stiffness", 800}, {"damping", 100}};
+       },
+       "/covers/forearm_link/thickness", "> 0"},
+      {"tool",
+       [](Json& o) {
+         o["tool"] = Json{{"link", "tool1"}};
+       },
+       "/tool/link", "tool0"},
+      {"top", [](Json& o) { o["tipp"] = "tool0"; }, "/tipp", "tip"},
+      {"links", [](Json& o) { o["links"] = Json::array(); }, "/links", "urdf"},
+      {"jlist", [](Json& o) { o["joints"] = Json::array(); }, "/joints", "object"},
+  };
+  for (const auto& c : cases) {
+    Json o = ur5Overlay();
+    c.edit(o);
+    const InputError e = overlayError(c.tag, o);
+    EXPECT_EQ(e.file(), overlayPath(c.tag)) << c.tag;
+    EXPECT_EQ(e.pointer(), c.pointer) << c.tag << ": " << e.what();
+    EXPECT_NE(e.message().find(c.says), std::string::npos) << c.tag << ": " << e.what();
+  }
+  // the overlay's own keys are refused in a plain JSON robot
+  Json plain = Json::parse(urdfToRobotJson(shippedFile("robots/urdf/ur5_robot.urdf"), {}).dump());
+  plain["tip"] = "tool0";
+  EXPECT_THROW(parseRobot(plain, "plain.json"), InputError);
+}
+
+// --set robot.joints.NAME... on a scenario naming the overlay by path, as with a JSON robot.
+TEST(UrdfOverlay, SetOverridesThroughAScenario) {
+  const std::string sc = shippedFile("scenarios/ur5-speed-limit.json");
+  const Scenario s = loadConfig(sc, {parseOverride("robot.joints.shoulder_pan_joint.mode=passive")});
+  EXPECT_EQ(s.robot.joints[0].mode, JointMode::Passive);
+  EXPECT_EQ(s.robot.joints[2].mode, JointMode::Hybrid);  // the overlay's own entry stays
+  const Scenario s2 = loadConfig(sc, {parseOverride("robot.joints.elbow_joint.clutch.release_time=0.1")});
+  EXPECT_EQ(s2.robot.joints[2].release_time, 0.1);
+  try {
+    loadConfig(sc, {parseOverride("robot.joints.elbow_joint.mode=active")});  // the clutch stays: refused
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), shippedFile("robots/ur5.json"));
+    EXPECT_EQ(e.pointer(), "/joints/elbow_joint/clutch");
+  }
+  EXPECT_THROW(loadConfig(sc, {parseOverride("robot.joints.elbow_jiont.mode=passive")}), InputError);
+}
+
+// tool on tool0 (a merged fixed frame) with an offset: tool0's pose (the --tip import, tool0's frame as
+// the tool) composed with Tz(0.1), computed here from its rotation.
+TEST(UrdfOverlay, ToolOnAMergedFrame) {
+  Json o = ur5Overlay();
+  o.erase("tip");
+  o["tool"] = Json{{"link", "tool0"}, {"xyz", {0, 0, 0.1}}};
+  const std::string path = writeOverlay("tool0", o);
+  const RobotModel a = loadRobot(path);
+  std::filesystem::remove(path);
+  const RobotModel b = loadUrdf(shippedFile("robots/urdf/ur5_robot.urdf"), UrdfOptions{"", "tool0"});
+  ASSERT_TRUE(a.tool && b.tool);
+  EXPECT_EQ(a.tool->link, "wrist_3_link");
+  const Eigen::Vector3d expect = b.tool->offset.p + b.tool->offset.R * Eigen::Vector3d(0, 0, 0.1);
+  EXPECT_LT((a.tool->offset.p - expect).norm(), 1e-12);
+  EXPECT_LT((a.tool->offset.R - b.tool->offset.R).norm(), 1e-9);  // rpy round trip
 }

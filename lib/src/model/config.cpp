@@ -11,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "hstool/core/error.hpp"
+#include "hstool/model/urdf.hpp"
 
 namespace hstool {
 
@@ -22,8 +23,8 @@ namespace fs = std::filesystem;
 // these (a key outside them is "unknown"), and --set creates a missing key on the way only if it is
 // one of them (else it is taken for a typo).
 const std::vector<std::string>& robotTopLevelKeys() {
-  static const std::vector<std::string> keys = {"format",  "name", "source", "description", "$schema", "notes",
-                                                "gravity", "base", "links",  "joints",      "dh",      "tool"};
+  static const std::vector<std::string> keys = {"format", "name",   "source", "description", "$schema", "notes", "gravity", "base",
+                                                "links",  "joints", "dh",     "tool",        "urdf",    "root",  "tip",     "covers"};
   return keys;
 }
 
@@ -107,6 +108,17 @@ void refuseTypo(const Json& cur, const OverrideWalk& w, const std::string& k, co
 
 /// The value of an override: JSON when it parses (duplicate keys and deep nesting refused), else a
 /// bare word as a string; a number that overflows is refused.
+/// An overlay's "joints" and "covers" are keyed by the URDF's names: a new key there is not taken for a
+/// typo of a listed one (it is checked against the URDF's names, with a did-you-mean, when parsed).
+bool urdfNamed(const Json& doc, const std::string& ptr) {
+  for (const std::string pre : {"", "/robot"}) {
+    if (ptr != pre + "/joints" && ptr != pre + "/covers") continue;
+    const Json* r = pre.empty() ? &doc : doc.contains("robot") ? &doc["robot"] : nullptr;
+    if (r && r->is_object() && r->contains("urdf")) return true;
+  }
+  return false;
+}
+
 Json overrideValue(const Override& o, const OverrideWalk& w) {
   Json v;
   if (Json::accept(o.value)) {
@@ -155,7 +167,7 @@ void applyOverride(Json& doc, const Override& o, const std::string& file, const 
         // A missing key on the way is created (an object, or an array when the next segment is an
         // index), so that a block or an array the file does not have can be given by --set; the
         // document is validated afterwards like a written one (unknown keys are errors there).
-        refuseTypo(*cur, w, k, formatKeys(w.ptr));
+        if (!urdfNamed(doc, w.ptr)) refuseTypo(*cur, w, k, formatKeys(w.ptr));
         (*cur)[k] = isIndex(parts[i + 1]) ? Json::array() : Json::object();
       }
       cur = &(*cur)[k];
@@ -636,6 +648,7 @@ Tool readTool(const JsonView& t, const RobotModel& r) {
 }  // namespace
 
 RobotModel parseRobot(const Json& doc, const std::string& file) {
+  if (doc.is_object() && doc.contains("urdf")) return parseUrdfOverlay(doc, file);  // links and joints from a URDF
   JsonView v(doc, file);
   v.requireObject();
   RobotModel r;
@@ -645,6 +658,8 @@ RobotModel parseRobot(const Json& doc, const std::string& file) {
   r.name = v.string("name");
   r.source = v.string("source", "");
   v.allow(robotTopLevelKeys());  // the one table of the format's top-level keys (each is read below)
+  for (const char* k : {"root", "tip", "covers"})
+    if (v.has(k)) v.failKey(k, "only a robot with \"urdf\" has this key (a robot overlay on a URDF, docs/formats.md)");
   r.gravity = rangedVec3(v, "gravity", Eigen::Vector3d::Zero(), kGravityR);
   if (auto b = v.get("base")) r.base = readBase(*b);
   std::set<std::string> names{"base"};

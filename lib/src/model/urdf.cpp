@@ -4,6 +4,7 @@
 #include "hstool/model/urdf.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -19,6 +20,8 @@
 
 namespace hstool {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::string linkPtr(const std::string& name) { return "/robot/link[@name='" + name + "']"; }
 std::string jointPtr(const std::string& name) { return "/robot/joint[@name='" + name + "']"; }
@@ -359,6 +362,159 @@ RobotModel loadUrdf(const std::string& path, const UrdfOptions& opt, UrdfExtras*
     extras->frames = w.frame;  // every imported link's frame by name (the merged fixed frames included)
   }
   return r;
+}
+
+// ---------------------------------------------------------------- the overlay
+
+namespace {
+
+/// The overlay's keys: the robot format's, less what the URDF gives, plus the URDF's own.
+const std::vector<std::string>& overlayTopLevelKeys() {
+  static const std::vector<std::string> keys = {"format", "name",   "source", "description", "$schema", "notes", "gravity",
+                                                "base",   "joints", "covers", "tool",        "urdf",    "root",  "tip"};
+  return keys;
+}
+
+/// The overlay's pointer for a pointer into the generated document (longest matching prefix).
+using PointerMap = std::vector<std::pair<std::string, std::string>>;
+std::string mapPointer(const std::string& ptr, const PointerMap& map) {
+  size_t best = 0;
+  std::string out = ptr;
+  for (const auto& [gen, over] : map) {
+    const bool prefix = ptr.compare(0, gen.size(), gen) == 0 && (ptr.size() == gen.size() || ptr[gen.size()] == '/');
+    if (prefix && gen.size() > best) {
+      best = gen.size();
+      out = over + ptr.substr(gen.size());
+    }
+  }
+  return out;
+}
+
+/// Overlay limits over the URDF's, key by key (a key given as X or X_deg replaces both forms).
+void mergeLimits(Json& gen, const Json& over) {
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    std::string base = it.key();
+    if (base.size() > 4 && base.compare(base.size() - 4, 4, "_deg") == 0) base.resize(base.size() - 4);
+    gen.erase(base);
+    gen.erase(base + "_deg");
+    gen[it.key()] = it.value();
+  }
+}
+
+void applyJoints(const JsonView& js, Json& gen) {
+  js.requireObject();
+  std::vector<std::string> names;
+  for (const auto& j : gen["joints"]) names.push_back(j["name"].get<std::string>());
+  for (auto it = js.raw().begin(); it != js.raw().end(); ++it) {
+    const auto at = std::find(names.begin(), names.end(), it.key());
+    if (at == names.end()) js.failKey(it.key(), unknownName("joint", it.key(), names) + " (the URDF's moving joints)");
+    const size_t i = static_cast<size_t>(at - names.begin());
+    JsonView e = js.at(it.key());
+    e.requireObject();
+    e.allow({"mode", "clutch", "drive", "limits", "damping", "stiffness"});
+    e.finish();
+    Json& gj = gen["joints"][i];
+    for (auto k = it.value().begin(); k != it.value().end(); ++k) {
+      if (k.key() == "limits" && k.value().is_object() && gj.contains("limits"))
+        mergeLimits(gj["limits"], k.value());
+      else
+        gj[k.key()] = k.value();
+    }
+  }
+}
+
+void applyCovers(const JsonView& cs, Json& gen, const UrdfExtras& ex, PointerMap& map) {
+  cs.requireObject();
+  std::vector<std::string> names;
+  for (const auto& l : gen["links"]) names.push_back(l["name"].get<std::string>());
+  for (auto it = cs.raw().begin(); it != cs.raw().end(); ++it) {
+    const auto at = std::find(names.begin(), names.end(), it.key());
+    if (at == names.end()) {
+      const auto f = ex.frames.find(it.key());
+      if (f != ex.frames.end())
+        cs.failKey(it.key(), "link '" + it.key() + "' is fixed to '" + f->second.link + "' (merged into it): put the cover on '" +
+                                 f->second.link + "'");
+      cs.failKey(it.key(), unknownName("link", it.key(), names) + " (the URDF's moving links)");
+    }
+    const size_t i = static_cast<size_t>(at - names.begin());
+    gen["links"][i]["cover"] = it.value();
+    map.emplace_back("/links/" + std::to_string(i) + "/cover", "/covers/" + it.key());
+  }
+}
+
+/// The tool on any URDF frame: its body and the frame's offset there, composed with xyz, rpy.
+void applyTool(const JsonView& t, Json& gen, const UrdfExtras& ex) {
+  t.requireObject();
+  const std::string link = t.string("link");
+  const auto f = ex.frames.find(link);
+  if (f == ex.frames.end()) {
+    std::vector<std::string> names;
+    for (const auto& [n, fr] : ex.frames) names.push_back(n);
+    t.failKey("link", unknownName("URDF link", link, names));
+  }
+  if (f->second.link == "base") t.failKey("link", "link '" + link + "' is fixed to the base: the tool must be on a moving link");
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
+  if (auto x = t.numbers("xyz", 3)) xyz = Eigen::Vector3d((*x)[0], (*x)[1], (*x)[2]);
+  if (auto r = t.numbers("rpy", 3, true)) rpy = Eigen::Vector3d((*r)[0], (*r)[1], (*r)[2]);
+  t.finish();
+  const Transform X = f->second.offset * Transform::fromXyzRpy(xyz, rpy);
+  gen["tool"] = Json{{"link", f->second.link}, {"xyz", {X.p.x(), X.p.y(), X.p.z()}}};
+  const Eigen::Vector3d r = rpyOf(X.R);
+  gen["tool"]["rpy"] = {r.x(), r.y(), r.z()};
+}
+
+std::string optString(const JsonView& v, const std::string& key) { return v.has(key) ? v.string(key) : std::string(); }
+
+Json expandOverlay(const Json& doc, const std::string& file, UrdfExtras& ex, PointerMap& map) {
+  JsonView v(doc, file);
+  v.requireObject();
+  for (const char* k : {"links", "dh"})
+    if (v.has(k))
+      v.failKey(k, std::string("a robot with \"urdf\" takes its links and joints from the URDF: remove \"") + k +
+                       "\" (or describe the robot without \"urdf\")");
+  if (v.has("joints") && !v.child("joints").raw().is_object())
+    v.failKey("joints", "with \"urdf\", \"joints\" is an object keyed by the URDF's joint names: {\"NAME\": {\"mode\": ...}}");
+  fs::path up = v.string("urdf");
+  if (up.is_relative()) up = fs::path(file).parent_path() / up;
+  const UrdfOptions opt{optString(v, "root"), optString(v, "tip")};
+  std::vector<std::string> warnings;
+  Walk w;
+  const OJson gdoc = buildDoc(up.lexically_normal().string(), opt, warnings, w);
+  ex.frames = w.frame;
+  ex.warnings = warnings;
+  Json gen = Json::parse(gdoc.dump());
+  for (size_t i = 0; i < gen["joints"].size(); ++i)
+    map.emplace_back("/joints/" + std::to_string(i), "/joints/" + gen["joints"][i]["name"].get<std::string>());
+  for (const char* k : {"format", "name", "source", "description", "$schema", "notes", "gravity", "base"})
+    if (doc.contains(k)) gen[k] = doc[k];
+  if (auto j = v.get("joints")) applyJoints(*j, gen);
+  if (auto c = v.get("covers")) applyCovers(*c, gen, ex, map);
+  if (auto t = v.get("tool")) applyTool(*t, gen, ex);
+  v.allow(overlayTopLevelKeys());
+  v.finish();
+  return gen;
+}
+
+}  // namespace
+
+Json expandUrdfOverlay(const Json& doc, const std::string& file, UrdfExtras* extras) {
+  UrdfExtras ex;
+  PointerMap map;
+  Json gen = expandOverlay(doc, file, ex, map);
+  if (extras) *extras = ex;
+  return gen;
+}
+
+RobotModel parseUrdfOverlay(const Json& doc, const std::string& file) {
+  UrdfExtras ex;
+  PointerMap map;
+  const Json gen = expandOverlay(doc, file, ex, map);
+  try {
+    return parseRobot(gen, file);
+  } catch (const InputError& e) {
+    if (e.file() != file) throw;
+    throw InputError(file, mapPointer(e.pointer(), map), e.message());
+  }
 }
 
 }  // namespace hstool

@@ -36,4 +36,14 @@ struct UrdfExtras {
 /// the warnings.
 RobotModel loadUrdf(const std::string& path, const UrdfOptions& opt = {}, UrdfExtras* extras = nullptr);
 
+/// A robot overlay (docs/formats.md, "Robot overlay on a URDF"): a robot document with a top-level
+/// "urdf" key, expanded into the plain robot document (the URDF imported with the overlay's root and
+/// tip, its joints, covers, tool, base and gravity applied). Overlay names are checked against the
+/// URDF's with a did-you-mean; errors name `file` and the overlay's JSON path.
+Json expandUrdfOverlay(const Json& doc, const std::string& file, UrdfExtras* extras = nullptr);
+
+/// parseRobot() on expandUrdfOverlay(), with errors in the generated document mapped back to the
+/// overlay's paths (/joints/NAME/..., /covers/LINK/...). parseRobot() calls this for a "urdf" key.
+RobotModel parseUrdfOverlay(const Json& doc, const std::string& file);
+
 }  // namespace hstool
