@@ -449,3 +449,16 @@ hs_cli_test(bad.import-urdf-tip ARGS import-urdf tests/data/urdf/ur5_robot.urdf 
 hs_cli_test(bad.import-urdf-missing ARGS import-urdf tests/data/urdf/nope.urdf EXIT 3 STDERR_HAS "nope.urdf: cannot read the URDF file")
 hs_cli_test(bad.import-urdf-not-urdf ARGS import-urdf tests/cli/data/two-link.json EXIT 3 STDERR_HAS "two-link.json: invalid URDF"
             STDERR_NOT "urdf_parser/src" "at line")
+
+# ---- robot overlays on a URDF (issue 18): the round trip, the shipped scenarios, --set, errors
+hs_cli_script(urdf-overlay.info-equals-import run_urdf_roundtrip.cmake)
+hs_cli_test(urdf-overlay.ur5-impact ARGS impact --config configs/scenarios/ur5-impact.json STDERR_NOT "error")
+hs_cli_test(urdf-overlay.panda-impact ARGS impact --config configs/scenarios/panda-impact.json STDERR_NOT "error")
+hs_cli_test(urdf-overlay.ur5-speed-limit ARGS speed-limit --config configs/scenarios/ur5-speed-limit.json STDERR_NOT "error")
+hs_cli_test(urdf-overlay.panda-speed-limit ARGS speed-limit --config configs/scenarios/panda-speed-limit.json STDERR_NOT "error")
+hs_cli_test(urdf-overlay.set-mode ARGS impact --config configs/scenarios/ur5-impact.json --set robot.joints.wrist_1_joint.mode=passive
+            STDERR_NOT "error")
+hs_cli_test(bad.urdf-overlay.joint-name ARGS info --config configs/robots/ur5.json --set joints.elbow_jiont.mode=passive EXIT 3
+            STDERR_HAS "ur5.json: /joints/elbow_jiont: " "did you mean 'elbow_joint'")
+hs_cli_test(bad.urdf-overlay.mode ARGS speed-limit --config configs/scenarios/panda-speed-limit.json
+            --set robot.joints.panda_joint2.mode=hybird EXIT 3 STDERR_HAS "panda.json: /joints/panda_joint2/mode: " "hybrid")
