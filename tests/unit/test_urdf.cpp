@@ -493,6 +493,7 @@ TEST(UrdfOverlay, ErrorsNameTheOverlayAndItsPath) {
       {"top", [](Json& o) { o["tipp"] = "tool0"; }, "/tipp", "tip"},
       {"links", [](Json& o) { o["links"] = Json::array(); }, "/links", "urdf"},
       {"jlist", [](Json& o) { o["joints"] = Json::array(); }, "/joints", "object"},
+      {"nourdf", [](Json& o) { o["urdf"] = "no-such.urdf"; }, "/urdf", "no-such.urdf"},
   };
   for (const auto& c : cases) {
     Json o = ur5Overlay();

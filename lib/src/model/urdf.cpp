@@ -476,6 +476,8 @@ Json expandOverlay(const Json& doc, const std::string& file, UrdfExtras& ex, Poi
     v.failKey("joints", "with \"urdf\", \"joints\" is an object keyed by the URDF's joint names: {\"NAME\": {\"mode\": ...}}");
   fs::path up = v.string("urdf");
   if (up.is_relative()) up = fs::path(file).parent_path() / up;
+  if (!fs::is_regular_file(up))
+    v.failKey("urdf", "no URDF file " + up.lexically_normal().string() + " (a path relative to the robot file, or absolute)");
   const UrdfOptions opt{optString(v, "root"), optString(v, "tip")};
   std::vector<std::string> warnings;
   Walk w;
