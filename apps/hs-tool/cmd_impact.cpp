@@ -32,6 +32,8 @@ void loadPoint(const ImpactCliOptions& o, const std::vector<Override>& base, con
   ov.insert(ov.end(), point.begin(), point.end());
   try {
     sc = loadConfig(o.c.config, ov);
+    if (i == 0)
+      for (const auto& w : sc.robot.load_warnings) std::cerr << "hs-tool: warning: " << sc.robot.file << ": " << w << "\n";
     checkStateWithinLimits(sc);
     op = parseImpactOptions(sc);
   } catch (const InputError& e) {

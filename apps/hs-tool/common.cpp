@@ -1,4 +1,5 @@
 #include <cmath>
+#include <iostream>
 
 #include "commands.hpp"
 #include "hstool/core/error.hpp"
@@ -17,7 +18,9 @@ void addConfigOptions(CLI::App* sub, ConfigOptions& o, bool with_format) {
 Scenario loadWithOverrides(const ConfigOptions& o) {
   std::vector<Override> ov;
   for (const auto& s : o.sets) ov.push_back(parseOverride(s));
-  return loadConfig(o.config, ov);
+  Scenario sc = loadConfig(o.config, ov);
+  for (const auto& w : sc.robot.load_warnings) std::cerr << "hs-tool: warning: " << sc.robot.file << ": " << w << "\n";
+  return sc;
 }
 
 void applyQOption(Scenario& sc, const std::string& q, const std::string& q_deg, bool check_limits) {

@@ -455,7 +455,8 @@ hs_cli_script(urdf-overlay.info-equals-import run_urdf_roundtrip.cmake)
 hs_cli_test(urdf-overlay.ur5-impact ARGS impact --config configs/scenarios/ur5-impact.json STDERR_NOT "error")
 hs_cli_test(urdf-overlay.panda-impact ARGS impact --config configs/scenarios/panda-impact.json STDERR_NOT "error")
 hs_cli_test(urdf-overlay.ur5-speed-limit ARGS speed-limit --config configs/scenarios/ur5-speed-limit.json STDERR_NOT "error")
-hs_cli_test(urdf-overlay.panda-speed-limit ARGS speed-limit --config configs/scenarios/panda-speed-limit.json STDERR_NOT "error")
+hs_cli_test(urdf-overlay.panda-speed-limit ARGS speed-limit --config configs/scenarios/panda-speed-limit.json STDERR_NOT "error"
+            STDERR_HAS "warning: configs/robots/panda.json: the chain 'panda_link0' -> 'panda_hand_tcp' leaves out links with 0.03 kg")
 hs_cli_test(urdf-overlay.set-mode ARGS impact --config configs/scenarios/ur5-impact.json --set robot.joints.wrist_1_joint.mode=passive
             STDERR_NOT "error")
 hs_cli_test(bad.urdf-overlay.joint-name ARGS info --config configs/robots/ur5.json --set joints.elbow_jiont.mode=passive EXIT 3

@@ -512,7 +512,9 @@ RobotModel parseUrdfOverlay(const Json& doc, const std::string& file) {
   PointerMap map;
   const Json gen = expandOverlay(doc, file, ex, map);
   try {
-    return parseRobot(gen, file);
+    RobotModel r = parseRobot(gen, file);
+    r.load_warnings = ex.warnings;  // e.g. mass left out by "tip": printed by the CLI
+    return r;
   } catch (const InputError& e) {
     if (e.file() != file) throw;
     throw InputError(file, mapPointer(e.pointer(), map), e.message());

@@ -163,7 +163,8 @@ struct RobotModel {
   std::vector<Link> links;
   std::vector<Joint> joints;
   std::optional<Tool> tool;
-  std::optional<Payload> payload;  ///< already merged into the tool link's mass properties
+  std::optional<Payload> payload;          ///< already merged into the tool link's mass properties
+  std::vector<std::string> load_warnings;  ///< what loading approximated (a URDF overlay's import warnings)
 
   int linkIndex(const std::string& name) const;     ///< -1 if unknown; "base" is not a link
   int jointIndex(const std::string& name) const;    ///< -1 if unknown
