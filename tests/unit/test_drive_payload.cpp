@@ -35,8 +35,9 @@ const char* kOneLink = R"({
              "strategy": "hybrid", "detection_delay": 0, "held_joints": "backdriven", "duration": 1}
 })";
 
+// A file per test (ctest runs the tests as parallel processes: a shared name would race).
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = ::testing::TempDir() + "hstool-" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" + name;
   std::ofstream(path) << text;
   return path;
 }

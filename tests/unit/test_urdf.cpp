@@ -160,7 +160,9 @@ TEST(Urdf, Ur5FramesAndLimits) {
 namespace {
 
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("hstool_urdf_" + name + ".urdf");
+  // a file per test and name (ctest runs the tests as parallel processes)
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const auto p = std::filesystem::temp_directory_path() / ("hstool_urdf_" + test + "_" + name + ".urdf");
   std::ofstream(p) << text;
   return p.string();
 }
@@ -382,7 +384,8 @@ std::string shippedFile(const std::string& name) { return std::string(HSTOOL_SOU
 /// A test overlay in the temporary directory (its "urdf" an absolute path; the shipped overlays test
 /// a relative one).
 std::string overlayPath(const std::string& tag) {
-  return (std::filesystem::temp_directory_path() / ("hstool_test_overlay_" + tag + ".json")).string();
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  return (std::filesystem::temp_directory_path() / ("hstool_test_overlay_" + test + "_" + tag + ".json")).string();
 }
 std::string writeOverlay(const std::string& tag, const Json& overlay) {
   const std::string path = overlayPath(tag);
