@@ -439,13 +439,14 @@ hs_cli_test(bad.passive-select.wrench-huge ARGS passive-select --config configs/
             --set passive_select.wrench.0=1.7e308 EXIT 3 STDERR_HAS "/passive_select/wrench/0: must be at most 1e6 N or N m")
 
 # ---- import-urdf (issue 18): the shipped test URDFs; bad ones exit 3 naming the file and the element
-hs_cli_test(import-urdf.ur5 ARGS import-urdf tests/data/urdf/ur5_robot.urdf --tip tool0 STDERR_NOT "warning" "Error")
+hs_cli_test(import-urdf.ur5 ARGS import-urdf tests/data/urdf/ur5_robot.urdf --tip tool0 STDERR_NOT "Error"
+            STDERR_HAS "warning: mesh collision geometry is not used (hs-tool reads <box>, <cylinder> and <sphere>) on 'forearm_link', 'shoulder_link'")
 hs_cli_test(import-urdf.panda-link8-warns ARGS import-urdf tests/data/urdf/panda.urdf --tip panda_link8
             STDERR_HAS "leaves out links with 0.76 kg")
 hs_cli_test(bad.import-urdf-mimic ARGS import-urdf tests/data/urdf/panda.urdf EXIT 3
             STDERR_HAS "panda.urdf: /robot/joint[@name='panda_finger_joint2']/mimic: mimic joints are not supported")
 hs_cli_test(bad.import-urdf-tip ARGS import-urdf tests/data/urdf/ur5_robot.urdf --tip nope EXIT 3
-            STDERR_HAS "ur5_robot.urdf: /robot/link[@name='nope']: --tip: no link")
+            STDERR_HAS "ur5_robot.urdf: /robot/link[@name='nope']: --tip: unknown link 'nope'")
 hs_cli_test(bad.import-urdf-missing ARGS import-urdf tests/data/urdf/nope.urdf EXIT 3 STDERR_HAS "nope.urdf: cannot read the URDF file")
 hs_cli_test(bad.import-urdf-not-urdf ARGS import-urdf tests/cli/data/two-link.json EXIT 3 STDERR_HAS "two-link.json: invalid URDF"
             STDERR_NOT "urdf_parser/src" "at line")

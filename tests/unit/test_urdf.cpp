@@ -18,6 +18,7 @@
 
 #include "hstool/analyses/info.hpp"
 #include "hstool/core/error.hpp"
+#include "hstool/geometry/geometry.hpp"
 #include "hstool/model/config.hpp"
 #include "hstool/model/urdf.hpp"
 #include "hstool/multibody/multibody.hpp"
@@ -244,6 +245,10 @@ TEST(Urdf, BadUrdfsNameTheElement) {
             std::string::npos);
   EXPECT_NE(loadError("movingbase", robot(link("w") + link("base") + joint("j1", "revolute", "w", "base"))).find("link[@name='base']"),
             std::string::npos);
+  const std::string zero_box =
+      std::string("<link name=\"l1\">") + kInertial + "<collision><geometry><box size=\"0.1 0 0.1\"/></geometry></collision></link>";
+  EXPECT_NE(loadError("zerobox", robot(link("b") + zero_box + joint("j1", "revolute", "b", "l1"))).find("link[@name='l1']/collision[1]/geometry"),
+            std::string::npos);
   EXPECT_EQ(loadError("good", robot(ok)), "");
 }
 
@@ -310,6 +315,97 @@ TEST(Urdf, PointMassAcceptedWithAWarning) {
   EXPECT_DOUBLE_EQ(r.links[0].com.y(), 0.7);
   EXPECT_DOUBLE_EQ(r.joints[0].damping, 0.5);
   EXPECT_DOUBLE_EQ(r.joints[0].limits.torque, 1.0);
+}
+
+// Collision primitives (URDF spec: a box centred on its origin, a sphere at it, a cylinder along the
+// origin's z, centred) as hs-tool shapes in the body frame; every expected point below is a hand
+// calculation from the element's origin.
+TEST(Urdf, CollisionPrimitivesBecomeShapes) {
+  auto coll = [](const std::string& origin, const std::string& geom) {
+    return "<collision><origin " + origin + "/><geometry>" + geom + "</geometry></collision>";
+  };
+  auto body = [](const std::string& name, const std::string& extra) { return "<link name=\"" + name + "\">" + std::string(kInertial) + extra + "</link>"; };
+  const std::string xml = robot(
+      link("b") +
+      // l1: one box yawed by 90 deg at (0.1, 0.2, 0.3)
+      body("l1", coll("xyz=\"0.1 0.2 0.3\" rpy=\"0 0 1.5707963267948966\"", "<box size=\"0.1 0.2 0.3\"/>")) +
+      // l2: a cylinder along z, 0.4 long, centred at z = 0.2: its axis runs from the origin to (0, 0, 0.4)
+      body("l2", coll("xyz=\"0 0 0.2\" rpy=\"0 0 0\"", "<cylinder length=\"0.4\" radius=\"0.05\"/>")) +
+      // l3: a box (0.2 cube at the origin) and a sphere (r 0.1 at x = 0.5): one enclosing box
+      body("l3", coll("xyz=\"0 0 0\" rpy=\"0 0 0\"", "<box size=\"0.2 0.2 0.2\"/>") +
+                     coll("xyz=\"0.5 0 0\" rpy=\"0 0 0\"", "<sphere radius=\"0.1\"/>")) +
+      // l4: no geometry of its own; its fixed child l4c (at z = 1) has a sphere at its origin
+      body("l4", "") + body("l4c", coll("xyz=\"0 0 0\" rpy=\"0 0 0\"", "<sphere radius=\"0.05\"/>")) +
+      // l5: a mesh only
+      body("l5", coll("xyz=\"0 0 0\" rpy=\"0 0 0\"", "<mesh filename=\"package://x/l5.stl\"/>")) +
+      joint("j1", "revolute", "b", "l1") + joint("j2", "revolute", "l1", "l2") + joint("j3", "revolute", "l2", "l3") +
+      joint("j4", "revolute", "l3", "l4") + joint("jf", "fixed", "l4", "l4c", "<origin xyz=\"0 0 1\" rpy=\"0 0 0\"/>") +
+      joint("j5", "revolute", "l4", "l5"));
+  const std::string f = writeTemp("collision", xml);
+  UrdfExtras x;
+  const RobotModel r = loadUrdf(f, {}, &x);
+  ASSERT_EQ(r.links.size(), 5u);
+  auto core = [&](int i) { return *shapeCore(r.links[static_cast<size_t>(i)].shape); };
+  // l1: the corner (+0.05, +0.1, +0.15) of the box -> Rz(90) (x, y) -> (-y, x): (-0.1, 0.05, 0.15) + (0.1, 0.2, 0.3)
+  const ConvexCore c1 = core(0);
+  ASSERT_EQ(c1.vertices.size(), 8u);
+  EXPECT_EQ(r.links[0].shape.type, ShapeType::Box);
+  EXPECT_LT((c1.vertices[7] - Eigen::Vector3d(0.0, 0.25, 0.45)).norm(), 1e-12);
+  EXPECT_LT((r.links[0].shape.centroid() - Eigen::Vector3d(0.1, 0.2, 0.3)).norm(), 1e-15);
+  // the URDF's inertial, not the shape's, gives the mass properties
+  EXPECT_DOUBLE_EQ(r.links[0].inertia.ixx, 0.1);
+  EXPECT_EQ(r.links[0].com, Eigen::Vector3d::Zero());
+  // l2: a capsule core from (0, 0, 0) to (0, 0, 0.4), radius 0.05
+  const ConvexCore c2 = core(1);
+  EXPECT_EQ(r.links[1].shape.type, ShapeType::Cylinder);
+  EXPECT_LT(c2.vertices[0].norm(), 1e-15);
+  EXPECT_LT((c2.vertices[1] - Eigen::Vector3d(0, 0, 0.4)).norm(), 1e-15);
+  EXPECT_DOUBLE_EQ(c2.radius, 0.05);
+  EXPECT_EQ(r.links[1].shape.extentX(), 0.0);  // its axis is not the link's x: points are given as xyz
+  // l3: x from -0.1 to 0.6, y and z from -0.1 to 0.1
+  EXPECT_EQ(r.links[2].shape.type, ShapeType::Box);
+  EXPECT_LT((r.links[2].shape.size - Eigen::Vector3d(0.7, 0.2, 0.2)).norm(), 1e-15);
+  EXPECT_LT((r.links[2].shape.origin.p - Eigen::Vector3d(0.25, 0, 0)).norm(), 1e-15);
+  // l4: the fixed child's sphere, at (0, 0, 1) in l4
+  EXPECT_EQ(r.links[3].shape.type, ShapeType::Sphere);
+  EXPECT_LT((core(3).vertices[0] - Eigen::Vector3d(0, 0, 1)).norm(), 1e-15);
+  // l5: the mesh is not used
+  EXPECT_EQ(r.links[4].shape.type, ShapeType::None);
+  ASSERT_EQ(x.warnings.size(), 2u);
+  EXPECT_NE(x.warnings[0].find("link 'l3': its 2 collision primitives are enclosed by one box"), std::string::npos) << x.warnings[0];
+  EXPECT_NE(x.warnings[1].find("mesh collision geometry is not used"), std::string::npos) << x.warnings[1];
+  EXPECT_NE(x.warnings[1].find("'l5'"), std::string::npos) << x.warnings[1];
+  // the imported JSON ("shape" with "origin") loads to the same geometry
+  const RobotModel j = parseRobot(Json::parse(urdfToRobotJson(f, {}).dump()), "imported.json");
+  for (int i = 0; i < 4; ++i) {
+    const ConvexCore a = core(i), b = *shapeCore(j.links[static_cast<size_t>(i)].shape);
+    ASSERT_EQ(a.vertices.size(), b.vertices.size());
+    for (size_t k = 0; k < a.vertices.size(); ++k) EXPECT_LT((a.vertices[k] - b.vertices[k]).norm(), 1e-12) << i << " " << k;
+    EXPECT_EQ(a.radius, b.radius);
+  }
+}
+
+// A JSON shape with an origin: centroid and inertia follow it (hand calculation: a rod of 2 m, 3 kg,
+// yawed by 90 deg at (1, 0, 0): centroid (1, 0, 0) + Rz(90) (1, 0, 0) = (1, 1, 0); about it the rod's
+// iyy = izz = 3 * 4 / 12 = 1 along its own axes become ixx = 1, iyy = 0, izz = 1).
+TEST(Urdf, JsonShapeOrigin) {
+  Json doc = Json::parse(R"({"format": "hs-tool/robot/1", "name": "r", "gravity": [0, 0, -9.81],
+    "links": [{"name": "l1", "mass": 3, "shape": {"type": "rod", "length": 2,
+               "origin": {"xyz": [1, 0, 0], "rpy": [0, 0, 1.5707963267948966]}}}],
+    "joints": [{"name": "j1", "type": "revolute", "parent": "base", "child": "l1", "axis": [0, 0, 1]}]})");
+  const RobotModel r = parseRobot(doc, "origin.json");
+  EXPECT_LT((r.links[0].com - Eigen::Vector3d(1, 1, 0)).norm(), 1e-15);
+  EXPECT_NEAR(r.links[0].inertia.ixx, 1.0, 1e-15);
+  EXPECT_NEAR(r.links[0].inertia.iyy, 0.0, 1e-15);
+  EXPECT_NEAR(r.links[0].inertia.izz, 1.0, 1e-15);
+  EXPECT_NEAR(r.links[0].inertia.ixy, 0.0, 1e-15);
+  doc["links"][0]["shape"]["origin"]["rpy"] = {0, 0};
+  try {
+    parseRobot(doc, "origin.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "/links/0/shape/origin/rpy");
+  }
 }
 
 // The import-urdf round trip: the written JSON, loaded by the JSON loader, is the same model.
@@ -497,6 +593,9 @@ TEST(UrdfOverlay, ErrorsNameTheOverlayAndItsPath) {
       {"links", [](Json& o) { o["links"] = Json::array(); }, "/links", "urdf"},
       {"jlist", [](Json& o) { o["joints"] = Json::array(); }, "/joints", "object"},
       {"nourdf", [](Json& o) { o["urdf"] = "no-such.urdf"; }, "/urdf", "no-such.urdf"},
+      {"root", [](Json& o) { o["root"] = "base_lnik"; }, "/root", "did you mean 'base_link'"},
+      {"tipname", [](Json& o) { o["tip"] = "tool1"; }, "/tip", "did you mean 'tool0'"},
+      {"tipabove", [](Json& o) { o["root"] = "forearm_link"; o["tip"] = "upper_arm_link"; }, "/tip", "not below the root link 'forearm_link'"},
   };
   for (const auto& c : cases) {
     Json o = ur5Overlay();

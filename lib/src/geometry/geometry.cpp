@@ -49,6 +49,7 @@ std::optional<ConvexCore> shapeCore(const Shape& s) {
       c.radius = s.radius;
       break;
   }
+  for (auto& v : c.vertices) v = s.origin.apply(v);
   return c;
 }
 

@@ -300,6 +300,7 @@ Shape readShape(const JsonView& v) {
     s.type = ShapeType::Sphere;
     s.radius = ranged(v, "radius", kLengthR, Check::Positive);
   }
+  if (auto o = v.get("origin")) s.origin = readXyzRpy(*o);
   v.finish();
   return s;
 }

@@ -20,9 +20,33 @@ Eigen::Matrix3d Inertia::matrix() const {
   return I;
 }
 
+namespace {
+Inertia inShapeFrame(const Shape& s, double m);
+}
+
+bool Shape::placed() const { return origin.R != Eigen::Matrix3d::Identity() || origin.p != Eigen::Vector3d::Zero(); }
+
 Inertia Shape::inertiaAboutCentroid(double m) const {
+  const Inertia local = inShapeFrame(*this, m);
+  if (!placed()) return local;
+  const Eigen::Matrix3d I = origin.R * local.matrix() * origin.R.transpose();
+  Inertia out;
+  out.ixx = I(0, 0);
+  out.iyy = I(1, 1);
+  out.izz = I(2, 2);
+  out.ixy = I(0, 1);
+  out.ixz = I(0, 2);
+  out.iyz = I(1, 2);
+  return out;
+}
+
+namespace {
+/// The inertia about the centroid in the shape's own frame.
+Inertia inShapeFrame(const Shape& s, double m) {
+  const double length = s.length, radius = s.radius, inner_radius = s.inner_radius;
+  const Eigen::Vector3d& size = s.size;
   Inertia I;
-  switch (type) {
+  switch (s.type) {
     case ShapeType::None:
       break;
     case ShapeType::Rod:  // thin rod along x
@@ -49,19 +73,21 @@ Inertia Shape::inertiaAboutCentroid(double m) const {
   }
   return I;
 }
+}  // namespace
 
 Eigen::Vector3d Shape::centroid() const {
   switch (type) {
     case ShapeType::Rod:
     case ShapeType::Cylinder:
     case ShapeType::HollowCylinder:
-      return Eigen::Vector3d(length / 2.0, 0, 0);
+      return origin.apply(Eigen::Vector3d(length / 2.0, 0, 0));
     default:
-      return Eigen::Vector3d::Zero();
+      return origin.apply(Eigen::Vector3d::Zero());
   }
 }
 
 double Shape::extentX() const {
+  if (placed()) return 0;
   switch (type) {
     case ShapeType::Rod:
     case ShapeType::Cylinder:

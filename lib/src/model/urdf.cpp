@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "hstool/core/error.hpp"
+#include "hstool/geometry/geometry.hpp"
 #include "hstool/model/config.hpp"
 
 namespace hstool {
@@ -151,6 +152,103 @@ void addInertial(const std::string& file, const urdf::Link& l, const Transform& 
   body.add(in.mass, X_body_link.apply(X_link_inertial.p), R * I * R.transpose());
 }
 
+/// The collision geometry of one body: its box, cylinder and sphere elements as hs-tool shapes in the
+/// body frame, and the links whose mesh elements are not used.
+struct BodyGeometry {
+  std::vector<Shape> primitives;
+  std::set<std::string> mesh_links;
+};
+
+/// A link's <collision> elements into its body (URDF: the element's own origin in the link frame; a
+/// cylinder lies along its z axis, centred; hs-tool's along x from 0, hence the extra rotation and shift).
+void addCollision(const std::string& file, const urdf::Link& l, const Transform& X_body_link, BodyGeometry& g) {
+  std::vector<urdf::CollisionSharedPtr> elems = l.collision_array;
+  if (elems.empty() && l.collision) elems.push_back(l.collision);
+  for (size_t i = 0; i < elems.size(); ++i) {
+    const urdf::Collision& c = *elems[i];
+    if (!c.geometry) continue;
+    const std::string where = linkPtr(l.name) + "/collision[" + std::to_string(i + 1) + "]/geometry";
+    auto dim = [&](double x, const char* what) {
+      if (!std::isfinite(x) || !(x > 0) || x > 1e3)
+        throw InputError(file, where, std::string(what) + " must be > 0 and <= 1000 m, got " + fmtNum(x));
+      return x;
+    };
+    const Transform X = X_body_link * toTransform(c.origin);
+    Shape s;
+    switch (c.geometry->type) {
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*c.geometry);
+        s.type = ShapeType::Box;
+        s.size = Eigen::Vector3d(dim(b.dim.x, "box size x"), dim(b.dim.y, "box size y"), dim(b.dim.z, "box size z"));
+        s.origin = X;
+        break;
+      }
+      case urdf::Geometry::SPHERE:
+        s.type = ShapeType::Sphere;
+        s.radius = dim(static_cast<const urdf::Sphere&>(*c.geometry).radius, "sphere radius");
+        s.origin = X;
+        break;
+      case urdf::Geometry::CYLINDER: {
+        const auto& cy = static_cast<const urdf::Cylinder&>(*c.geometry);
+        s.type = ShapeType::Cylinder;
+        s.length = dim(cy.length, "cylinder length");
+        s.radius = dim(cy.radius, "cylinder radius");
+        // the shape frame: x along the URDF cylinder's z (a rotation of -90 deg about y), origin at its
+        // lower end cap's centre
+        Transform T;
+        T.R << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+        T.p = Eigen::Vector3d(0, 0, -s.length / 2);
+        s.origin = X * T;
+        break;
+      }
+      case urdf::Geometry::MESH:
+        g.mesh_links.insert(l.name);
+        continue;
+    }
+    g.primitives.push_back(s);
+  }
+}
+
+/// One shape for a body: its only primitive, or the box (along the body frame's axes) that encloses
+/// all of them (larger than the body: the safe side for clearances and contact points).
+std::optional<Shape> bodyShape(const std::string& name, const BodyGeometry& g, std::vector<std::string>& warnings) {
+  if (g.primitives.empty()) return std::nullopt;
+  if (g.primitives.size() == 1) return g.primitives.front();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = -lo;
+  for (const auto& p : g.primitives) {
+    const ConvexCore c = *shapeCore(p);
+    for (const auto& v : c.vertices) {
+      lo = lo.cwiseMin(v - Eigen::Vector3d::Constant(c.radius));
+      hi = hi.cwiseMax(v + Eigen::Vector3d::Constant(c.radius));
+    }
+  }
+  Shape box;
+  box.type = ShapeType::Box;
+  box.size = hi - lo;
+  box.origin.p = (hi + lo) / 2;
+  warnings.push_back("link '" + name + "': its " + std::to_string(g.primitives.size()) +
+                     " collision primitives are enclosed by one box along the link frame's axes (hs-tool has one shape per link): "
+                     "larger than the link, the safe side for clearances and contact points");
+  return box;
+}
+
+OJson shapeJson(const Shape& s) {
+  OJson o;
+  switch (s.type) {
+    case ShapeType::Box:
+      o = OJson{{"type", "box"}, {"size", vec(s.size)}};
+      break;
+    case ShapeType::Sphere:
+      o = OJson{{"type", "sphere"}, {"radius", s.radius}};
+      break;
+    default:
+      o = OJson{{"type", "cylinder"}, {"length", s.length}, {"radius", s.radius}};
+      break;
+  }
+  if (s.placed()) o["origin"] = xyzRpy(s.origin);
+  return o;
+}
+
 /// What the import takes from the URDF tree: the links in depth-first order from the root, each with
 /// its body and frame in it, and the moving joints (parents first).
 struct Walk {
@@ -159,6 +257,7 @@ struct Walk {
   std::vector<std::string> order;
   std::map<std::string, Tool> frame;  ///< link -> (body, frame in the body)
   std::map<std::string, MassProps> bodies;
+  std::map<std::string, BodyGeometry> geometry;
   std::vector<urdf::JointConstSharedPtr> joints;
 };
 
@@ -195,6 +294,7 @@ void walkLink(const urdf::ModelInterface& m, const urdf::Link& l, Walk& w) {
   w.order.push_back(l.name);
   const Tool& here = w.frame.at(l.name);
   addInertial(w.file, l, here.offset, w.bodies[here.link]);
+  addCollision(w.file, l, here.offset, w.geometry[here.link]);
   for (const auto& j : l.child_joints) {
     if (!w.keep.count(j->child_link_name)) continue;
     refuseJointKind(w.file, *j);
@@ -211,15 +311,30 @@ void walkLink(const urdf::ModelInterface& m, const urdf::Link& l, Walk& w) {
   }
 }
 
+/// An unusable root or tip ("root" | "tip" = `key`): on the overlay's /root or /tip, or (import-urdf) on
+/// the URDF's link element with the option's name.
+[[noreturn]] void failRootTip(const std::string& urdf_file, const UrdfOptions& opt, const char* key, const std::string& link,
+                              const std::string& msg) {
+  if (!opt.overlay_file.empty()) throw InputError(opt.overlay_file, std::string("/") + key, msg + " (URDF " + urdf_file + ")");
+  throw InputError(urdf_file, linkPtr(link), std::string("--") + key + ": " + msg);
+}
+
+std::vector<std::string> allLinkNames(const urdf::ModelInterface& m) {
+  std::vector<std::string> names;
+  for (const auto& [n, l] : m.links_) names.push_back(n);
+  return names;
+}
+
 /// The links to import: everything below the root, or (with a tip) the chain from the root to it.
 std::set<std::string> linksToImport(const urdf::ModelInterface& m, const std::string& file, const std::string& root,
-                                    const std::string& tip) {
+                                    const UrdfOptions& opt) {
   std::set<std::string> keep;
+  const std::string& tip = opt.tip;
   if (!tip.empty()) {
     auto l = m.getLink(tip);
-    if (!l) throw InputError(file, linkPtr(tip), "--tip: no link of this name in the URDF");
+    if (!l) failRootTip(file, opt, "tip", tip, unknownName("link", tip, allLinkNames(m)) + " in the URDF");
     for (; l && l->name != root; l = l->getParent()) keep.insert(l->name);
-    if (!l) throw InputError(file, linkPtr(tip), "the tip link is not below the root link '" + root + "'");
+    if (!l) failRootTip(file, opt, "tip", tip, "the tip link '" + tip + "' is not below the root link '" + root + "'");
     keep.insert(root);
     return keep;
   }
@@ -285,7 +400,8 @@ OJson jointJson(const std::string& file, const urdf::Joint& j, const Walk& w) {
   return o;
 }
 
-OJson linkJson(const std::string& file, const std::string& name, const MassProps& b, std::vector<std::string>& warnings) {
+OJson linkJson(const std::string& file, const std::string& name, const MassProps& b, const BodyGeometry& g,
+               std::vector<std::string>& warnings) {
   if (!(b.mass > 0))
     throw InputError(file, linkPtr(name),
                      "a moving link without mass: give it an <inertial> (its joint's dynamics would be singular), or make its "
@@ -300,15 +416,17 @@ OJson linkJson(const std::string& file, const std::string& name, const MassProps
                 {"ixy", nz(I(0, 1))},
                 {"ixz", nz(I(0, 2))},
                 {"iyz", nz(I(1, 2))}};
-  return OJson{{"name", name}, {"mass", b.mass}, {"com", vec(b.com())}, {"inertia", inertia}};
+  OJson o{{"name", name}, {"mass", b.mass}, {"com", vec(b.com())}, {"inertia", inertia}};
+  if (auto shape = bodyShape(name, g, warnings)) o["shape"] = shapeJson(*shape);
+  return o;
 }
 
 Walk walkUrdf(const urdf::ModelInterface& m, const std::string& path, const UrdfOptions& opt, std::vector<std::string>& warnings) {
   Walk w;
   w.file = path;
   const std::string root = opt.root.empty() ? m.getRoot()->name : opt.root;
-  if (!m.getLink(root)) throw InputError(path, linkPtr(root), "--root: no link of this name in the URDF");
-  w.keep = linksToImport(m, path, root, opt.tip);
+  if (!m.getLink(root)) failRootTip(path, opt, "root", root, unknownName("link", root, allLinkNames(m)) + " in the URDF");
+  w.keep = linksToImport(m, path, root, opt);
   const double left = opt.tip.empty() ? 0.0 : massLeftOut(m, w.keep, root);
   if (left > 0)
     warnings.push_back("the chain '" + root + "' -> '" + opt.tip + "' leaves out links with " + fmtNum(left) +
@@ -316,7 +434,7 @@ Walk walkUrdf(const urdf::ModelInterface& m, const std::string& path, const Urdf
   w.frame[root] = Tool{"base", Transform{}};
   walkLink(m, *m.getLink(root), w);
   for (const auto& name : std::vector<std::string>(w.order)) walkFixedFrames(m, *m.getLink(name), w);
-  if (w.joints.empty()) throw InputError(path, linkPtr(root), "no moving joint below the root link");
+  if (w.joints.empty()) failRootTip(path, opt, "root", root, "no moving joint below the root link '" + root + "'");
   return w;
 }
 
@@ -328,14 +446,22 @@ OJson buildDoc(const std::string& path, const UrdfOptions& opt, std::vector<std:
   doc["gravity"] = OJson::array({0.0, 0.0, -9.81});  // URDF has none: ROS's convention, z up
   OJson links = OJson::array(), joints = OJson::array();
   for (const auto& j : w.joints) {
-    links.push_back(linkJson(path, j->child_link_name, w.bodies.at(j->child_link_name), warnings));
+    links.push_back(linkJson(path, j->child_link_name, w.bodies.at(j->child_link_name), w.geometry[j->child_link_name], warnings));
     joints.push_back(jointJson(path, *j, w));
   }
   doc["links"] = links;
+  std::string meshes;
+  for (const auto& [body, g] : w.geometry)
+    if (body != "base")
+      for (const auto& l : g.mesh_links) meshes += (meshes.empty() ? "'" : ", '") + l + "'";
+  if (!meshes.empty())
+    warnings.push_back("mesh collision geometry is not used (hs-tool reads <box>, <cylinder> and <sphere>) on " + meshes +
+                       ": a link without a primitive has no geometry for clearances and contact points (give it a \"shape\" in "
+                       "the imported JSON)");
   doc["joints"] = joints;
   if (!opt.tip.empty()) {
     const Tool& t = w.frame.at(opt.tip);
-    if (t.link == "base") throw InputError(path, linkPtr(opt.tip), "the tip link is fixed to the root: it cannot be the tool");
+    if (t.link == "base") failRootTip(path, opt, "tip", opt.tip, "the tip link '" + opt.tip + "' is fixed to the root: it cannot be the tool");
     const OJson xr = xyzRpy(t.offset);
     doc["tool"] = OJson{{"link", t.link}, {"xyz", xr["xyz"]}, {"rpy", xr["rpy"]}};
   }
@@ -478,7 +604,7 @@ Json expandOverlay(const Json& doc, const std::string& file, UrdfExtras& ex, Poi
   if (up.is_relative()) up = fs::path(file).parent_path() / up;
   if (!fs::is_regular_file(up))
     v.failKey("urdf", "no URDF file " + up.lexically_normal().string() + " (a path relative to the robot file, or absolute)");
-  const UrdfOptions opt{optString(v, "root"), optString(v, "tip")};
+  const UrdfOptions opt{optString(v, "root"), optString(v, "tip"), file};
   std::vector<std::string> warnings;
   Walk w;
   const OJson gdoc = buildDoc(up.lexically_normal().string(), opt, warnings, w);

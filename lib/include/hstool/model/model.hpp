@@ -29,20 +29,26 @@ struct Inertia {
 enum class ShapeType { None, Rod, Cylinder, HollowCylinder, Box, Sphere };
 
 /// Link geometry; also the source of the inertia when none is given.
-/// Rods and cylinders lie along the link's x axis from the origin (0..length) unless `centered`.
+/// In its own frame, rods and cylinders lie along x from the origin (0..length); boxes and spheres are
+/// centred on the origin. `origin` places that frame in the link frame (identity unless the file gives
+/// one: URDF collision primitives have their own origin).
 struct Shape {
   ShapeType type = ShapeType::None;
   double length = 0;                               ///< rod, cylinder, hollow cylinder (m)
   double radius = 0;                               ///< cylinder, hollow cylinder (outer), sphere (m)
   double inner_radius = 0;                         ///< hollow cylinder (m)
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box edge lengths (m)
+  Transform origin;  ///< pose of the shape's own frame in the link frame (identity: the placement described above)
   /// Inertia of a body of mass m with this shape about its own centroid, in the link frame.
   Inertia inertiaAboutCentroid(double mass) const;
   /// Centroid in the link frame.
   Eigen::Vector3d centroid() const;
   /// Extent along the link's x axis from its origin: the length of a rod or cylinder, a box's x
-  /// size; 0 for shapes without one (sphere, none).
+  /// size; 0 for shapes without one (sphere, none) and for a shape with an `origin` (its axis is not
+  /// the link's x axis: points on it are given as xyz).
   double extentX() const;
+  /// True when `origin` is not the identity.
+  bool placed() const;
 };
 
 /// A soft cover on a link (seed 000 sec. 2.2, 4.1).

@@ -13,6 +13,9 @@ namespace hstool {
 struct UrdfOptions {
   std::string root;  ///< the link that becomes the fixed base; empty: the URDF's root link
   std::string tip;   ///< empty: the whole tree below the root; else only the chain root -> tip (the tool frame)
+  /// Where an unusable root or tip is reported: empty, the URDF file and the link element (import-urdf's
+  /// --root, --tip); else this robot file and its /root, /tip (an overlay).
+  std::string overlay_file;
 };
 
 /// The URDF as a plain hs-tool robot document ("hs-tool/robot/1"): links with mass, com and inertia
