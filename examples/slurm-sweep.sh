@@ -8,6 +8,8 @@
 #
 # Each task uses the cores Slurm gives it (--jobs), streams its rows to its own file, and needs only a
 # few tens of MB of memory whatever the grid size. docs/scaling.md explains the options.
+# QUICK=1 shrinks the grid to 90 scenarios (speeds 0.1 ... 1.0 m/s), as the test suite runs it:
+#   for k in 1 2 3; do SLURM_ARRAY_TASK_ID=$k SLURM_ARRAY_TASK_COUNT=3 QUICK=1 bash examples/slurm-sweep.sh; done
 #SBATCH --job-name=hs-tool-sweep
 #SBATCH --cpus-per-task=2
 #SBATCH --mem=256M
@@ -21,6 +23,7 @@ OUT=${OUT:-sweep-parts}
 SWEEP=(--sweep impact.contact.distance=0.3,0.5,0.7
        --sweep impact.strategy=instant,hybrid,rigid
        --sweep impact.human.speed=0.001:1.0:0.001)
+[ "${QUICK:-0}" = "1" ] && SWEEP[5]=impact.human.speed=0.1:1.0:0.1
 
 if [ "${1:-}" = "--merge" ]; then
   n=$2

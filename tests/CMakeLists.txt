@@ -122,6 +122,23 @@ if(HSTOOL_SYSTEM_PYTHON)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
+# The worked studies in examples/ (issue 19): each runs with the built binary in QUICK mode into
+# tests/example-out/<name> of the build tree, then tests/examples/check-<name>.sh checks its outputs
+# against references the example does not use (closed forms, hand statics, a second count). They need
+# bash and jq (scripts/setup.sh installs jq); python3 only checks that the SVGs are well-formed XML.
+find_program(HSTOOL_BASH bash)
+find_program(HSTOOL_JQ jq)
+if(HSTOOL_BASH AND HSTOOL_JQ)
+  foreach(ex fig7 cover-thickness passive-joint monte-carlo slurm-sweep)
+    add_test(NAME example.${ex}
+             COMMAND ${HSTOOL_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/check-${ex}.sh $<TARGET_FILE:hs-tool>
+                     ${CMAKE_CURRENT_BINARY_DIR}/example-out/${ex} ${PROJECT_SOURCE_DIR} "${HSTOOL_SYSTEM_PYTHON}")
+    set_tests_properties(example.${ex} PROPERTIES TIMEOUT 120 LABELS example)
+  endforeach()
+else()
+  message(STATUS "bash or jq not found: the example.* tests are not registered (scripts/setup.sh installs jq)")
+endif()
+
 # Fuzzing (issue 15): the targets in tests/fuzz/, replayed over tests/fuzz/regressions/ by every ctest
 # run (in .ci/run's ASan build too); with HSTOOL_FUZZ=ON and clang, the libFuzzer binaries
 # (scripts/fuzz.sh builds and runs them).

@@ -4,6 +4,7 @@
 set -euo pipefail
 fail() { echo "FAIL: $*" >&2; exit 1; }
 ok() { echo "ok: $*"; }
+case ${PYTHON:-} in *NOTFOUND) PYTHON= ;; esac
 [ -x "$HS_TOOL" ] || fail "HS_TOOL=$HS_TOOL is not an executable"
 [ -d "$ROOT/examples" ] || fail "ROOT=$ROOT is not the source tree"
 # near A B REL WHAT: |A - B| <= REL * max(|B|, 1e-12)
