@@ -32,9 +32,9 @@ mkdir -p "$OUT"
   --output "$OUT/cover.json" --series "$OUT/thickness-vs-speed.csv" --plot "$OUT/thickness-vs-speed.svg" 2> "$OUT/cover.log"
 
 echo "link 3 cover (k = 800 N/m, c = 100 N s/m), hits at 0.3/0.5/0.7 m, 50 kg, speeds $SPEED_MIN to $SPEED_MAX m/s:"
-jq -r '.links[] | "  kinematic bound (release time x top speed): \(.kinematic_thickness_m * 1000) mm",
+jq -r '.usable_ratio as $u | .links[] | "  kinematic bound (release time x top speed): \(.kinematic_thickness_m * 1000) mm",
   "  largest compression: \(.dynamic_compression_m * 1000 | . * 100 | round / 100) mm (at \(.governing_case.speed_m_per_s) m/s, \(.governing_case.distance_m) m, \(.governing_case.strategy))",
-  "  recommended thickness: \(.recommended_thickness_m * 1000 | . * 10 | round / 10) mm (usable ratio \(0.7))",
+  "  recommended thickness: \(.recommended_thickness_m * 1000 | . * 10 | round / 10) mm (usable ratio \($u))",
   "  clearance at that thickness: \(.min_clearance_m * 1000 | round) mm (\(.clearance_pair))",
   "  peak force: \(.peak_force_at_recommended_N * 1000 | round / 1000) N against the \(.force_limit_N) N limit: \(.verdict)",
   (if .softest_cover then "  softest cover meeting the limit: k = \(.softest_cover.stiffness_N_per_m | round) N/m, c = \(.softest_cover.damping_Ns_per_m | round) N s/m, \(.softest_cover.thickness_m * 1000 | . * 10 | round / 10) mm thick" else empty end)' \
