@@ -14,7 +14,7 @@
 # Deterministic: the random numbers come from a Lehmer generator (x <- 16807 x mod 2^31 - 1, exact in
 # awk's doubles) written out below rather than awk's rand(), whose sequence for a given srand(seed)
 # differs between awk implementations (mawk, gawk, busybox); the same SEED and N give byte-identical
-# files with any awk and any JOBS.
+# files for any JOBS, and the generator does not depend on the awk (tested with mawk only).
 # How the draws reach hs-tool: a sweep is a grid, not a list of pairs, so the draws are grouped by
 # mass (1 kg steps) and each mass is one run, --set impact.human.mass=M with
 # --sweep impact.human.speed=v1,v2,... listing that mass's speeds (every draw is simulated once).
