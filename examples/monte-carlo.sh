@@ -19,14 +19,14 @@
 # mass (1 kg steps) and each mass is one run, --set impact.human.mass=M with
 # --sweep impact.human.speed=v1,v2,... listing that mass's speeds (every draw is simulated once).
 #
-# Environment: HS_TOOL, OUT, N, SEED, JOBS (threads per run, default 1), QUICK=1 (N = 60), the
+# Environment: HS_TOOL, OUT, N, SEED, JOBS (threads per run, default 1), QUICK=1 (N = 40), the
 # distribution parameters above, SCENARIO (another impact scenario with a person).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 HS=${HS_TOOL:-$(command -v hs-tool || echo "$ROOT/build/apps/hs-tool/hs-tool")}
 OUT=${OUT:-$ROOT/examples/out/monte-carlo}
 SCENARIO=${SCENARIO:-$ROOT/configs/scenarios/seed000-link3-hybrid.json}
-if [ "${QUICK:-0}" = "1" ]; then N=${N:-60}; else N=${N:-2000}; fi
+if [ "${QUICK:-0}" = "1" ]; then N=${N:-40}; else N=${N:-2000}; fi
 SEED=${SEED:-19}
 JOBS=${JOBS:-1}
 MASS_MEAN=${MASS_MEAN:-75} MASS_SD=${MASS_SD:-15} MASS_MIN=${MASS_MIN:-40} MASS_MAX=${MASS_MAX:-130}
