@@ -1,6 +1,8 @@
 // cover-thickness: seed 000 sec. 4.1 rule, simulated compression, CGAL clearances against closed forms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "hstool/analyses/cover.hpp"
@@ -77,6 +79,20 @@ TEST(Geometry, BoxesClearanceIsEdgeDistanceMinusThicknesses) {
   ConvexCore b = transformed(*shapeCore(box), Eigen::Matrix3d::Identity(), Eigen::Vector3d(3, 2.5, 0.3));
   EXPECT_NEAR(clearance(a, 0.05, b, 0.1), 2.5 - 0.15, 1e-6);
   EXPECT_NEAR(hullDistance(a.vertices, a.vertices), 0.0, 1e-12);  // intersecting: 0
+}
+
+TEST(CoverThickness, NotesCarryEachHitsWarnings) {
+  // a 1 m/s hit 0.3 m along link 3 with the clutch released swings the link far (impact warns that
+  // its contact model assumes small rotations): the recommendation's notes carry that hit's warnings
+  Scenario sc = seed000(Json{{"links", {"link3"}}, {"speeds", {1.0}}, {"distances", {0.3}}, {"clearance", false}});
+  const CoverThicknessOptions o = parseCoverThicknessOptions(sc);
+  CoverThicknessResult r = analyseCoverThickness(sc.robot, sc.state, o);
+  ASSERT_EQ(o.hits.size(), 1u);
+  const ImpactResult ir = analyseImpact(sc.robot, sc.state, o.hits[0].io);  // the same hit, run alone
+  ASSERT_FALSE(ir.warnings.empty());
+  const auto& notes = r.links[0].notes;
+  for (const auto& w : ir.warnings)
+    EXPECT_NE(std::find(notes.begin(), notes.end(), "hit at 0.3 m, 1 m/s, 50 kg (hybrid): " + w), notes.end()) << w;
 }
 
 TEST(CoverThickness, BadInput) {

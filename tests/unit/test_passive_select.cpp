@@ -131,6 +131,21 @@ TEST(PassiveSelect, SimulatedCriterionUsesTheImpactNumbers) {
   EXPECT_FALSE(r.candidates[0].rank_simulated);  // the all-active baseline is not ranked
 }
 
+TEST(PassiveSelect, CandidatesCarryTheirSimulatedImpactsWarnings) {
+  // a hit 0.2 m along link 3: releasing j3 lets the link swing far (the impact subcommand warns about
+  // the small-rotation contact model); the ranking on that simulation must carry the same warning
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-passive-select.json",
+                           {parseOverride("impact.contact.distance=0.2")});
+  PassiveSelectResult r = analysePassiveSelect(sc, parsePassiveSelectOptions(sc));
+  ImpactOptions io = parseImpactOptions(sc);
+  io.release_joint = sc.robot.jointIndex("j3");
+  io.strategy = ImpactStrategy::Instant;
+  const ImpactResult ir = analyseImpact(sc.robot, sc.state, io);
+  ASSERT_FALSE(ir.warnings.empty());
+  for (const auto& w : ir.warnings)
+    EXPECT_NE(std::find(r.warnings.begin(), r.warnings.end(), "simulated impact of candidate 'j3': " + w), r.warnings.end()) << w;
+}
+
 TEST(PassiveSelect, BadInput) {
   Scenario sc = seed004();
   sc.blocks["passive_select"] = Json{{"contact", {{"link", "link9"}, {"distance", 0.5}}}};

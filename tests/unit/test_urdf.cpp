@@ -154,8 +154,11 @@ TEST(Urdf, Ur5FramesAndLimits) {
   EXPECT_DOUBLE_EQ(r.joints[0].limits.upper, 6.28318530718);
   EXPECT_DOUBLE_EQ(r.joints[0].limits.torque, 150);
   EXPECT_DOUBLE_EQ(r.joints[0].limits.velocity, 3.15);
-  // ee_link (massless, off the chain) leaves nothing out: no warning
-  EXPECT_TRUE(x.warnings.empty());
+  // ee_link (massless, off the chain) leaves nothing out: no mass warning; the only warning is the
+  // meshes' (every UR5 link's collision geometry is an STL mesh)
+  ASSERT_EQ(x.warnings.size(), 1u);
+  EXPECT_EQ(x.warnings[0].find("mesh collision geometry is not used"), 0u) << x.warnings[0];
+  EXPECT_EQ(r.links[0].shape.type, ShapeType::None);
 }
 
 namespace {

@@ -74,6 +74,11 @@ CoverLinkResult sizeLink(const RobotModel& robot, const RobotState& state, const
     c.approach_speed = r.approach_speed_m_per_s;
     c.damping = o.hits[i].io.law.damping;
     lr.cases.push_back(c);
+    // the case's own warnings (e.g. a joint that swung far outside the small-rotation contact model,
+    // a cover that bottomed out): the recommendation rests on them
+    for (const auto& w : r.warnings)
+      lr.notes.push_back("hit at " + fmtNum(c.distance) + " m, " + fmtNum(c.speed) + " m/s, " + fmtNum(c.mass) + " kg (" + c.strategy +
+                         "): " + w);
     if (r.release_time_s >= 0) {
       any_release = true;
       tmax = std::max(tmax, r.approach_speed_m_per_s * (r.release_time_s + o.stop_time_s));

@@ -160,6 +160,7 @@ void simulatedCriterion(PassiveCandidate& c, const RobotModel& robot, const Robo
   if (!ok) return;
   ImpactResult ir = analyseImpact(robot, state, io);
   c.peak_force_N = ir.peak_force_N;
+  c.impact_warnings = ir.warnings;
   double tp = 0;  // the largest peak torque among the held joints proximal to the released one
   for (const auto& jt : ir.joints)
     if (jt.role == "held") tp = std::max(tp, jt.peak_torque);
@@ -214,6 +215,10 @@ PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelect
   const int contact_joint = o.contact_link.empty() ? -1 : robot.jointOfChild(o.contact_link);
   const CandidateContext cx{robot, sc.state, o, res.wrench_set, rr, rule_joint, imp, contact_joint};
   for (const auto& set : sets) res.candidates.push_back(evaluateCandidate(set, cx));
+  // the simulated criterion's numbers carry their run's warnings (e.g. a released joint that swung far
+  // outside the small-rotation contact model): a ranking on them must say so
+  for (const auto& c : res.candidates)
+    for (const auto& w : c.impact_warnings) res.warnings.push_back("simulated impact of candidate '" + c.name + "': " + w);
   rankSimulated(res);
   rankReaction(res, o, robot, rr);
   rankDeformation(res, o);
