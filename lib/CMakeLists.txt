@@ -25,6 +25,10 @@ add_library(hstool
   src/analyses/impact/summary.cpp
   src/analyses/impact/writers.cpp
   src/analyses/speed_limit/speed_limit.cpp
+  src/analyses/assess/options.cpp
+  src/analyses/assess/points.cpp
+  src/analyses/assess/assess.cpp
+  src/analyses/assess/writers.cpp
   src/analyses/cover/options.cpp
   src/analyses/cover/cover.cpp
   src/analyses/cover/clearance.cpp

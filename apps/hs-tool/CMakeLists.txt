@@ -5,6 +5,7 @@ add_executable(hs-tool
   cmd_validate.cpp
   cmd_impact.cpp
   cmd_speed_limit.cpp
+  cmd_assess.cpp
   cmd_limits.cpp
   cmd_cover_thickness.cpp
   cmd_passive_select.cpp

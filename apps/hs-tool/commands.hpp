@@ -39,6 +39,7 @@ Command registerInfo(CLI::App& app);
 Command registerValidate(CLI::App& app);
 Command registerImpact(CLI::App& app);
 Command registerSpeedLimit(CLI::App& app);
+Command registerAssess(CLI::App& app);
 Command registerLimits(CLI::App& app);
 Command registerCoverThickness(CLI::App& app);
 Command registerPassiveSelect(CLI::App& app);

@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   std::vector<cli::Command> cmds = {cli::registerInfo(app),          cli::registerValidate(app),       cli::registerImpact(app),
                                     cli::registerSpeedLimit(app),    cli::registerLimits(app),         cli::registerCoverThickness(app),
                                     cli::registerPassiveSelect(app), cli::registerManipulability(app), cli::registerRecoveryPlan(app),
-                                    cli::registerAdmittance(app),    cli::registerImpedance(app),      cli::registerImportUrdf(app)};
+                                    cli::registerAdmittance(app),    cli::registerImpedance(app),      cli::registerImportUrdf(app),
+                                    cli::registerAssess(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -30,7 +30,7 @@ const std::vector<std::string>& robotTopLevelKeys() {
 
 const std::vector<std::string>& knownScenarioBlocks() {
   static const std::vector<std::string> blocks = {"impact",         "speed_limit", "cover_thickness", "passive_select",
-                                                  "manipulability", "recovery",    "admittance",      "impedance"};
+                                                  "manipulability", "recovery",    "admittance",      "impedance", "assess"};
   return blocks;
 }
 

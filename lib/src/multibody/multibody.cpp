@@ -271,9 +271,18 @@ Eigen::Vector3d Multibody::toolInWorld() const {
 std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u,
                                     const Eigen::MatrixXd& N) {
   if (N.cols() == 0) return std::nullopt;
-  const Eigen::VectorXd jn = N.transpose() * (J.transpose() * u);  // N^T J^T u
-  const Eigen::MatrixXd Mn = N.transpose() * M * N;                // the mass matrix of the allowed motions
-  double inv = jn.dot(Mn.ldlt().solve(jn));
+  const Eigen::MatrixXd JA = J * allowedInverseMass(M, N);
+  return effectiveMassFromMobility(JA * J.transpose(), u);
+}
+
+Eigen::MatrixXd allowedInverseMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& N) {
+  if (N.cols() == 0) return Eigen::MatrixXd::Zero(M.rows(), M.cols());  // nothing moves
+  const Eigen::MatrixXd Mn = N.transpose() * M * N;  // the mass matrix of the allowed motions
+  return N * Mn.ldlt().solve(N.transpose());
+}
+
+std::optional<double> effectiveMassFromMobility(const Eigen::Matrix3d& point_mobility, const Eigen::Vector3d& u) {
+  const double inv = u.dot(point_mobility * u);  // u^T J N (N^T M N)^-1 N^T J^T u
   if (!(inv > 1e-12)) return std::nullopt;
   return 1.0 / inv;
 }
@@ -337,6 +346,10 @@ void Multibody::requireInertiaAboutFreeJoints(const std::vector<int>& free_u, co
 
 std::optional<double> Multibody::effectiveMassAt(const std::string& link, const Eigen::Vector3d& p, const Eigen::Vector3d& u,
                                                  const std::vector<int>& locked_joints, bool base_free) const {
+  return effectiveMass(massMatrix(), stationJacobian(link, p), u, effectiveMassBasis(locked_joints, base_free));
+}
+
+Eigen::MatrixXd Multibody::effectiveMassBasis(const std::vector<int>& locked_joints, bool base_free) const {
   std::vector<int> free;
   const MultibodyImpl& m = *impl_;
   for (size_t j = 0; j < m.joints.size(); ++j)
@@ -344,7 +357,14 @@ std::optional<double> Multibody::effectiveMassAt(const std::string& link, const 
   requireInertiaAboutFreeJoints(free, "free (not locked) for this effective mass");
   if (base_free) free.insert(free.end(), m.baseU.begin(), m.baseU.end());
   for (const auto& w : m.wheels) free.push_back(w.getFirstUIndex(m.state));
-  return effectiveMass(massMatrix(), stationJacobian(link, p), u, allowedVelocities(free));
+  return allowedVelocities(free);
+}
+
+Eigen::VectorXd Multibody::velocities() const {
+  const st::Vector& u = impl_->state.getU();
+  Eigen::VectorXd out(u.size());
+  for (int i = 0; i < u.size(); ++i) out[i] = u[i];
+  return out;
 }
 
 Eigen::MatrixXd Multibody::rigidMassMatrix() const {

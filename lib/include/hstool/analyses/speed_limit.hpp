@@ -57,6 +57,24 @@ struct SpeedLimitRow {
   std::string verdict;                              ///< pass | fail | not-permitted
 };
 
+/// ISO/TS 15066 A.3 limits of one body region for a robot effective mass m_R along the contact
+/// direction, with the link's cover if any: the numbers of a SpeedLimitRow that do not depend on the
+/// point's speed. The one implementation (speed-limit's rows, assess's point x region evaluations).
+struct TransientLimit {
+  enum class CoveredBy { None, Force, ForceBottomedOut, Damping };
+  double mu_kg = 0;  ///< (1/m_H + 1/m_R)^-1; m_H when m_R is none (immovable: the safe side)
+  double k_body_N_per_m = 0;
+  std::optional<double> k_covered_N_per_m;
+  std::optional<double> v_max_bare, v_max_covered, v_max_pressure, v_max;  ///< m/s; none: no transient contact
+  std::optional<double> energy_limit_J;                                    ///< 1/2 mu v_max^2
+  CoveredBy covered_by = CoveredBy::None;
+  double bottom_out_force_N = 0;  ///< k_c t of the cover (for the text)
+};
+/// `cover` null: bare; `contact_area_cm2` > 0: the pressure-based limit too (the region's weakest area).
+TransientLimit transientLimit(const BodyRegion& b, const std::optional<double>& m_R_kg, const Cover* cover, double contact_area_cm2);
+/// "force", "force (cover bottoms out at F N)", "damping jump c v at first touch"; "" when bare.
+std::string coveredLimitedByText(const TransientLimit& l);
+
 struct SpeedLimitResult {
   std::vector<SpeedLimitRow> rows;
   bool any_fail = false;
@@ -86,22 +104,33 @@ SpeedLimitResult analyseSpeedLimit(const RobotModel& robot, const std::vector<Ro
 
 /// A CSV trajectory read a row at a time (CsvReader: bounded, strict): columns q_<joint> (rad, or m
 /// for prismatic; all joints required), optional qdot_<joint> and t_s (non-decreasing); every row
-/// within the joint limits. InputError with file and line.
+/// within the joint limits. InputError with file and line. `allow_segment`: a `segment` column (a
+/// label per row, assess) is accepted too.
 class TrajectoryReader {
  public:
-  TrajectoryReader(const std::string& path, const RobotModel& robot, const RobotState& base);
+  TrajectoryReader(const std::string& path, const RobotModel& robot, const RobotState& base, bool allow_segment = false);
   ~TrajectoryReader();
   TrajectoryReader(const TrajectoryReader&) = delete;
   TrajectoryReader& operator=(const TrajectoryReader&) = delete;
   /// The next configuration; false after the last (InputError if there was none at all).
   bool next(RobotState& s);
+  bool hasTime() const { return tcol_ >= 0; }
+  bool hasSegment() const { return segcol_ >= 0; }
+  /// How many joints have a qdot_<joint> column.
+  size_t qdotColumns() const;
+  /// Of the row last read: t_s (0 without the column), the segment label ("" without it), its line.
+  double time() const { return tcol_ >= 0 && rows_ > 0 ? t_prev_ : 0.0; }
+  const std::string& segment() const;
+  int line() const;
+  const std::string& path() const;
+  [[noreturn]] void fail(const std::string& message) const;  ///< "FILE: line N: message" (the row last read)
 
  private:
   const RobotModel& robot_;
   RobotState base_;
   std::unique_ptr<CsvReader> csv_;
   std::vector<int> qcol_, qdcol_;
-  int tcol_ = -1;
+  int tcol_ = -1, segcol_ = -1;
   double t_prev_;
   size_t rows_ = 0;
   std::vector<std::string> cells_;

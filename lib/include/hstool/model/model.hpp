@@ -36,6 +36,7 @@ struct Shape {
   double radius = 0;                               ///< cylinder, hollow cylinder (outer), sphere (m)
   double inner_radius = 0;                         ///< hollow cylinder (m)
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box edge lengths (m)
+  Transform origin;  ///< pose of the shape's own frame in the link frame (identity: the placement described above)
   /// Inertia of a body of mass m with this shape about its own centroid, in the link frame.
   Inertia inertiaAboutCentroid(double mass) const;
   /// Centroid in the link frame.

@@ -30,6 +30,12 @@ struct MultibodyImpl;  // Simbody objects; see lib/src/multibody_impl.hpp
 /// (Multibody::allowedVelocities). nullopt when nothing can move along u (an immovable robot). The one
 /// implementation used by impact, speed-limit, manipulability, passive-select and cover-thickness.
 std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& J, const Eigen::Vector3d& u, const Eigen::MatrixXd& N);
+/// The two halves of effectiveMass, for many points of one configuration (assess): the inverse mass of
+/// the allowed motions A = N (N^T M N)^-1 N^T (nu x nu, once per configuration), and, with a point's
+/// mobility J A J^T (3 x 3; J its station Jacobian), m = 1 / (u^T J A J^T u), nullopt when that is
+/// <= 1e-12 (nothing moves the point along u). effectiveMass is exactly these two steps.
+Eigen::MatrixXd allowedInverseMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& N);
+std::optional<double> effectiveMassFromMobility(const Eigen::Matrix3d& point_mobility, const Eigen::Vector3d& u);
 
 /// The diff-drive base's allowed velocities (seed 000 eq. 6-7, seed 003 eq. 2) in the planar
 /// base mobilities [yaw, x, y] (Simbody's Planar order): columns (v, omega), v the forward speed of
@@ -99,6 +105,11 @@ class Multibody {
   void requireInertiaAboutFreeJoints(const std::vector<int>& free_u, const std::string& role) const;
   std::optional<double> effectiveMassAt(const std::string& link, const Eigen::Vector3d& p_link, const Eigen::Vector3d& u,
                                         const std::vector<int>& locked_joints, bool base_free) const;
+  /// The allowed velocities N of effectiveMassAt (the arm joints not locked, the base when
+  /// `base_free`, the reaction wheels), after the same inertia check.
+  Eigen::MatrixXd effectiveMassBasis(const std::vector<int>& locked_joints, bool base_free) const;
+  /// The system velocities u (nu) of the current state, in coordinateNames() order.
+  Eigen::VectorXd velocities() const;
   /// Joint-space mass matrix of the robot as built, nu x nu: M(q) + B, B the reflected inertias n^2 I_r
   /// of the drives engaged by the joints' modes (drivesEngagedByMode) on the diagonal (issue 17; the
   /// standard diagonal approximation, docs/formats.md "drive").

@@ -89,24 +89,65 @@ SpeedLimitOptions parseSpeedLimitOptions(const Scenario& sc) {
 }
 
 namespace {
-std::optional<double> vmax(double F, double mu, double k) { return F / std::sqrt(mu * k); }  // ISO/TS 15066 A.3
+double vmax(double F, double mu, double k) { return F / std::sqrt(mu * k); }  // ISO/TS 15066 A.3
 
 /// The covered limit: the A.3 energy balance with the cover (k_c, thickness t) in series with the body
 /// (k_b), allowing the cover to bottom out at F_b = k_c t, after which the body spring alone continues:
 ///   F_lim <= F_b:  v = F_lim / sqrt(mu k_s)
 ///   F_lim >  F_b:  1/2 mu v^2 = F_b^2/(2 k_s) + (F_lim^2 - F_b^2)/(2 k_b)
 /// and the cover's damping jump at first touch, c v <= F_lim. Returns v and which bound governs.
-std::pair<double, std::string> coveredLimit(double F, double mu, const Cover& c, double kb) {
+std::pair<double, TransientLimit::CoveredBy> coveredLimit(double F, double mu, const Cover& c, double kb) {
   const double ks = seriesStiffness(c.stiffness, kb), Fb = c.stiffness * c.thickness;
   double v = F <= Fb ? F / std::sqrt(mu * ks) : std::sqrt((Fb * Fb / ks + (F * F - Fb * Fb) / kb) / mu);
-  std::string by = F <= Fb ? "force" : "force (cover bottoms out at " + fmtNum(Fb) + " N)";
+  TransientLimit::CoveredBy by = F <= Fb ? TransientLimit::CoveredBy::Force : TransientLimit::CoveredBy::ForceBottomedOut;
   if (c.damping > 0 && F / c.damping < v) {
     v = F / c.damping;
-    by = "damping jump c v at first touch";
+    by = TransientLimit::CoveredBy::Damping;
   }
   return {v, by};
 }
 }  // namespace
+
+TransientLimit transientLimit(const BodyRegion& b, const std::optional<double>& mR, const Cover* cover, double contact_area_cm2) {
+  TransientLimit l;
+  l.mu_kg = mR ? 1.0 / (1.0 / b.m_H_kg + 1.0 / *mR) : b.m_H_kg;  // A.3 reduced mass
+  l.k_body_N_per_m = b.kNperM();
+  if (cover) {
+    l.k_covered_N_per_m = seriesStiffness(cover->stiffness, l.k_body_N_per_m);
+    l.bottom_out_force_N = cover->stiffness * cover->thickness;
+  }
+  if (!b.transientPermitted()) return l;
+  const double F = *b.f_transient_N;
+  l.v_max_bare = vmax(F, l.mu_kg, l.k_body_N_per_m);
+  if (cover) {
+    auto [vc, by] = coveredLimit(F, l.mu_kg, *cover, l.k_body_N_per_m);
+    l.v_max_covered = vc;
+    l.covered_by = by;
+  }
+  l.v_max = l.v_max_covered ? l.v_max_covered : l.v_max_bare;
+  if (contact_area_cm2 > 0) {
+    const double Fp = *b.pTransient(b.weakestArea()) * contact_area_cm2;  // p_max A
+    const double k_gov = l.k_covered_N_per_m.value_or(l.k_body_N_per_m);
+    l.v_max_pressure = cover ? coveredLimit(Fp, l.mu_kg, *cover, l.k_body_N_per_m).first : vmax(Fp, l.mu_kg, k_gov);
+    if (*l.v_max_pressure < *l.v_max) l.v_max = l.v_max_pressure;
+  }
+  // A.3: the energy transferred at the limit, 1/2 mu v_max^2 (= F^2/(2k) without bottoming out)
+  l.energy_limit_J = 0.5 * l.mu_kg * *l.v_max * *l.v_max;
+  return l;
+}
+
+std::string coveredLimitedByText(const TransientLimit& l) {
+  switch (l.covered_by) {
+    case TransientLimit::CoveredBy::Force:
+      return "force";
+    case TransientLimit::CoveredBy::ForceBottomedOut:
+      return "force (cover bottoms out at " + fmtNum(l.bottom_out_force_N) + " N)";
+    case TransientLimit::CoveredBy::Damping:
+      return "damping jump c v at first touch";
+    default:
+      return "";
+  }
+}
 
 SpeedLimitAnalysis::SpeedLimitAnalysis(const RobotModel& robot, const SpeedLimitOptions& o)
     : robot_(robot), o_(o), mb_(std::make_unique<Multibody>(robot)) {
@@ -164,30 +205,22 @@ std::vector<SpeedLimitRow> SpeedLimitAnalysis::rows(const RobotState& state, int
       if (mR) row.m_R_kg = *mR + o.payload_kg;
       row.m_R_simple_kg = moving_mass_ / 2 + payload_mass_ + o.payload_kg;  // ISO/TS 15066 A.3: M/2 + m_L
       row.m_H_kg = b->m_H_kg;
-      row.mu_kg = row.m_R_kg ? 1.0 / (1.0 / b->m_H_kg + 1.0 / *row.m_R_kg) : b->m_H_kg;  // A.3 reduced mass
-      row.k_body_N_per_m = b->kNperM();
-      if (cover) row.k_covered_N_per_m = seriesStiffness(cover->stiffness, row.k_body_N_per_m);
-      const double k_gov = row.k_covered_N_per_m.value_or(row.k_body_N_per_m);
+      const TransientLimit l = transientLimit(*b, row.m_R_kg, cover ? &*cover : nullptr, o.contact_area_cm2);
+      row.mu_kg = l.mu_kg;
+      row.k_body_N_per_m = l.k_body_N_per_m;
+      row.k_covered_N_per_m = l.k_covered_N_per_m;
       row.speed_m_per_s = vel.dot(u);
       row.energy_J = 0.5 * row.mu_kg * row.speed_m_per_s * row.speed_m_per_s;
       if (!b->transientPermitted()) {
         row.verdict = row.speed_m_per_s > 0 ? "not-permitted" : "pass";
       } else {
         row.f_transient_N = b->f_transient_N;
-        row.v_max_bare = vmax(*b->f_transient_N, row.mu_kg, row.k_body_N_per_m);
-        if (cover) {
-          auto [vc, by] = coveredLimit(*b->f_transient_N, row.mu_kg, *cover, row.k_body_N_per_m);
-          row.v_max_covered = vc;
-          row.covered_limited_by = by;
-        }
-        row.v_max = row.v_max_covered ? row.v_max_covered : row.v_max_bare;
-        if (o.contact_area_cm2 > 0) {
-          double Fp = *b->pTransient(b->weakestArea()) * o.contact_area_cm2;  // p_max A
-          row.v_max_pressure = cover ? coveredLimit(Fp, row.mu_kg, *cover, row.k_body_N_per_m).first : *vmax(Fp, row.mu_kg, k_gov);
-          if (*row.v_max_pressure < *row.v_max) row.v_max = row.v_max_pressure;
-        }
-        // A.3: the energy transferred at the limit, 1/2 mu v_max^2 (= F^2/(2k) without bottoming out)
-        row.energy_limit_J = 0.5 * row.mu_kg * *row.v_max * *row.v_max;
+        row.v_max_bare = l.v_max_bare;
+        row.v_max_covered = l.v_max_covered;
+        row.covered_limited_by = coveredLimitedByText(l);
+        row.v_max_pressure = l.v_max_pressure;
+        row.v_max = l.v_max;
+        row.energy_limit_J = l.energy_limit_J;
         row.verdict = row.speed_m_per_s <= *row.v_max ? "pass" : "fail";
       }
       out.push_back(row);
@@ -207,7 +240,7 @@ SpeedLimitResult analyseSpeedLimit(const RobotModel& robot, const std::vector<Ro
   return res;
 }
 
-TrajectoryReader::TrajectoryReader(const std::string& path, const RobotModel& robot, const RobotState& base)
+TrajectoryReader::TrajectoryReader(const std::string& path, const RobotModel& robot, const RobotState& base, bool allow_segment)
     : robot_(robot),
       base_(base),
       csv_(std::make_unique<CsvReader>(path, "t_s,q_<joint>,...,qdot_<joint>,... (t_s and qdot optional)")),
@@ -232,13 +265,30 @@ TrajectoryReader::TrajectoryReader(const std::string& path, const RobotModel& ro
       tcol_ = static_cast<int>(c);
       known = true;
     }
-    if (!known) csv.fail("unknown column '" + header[c] + "'; expected q_<joint>, qdot_<joint> or t_s");
+    if (allow_segment && header[c] == "segment") {
+      if (segcol_ >= 0) csv.fail("column 'segment' appears twice");
+      segcol_ = static_cast<int>(c);
+      known = true;
+    }
+    if (!known)
+      csv.fail("unknown column '" + header[c] + "'; expected q_<joint>, qdot_<joint>" + (allow_segment ? ", t_s or segment" : " or t_s"));
   }
   for (size_t j = 0; j < n; ++j)
     if (qcol_[j] < 0) csv.fail("missing column q_" + robot.joints[j].name);
 }
 
 TrajectoryReader::~TrajectoryReader() = default;
+
+size_t TrajectoryReader::qdotColumns() const {
+  return static_cast<size_t>(std::count_if(qdcol_.begin(), qdcol_.end(), [](int c) { return c >= 0; }));
+}
+const std::string& TrajectoryReader::segment() const {
+  static const std::string none;
+  return segcol_ >= 0 && !cells_.empty() ? cells_[static_cast<size_t>(segcol_)] : none;
+}
+int TrajectoryReader::line() const { return csv_->line(); }
+const std::string& TrajectoryReader::path() const { return csv_->path(); }
+void TrajectoryReader::fail(const std::string& message) const { csv_->fail(message); }
 
 bool TrajectoryReader::next(RobotState& s) {
   CsvReader& csv = *csv_;
