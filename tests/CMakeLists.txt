@@ -23,6 +23,7 @@ add_executable(hstool_unit
   unit/test_drive_payload.cpp
   unit/test_ur3e_published_inertia.cpp
   unit/test_urdf.cpp
+  unit/test_assess.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
