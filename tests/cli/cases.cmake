@@ -463,3 +463,35 @@ hs_cli_test(bad.urdf-overlay.joint-name ARGS info --config configs/robots/ur5.js
             STDERR_HAS "ur5.json: /joints/elbow_jiont: " "did you mean 'elbow_joint'")
 hs_cli_test(bad.urdf-overlay.mode ARGS speed-limit --config configs/scenarios/panda-speed-limit.json
             --set robot.joints.panda_joint2.mode=hybird EXIT 3 STDERR_HAS "panda.json: /joints/panda_joint2/mode: " "hybrid")
+
+# ---- assess (issue 19) ----
+# The values here are known without the program: the CSV's row count (951 rows, scripts/gen_pick_place.py),
+# the ten regions with a transient limit (ISO/TS 15066 Table A.2), the default spacing; the physics is
+# checked against closed forms in tests/unit/test_assess.cpp.
+hs_cli_test(assess.ur3e.json ARGS assess --config configs/scenarios/ur3e-assess.json --trajectory configs/scenarios/ur3e-pick-place.csv
+            EXPECTED tests/cli/expected/assess-ur3e.json STDERR_HAS "exceeds ISO/TS 15066's transient limits")
+hs_cli_test(assess.ur3e.check ARGS assess --config configs/scenarios/ur3e-assess.json --trajectory configs/scenarios/ur3e-pick-place.csv
+            --check EXIT 4 STDERR_HAS "speed_scale_factor")
+hs_cli_test(assess.ur3e.csv ARGS assess --config configs/scenarios/ur3e-assess.json --trajectory configs/scenarios/ur3e-pick-place.csv
+            --format csv)
+hs_cli_test(assess.single-state ARGS assess --config configs/scenarios/ur3e-assess.json --check)
+hs_cli_test(assess.no-shape-warning ARGS assess --config configs/scenarios/panda-speed-limit.json
+            STDERR_HAS "has no shape" "unsafe side")
+hs_cli_same(assess.same-bytes ARGS1 assess --config configs/scenarios/ur3e-assess.json --trajectory configs/scenarios/ur3e-pick-place.csv
+            ARGS2 assess --config configs/scenarios/ur3e-assess.json --trajectory configs/scenarios/ur3e-pick-place.csv --set assess.spacing_m=0.05)
+hs_cli_test(bad.assess.unknown-link ARGS assess --config configs/scenarios/ur3e-assess.json --set assess.exclude_links.0=link9
+            EXIT 3 STDERR_HAS "ur3e-assess.json: /assess/exclude_links/0: unknown link 'link9'")
+hs_cli_test(bad.assess.normal-link ARGS assess --config configs/scenarios/ur3e-assess.json --set assess.normal_world.link9=[0,0,1]
+            EXIT 3 STDERR_HAS "ur3e-assess.json: /assess/normal_world/link9: unknown link 'link9'")
+hs_cli_test(bad.assess.unknown-region ARGS assess --config configs/scenarios/ur3e-assess.json --set assess.regions.0=chst
+            EXIT 3 STDERR_HAS "ur3e-assess.json: /assess/regions/0: unknown body region 'chst'")
+hs_cli_test(bad.assess.skull ARGS assess --config configs/scenarios/ur3e-assess.json --set assess.regions.0=skull-forehead
+            EXIT 3 STDERR_HAS "ur3e-assess.json: /assess/regions/0: no transient contact is permitted on the skull/forehead")
+hs_cli_test(bad.assess.spacing ARGS assess --config configs/scenarios/ur3e-assess.json --set assess.spacing_m=0
+            EXIT 3 STDERR_HAS "ur3e-assess.json: /assess/spacing_m: must be > 0 (got 0)")
+hs_cli_test(bad.assess.trajectory-column ARGS assess --config configs/scenarios/ur3e-assess.json
+            --trajectory tests/cli/data/assess-bad-columns.csv
+            EXIT 3 STDERR_HAS "assess-bad-columns.csv: line 1: unknown column 'q_wristt_3'")
+hs_cli_test(bad.assess.trajectory-time ARGS assess --config configs/scenarios/ur3e-assess.json
+            --trajectory tests/cli/data/assess-same-time.csv
+            EXIT 3 STDERR_HAS "assess-same-time.csv: line 3: t_s must increase")
