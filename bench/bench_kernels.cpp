@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "hstool/analyses/assess.hpp"
 #include "hstool/analyses/impact.hpp"
 #include "hstool/analyses/info.hpp"
 #include "hstool/analyses/manipulability.hpp"
@@ -113,6 +114,35 @@ BENCHMARK(BM_LoadConfigUr3e)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
+// issue 19: `hs-tool assess` on a 10,451-sample UR3e trajectory (11 cycles of the shipped pick-and-place,
+// configs/scenarios/ur3e-pick-place.csv, 186 candidate points at the default 0.05 m, the 10 regions with a
+// transient limit: 19.4 million point x region evaluations). Target (issue 19): <= 10 s for 10,000 samples.
+void BM_AssessTrajectory(benchmark::State& st) {
+  static const Scenario sc = loadConfig(configPath("configs/scenarios/ur3e-assess.json"));
+  static const AssessTrajectory traj = [] {
+    const AssessTrajectory one = readAssessTrajectory(configPath("configs/scenarios/ur3e-pick-place.csv"), sc.robot, sc.state);
+    AssessTrajectory t = one;
+    const double period = one.t_s.back() - one.t_s.front();
+    for (int c = 1; c < 11; ++c)
+      for (size_t i = 1; i < one.states.size(); ++i) {  // the cycle's first row is the previous one's last
+        t.t_s.push_back(one.t_s[i] + c * period);
+        t.states.push_back(one.states[i]);
+        t.segments.push_back(one.segments[i]);
+      }
+    return t;
+  }();
+  const AssessOptions o = parseAssessOptions(sc);
+  size_t points = 0;
+  for (auto _ : st) {
+    const AssessResult r = analyseAssess(sc.robot, o, traj);
+    points = r.points.size();
+    benchmark::DoNotOptimize(r.max_ratio);
+  }
+  st.SetLabel(std::to_string(traj.states.size()) + " samples x " + std::to_string(points) + " points x " +
+              std::to_string(o.regions.size()) + " regions");
+}
+BENCHMARK(BM_AssessTrajectory)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 BENCHMARK_MAIN();
 
 // issue 7: the 6-DOF indices over a 100k-configuration grid (reused system): Jacobian + Yoshikawa
@@ -134,7 +164,7 @@ static void BM_ManipulabilityCore(benchmark::State& st) {
     Eigen::MatrixXd J = mb.frameJacobian("link6", Eigen::Vector3d::Zero());  // rows [v; w]
     double w = std::abs(J.determinant());
     // the effective mass from the same Jacobian's translational rows and M(q)
-    auto m = effectiveMass(mb.massMatrix(), J.topRows(3), u, free);
+    auto m = effectiveMass(mb.massMatrix(), J.topRows(3), u, mb.allowedVelocities(free));
     acc += w + m.value_or(0);
     benchmark::DoNotOptimize(acc);
   }

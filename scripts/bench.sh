@@ -5,6 +5,7 @@
 #   (b) a 1,000-scenario sweep with --jobs 1 and --jobs 2 (speed-up; outputs must be byte-identical)
 #   (c) the SciPy baseline bench/scipy_impact.py (per-solve time in-process, and the process time)
 #   (d) start-up: `hs-tool info --config configs/robots/ur3e.json` and `hs-tool --version`
+#   (f) `hs-tool assess` on a 10,451-sample UR3e trajectory (scripts/gen_pick_place.py --cycles 11)
 # and prints a table with the ratios and the project's targets. Takes about 2-3 minutes on 2 cores.
 #
 # Environment: HSTOOL_BENCH_DIR (build dir, default build-bench), HSTOOL_BENCH_OUT (result files,
@@ -131,6 +132,11 @@ echo "== (d) start-up" >&2
 hyperfine -N --warmup 5 --min-runs 30 --export-json "$OUT/hf-startup.json" \
   "$HS --version" "$HS info --config $ROOT/configs/robots/ur3e.json" >&2
 
+echo "== (f) hs-tool assess, a 10,451-sample UR3e trajectory (whole process; issue 19 target <= 10 s)" >&2
+"$PY" scripts/gen_pick_place.py --cycles 11 > "$TMP/assess-long.csv"
+hyperfine -N --warmup 1 --min-runs 3 --export-json "$OUT/hf-assess.json" \
+  "$HS assess --config $ROOT/configs/scenarios/ur3e-assess.json --trajectory $TMP/assess-long.csv -o /dev/null" >&2
+
 if [ "${HSTOOL_BENCH_PROFILE:-0}" = "1" ]; then
   echo "== profile of BM_ImpactScenario/0 (perf record --call-graph dwarf)" >&2
   PERF=${PERF:-/usr/bin/perf}
@@ -188,9 +194,12 @@ def row(what, value, note=""):
 for name in ["BM_BuildMultibody/0", "BM_BuildMultibody/1", "BM_ImpactScenario/0", "BM_ImpactScenario/1",
              "BM_ImpactScenario/2", "BM_ImpactScenario/3", "BM_ImpactScenario/4", "BM_ImpactScenario/5",
              "BM_EffectiveMassJacobian", "BM_ManipulabilityCore", "BM_ManipulabilityFull", "BM_OptimizerIterations",
-             "BM_InfoUr3e", "BM_LoadConfigUr3e"]:
+             "BM_InfoUr3e", "BM_LoadConfigUr3e", "BM_AssessTrajectory/iterations:1"]:
     if name in kern:
         row(f"kernel {name}", f"{us(name):,.1f} us", kern[name][2])
+if os.path.exists(os.path.join(out, "hf-assess.json")):
+    as_med, as_sd = hf("hf-assess.json")
+    row("(f) hs-tool assess, 10,451 samples, whole process", f"{as_med:.2f} s +- {as_sd:.2f}", "UR3e, 186 points x 10 regions; target <= 10 s")
 row("(a) hs-tool impact, one scenario, whole process", f"{a_med*1e3:.1f} ms +- {a_sd*1e3:.1f}", "seed000 link3 l=0.5 m, instant")
 if os.path.exists(os.path.join(out, "hf-impact-shipped.json")):
     s_med, s_sd = hf("hf-impact-shipped.json")

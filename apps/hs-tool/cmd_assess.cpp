@@ -16,7 +16,8 @@ Command registerAssess(CLI::App& app) {
     bool check = false;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand("assess", "ISO/TS 15066 transient-contact assessment of a trajectory at points generated from the geometry");
+  CLI::App* sub =
+      app.add_subcommand("assess", "ISO/TS 15066 transient-contact assessment of a trajectory at points generated from the geometry");
   sub->footer(
       "Examples:\n"
       "  hs-tool assess --config configs/scenarios/ur3e-assess.json --trajectory configs/scenarios/ur3e-pick-place.csv\n"

@@ -495,3 +495,7 @@ hs_cli_test(bad.assess.trajectory-column ARGS assess --config configs/scenarios/
 hs_cli_test(bad.assess.trajectory-time ARGS assess --config configs/scenarios/ur3e-assess.json
             --trajectory tests/cli/data/assess-same-time.csv
             EXIT 3 STDERR_HAS "assess-same-time.csv: line 3: t_s must increase")
+# The 2R arm of unit Assess.HandCheckOneSampleOnePointOneRegion; the expected numbers are the closed
+# form M(q), J(q), m_R = 1/(u^T J M^-1 J^T u), mu, v_max = F/sqrt(mu k) evaluated in NumPy (docs/validation.md).
+hs_cli_test(assess.2r.hand-check ARGS assess --config tests/cli/data/assess-2r.json
+            EXPECTED tests/cli/expected/assess-2r.json REL 1e-9 ABS 1e-12)

@@ -30,9 +30,9 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 std::string sourcePath(const std::string& rel) { return std::string(HSTOOL_SOURCE_DIR) + "/" + rel; }
 
 // A planar 2R arm in the xy plane (joints about z, no gravity): link 1 a point mass m1 at a1 on its
-// x axis with izz I1 (a thin rod's tensor: iyy = izz, ixx = 0; only izz acts in the plane), joint 2 at l1; link 2 a point mass m2 at a2 with izz I2 and a rod shape of
-// length 0.6 m (geometry). The candidate points of link 2 at spacing 0.3 m are link2/rod0..2 at
-// d = 0, 0.3, 0.6 m; the test keeps the tip rod2 only.
+// x axis with izz I1 (a thin rod's tensor: iyy = izz, ixx = 0; only izz acts in the plane), joint 2 at l1; link 2 a point mass m2 at a2
+// with izz I2 and a rod shape of length 0.6 m (geometry). The candidate points of link 2 at spacing 0.3 m are link2/rod0..2 at d = 0, 0.3,
+// 0.6 m; the test keeps the tip rod2 only.
 const char* k2R = R"({
   "format": "hs-tool/scenario/1", "name": "2r-assess",
   "robot": {
@@ -229,9 +229,9 @@ TEST(Assess, CentralDifferencesOneSidedAtTheEnds) {
   std::vector<Eigen::VectorXd> q;
   for (double x : t) q.push_back(Eigen::VectorXd::Constant(1, x * x));  // q = t^2: central differences exact at uniform spacing
   const auto d = centralDifferences(t, q);
-  EXPECT_NEAR(d[0][0], (0.01 - 0) / 0.1, 1e-15);           // forward
-  EXPECT_NEAR(d[1][0], (0.09 - 0) / 0.3, 1e-15);           // (q2 - q0) / (t2 - t0)
-  EXPECT_NEAR(d[3][0], (0.16 - 0.09) / 0.1, 1e-14);        // backward
+  EXPECT_NEAR(d[0][0], (0.01 - 0) / 0.1, 1e-15);     // forward
+  EXPECT_NEAR(d[1][0], (0.09 - 0) / 0.3, 1e-15);     // (q2 - q0) / (t2 - t0)
+  EXPECT_NEAR(d[3][0], (0.16 - 0.09) / 0.1, 1e-14);  // backward
 }
 
 // The candidate points lie on their shape (closed forms in the shape's own frame: the link-frame points
@@ -274,7 +274,8 @@ TEST(Assess, PointsLieOnTheirShapes) {
       EXPECT_GE(p.x(), -1e-12);
       EXPECT_LE(p.x(), s->length + 1e-12);
       const bool on_side = std::abs(rho - s->radius) < 1e-12;
-      const bool on_cap = (std::abs(p.x()) < 1e-12 || std::abs(p.x() - s->length) < 1e-12) && rho <= s->radius + 1e-12 && rho >= s->inner_radius - 1e-12;
+      const bool on_cap =
+          (std::abs(p.x()) < 1e-12 || std::abs(p.x() - s->length) < 1e-12) && rho <= s->radius + 1e-12 && rho >= s->inner_radius - 1e-12;
       EXPECT_TRUE(on_side || on_cap) << p.transpose();
       side = side || (on_side && p.x() > 1e-3 && p.x() < s->length - 1e-3);
       cap = cap || (on_cap && rho < s->radius - 1e-3);
@@ -335,18 +336,30 @@ TEST(Assess, RegionsPerLink) {
 TEST(Assess, BadInputNamesThePath) {
   EXPECT_EQ(inputError([](Json& j) { j["assess"]["spacing_m"] = 0; }), "/assess/spacing_m: must be > 0 (got 0)");
   EXPECT_EQ(inputError([](Json& j) { j["assess"]["spacing_m"] = -0.1; }), "/assess/spacing_m: must be > 0 (got -0.1)");
-  EXPECT_NE(inputError([](Json& j) { j["assess"]["regions"][0] = "skull-forehead"; }).find("/assess/regions/0: no transient contact is permitted"),
+  EXPECT_NE(inputError([](Json& j) {
+              j["assess"]["regions"][0] = "skull-forehead";
+            }).find("/assess/regions/0: no transient contact is permitted"),
             std::string::npos);
-  EXPECT_NE(inputError([](Json& j) { j["assess"]["regions"][0] = "face"; }).find("/assess/regions/0: no transient contact"), std::string::npos);
-  EXPECT_NE(inputError([](Json& j) { j["assess"]["regions"][0] = "chst"; }).find("/assess/regions/0: unknown body region 'chst'"), std::string::npos);
-  EXPECT_NE(inputError([](Json& j) { j["assess"]["regions"] = {{"link9", {"chest"}}}; }).find("/assess/regions/link9: unknown link 'link9'"),
+  EXPECT_NE(inputError([](Json& j) { j["assess"]["regions"][0] = "face"; }).find("/assess/regions/0: no transient contact"),
             std::string::npos);
-  EXPECT_NE(inputError([](Json& j) { j["assess"]["exclude_links"][0] = "lnk1"; }).find("/assess/exclude_links/0: unknown link 'lnk1'"), std::string::npos);
-  EXPECT_NE(inputError([](Json& j) { j["assess"]["exclude_points"][0] = "link2/rod9"; }).find("/assess/exclude_points/0: no candidate point 'link2/rod9'"),
+  EXPECT_NE(inputError([](Json& j) { j["assess"]["regions"][0] = "chst"; }).find("/assess/regions/0: unknown body region 'chst'"),
             std::string::npos);
-  EXPECT_NE(inputError([](Json& j) { j["assess"]["normal_world"] = {{"link2", {0, 2, 0}}}; }).find("/assess/normal_world/link2: must be a unit vector"),
+  EXPECT_NE(inputError([](Json& j) {
+              j["assess"]["regions"] = {{"link9", {"chest"}}};
+            }).find("/assess/regions/link9: unknown link 'link9'"),
             std::string::npos);
-  EXPECT_NE(inputError([](Json& j) { j["assess"]["spacing_m"] = 1e-7; }).find("/assess/spacing_m: link 'link2' would have more than"), std::string::npos);
+  EXPECT_NE(inputError([](Json& j) { j["assess"]["exclude_links"][0] = "lnk1"; }).find("/assess/exclude_links/0: unknown link 'lnk1'"),
+            std::string::npos);
+  EXPECT_NE(inputError([](Json& j) {
+              j["assess"]["exclude_points"][0] = "link2/rod9";
+            }).find("/assess/exclude_points/0: no candidate point 'link2/rod9'"),
+            std::string::npos);
+  EXPECT_NE(inputError([](Json& j) {
+              j["assess"]["normal_world"] = {{"link2", {0, 2, 0}}};
+            }).find("/assess/normal_world/link2: must be a unit vector"),
+            std::string::npos);
+  EXPECT_NE(inputError([](Json& j) { j["assess"]["spacing_m"] = 1e-7; }).find("/assess/spacing_m: link 'link2' would have more than"),
+            std::string::npos);
   EXPECT_NE(inputError([](Json& j) { j["assess"]["spcing_m"] = 1; }).find("spcing_m"), std::string::npos);
   // trajectories: file and line
   const Scenario sc = loadConfig(writeTemp("2r.json", k2R));

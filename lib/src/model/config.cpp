@@ -29,8 +29,8 @@ const std::vector<std::string>& robotTopLevelKeys() {
 }
 
 const std::vector<std::string>& knownScenarioBlocks() {
-  static const std::vector<std::string> blocks = {"impact",         "speed_limit", "cover_thickness", "passive_select",
-                                                  "manipulability", "recovery",    "admittance",      "impedance", "assess"};
+  static const std::vector<std::string> blocks = {"impact",   "speed_limit", "cover_thickness", "passive_select", "manipulability",
+                                                  "recovery", "admittance",  "impedance",       "assess"};
   return blocks;
 }
 

@@ -277,7 +277,7 @@ std::optional<double> effectiveMass(const Eigen::MatrixXd& M, const Eigen::Matri
 
 Eigen::MatrixXd allowedInverseMass(const Eigen::MatrixXd& M, const Eigen::MatrixXd& N) {
   if (N.cols() == 0) return Eigen::MatrixXd::Zero(M.rows(), M.cols());  // nothing moves
-  const Eigen::MatrixXd Mn = N.transpose() * M * N;  // the mass matrix of the allowed motions
+  const Eigen::MatrixXd Mn = N.transpose() * M * N;                     // the mass matrix of the allowed motions
   return N * Mn.ldlt().solve(N.transpose());
 }
 

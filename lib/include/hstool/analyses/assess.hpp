@@ -48,13 +48,13 @@ struct AssessOptions {
   double spacing_m = 0.05;  ///< candidate point spacing on the shapes
   /// Every region any point can meet, in the standard's order (points refer to them by index).
   std::vector<const BodyRegion*> regions;
-  std::map<std::string, std::vector<int>> link_regions;       ///< per link (every link listed)
-  std::map<std::string, Eigen::Vector3d> normal_world;        ///< per link: a fixed contact normal
-  std::vector<std::string> exclude_links, exclude_points;     ///< as given
-  std::map<std::string, std::vector<Shape>> contact_shapes;   ///< extra geometry per link (geometry only)
-  double contact_area_cm2 = 0;                                ///< > 0: the pressure-based limit too
-  std::vector<int> locked_joints;                             ///< held in the contact (not in m_R)
-  bool base_free = false;                                     ///< base mobilities take part in m_R
+  std::map<std::string, std::vector<int>> link_regions;      ///< per link (every link listed)
+  std::map<std::string, Eigen::Vector3d> normal_world;       ///< per link: a fixed contact normal
+  std::vector<std::string> exclude_links, exclude_points;    ///< as given
+  std::map<std::string, std::vector<Shape>> contact_shapes;  ///< extra geometry per link (geometry only)
+  double contact_area_cm2 = 0;                               ///< > 0: the pressure-based limit too
+  std::vector<int> locked_joints;                            ///< held in the contact (not in m_R)
+  bool base_free = false;                                    ///< base mobilities take part in m_R
   bool tool_point = true, payload_point = true;
 };
 
@@ -93,19 +93,19 @@ struct AssessRow {
   double t_s = 0;
   int point = -1, region = -1;  ///< indices into AssessResult::points, ::regions
   Eigen::Vector3d normal_world = Eigen::Vector3d::Zero();
-  double speed_m_per_s = 0;     ///< along the normal, >= 0 (moving away counts as 0)
+  double speed_m_per_s = 0;      ///< along the normal, >= 0 (moving away counts as 0)
   std::optional<double> m_R_kg;  ///< none: nothing can move the point along the normal (mu = m_H)
   TransientLimit limit;          ///< mu, stiffnesses, v_max bare / covered / pressure, energy limit (speed-limit's)
   double energy_J = 0;           ///< mu v^2 / 2 at the point's speed
-  double ratio = 0;  ///< speed / v_max
+  double ratio = 0;              ///< speed / v_max
 };
 
 struct AssessSampleWorst {
   int sample = 0;
   double t_s = 0;
   std::string segment;
-  AssessRow worst;                        ///< the largest ratio of the sample (worst.sample = -1: nothing moves)
-  std::vector<double> region_max_ratio;   ///< per region: the largest ratio of the sample (0 when none)
+  AssessRow worst;                       ///< the largest ratio of the sample (worst.sample = -1: nothing moves)
+  std::vector<double> region_max_ratio;  ///< per region: the largest ratio of the sample (0 when none)
 };
 
 struct AssessLinkRegionWorst {

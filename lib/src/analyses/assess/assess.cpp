@@ -70,9 +70,9 @@ Eigen::Matrix3d cross(const Eigen::Vector3d& r) {
 
 /// What one sample gives each link with points: the link frame's motion and mobility.
 struct LinkKinematics {
-  Eigen::Vector3d v0, w;               ///< velocity of the link origin, angular velocity (world)
-  Eigen::Matrix3d R;                   ///< link orientation
-  Eigen::Matrix<double, 6, 6> K;       ///< J6 A J6^T: the link origin's spatial mobility ([v; w] rows)
+  Eigen::Vector3d v0, w;          ///< velocity of the link origin, angular velocity (world)
+  Eigen::Matrix3d R;              ///< link orientation
+  Eigen::Matrix<double, 6, 6> K;  ///< J6 A J6^T: the link origin's spatial mobility ([v; w] rows)
 };
 
 /// The points grouped by link, and for each point x region the index of its per-link-region entry.
@@ -231,8 +231,7 @@ AssessResult analyseAssess(const RobotModel& robot, const AssessOptions& o, cons
     res.warnings.push_back("link '" + l +
                            "' has no shape (nor a contact shape): no candidate points on it, so the assessment does not cover it "
                            "(the unsafe side: give it a shape or an assess contact_shapes entry)");
-  if (robot.base.moving())
-    res.warnings.push_back("the moving base's own body is not assessed (points are on the arm links only)");
+  if (robot.base.moving()) res.warnings.push_back("the moving base's own body is not assessed (points are on the arm links only)");
   const Plan plan = makePlan(robot, res);
   SampleEvaluator ev(robot, o, res, plan);
   res.samples = traj.states.size();

@@ -59,7 +59,8 @@ Shape contactShape(const JsonView& v) {
     auto sz = v.numbers("size", 3);
     if (!sz) v.failKey("size", "required key is missing (edge lengths [x, y, z] in m)");
     for (size_t i = 0; i < 3; ++i)
-      if (!((*sz)[i] > 0) || (*sz)[i] > kMaxLength) v.child("size")[i].fail("must be > 0 and at most 1000 m (got " + fmtNum((*sz)[i]) + ")");
+      if (!((*sz)[i] > 0) || (*sz)[i] > kMaxLength)
+        v.child("size")[i].fail("must be > 0 and at most 1000 m (got " + fmtNum((*sz)[i]) + ")");
     s.size = Eigen::Vector3d((*sz)[0], (*sz)[1], (*sz)[2]);
   } else {
     s.type = ShapeType::Sphere;

@@ -159,7 +159,9 @@ double shapeContactGap(const Shape& s, double h) {
 
 ContactPointSet contactPoints(const RobotModel& robot, const AssessOptions& o) {
   ContactPointSet set;
-  auto excludedLink = [&](const std::string& l) { return std::find(o.exclude_links.begin(), o.exclude_links.end(), l) != o.exclude_links.end(); };
+  auto excludedLink = [&](const std::string& l) {
+    return std::find(o.exclude_links.begin(), o.exclude_links.end(), l) != o.exclude_links.end();
+  };
   std::vector<std::string> names;  // every generated point, excluded ones too
   auto add = [&](ContactPoint p) {
     names.push_back(p.name);
@@ -170,12 +172,14 @@ ContactPointSet contactPoints(const RobotModel& robot, const AssessOptions& o) {
     set.points.push_back(p);
     if (set.points.size() > kMaxPoints)
       throw InputError(o.file, "/assess/spacing_m",
-                       "more than " + std::to_string(kMaxPoints) + " candidate points at a spacing of " + fmtNum(o.spacing_m) + " m: give a larger spacing");
+                       "more than " + std::to_string(kMaxPoints) + " candidate points at a spacing of " + fmtNum(o.spacing_m) +
+                           " m: give a larger spacing");
   };
   for (const Link& l : robot.links) {
     std::vector<Shape> shapes;
     if (l.shape.type != ShapeType::None) shapes.push_back(l.shape);
-    if (auto it = o.contact_shapes.find(l.name); it != o.contact_shapes.end()) shapes.insert(shapes.end(), it->second.begin(), it->second.end());
+    if (auto it = o.contact_shapes.find(l.name); it != o.contact_shapes.end())
+      shapes.insert(shapes.end(), it->second.begin(), it->second.end());
     if (shapes.empty() && !excludedLink(l.name)) {
       set.links_not_covered.push_back(l.name);
       continue;

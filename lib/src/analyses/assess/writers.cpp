@@ -189,8 +189,20 @@ Table toTable(const AssessResult& r) {
 }
 
 std::vector<std::string> assessRowCsvHeader() {
-  return {"sample", "t_s",           "point",          "link",           "region",      "ratio",
-          "speed_m_per_s", "v_max_m_per_s", "m_R_kg", "mu_kg", "v_max_bare_m_per_s", "v_max_covered_m_per_s", "energy_J", "energy_limit_J"};
+  return {"sample",
+          "t_s",
+          "point",
+          "link",
+          "region",
+          "ratio",
+          "speed_m_per_s",
+          "v_max_m_per_s",
+          "m_R_kg",
+          "mu_kg",
+          "v_max_bare_m_per_s",
+          "v_max_covered_m_per_s",
+          "energy_J",
+          "energy_limit_J"};
 }
 
 std::vector<Table::Cell> assessRowCsv(const AssessResult& r, const AssessRow& x) {
