@@ -29,6 +29,7 @@ add_library(hstool
   src/analyses/assess/points.cpp
   src/analyses/assess/assess.cpp
   src/analyses/assess/writers.cpp
+  src/analyses/assess/report.cpp
   src/analyses/cover/options.cpp
   src/analyses/cover/cover.cpp
   src/analyses/cover/clearance.cpp

@@ -9,7 +9,8 @@ PKGS=(build-essential cmake pkg-config
       libsimbody-dev libeigen3-dev libcli11-dev nlohmann-json3-dev libcgal-dev
       liburdfdom-dev liborocos-kdl-dev
       libgtest-dev libgmock-dev googletest libbenchmark-dev
-      python3 python3-jsonschema clang-format)
+      python3 python3-jsonschema clang-format
+      chromium-headless-shell)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -24,6 +24,7 @@ add_executable(hstool_unit
   unit/test_ur3e_published_inertia.cpp
   unit/test_urdf.cpp
   unit/test_assess.cpp
+  unit/test_assess_report.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -140,4 +141,16 @@ if(HSTOOL_FUZZ)
     target_link_libraries(hstool_fuzz_${t} PRIVATE hstool_fuzz_targets)
     target_link_options(hstool_fuzz_${t} PRIVATE -fsanitize=fuzzer)
   endforeach()
+endif()
+
+# The assess HTML report in a real browser (issue 19): headless Chromium renders it to the DOM and a
+# PNG, checked not blank or broken (tests/report/). Skipped (exit 77) when no Chromium is installed;
+# scripts/setup.sh installs chromium-headless-shell, so .ci/run runs it.
+find_program(HSTOOL_BASH bash)
+find_program(HSTOOL_JQ jq)
+if(HSTOOL_BASH AND HSTOOL_JQ AND HSTOOL_SYSTEM_PYTHON)
+  add_test(NAME report.assess-chromium
+           COMMAND ${HSTOOL_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/report/check-assess-report.sh $<TARGET_FILE:hs-tool>
+                   ${CMAKE_CURRENT_BINARY_DIR}/report-out ${PROJECT_SOURCE_DIR} ${HSTOOL_SYSTEM_PYTHON})
+  set_tests_properties(report.assess-chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS report)
 endif()

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "hstool/analyses/assess.hpp"
+#include "hstool/analyses/assess_report.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/io/output.hpp"
 
@@ -12,7 +13,7 @@ namespace hstool::cli {
 Command registerAssess(CLI::App& app) {
   struct Opts {
     ConfigOptions c;
-    std::string trajectory, all_rows;
+    std::string trajectory, all_rows, report;
     bool check = false;
   };
   auto o = std::make_shared<Opts>();
@@ -29,6 +30,8 @@ Command registerAssess(CLI::App& app) {
                   "CSV: t_s, q_<joint> (every joint), optional qdot_<joint> (every joint or none: else central differences), "
                   "optional segment");
   sub->add_option("--all-rows", o->all_rows, "also write every point x region x sample row to this CSV file (large)");
+  sub->add_option("--report", o->report,
+                  "also write the assessment as one self-contained HTML page (inline SVG plots, tables, assumptions) to this file");
   sub->add_flag("--check", o->check, "exit 4 when any ratio exceeds 1");
   return {sub, [o]() {
             Scenario sc = loadChecked(o->c);
@@ -51,6 +54,17 @@ Command registerAssess(CLI::App& app) {
             }
             const AssessResult res = analyseAssess(sc.robot, opts, traj, sink);
             if (rows) rows->close();
+            if (!o->report.empty()) {
+              AssessReportContext ctx;
+              ctx.robot_name = sc.robot.name;
+              ctx.robot_file = sc.robot.file;
+              ctx.robot_source = sc.robot.source;
+              ctx.scenario_name = sc.name;
+              ctx.scenario_file = sc.file;
+              ctx.command = "hs-tool assess --config " + o->c.config + (o->trajectory.empty() ? "" : " --trajectory " + o->trajectory);
+              for (const auto& s : o->c.sets) ctx.command += " --set " + s;
+              writeText(assessHtmlReport(res, ctx), o->report);
+            }
             writeText(o->c.format == "csv" ? toCsvText(toTable(res), true) : toJsonText(toJson(res)), o->c.output);
             for (const auto& w : res.warnings) std::cerr << "hs-tool: warning: " << w << "\n";
             if (res.any_violation()) {
