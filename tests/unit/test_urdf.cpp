@@ -250,8 +250,9 @@ TEST(Urdf, BadUrdfsNameTheElement) {
             std::string::npos);
   const std::string zero_box =
       std::string("<link name=\"l1\">") + kInertial + "<collision><geometry><box size=\"0.1 0 0.1\"/></geometry></collision></link>";
-  EXPECT_NE(loadError("zerobox", robot(link("b") + zero_box + joint("j1", "revolute", "b", "l1"))).find("link[@name='l1']/collision[1]/geometry"),
-            std::string::npos);
+  EXPECT_NE(
+      loadError("zerobox", robot(link("b") + zero_box + joint("j1", "revolute", "b", "l1"))).find("link[@name='l1']/collision[1]/geometry"),
+      std::string::npos);
   EXPECT_EQ(loadError("good", robot(ok)), "");
 }
 
@@ -327,7 +328,9 @@ TEST(Urdf, CollisionPrimitivesBecomeShapes) {
   auto coll = [](const std::string& origin, const std::string& geom) {
     return "<collision><origin " + origin + "/><geometry>" + geom + "</geometry></collision>";
   };
-  auto body = [](const std::string& name, const std::string& extra) { return "<link name=\"" + name + "\">" + std::string(kInertial) + extra + "</link>"; };
+  auto body = [](const std::string& name, const std::string& extra) {
+    return "<link name=\"" + name + "\">" + std::string(kInertial) + extra + "</link>";
+  };
   const std::string xml = robot(
       link("b") +
       // l1: one box yawed by 90 deg at (0.1, 0.2, 0.3)
@@ -340,10 +343,9 @@ TEST(Urdf, CollisionPrimitivesBecomeShapes) {
       // l4: no geometry of its own; its fixed child l4c (at z = 1) has a sphere at its origin
       body("l4", "") + body("l4c", coll("xyz=\"0 0 0\" rpy=\"0 0 0\"", "<sphere radius=\"0.05\"/>")) +
       // l5: a mesh only
-      body("l5", coll("xyz=\"0 0 0\" rpy=\"0 0 0\"", "<mesh filename=\"package://x/l5.stl\"/>")) +
-      joint("j1", "revolute", "b", "l1") + joint("j2", "revolute", "l1", "l2") + joint("j3", "revolute", "l2", "l3") +
-      joint("j4", "revolute", "l3", "l4") + joint("jf", "fixed", "l4", "l4c", "<origin xyz=\"0 0 1\" rpy=\"0 0 0\"/>") +
-      joint("j5", "revolute", "l4", "l5"));
+      body("l5", coll("xyz=\"0 0 0\" rpy=\"0 0 0\"", "<mesh filename=\"package://x/l5.stl\"/>")) + joint("j1", "revolute", "b", "l1") +
+      joint("j2", "revolute", "l1", "l2") + joint("j3", "revolute", "l2", "l3") + joint("j4", "revolute", "l3", "l4") +
+      joint("jf", "fixed", "l4", "l4c", "<origin xyz=\"0 0 1\" rpy=\"0 0 0\"/>") + joint("j5", "revolute", "l4", "l5"));
   const std::string f = writeTemp("collision", xml);
   UrdfExtras x;
   const RobotModel r = loadUrdf(f, {}, &x);
@@ -598,7 +600,12 @@ TEST(UrdfOverlay, ErrorsNameTheOverlayAndItsPath) {
       {"nourdf", [](Json& o) { o["urdf"] = "no-such.urdf"; }, "/urdf", "no-such.urdf"},
       {"root", [](Json& o) { o["root"] = "base_lnik"; }, "/root", "did you mean 'base_link'"},
       {"tipname", [](Json& o) { o["tip"] = "tool1"; }, "/tip", "did you mean 'tool0'"},
-      {"tipabove", [](Json& o) { o["root"] = "forearm_link"; o["tip"] = "upper_arm_link"; }, "/tip", "not below the root link 'forearm_link'"},
+      {"tipabove",
+       [](Json& o) {
+         o["root"] = "forearm_link";
+         o["tip"] = "upper_arm_link";
+       },
+       "/tip", "not below the root link 'forearm_link'"},
   };
   for (const auto& c : cases) {
     Json o = ur5Overlay();

@@ -16,7 +16,6 @@
 #include <Eigen/Eigenvalues>
 
 #include "hstool/core/error.hpp"
-#include "hstool/geometry/geometry.hpp"
 #include "hstool/model/config.hpp"
 
 namespace hstool {
@@ -216,10 +215,23 @@ std::optional<Shape> bodyShape(const std::string& name, const BodyGeometry& g, s
   if (g.primitives.size() == 1) return g.primitives.front();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = -lo;
   for (const auto& p : g.primitives) {
-    const ConvexCore c = *shapeCore(p);
-    for (const auto& v : c.vertices) {
-      lo = lo.cwiseMin(v - Eigen::Vector3d::Constant(c.radius));
-      hi = hi.cwiseMax(v + Eigen::Vector3d::Constant(c.radius));
+    // the primitive's core points in the body frame, grown by its radius on every axis (a box's
+    // corners; a sphere's centre; a cylinder's axis ends: the bound of its capsule, which holds it)
+    std::vector<Eigen::Vector3d> core;
+    double r = p.radius;
+    if (p.type == ShapeType::Box) {
+      r = 0;
+      for (int i = 0; i < 8; ++i)
+        core.push_back(p.origin.apply(
+            Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * p.size.x(), (i & 2 ? 0.5 : -0.5) * p.size.y(), (i & 4 ? 0.5 : -0.5) * p.size.z())));
+    } else if (p.type == ShapeType::Sphere) {
+      core.push_back(p.origin.apply(Eigen::Vector3d::Zero()));
+    } else {
+      core = {p.origin.apply(Eigen::Vector3d::Zero()), p.origin.apply(Eigen::Vector3d(p.length, 0, 0))};
+    }
+    for (const auto& v : core) {
+      lo = lo.cwiseMin(v - Eigen::Vector3d::Constant(r));
+      hi = hi.cwiseMax(v + Eigen::Vector3d::Constant(r));
     }
   }
   Shape box;
@@ -461,7 +473,8 @@ OJson buildDoc(const std::string& path, const UrdfOptions& opt, std::vector<std:
   doc["joints"] = joints;
   if (!opt.tip.empty()) {
     const Tool& t = w.frame.at(opt.tip);
-    if (t.link == "base") failRootTip(path, opt, "tip", opt.tip, "the tip link '" + opt.tip + "' is fixed to the root: it cannot be the tool");
+    if (t.link == "base")
+      failRootTip(path, opt, "tip", opt.tip, "the tip link '" + opt.tip + "' is fixed to the root: it cannot be the tool");
     const OJson xr = xyzRpy(t.offset);
     doc["tool"] = OJson{{"link", t.link}, {"xyz", xr["xyz"]}, {"rpy", xr["rpy"]}};
   }

@@ -70,7 +70,7 @@ struct PassiveCandidate {
   bool distance_rule = false;
   std::optional<double> peak_force_N, proximal_torque_Nm;
   std::vector<std::string> impact_warnings;  ///< the simulated impact's warnings (model limits it came close to)
-  double reaction_worst = 0;  ///< max over the wrench set of |base torque| (N m per unit)
+  double reaction_worst = 0;                 ///< max over the wrench set of |base torque| (N m per unit)
   /// max over the wrench set of |the part an actuator resists| (free-floating: in the span of the
   /// wheels' axes; a held base: all of it, the mount resists everything)
   double reaction_worst_resisted = 0;

@@ -15,7 +15,7 @@ struct UrdfOptions {
   std::string tip;   ///< empty: the whole tree below the root; else only the chain root -> tip (the tool frame)
   /// Where an unusable root or tip is reported: empty, the URDF file and the link element (import-urdf's
   /// --root, --tip); else this robot file and its /root, /tip (an overlay).
-  std::string overlay_file;
+  std::string overlay_file = {};
 };
 
 /// The URDF as a plain hs-tool robot document ("hs-tool/robot/1"): links with mass, com and inertia
