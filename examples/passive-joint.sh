@@ -24,7 +24,7 @@ for l in "${DIST[@]}"; do
   "$HS" passive-select --config "$SCENARIO" --set impact.contact.distance="$l" --set passive_select.l_lim="$L_LIM" \
     --output "$OUT/passive-select-$l.json" 2> "$OUT/passive-select-$l.log"
   # The simulated criterion's hits again through impact, for how far the released joint turns: the
-  # contact model assumes small rotations (docs/formats.md), and passive-select does not say.
+  # contact model assumes small rotations (docs/formats.md; passive-select repeats impact's warning).
   for j in $(jq -r '.candidates[] | select(.rank_simulated != null) | .passive' "$OUT/passive-select-$l.json"); do
     "$HS" impact --config "$SCENARIO" --set impact.contact.distance="$l" --set impact.release_joint="$j" \
       --output "$OUT/impact-$l-$j.json" 2> "$OUT/impact-$l-$j.log" || [ $? -eq 4 ]

@@ -17,7 +17,9 @@ both ends; peak q' = 1.875 (q1 - q0) / T). Sampled every 10 ms (t = k * 0.01 s e
 a sample on a boundary belongs to the segment that starts there (the last sample to the last segment).
 Columns: t_s, q_<joint> (rad), qdot_<joint> (rad/s, the analytic derivative), segment.
 
-usage: gen_pick_place.py [--cycles N] [--no-qdot] > file.csv   (N = 11 gives 10,451 samples: the bench)
+usage: gen_pick_place.py [--cycles N] [--no-qdot] [--robot ur3e|ur5] > file.csv   (N = 11 gives 10,451 samples: the bench)
+--robot ur5 names the columns after the UR5 URDF's joints (shoulder_pan_joint, ...; the same waypoints,
+within its +-180 deg elbow limit): configs/scenarios/ur5-pick-place.csv.
 """
 import math
 import sys
@@ -42,6 +44,13 @@ def main(argv):
             cycles = int(args.pop(0))
         elif a == "--no-qdot":
             qdot = False
+        elif a == "--robot":
+            robot = args.pop(0)
+            if robot not in ("ur3e", "ur5"):
+                sys.exit(__doc__)
+            if robot == "ur5":
+                global JOINTS
+                JOINTS = [j + "_joint" for j in JOINTS]
         else:
             sys.exit(__doc__)
     period = sum(s[3] for s in SEGMENTS)

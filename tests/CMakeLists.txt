@@ -131,7 +131,7 @@ endif()
 find_program(HSTOOL_BASH bash)
 find_program(HSTOOL_JQ jq)
 if(HSTOOL_BASH AND HSTOOL_JQ)
-  foreach(ex fig7 cover-thickness passive-joint monte-carlo slurm-sweep)
+  foreach(ex fig7 cover-thickness passive-joint monte-carlo slurm-sweep assess-ur5)
     add_test(NAME example.${ex}
              COMMAND ${HSTOOL_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/examples/check-${ex}.sh $<TARGET_FILE:hs-tool>
                      ${CMAKE_CURRENT_BINARY_DIR}/example-out/${ex} ${PROJECT_SOURCE_DIR} "${HSTOOL_SYSTEM_PYTHON}")
@@ -162,9 +162,8 @@ endif()
 
 # The assess HTML report in a real browser (issue 19): headless Chromium renders it to the DOM and a
 # PNG, checked not blank or broken (tests/report/). Skipped (exit 77) when no Chromium is installed;
-# scripts/setup.sh installs chromium-headless-shell, so .ci/run runs it.
-find_program(HSTOOL_BASH bash)
-find_program(HSTOOL_JQ jq)
+# scripts/setup.sh installs chromium-headless-shell, so .ci/run runs it. (HSTOOL_BASH, HSTOOL_JQ: found
+# above for the examples.)
 if(HSTOOL_BASH AND HSTOOL_JQ AND HSTOOL_SYSTEM_PYTHON)
   add_test(NAME report.assess-chromium
            COMMAND ${HSTOOL_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/report/check-assess-report.sh $<TARGET_FILE:hs-tool>

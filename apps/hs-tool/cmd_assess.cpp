@@ -60,6 +60,7 @@ Command registerAssess(CLI::App& app) {
               ctx.robot_name = sc.robot.name;
               ctx.robot_file = sc.robot.file;
               ctx.robot_source = sc.robot.source;
+              ctx.warnings = sc.robot.load_warnings;
               ctx.scenario_name = sc.name;
               ctx.scenario_file = sc.file;
               ctx.command = "hs-tool assess --config " + o->c.config + (o->trajectory.empty() ? "" : " --trajectory " + o->trajectory);

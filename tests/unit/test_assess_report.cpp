@@ -70,6 +70,9 @@ TEST(AssessReport, SelfContainedDeterministicEscaped) {
   EXPECT_EQ(a.find("nan"), std::string::npos);
   EXPECT_NE(a.find("EXCEEDS"), std::string::npos);
   EXPECT_NE(a.find("factor <b>0.5882</b>"), std::string::npos);  // 1 / 1.7 = 0.58824 (4 significant digits)
+  AssessReportContext c;
+  c.warnings = {"mesh <collision> not used"};
+  EXPECT_NE(assessHtmlReport(r, c).find("robot: mesh &lt;collision&gt; not used"), std::string::npos);
 }
 
 TEST(AssessReport, PlotKeepsASingleSamplePeak) {

@@ -2,6 +2,7 @@
 // SVG, no scripts, no external assets), for a safety engineer's file. docs/formats.md, "assess report".
 #pragma once
 #include <string>
+#include <vector>
 
 #include "hstool/analyses/assess.hpp"
 
@@ -11,7 +12,8 @@ namespace hstool {
 struct AssessReportContext {
   std::string robot_name, robot_file, robot_source;
   std::string scenario_name, scenario_file, scenario_source;
-  std::string command;  ///< the command line that produced the report
+  std::string command;                ///< the command line that produced the report
+  std::vector<std::string> warnings;  ///< loading's warnings (a URDF overlay's import), shown beside the assessment's
 };
 
 /// The page. Deterministic (same result, same bytes). The ratio-over-time plots keep every sample's

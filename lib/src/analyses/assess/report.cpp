@@ -148,7 +148,8 @@ const char* const kRowHead =
 void summary(std::ostringstream& h, const AssessResult& r, const AssessReportContext& c) {
   h << "<h2>Robot, scenario and trajectory</h2><table>";
   auto row = [&](const std::string& k, const std::string& v) { h << "<tr><th>" << k << "</th><td>" << v << "</td></tr>"; };
-  row("robot", esc(c.robot_name.empty() ? r.robot : c.robot_name) + (c.robot_file.empty() ? "" : " <span class=\"small\">(" + esc(c.robot_file) + ")</span>"));
+  row("robot", esc(c.robot_name.empty() ? r.robot : c.robot_name) +
+                   (c.robot_file.empty() ? "" : " <span class=\"small\">(" + esc(c.robot_file) + ")</span>"));
   if (!c.robot_source.empty()) row("robot data from", esc(c.robot_source));
   row("scenario", esc(c.scenario_name.empty() ? r.scenario : c.scenario_name) +
                       (c.scenario_file.empty() ? "" : " <span class=\"small\">(" + esc(c.scenario_file) + ")</span>"));
@@ -164,12 +165,11 @@ void summary(std::ostringstream& h, const AssessResult& r, const AssessReportCon
   h << "</table>";
 }
 
-void verdict(std::ostringstream& h, const AssessResult& r) {
+void verdict(std::ostringstream& h, const AssessResult& r, const AssessReportContext& c) {
   h << "<h2>Result</h2><p>";
   if (r.any_violation())
     h << "<span class=\"fail\">EXCEEDS</span> ISO/TS 15066's transient limits: largest ratio speed / v_max = <b>" << num(r.max_ratio)
-      << "</b>, first at t = " << num(r.first_violation_t_s) << " s; " << r.violation_samples << " of " << r.samples
-      << " samples exceed.";
+      << "</b>, first at t = " << num(r.first_violation_t_s) << " s; " << r.violation_samples << " of " << r.samples << " samples exceed.";
   else if (r.speed_scale_factor)
     h << "<span class=\"pass\">WITHIN</span> ISO/TS 15066's transient limits at every candidate point and sample: largest ratio "
       << num(r.max_ratio) << ".";
@@ -187,12 +187,12 @@ void verdict(std::ostringstream& h, const AssessResult& r) {
     h << "<p>Worst case: point <b>" << esc(p.name) << "</b> on <b>" << esc(p.link) << "</b> against <b>"
       << esc(r.regions[static_cast<size_t>(r.worst.region)]->name) << "</b> at t = " << num(r.worst.t_s) << " s.</p>";
   }
+  for (const auto& w : c.warnings) h << "<div class=\"warn\">robot: " << esc(w) << "</div>";
   for (const auto& w : r.warnings) h << "<div class=\"warn\">" << esc(w) << "</div>";
   if (!r.links_not_covered.empty()) {
     std::string l;
     for (const auto& x : r.links_not_covered) l += (l.empty() ? "" : ", ") + esc(x);
-    h << "<div class=\"warn\">Links without geometry, so without candidate points (the assessment does not see them): " << l
-      << ".</div>";
+    h << "<div class=\"warn\">Links without geometry, so without candidate points (the assessment does not see them): " << l << ".</div>";
   }
 }
 
@@ -284,12 +284,14 @@ void assumptions(std::ostringstream& h, const AssessResult& r) {
        "v_max = F_transient / &radic;(&mu; k), with the reduced mass &mu; = (1/m_H + 1/m_R)<sup>-1</sup>, m_H the body region's effective "
        "mass, k its effective spring constant and F_transient = 2 &times; its quasi-static force limit (Table A.2). Where a link has a "
        "cover, its stiffness is in series with the body's.</li>"
-       "<li><b>m_R</b>, the robot's effective mass at the point along the contact normal u: 1/(u<sup>T</sup> J M<sup>-1</sup> J<sup>T</sup> "
+       "<li><b>m_R</b>, the robot's effective mass at the point along the contact normal u: 1/(u<sup>T</sup> J M<sup>-1</sup> "
+       "J<sup>T</sup> "
        "u) with the joints that are held in the contact removed, the drives' reflected inertia and the payload in M, the base's "
        "constraint as the model has it. It depends on the configuration only.</li>"
        "<li><b>Contact normal</b>: the direction of the point's velocity (the worst case: the whole speed goes into the contact) "
        "unless the scenario fixes it. A point moving away from a contact counts as speed 0.</li>"
-       "<li><b>Candidate points</b> on each link's shape at the scenario's spacing, plus the tool and the payload. Between two candidates a "
+       "<li><b>Candidate points</b> on each link's shape at the scenario's spacing, plus the tool and the payload. Between two candidates "
+       "a "
        "surface point may move faster by at most |&omega;| times the gap (per link in the JSON output, <code>gap_m</code>).</li>"
        "<li><b>Speed-scaling factor</b> s = 1 / largest ratio: m_R does not depend on the speed and the ratio is linear in it, so the "
        "trajectory with every speed times s (time divided by s) has a largest ratio of exactly 1.</li></ul>"
@@ -299,7 +301,8 @@ void assumptions(std::ostringstream& h, const AssessResult& r) {
        "<code>hs-tool impact</code>); the cover's bottoming out beyond the linear series spring; skull, forehead and face, where ISO/TS "
        "15066 permits no transient contact at all (they are not assessed: such contact must be prevented by design); links without "
        "geometry (listed above when any).</p>";
-  h << "<p class=\"small\">Body model: " << esc(kIso15066Source) << "</p><table><tr><th>region</th><th>m_H (kg)</th><th>k (N/mm)</th><th>"
+  h << "<p class=\"small\">Body model: " << esc(kIso15066Source)
+    << "</p><table><tr><th>region</th><th>m_H (kg)</th><th>k (N/mm)</th><th>"
        "F_transient (N)</th></tr>";
   for (const auto* b : r.regions)
     h << "<tr><td>" << esc(b->name) << "</td><td class=\"n\">" << num(b->m_H_kg) << "</td><td class=\"n\">" << num(b->k_N_per_mm)
@@ -312,12 +315,13 @@ void assumptions(std::ostringstream& h, const AssessResult& r) {
 std::string assessHtmlReport(const AssessResult& r, const AssessReportContext& c) {
   std::ostringstream h;
   const std::string robot = c.robot_name.empty() ? r.robot : c.robot_name;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hs-tool assess: " << esc(robot)
-    << "</title><style>" << kCss << "</style></head><body>\n";
-  h << "<h1>Power-and-force-limiting assessment: " << esc(robot) << "</h1><p class=\"small\">hs-tool assess &mdash; ISO/TS 15066 "
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hs-tool assess: " << esc(robot) << "</title><style>" << kCss
+    << "</style></head><body>\n";
+  h << "<h1>Power-and-force-limiting assessment: " << esc(robot)
+    << "</h1><p class=\"small\">hs-tool assess &mdash; ISO/TS 15066 "
        "transient contact along a trajectory</p>\n";
   summary(h, r, c);
-  verdict(h, r);
+  verdict(h, r, c);
   plots(h, r);
   linkTable(h, r);
   worstCases(h, r);
