@@ -32,9 +32,12 @@ for s in "Robot, scenario and trajectory" "Ratio over time per body region" "Per
   grep -q "$s" "$OUT/dom.html" || fail "section '$s' missing in the rendered page"
 done
 # The numbers on the page are the assessment's (the JSON output of the same run).
+# (the page rounds the factor down, toward the safe side: at most the JSON's, within its 4 digits)
 scale=$(jq -r ".summary.speed_scale_factor" "$OUT/assess.json")
-want=$(printf '%.4g' "$scale")
-grep -q "factor <b>$want</b>" "$OUT/dom.html" || fail "the page's speed-scaling factor is not the JSON's ($want)"
+page=$(grep -o 'factor <b>[0-9.e+-]*</b>' "$OUT/dom.html" | head -1 | sed 's/factor <b>//; s/<\/b>//')
+[ -n "$page" ] || fail "no speed-scaling factor on the page"
+awk -v p="$page" -v s="$scale" 'BEGIN { exit !(p <= s && p >= s * (1 - 1e-3)) }' ||
+  fail "the page's speed-scaling factor $page is not the JSON's $scale rounded down"
 timeout 120 "$CHROME" "${flags[@]}" --window-size=1200,2400 --screenshot="$OUT/report.png" "file://$html" \
   > "$OUT/chromium-shot.log" 2>&1 || fail "chromium --screenshot failed"
 "$PY" "$ROOT/tests/report/png_check.py" "$OUT/report.png"

@@ -227,10 +227,10 @@ TEST(Assess, CentralDifferencesWithinTheirErrorBound) {
 TEST(Assess, CentralDifferencesOneSidedAtTheEnds) {
   const std::vector<double> t = {0, 0.1, 0.3, 0.4};
   std::vector<Eigen::VectorXd> q;
-  for (double x : t) q.push_back(Eigen::VectorXd::Constant(1, x * x));  // q = t^2: central differences exact at uniform spacing
+  for (double x : t) q.push_back(Eigen::VectorXd::Constant(1, x * x));  // q = t^2
   const auto d = centralDifferences(t, q);
   EXPECT_NEAR(d[0][0], (0.01 - 0) / 0.1, 1e-15);     // forward
-  EXPECT_NEAR(d[1][0], (0.09 - 0) / 0.3, 1e-15);     // (q2 - q0) / (t2 - t0)
+  EXPECT_NEAR(d[1][0], 2 * 0.1, 1e-14);              // the three-point formula at unequal steps: exact, q' = 2t
   EXPECT_NEAR(d[3][0], (0.16 - 0.09) / 0.1, 1e-14);  // backward
 }
 
@@ -384,4 +384,93 @@ TEST(Assess, SameInputSameBytes) {
   const Scenario sc = loadConfig(sourcePath("configs/scenarios/ur3e-assess.json"));
   const AssessTrajectory tr = readAssessTrajectory(sourcePath("configs/scenarios/ur3e-pick-place.csv"), sc.robot, sc.state);
   EXPECT_EQ(toJsonText(toJson(run(sc, tr))), toJsonText(toJson(run(sc, tr))));
+}
+
+// Review fixes (issue 19): what can make a ratio too low is said in the output, and the safe-side rules.
+// ISO/TS 15066 A.3's own m_R = M/2 + m_L by hand for the 2R arm: M = 2 + 1.5 = 3.5 kg (both links move),
+// no payload: 1.75 kg; its ratio at the tip with hand/fingers (m_H 0.6 kg, F 280 N, k 75 N/mm).
+TEST(Assess, IsoSimpleMassBesideTheEffectiveMass) {
+  const Scenario sc = loadConfig(writeTemp("2r.json", k2R));
+  const AssessResult res = run(sc, scenarioTrajectory(sc));
+  EXPECT_DOUBLE_EQ(res.m_R_iso_simple_kg, 1.75);
+  const double mu = 1.0 / (1.0 / 0.6 + 1.0 / 1.75), vmax = 280 / std::sqrt(mu * 75e3);
+  EXPECT_NEAR(res.worst.ratio_iso_simple_m_R, res.worst.speed_m_per_s / vmax, 1e-12);
+  EXPECT_NEAR(res.max_ratio_iso_simple_m_R, res.worst.speed_m_per_s / vmax, 1e-12);  // one point, one sample
+}
+
+TEST(Assess, WarnsWhatCanMakeTheRatiosTooLow) {
+  const Scenario sc = loadConfig(writeTemp("2r.json", k2R));
+  const AssessResult res = run(sc, scenarioTrajectory(sc));
+  auto has = [&](const std::string& s) {
+    for (const auto& w : res.warnings)
+      if (w.find(s) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("joints 'j1', 'j2' have no drive")) << "no-drive";      // m_R without rotor inertia
+  EXPECT_TRUE(has("the pressure limits are not checked")) << "pressure";  // no contact area
+  EXPECT_TRUE(has("the contact normal is the point's velocity direction")) << "normal";
+  EXPECT_FALSE(has("differenced")) << "the scenario's qdot is given";
+  // with a drive on each joint and a contact area the first two go
+  const Scenario sd = loadConfig(edited("2r-drive.json", [](Json& j) {
+    for (auto& jt : j["robot"]["joints"]) jt["drive"] = Json{{"reflected_inertia", 0.1}};
+    j["assess"]["contact_area_cm2"] = 1.0;
+  }));
+  const AssessResult rd = run(sd, scenarioTrajectory(sd));
+  for (const auto& w : rd.warnings) {
+    EXPECT_EQ(w.find("have no drive"), std::string::npos) << w;
+    EXPECT_EQ(w.find("pressure limits are not checked"), std::string::npos) << w;
+  }
+}
+
+// The three-point formula is exact for a quadratic at any steps: q = 3 t^2 - 2 t, q' = 6 t - 2 (hand).
+TEST(Assess, CentralDifferencesExactForAQuadraticAtUnequalSteps) {
+  const std::vector<double> t = {0.0, 0.1, 0.35, 0.4, 1.0};
+  std::vector<Eigen::VectorXd> q;
+  for (double x : t) q.push_back(Eigen::VectorXd::Constant(1, 3 * x * x - 2 * x));
+  const auto d = centralDifferences(t, q);
+  for (size_t i = 1; i + 1 < t.size(); ++i) EXPECT_NEAR(d[i](0), 6 * t[i] - 2, 1e-12) << i;
+}
+
+// A covered link's points are on the cover's outer surface; the tool point is bare unless tool_cover.
+TEST(Assess, CoveredPointsOnTheCoverSurfaceToolBareByDefault) {
+  auto covered = [](Json& j) {
+    j["robot"]["links"][1]["cover"] = Json{{"thickness", 0.02}, {"stiffness", 5000}, {"damping", 10}};
+    j["robot"]["tool"] = Json{{"link", "link2"}, {"xyz", {0.6, 0, 0}}};
+    j["assess"].erase("exclude_points");
+  };
+  const Scenario sc = loadConfig(edited("2r-cover.json", covered));
+  const AssessOptions o = parseAssessOptions(sc);
+  const ContactPointSet set = contactPoints(sc.robot, o);
+  // the 0.6 m rod under a 0.02 m cover: a cylinder of radius 0.02 from x = -0.02 to 0.62 (hand)
+  bool tool_seen = false;
+  for (const auto& p : set.points) {
+    if (p.kind == "tool") {
+      tool_seen = true;
+      EXPECT_FALSE(p.use_cover);
+      continue;
+    }
+    EXPECT_TRUE(p.use_cover) << p.name;
+    EXPECT_GE(p.xyz_link.x(), -0.02 - 1e-12) << p.name;
+    EXPECT_LE(p.xyz_link.x(), 0.62 + 1e-12) << p.name;
+    const double rho = std::hypot(p.xyz_link.y(), p.xyz_link.z());
+    const bool side = rho > 0.02 - 1e-12, cap = std::abs(p.xyz_link.x() + 0.02) < 1e-12 || std::abs(p.xyz_link.x() - 0.62) < 1e-12;
+    EXPECT_TRUE(side || cap) << p.name;
+    EXPECT_LE(rho, 0.02 + 1e-12) << p.name;
+  }
+  EXPECT_TRUE(tool_seen);
+  Json j = Json::parse(k2R);
+  covered(j);
+  j["assess"]["tool_cover"] = true;
+  const Scenario st = loadConfig(writeTemp("2r-toolcover.json", j.dump()));
+  for (const auto& p : contactPoints(st.robot, parseAssessOptions(st)).points)
+    if (p.kind == "tool") {
+      EXPECT_TRUE(p.use_cover);
+    }
+}
+
+TEST(Assess, NonFiniteVelocityIsAnAnalysisError) {
+  const Scenario sc = loadConfig(writeTemp("2r.json", k2R));
+  AssessTrajectory tr = scenarioTrajectory(sc);
+  tr.states[0].qdot(0) = 1e300;  // |v| overflows
+  EXPECT_THROW(run(sc, tr), AnalysisError);
 }

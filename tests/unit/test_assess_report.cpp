@@ -69,10 +69,27 @@ TEST(AssessReport, SelfContainedDeterministicEscaped) {
   EXPECT_EQ(a.find("arm <&>"), std::string::npos);
   EXPECT_EQ(a.find("nan"), std::string::npos);
   EXPECT_NE(a.find("EXCEEDS"), std::string::npos);
-  EXPECT_NE(a.find("factor <b>0.5882</b>"), std::string::npos);  // 1 / 1.7 = 0.58824 (4 significant digits)
+  EXPECT_NE(a.find("factor <b>0.5882</b>"), std::string::npos);  // 1 / 1.7 = 0.588235 rounded down (4 significant digits)
+  EXPECT_NE(a.find("speed / v_max = <b>1.7</b>"), std::string::npos);
   AssessReportContext c;
   c.warnings = {"mesh <collision> not used"};
   EXPECT_NE(assessHtmlReport(r, c).find("robot: mesh &lt;collision&gt; not used"), std::string::npos);
+}
+
+TEST(AssessReport, RoundsTowardTheSafeSide) {
+  // a ratio of 1.19105 reads 1.192 (up), its factor 0.839595 reads 0.8395 (down); a ratio within 1e-3
+  // of 1 gets 8 digits, so 1.00004 does not read as "1" (hand-rounded values)
+  AssessResult r = spikeResult();
+  r.max_ratio = 1.19105;
+  r.speed_scale_factor = 1 / 1.19105;  // 0.83959531...
+  std::string a = assessHtmlReport(r, {});
+  EXPECT_NE(a.find("speed / v_max = <b>1.192</b>"), std::string::npos);
+  EXPECT_NE(a.find("factor <b>0.8395</b>"), std::string::npos);
+  r.max_ratio = 1.00004;
+  r.speed_scale_factor = 1 / 1.00004;  // 0.99996000159...
+  a = assessHtmlReport(r, {});
+  EXPECT_NE(a.find("speed / v_max = <b>1.00004</b>"), std::string::npos);
+  EXPECT_NE(a.find("factor <b>0.99996</b>"), std::string::npos);
 }
 
 TEST(AssessReport, PlotKeepsASingleSamplePeak) {

@@ -29,15 +29,7 @@ bool Shape::placed() const { return origin.R != Eigen::Matrix3d::Identity() || o
 Inertia Shape::inertiaAboutCentroid(double m) const {
   const Inertia local = inShapeFrame(*this, m);
   if (!placed()) return local;
-  const Eigen::Matrix3d I = origin.R * local.matrix() * origin.R.transpose();
-  Inertia out;
-  out.ixx = I(0, 0);
-  out.iyy = I(1, 1);
-  out.izz = I(2, 2);
-  out.ixy = I(0, 1);
-  out.ixz = I(0, 2);
-  out.iyz = I(1, 2);
-  return out;
+  return Inertia::fromMatrix(origin.R * local.matrix() * origin.R.transpose());
 }
 
 namespace {
@@ -197,19 +189,16 @@ double RobotModel::totalMass() const {
   return m;
 }
 
-namespace {
-/// An inertia tensor (link frame) from a 3x3 matrix.
-Inertia fromMatrix(const Eigen::Matrix3d& I) {
+Inertia Inertia::fromMatrix(const Eigen::Matrix3d& I) {
   Inertia r;
   r.ixx = I(0, 0), r.iyy = I(1, 1), r.izz = I(2, 2), r.ixy = I(0, 1), r.ixz = I(0, 2), r.iyz = I(1, 2);
   return r;
 }
-/// Inertia about the combined COM c of a body with mass m, COM ci and inertia Ii about ci.
-Eigen::Matrix3d shifted(const Eigen::Matrix3d& Ii, double m, const Eigen::Vector3d& ci, const Eigen::Vector3d& c) {
+
+Eigen::Matrix3d parallelAxis(const Eigen::Matrix3d& Ii, double m, const Eigen::Vector3d& ci, const Eigen::Vector3d& c) {
   const Eigen::Vector3d d = ci - c;
   return Ii + m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
 }
-}  // namespace
 
 void RobotModel::addPayload(const Payload& p) {
   Link& L = links.at(static_cast<size_t>(linkIndex(tool->link)));
@@ -217,7 +206,7 @@ void RobotModel::addPayload(const Payload& p) {
   const Eigen::Matrix3d I2 = tool->offset.R * p.inertia.matrix() * tool->offset.R.transpose();  // its axes, link frame
   const double m = L.mass + p.mass;
   const Eigen::Vector3d c = (L.mass * L.com + p.mass * c2) / m;
-  L.inertia = fromMatrix(shifted(L.inertia.matrix(), L.mass, L.com, c) + shifted(I2, p.mass, c2, c));  // parallel-axis theorem
+  L.inertia = Inertia::fromMatrix(parallelAxis(L.inertia.matrix(), L.mass, L.com, c) + parallelAxis(I2, p.mass, c2, c));
   L.mass = m;
   L.com = c;
   payload = p;

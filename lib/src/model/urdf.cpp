@@ -106,13 +106,10 @@ struct MassProps {
     return mass > 0 ? Eigen::Vector3d(s / mass) : Eigen::Vector3d::Zero();
   }
   Eigen::Matrix3d inertiaAboutCom() const {
-    // parallel-axis theorem: I = sum I_i + m_i (|d_i|^2 E - d_i d_i^T), d_i = c_i - c
+    // parallel-axis theorem (model.hpp): I = sum I_i + m_i (|d_i|^2 E - d_i d_i^T), d_i = c_i - c
     const Eigen::Vector3d c = com();
     Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
-    for (const auto& p : parts) {
-      const Eigen::Vector3d d = p.c - c;
-      I += p.Ic + p.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
-    }
+    for (const auto& p : parts) I += parallelAxis(p.Ic, p.m, p.c, c);
     return I;
   }
 };

@@ -39,8 +39,9 @@ struct ContactPoint {
 /// the surface, the two poles on the local z axis included. Deterministic; `labels` gets
 /// "<kind><index>" per point.
 std::vector<Eigen::Vector3d> shapeContactPoints(const Shape& s, double spacing_m, std::vector<std::string>* labels = nullptr);
-/// The largest distance from a point of the shape's surface to its nearest candidate point (a bound
-/// of the discretization, docs/formats.md): a surface point moves at most |omega| times this faster.
+/// The largest distance from a point of the shape's surface to its nearest candidate point (exact for
+/// rods, cylinders and boxes; for the sphere's lattice an estimate with a 1.1 margin over a Monte Carlo
+/// measurement; docs/formats.md): a surface point moves at most |omega| times this faster.
 double shapeContactGap(const Shape& s, double spacing_m);
 
 struct AssessOptions {
@@ -52,10 +53,13 @@ struct AssessOptions {
   std::map<std::string, Eigen::Vector3d> normal_world;       ///< per link: a fixed contact normal
   std::vector<std::string> exclude_links, exclude_points;    ///< as given
   std::map<std::string, std::vector<Shape>> contact_shapes;  ///< extra geometry per link (geometry only)
-  double contact_area_cm2 = 0;                               ///< > 0: the pressure-based limit too
-  std::vector<int> locked_joints;                            ///< held in the contact (not in m_R)
-  bool base_free = false;                                    ///< base mobilities take part in m_R
+  /// per contact shape: under the link's cover ("cover": true); default bare (the safe side)
+  std::map<std::string, std::vector<bool>> contact_shape_covered;
+  double contact_area_cm2 = 0;     ///< > 0: the pressure-based limit too
+  std::vector<int> locked_joints;  ///< held in the contact (not in m_R)
+  bool base_free = false;          ///< base mobilities take part in m_R
   bool tool_point = true, payload_point = true;
+  bool tool_covered = false;  ///< the tool point under the link's cover ("tool_cover": true); default bare
 };
 
 /// Reads the scenario's "assess" block (every key optional). InputError with file and JSON path.
@@ -98,6 +102,8 @@ struct AssessRow {
   TransientLimit limit;          ///< mu, stiffnesses, v_max bare / covered / pressure, energy limit (speed-limit's)
   double energy_J = 0;           ///< mu v^2 / 2 at the point's speed
   double ratio = 0;              ///< speed / v_max
+  /// speed / v_max with ISO/TS 15066 A.3's own estimate m_R = M/2 + m_L (the moving links' mass M)
+  double ratio_iso_simple_m_R = 0;
 };
 
 struct AssessSampleWorst {
@@ -138,6 +144,8 @@ struct AssessResult {
   std::map<std::string, double> gap_m;
   std::vector<std::string> warnings;
   size_t samples = 0;
+  double m_R_iso_simple_kg = 0;         ///< ISO/TS 15066 A.3's m_R = M/2 + m_L (the moving links, the payload)
+  double max_ratio_iso_simple_m_R = 0;  ///< the largest ratio with that m_R (beside max_ratio's effective mass)
   double max_ratio = 0;
   /// the uniform factor every speed of the trajectory must be multiplied by to reach max ratio 1
   /// (t' = t / s): 1 / max_ratio; >= 1 compliant with margin; none when no point moves toward a contact

@@ -80,6 +80,15 @@ struct SpeedLimitResult {
   bool any_fail = false;
 };
 
+/// ISO/TS 15066 A.3's simple estimate of the robot's effective mass, m_R = M/2 + m_L: M the mass of the
+/// moving parts (the links with a free, not locked, joint on their chain to the base; with base_free
+/// every link and the base), m_L the scenario's payload when it moves.
+struct IsoSimpleMass {
+  double moving_kg = 0, payload_kg = 0;
+  double m_R_kg() const { return moving_kg / 2 + payload_kg; }
+};
+IsoSimpleMass isoSimpleMass(const RobotModel& robot, const std::vector<int>& locked_joints, bool base_free);
+
 /// The analysis one configuration at a time, so that a trajectory streams through it (memory does
 /// not grow with its length). Holds one Multibody of the robot.
 class SpeedLimitAnalysis {

@@ -24,7 +24,13 @@ struct Transform {
 struct Inertia {
   double ixx = 0, iyy = 0, izz = 0, ixy = 0, ixz = 0, iyz = 0;
   Eigen::Matrix3d matrix() const;
+  static Inertia fromMatrix(const Eigen::Matrix3d& I);  ///< the upper triangle of a symmetric tensor
 };
+
+/// The parallel-axis theorem: the inertia about point c of a body of mass m whose inertia about its
+/// own CoM ci is Ii (same axes): Ii + m (|d|^2 E - d d^T), d = ci - c. The one combiner of mass
+/// properties (payloads, URDF fixed-joint merges).
+Eigen::Matrix3d parallelAxis(const Eigen::Matrix3d& Ii, double m, const Eigen::Vector3d& ci, const Eigen::Vector3d& c);
 
 enum class ShapeType { None, Rod, Cylinder, HollowCylinder, Box, Sphere };
 

@@ -18,7 +18,12 @@ std::vector<Eigen::VectorXd> centralDifferences(const std::vector<double>& t, co
   std::vector<Eigen::VectorXd> d(n);
   d[0] = (q[1] - q[0]) / (t[1] - t[0]);  // one-sided at the ends
   d[n - 1] = (q[n - 1] - q[n - 2]) / (t[n - 1] - t[n - 2]);
-  for (size_t i = 1; i + 1 < n; ++i) d[i] = (q[i + 1] - q[i - 1]) / (t[i + 1] - t[i - 1]);
+  // inside: the three-point formula for non-uniform steps (second order for any h1, h2; for equal
+  // steps it is (q+ - q-) / 2h)
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const double h1 = t[i] - t[i - 1], h2 = t[i + 1] - t[i];
+    d[i] = (h1 * h1 * q[i + 1] - h2 * h2 * q[i - 1] + (h2 * h2 - h1 * h1) * q[i]) / (h1 * h2 * (h1 + h2));
+  }
   return d;
 }
 
@@ -81,9 +86,11 @@ struct Plan {
   std::vector<std::vector<int>> link_points;  ///< per link: point indices
   std::vector<std::vector<int>> entry;        ///< per point, per k-th region: index into per_link_region
   std::vector<const Cover*> cover;            ///< per point
+  /// per point, per k-th region: v_max with ISO/TS 15066 A.3's m_R = M/2 + m_L (constant over the run)
+  std::vector<std::vector<double>> v_max_iso_simple;
 };
 
-Plan makePlan(const RobotModel& robot, AssessResult& res) {
+Plan makePlan(const RobotModel& robot, AssessResult& res, double contact_area_cm2) {
   Plan p;
   p.entry.resize(res.points.size());
   p.cover.resize(res.points.size());
@@ -106,6 +113,11 @@ Plan makePlan(const RobotModel& robot, AssessResult& res) {
       p.cover[static_cast<size_t>(pi)] = cp.use_cover && l.cover ? &*l.cover : nullptr;
     }
   }
+  p.v_max_iso_simple.resize(res.points.size());
+  for (size_t pi = 0; pi < res.points.size(); ++pi)
+    for (int ri : res.points[pi].regions)
+      p.v_max_iso_simple[pi].push_back(
+          *transientLimit(*res.regions[static_cast<size_t>(ri)], res.m_R_iso_simple_kg, p.cover[pi], contact_area_cm2).v_max);
   return p;
 }
 
@@ -142,6 +154,9 @@ class SampleEvaluator {
     const ContactPoint& cp = res_.points[pi];
     const Eigen::Vector3d r = k.R * cp.xyz_link;
     const Eigen::Vector3d v = k.v0 + k.w.cross(r);
+    if (!v.allFinite() || !std::isfinite(v.norm()))
+      throw AnalysisError("sample " + std::to_string(si) + " (t = " + fmtNum(t) + " s): the velocity of point '" + cp.name +
+                          "' is not finite (check the trajectory's qdot or its time steps)");
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
     if (cp.normal_world)
       n = *cp.normal_world;
@@ -165,6 +180,11 @@ class SampleEvaluator {
       row.region = ri;
       row.limit = transientLimit(*res_.regions[static_cast<size_t>(ri)], row.m_R_kg, cover, o_.contact_area_cm2);
       row.ratio = row.speed_m_per_s / *row.limit.v_max;
+      if (!std::isfinite(row.ratio))
+        throw AnalysisError("sample " + std::to_string(si) + " (t = " + fmtNum(t) + " s), point '" + cp.name +
+                            "': the ratio is not finite (speed " + fmtNum(row.speed_m_per_s) + " m/s)");
+      row.ratio_iso_simple_m_R = row.speed_m_per_s / plan_.v_max_iso_simple[pi][kr];
+      res_.max_ratio_iso_simple_m_R = std::max(res_.max_ratio_iso_simple_m_R, row.ratio_iso_simple_m_R);
       row.energy_J = 0.5 * row.limit.mu_kg * row.speed_m_per_s * row.speed_m_per_s;
       if (all_rows) all_rows(res_, row);
       double& rm = sw.region_max_ratio[static_cast<size_t>(ri)];
@@ -180,6 +200,32 @@ class SampleEvaluator {
   const Plan& plan_;
   Multibody mb_;
 };
+
+/// What the model leaves out that can make a ratio too low (the unsafe side), said in the output.
+void modelWarnings(const RobotModel& robot, const AssessOptions& o, const AssessTrajectory& traj, AssessResult& res) {
+  std::string no_drive;
+  for (size_t j = 0; j < robot.joints.size(); ++j) {
+    const Joint& jt = robot.joints[j];
+    const bool locked = std::find(o.locked_joints.begin(), o.locked_joints.end(), static_cast<int>(j)) != o.locked_joints.end();
+    if (jt.mode != JointMode::Passive && !jt.drive && !locked) no_drive += (no_drive.empty() ? "'" : ", '") + jt.name + "'";
+  }
+  if (!no_drive.empty())
+    res.warnings.push_back("joints " + no_drive +
+                           " have no drive (rotor inertia): m_R leaves the reflected inertia out, so it is under-stated and v_max "
+                           "over-stated (the unsafe side); give each joint a \"drive\" block (docs/formats.md)");
+  if (!(o.contact_area_cm2 > 0))
+    res.warnings.push_back(
+        "the pressure limits are not checked (no assess.contact_area_cm2): at edges, corners and other small contact areas "
+        "ISO/TS 15066's pressure limit can govern, so v_max may be over-stated there (the unsafe side)");
+  if (traj.velocity_source.rfind("central differences", 0) == 0)
+    res.warnings.push_back(
+        "the velocities are differenced from q (no qdot columns): differencing and sampling under-state the speed's peaks "
+        "between samples (the unsafe side); give qdot columns at a fine time step");
+  res.warnings.push_back(
+      "the contact normal is the point's velocity direction (where normal_world does not fix it): the largest ratio over all "
+      "normals is higher where that direction is not an eigenvector of the point's mobility (a review measured +0.3 % on "
+      "the UR5 example's maximum, up to +63 % at single points): the ratios may be under-stated (the unsafe side)");
+}
 
 void summarize(AssessResult& res, const AssessTrajectory& traj) {
   for (const auto& sw : res.per_sample) {
@@ -232,7 +278,9 @@ AssessResult analyseAssess(const RobotModel& robot, const AssessOptions& o, cons
                            "' has no shape (nor a contact shape): no candidate points on it, so the assessment does not cover it "
                            "(the unsafe side: give it a shape or an assess contact_shapes entry)");
   if (robot.base.moving()) res.warnings.push_back("the moving base's own body is not assessed (points are on the arm links only)");
-  const Plan plan = makePlan(robot, res);
+  modelWarnings(robot, o, traj, res);
+  res.m_R_iso_simple_kg = isoSimpleMass(robot, o.locked_joints, o.base_free).m_R_kg();
+  const Plan plan = makePlan(robot, res, o.contact_area_cm2);
   SampleEvaluator ev(robot, o, res, plan);
   res.samples = traj.states.size();
   res.per_sample.resize(res.samples);
@@ -244,6 +292,12 @@ AssessResult analyseAssess(const RobotModel& robot, const AssessOptions& o, cons
     ev.run(si, sw.t_s, traj.states[si], sw, all_rows);
   }
   summarize(res, traj);
+  if (res.max_ratio_iso_simple_m_R > res.max_ratio)
+    res.warnings.push_back("ISO/TS 15066 A.3's own estimate of the robot's mass, m_R = M/2 + m_L = " + fmtNum(res.m_R_iso_simple_kg) +
+                           " kg, gives a larger ratio (" + fmtNum(res.max_ratio_iso_simple_m_R) +
+                           ") than the effective mass along the contact normal (max_ratio " + fmtNum(res.max_ratio) +
+                           "): the effective mass is the physics of the hit, the standard's estimate is its simpler bound; "
+                           "the verdict uses the effective mass (see max_ratio_iso_simple_m_R)");
   return res;
 }
 

@@ -71,7 +71,7 @@ Shape contactShape(const JsonView& v) {
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
   if (auto a = v.numbers("rpy", 3, true)) rpy = Eigen::Vector3d((*a)[0], (*a)[1], (*a)[2]);
   s.origin = Transform::fromXyzRpy(xyz, rpy);
-  v.allow({"source", "name"});
+  v.allow({"source", "name", "cover"});
   v.finish();
   return s;
 }
@@ -143,7 +143,13 @@ void readLinkMaps(const JsonView& v, const RobotModel& r, AssessOptions& o) {
       requireLink(*cs, it.key(), r);
       JsonView list = cs->at(it.key());
       if (!list.isArray()) list.fail("expected a list of shapes");
-      for (size_t i = 0; i < list.size(); ++i) o.contact_shapes[it.key()].push_back(contactShape(list[i]));
+      for (size_t i = 0; i < list.size(); ++i) {
+        const bool covered = list[i].has("cover") && list[i].boolean("cover", false);
+        if (covered && !r.links[static_cast<size_t>(r.linkIndex(it.key()))].cover)
+          list[i].failKey("cover", "link '" + it.key() + "' has no cover");
+        o.contact_shapes[it.key()].push_back(contactShape(list[i]));
+        o.contact_shape_covered[it.key()].push_back(covered);
+      }
     }
   }
   o.exclude_links = nameList(v, "exclude_links");
@@ -181,6 +187,9 @@ AssessOptions parseAssessOptions(const Scenario& sc) {
   o.tool_point = v.boolean("tool", true);
   if (o.tool_point && v.has("tool") && !r.tool) v.failKey("tool", "the robot has no tool point");
   o.tool_point = o.tool_point && r.tool.has_value();
+  o.tool_covered = v.boolean("tool_cover", false);
+  if (o.tool_covered && o.tool_point && !r.links[static_cast<size_t>(r.linkIndex(r.tool->link))].cover)
+    v.failKey("tool_cover", "the tool's link '" + r.tool->link + "' has no cover");
   o.payload_point = v.boolean("payload", true);
   if (o.payload_point && v.has("payload") && !r.payload) v.failKey("payload", "the scenario has no payload");
   o.payload_point = o.payload_point && r.payload.has_value();

@@ -148,14 +148,46 @@ double shapeContactGap(const Shape& s, double h) {
                               s.size.z() / intervals(s.size.z(), h));
       return std::max({half(d.x(), d.y()), half(d.x(), d.z()), half(d.y(), d.z())});
     }
-    case ShapeType::Sphere: {  // a lattice cell of area 4 pi r^2 / N, taken as a square (an estimate)
+    case ShapeType::Sphere: {
+      // a lattice cell of area 4 pi r^2 / N taken as a square gives 0.92 x the lattice's covering radius
+      // (a review's Monte Carlo: the true one is 1.08-1.09 x this estimate for N = 14 ... 1000): x 1.1
       const double a = std::sqrt(4 * M_PI * s.radius * s.radius / sphereCount(s.radius, h));
-      return half(a, a);
+      return 1.1 * half(a, a);
     }
     default:
       return 0;
   }
 }
+
+namespace {
+/// The shape grown by a cover of thickness t: its outer surface, where a person meets it (a rod becomes
+/// a cylinder of radius t; a cylinder's and a sphere's radius, a box's half-edges grow by t, the
+/// cylinder's length by t at each end). Points there are farther from the joint axes than on the core,
+/// so they move faster: the safe side.
+Shape coverSurface(Shape s, double t) {
+  switch (s.type) {
+    case ShapeType::Rod:
+      s.type = ShapeType::Cylinder;
+      s.radius = 0;
+      [[fallthrough]];
+    case ShapeType::Cylinder:
+    case ShapeType::HollowCylinder:
+      s.radius += t;
+      s.origin = s.origin * Transform{Eigen::Matrix3d::Identity(), Eigen::Vector3d(-t, 0, 0)};
+      s.length += 2 * t;
+      break;
+    case ShapeType::Box:
+      s.size += Eigen::Vector3d::Constant(2 * t);
+      break;
+    case ShapeType::Sphere:
+      s.radius += t;
+      break;
+    case ShapeType::None:
+      break;
+  }
+  return s;
+}
+}  // namespace
 
 ContactPointSet contactPoints(const RobotModel& robot, const AssessOptions& o) {
   ContactPointSet set;
@@ -177,25 +209,40 @@ ContactPointSet contactPoints(const RobotModel& robot, const AssessOptions& o) {
   };
   for (const Link& l : robot.links) {
     std::vector<Shape> shapes;
-    if (l.shape.type != ShapeType::None) shapes.push_back(l.shape);
-    if (auto it = o.contact_shapes.find(l.name); it != o.contact_shapes.end())
+    std::vector<bool> covered;  // the shape's points are on the link's cover (its outer surface)
+    if (l.shape.type != ShapeType::None) {
+      shapes.push_back(l.shape);
+      covered.push_back(l.cover.has_value());
+    }
+    if (auto it = o.contact_shapes.find(l.name); it != o.contact_shapes.end()) {
       shapes.insert(shapes.end(), it->second.begin(), it->second.end());
+      const auto& c = o.contact_shape_covered.at(l.name);
+      covered.insert(covered.end(), c.begin(), c.end());
+    }
     if (shapes.empty() && !excludedLink(l.name)) {
       set.links_not_covered.push_back(l.name);
       continue;
     }
     size_t index = 0;
-    for (const Shape& s : shapes) {
+    for (size_t k = 0; k < shapes.size(); ++k) {
+      const Shape s = covered[k] ? coverSurface(shapes[k], l.cover->thickness) : shapes[k];
       if (pointEstimate(s, o.spacing_m) > kMaxPoints)
         throw InputError(o.file, "/assess/spacing_m",
                          "link '" + l.name + "' would have more than " + std::to_string(kMaxPoints) + " candidate points at a spacing of " +
                              fmtNum(o.spacing_m) + " m: give a larger spacing");
       for (const Eigen::Vector3d& p : shapeContactPoints(s, o.spacing_m))
-        add({l.name + "/" + kindOf(s.type) + std::to_string(index++), l.name, kindOf(s.type), p, true, {}, std::nullopt});
+        add({l.name + "/" + kindOf(shapes[k].type) + std::to_string(index++),
+             l.name,
+             kindOf(shapes[k].type),
+             p,
+             covered[k],
+             {},
+             std::nullopt});
       set.gap_m[l.name] = std::max(set.gap_m[l.name], shapeContactGap(s, o.spacing_m));
     }
   }
-  if (o.tool_point) add({"tool", robot.tool->link, "tool", robot.tool->offset.p, true, {}, std::nullopt});
+  // the tool point is bare unless the scenario puts it under the link's cover (a gripper is not covered)
+  if (o.tool_point) add({"tool", robot.tool->link, "tool", robot.tool->offset.p, o.tool_covered, {}, std::nullopt});
   // the payload's centre of mass (it has no geometry): its own surface is not the link's cover
   if (o.payload_point)
     add({"payload", robot.payload->link, "payload", robot.tool->offset.apply(robot.payload->com), false, {}, std::nullopt});

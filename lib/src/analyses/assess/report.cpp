@@ -45,6 +45,21 @@ std::string num(double v, int sig = 4) {
 }
 std::string num(const std::optional<double>& v, int sig = 4) { return v ? num(*v, sig) : "&mdash;"; }
 
+/// A number rounded toward the safe side for the page: a ratio up, a permitted speed or factor down
+/// (`up` false), to 4 significant digits, or 8 within 1e-3 of 1 (so 1.00004 does not read as 1).
+std::string directed(double v, bool up) {
+  if (!std::isfinite(v)) return "&mdash;";
+  if (v == 0) return "0";
+  const int sig = std::abs(v - 1) < 1e-3 ? 8 : 4;
+  const double scale = std::pow(10.0, std::floor(std::log10(std::abs(v))) - (sig - 1));
+  const double x = v / scale;
+  const double r = (up ? std::ceil(x - 1e-9 * std::abs(x)) : std::floor(x + 1e-9 * std::abs(x))) * scale;
+  return num(r, sig);
+}
+std::string ratioUp(double v) { return directed(v, true); }
+std::string down(double v) { return directed(v, false); }
+std::string down(const std::optional<double>& v) { return v ? down(*v) : "&mdash;"; }
+
 /// SVG coordinates: fixed 2 decimals (deterministic, compact).
 std::string crd(double v) {
   char b[32];
@@ -134,8 +149,8 @@ std::string regionPlot(const AssessResult& r, size_t ri, double y_max) {
 std::string rowCells(const AssessResult& r, const AssessRow& x) {
   std::ostringstream s;
   const ContactPoint& p = r.points[static_cast<size_t>(x.point)];
-  s << "<td class=\"n " << ratioCellClass(x.ratio) << "\">" << num(x.ratio) << "</td><td class=\"n\">" << num(x.t_s) << "</td><td>"
-    << esc(p.name) << "</td><td class=\"n\">" << num(x.speed_m_per_s) << "</td><td class=\"n\">" << num(x.limit.v_max)
+  s << "<td class=\"n " << ratioCellClass(x.ratio) << "\">" << ratioUp(x.ratio) << "</td><td class=\"n\">" << num(x.t_s) << "</td><td>"
+    << esc(p.name) << "</td><td class=\"n\">" << num(x.speed_m_per_s) << "</td><td class=\"n\">" << down(x.limit.v_max)
     << "</td><td class=\"n\">" << (x.m_R_kg ? num(*x.m_R_kg) : "&infin;") << "</td><td class=\"n\">" << num(x.limit.mu_kg)
     << "</td><td class=\"n\">" << num(x.energy_J) << "</td><td class=\"n\">" << num(x.limit.energy_limit_J) << "</td>";
   return s.str();
@@ -168,20 +183,24 @@ void summary(std::ostringstream& h, const AssessResult& r, const AssessReportCon
 void verdict(std::ostringstream& h, const AssessResult& r, const AssessReportContext& c) {
   h << "<h2>Result</h2><p>";
   if (r.any_violation())
-    h << "<span class=\"fail\">EXCEEDS</span> ISO/TS 15066's transient limits: largest ratio speed / v_max = <b>" << num(r.max_ratio)
+    h << "<span class=\"fail\">EXCEEDS</span> ISO/TS 15066's transient limits: largest ratio speed / v_max = <b>" << ratioUp(r.max_ratio)
       << "</b>, first at t = " << num(r.first_violation_t_s) << " s; " << r.violation_samples << " of " << r.samples << " samples exceed.";
   else if (r.speed_scale_factor)
     h << "<span class=\"pass\">WITHIN</span> ISO/TS 15066's transient limits at every candidate point and sample: largest ratio "
-      << num(r.max_ratio) << ".";
+      << ratioUp(r.max_ratio) << ".";
   else
     h << "<span class=\"pass\">NO APPROACH</span>: no candidate point moves toward a contact.";
   h << "</p>";
   if (r.speed_scale_factor)
-    h << "<p>Uniform speed-scaling factor <b>" << num(*r.speed_scale_factor)
+    h << "<p>Uniform speed-scaling factor <b>" << down(*r.speed_scale_factor)
       << "</b> (= 1 / largest ratio): every speed of the trajectory multiplied by it (time stretched by its inverse) gives a largest "
          "ratio of exactly 1. "
       << (*r.speed_scale_factor < 1 ? "The robot must slow down to this fraction of its planned speed." : "The trajectory has this margin.")
       << "</p>";
+  if (r.max_ratio_iso_simple_m_R > 0)
+    h << "<p>With ISO/TS 15066 A.3's own estimate of the robot's mass, m_R = M/2 + m_L = " << num(r.m_R_iso_simple_kg)
+      << " kg, instead of the effective mass along the contact normal: largest ratio " << ratioUp(r.max_ratio_iso_simple_m_R) << ", factor "
+      << down(1 / r.max_ratio_iso_simple_m_R) << ".</p>";
   if (r.worst.sample >= 0) {
     const ContactPoint& p = r.points[static_cast<size_t>(r.worst.point)];
     h << "<p>Worst case: point <b>" << esc(p.name) << "</b> on <b>" << esc(p.link) << "</b> against <b>"
@@ -209,7 +228,7 @@ void plots(std::ostringstream& h, const AssessResult& r) {
     for (const auto& ps : r.per_sample)
       if (ri < ps.region_max_ratio.size()) m = std::max(m, ps.region_max_ratio[ri]);
     h << "<h3 style=\"font-size:14px;margin:10px 0 0 0;color:" << kColours[ri % 12] << "\">" << esc(r.regions[ri]->name)
-      << " <span class=\"small\">(largest ratio " << num(m) << ")</span></h3>" << regionPlot(r, ri, y_max);
+      << " <span class=\"small\">(largest ratio " << ratioUp(m) << ")</span></h3>" << regionPlot(r, ri, y_max);
   }
 }
 
@@ -231,7 +250,7 @@ void linkTable(std::ostringstream& h, const AssessResult& r) {
       else if (w->worst.sample < 0)
         h << "<td class=\"small\">no approach</td>";
       else
-        h << "<td class=\"n " << ratioCellClass(w->worst.ratio) << "\">" << num(w->worst.ratio) << "<br><span class=\"small\">t "
+        h << "<td class=\"n " << ratioCellClass(w->worst.ratio) << "\">" << ratioUp(w->worst.ratio) << "<br><span class=\"small\">t "
           << num(w->worst.t_s) << " s</span></td>";
     }
     h << "</tr>";
@@ -272,8 +291,8 @@ void worstCases(std::ostringstream& h, const AssessResult& r) {
          "factor</th></tr>";
     for (const auto& s : r.segments)
       h << "<tr><td>" << esc(s.name) << "</td><td class=\"n\">" << num(s.t_start_s) << "</td><td class=\"n\">" << num(s.t_end_s)
-        << "</td><td class=\"n " << ratioCellClass(s.max_ratio) << "\">" << num(s.max_ratio) << "</td><td class=\"n\">"
-        << num(s.speed_scale_factor) << "</td></tr>";
+        << "</td><td class=\"n " << ratioCellClass(s.max_ratio) << "\">" << ratioUp(s.max_ratio) << "</td><td class=\"n\">"
+        << down(s.speed_scale_factor) << "</td></tr>";
     h << "</table>";
   }
 }
@@ -288,17 +307,22 @@ void assumptions(std::ostringstream& h, const AssessResult& r) {
        "J<sup>T</sup> "
        "u) with the joints that are held in the contact removed, the drives' reflected inertia and the payload in M, the base's "
        "constraint as the model has it. It depends on the configuration only.</li>"
-       "<li><b>Contact normal</b>: the direction of the point's velocity (the worst case: the whole speed goes into the contact) "
-       "unless the scenario fixes it. A point moving away from a contact counts as speed 0.</li>"
+       "<li><b>Contact normal</b>: the direction of the point's velocity (the whole speed goes into the contact) unless the "
+       "scenario fixes it. It is not always the worst normal: where the point's mobility is not isotropic a normal off the "
+       "velocity can give a lower m_R and a larger ratio, so the ratios may be under-stated (the unsafe side). A point moving "
+       "away from a contact counts as speed 0.</li>"
        "<li><b>Candidate points</b> on each link's shape at the scenario's spacing, plus the tool and the payload. Between two candidates "
        "a "
-       "surface point may move faster by at most |&omega;| times the gap (per link in the JSON output, <code>gap_m</code>).</li>"
+       "surface point may move faster by at most |&omega;| times the gap (per link in the JSON output, <code>point_gap_m</code>). On "
+       "a covered link the points are on the cover's outer surface; the tool point and contact shapes are bare unless the scenario "
+       "says they are covered.</li>"
        "<li><b>Speed-scaling factor</b> s = 1 / largest ratio: m_R does not depend on the speed and the ratio is linear in it, so the "
        "trajectory with every speed times s (time divided by s) has a largest ratio of exactly 1.</li></ul>"
        "<p><b>What hs-tool does not model here</b>: quasi-static (clamping) contact, which has lower limits (F_QS, not 2 F_QS) &mdash; "
-       "assess only transient contact; the person's own motion (the relative speed is taken as the robot point's speed); pressure "
-       "limits unless the scenario gives a contact area; the robot's reaction after the contact (braking, clutch release: use "
-       "<code>hs-tool impact</code>); the cover's bottoming out beyond the linear series spring; skull, forehead and face, where ISO/TS "
+       "assess only transient contact; the person's own motion toward the robot (the relative speed is taken as the robot "
+       "point's speed: a person walking into the arm makes it higher, the unsafe side); pressure limits unless the scenario gives a "
+       "contact area (the unsafe side at edges and corners); speed peaks between samples; the robot's reaction after the contact "
+       "(braking, clutch release: use <code>hs-tool impact</code>); skull, forehead and face, where ISO/TS "
        "15066 permits no transient contact at all (they are not assessed: such contact must be prevented by design); links without "
        "geometry (listed above when any).</p>";
   h << "<p class=\"small\">Body model: " << esc(kIso15066Source)

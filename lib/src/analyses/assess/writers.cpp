@@ -7,7 +7,8 @@ namespace {
 
 const char* const kMethod =
     "ISO/TS 15066 Annex A.3 transient contact at every sample: candidate points on the links' shapes, contact normal the "
-    "point's velocity direction (worst case) unless normal_world fixes it, m_R = 1/(u^T J N (N^T M N)^-1 N^T J^T u) with the "
+    "point's velocity direction (not always the worst normal: see warnings) unless normal_world fixes it, m_R = 1/(u^T J N (N^T M N)^-1 "
+    "N^T J^T u) with the "
     "drives and payload in M, mu = (1/m_H + 1/m_R)^-1, v_max = F_transient / sqrt(mu k) (cover in series where the link has "
     "one), ratio = speed / v_max";
 
@@ -26,6 +27,7 @@ OJson rowJson(const AssessResult& r, const AssessRow& x) {
   j["link"] = p.link;
   j["region"] = b.id;
   j["ratio"] = x.ratio;
+  j["ratio_iso_simple_m_R"] = x.ratio_iso_simple_m_R;
   j["speed_m_per_s"] = x.speed_m_per_s;
   j["v_max_m_per_s"] = optJson(x.limit.v_max);
   j["normal_world"] = vec(x.normal_world);
@@ -69,6 +71,9 @@ OJson summaryJson(const AssessResult& r) {
   s["contact_points"] = r.points.size();
   s["max_ratio"] = r.max_ratio;
   s["speed_scale_factor"] = optJson(r.speed_scale_factor);
+  s["m_R_iso_simple_kg"] = r.m_R_iso_simple_kg;
+  s["max_ratio_iso_simple_m_R"] = r.max_ratio_iso_simple_m_R;
+  s["speed_scale_factor_iso_simple_m_R"] = r.max_ratio_iso_simple_m_R > 0 ? OJson(1 / r.max_ratio_iso_simple_m_R) : OJson(nullptr);
   s["compliant"] = !r.any_violation();
   s["first_violation_t_s"] = optJson(r.first_violation_t_s);
   s["violation_samples"] = r.violation_samples;

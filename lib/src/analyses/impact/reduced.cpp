@@ -109,8 +109,7 @@ ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, cons
     for (size_t k = 0; k < nj; ++k)
       if (inSubtree(robot, static_cast<int>(k), static_cast<int>(j))) b.inboard.push_back(static_cast<int>(k));
     if (b.moving) {
-      const Eigen::Vector3d d = b.r0 - M.O;
-      IO += b.I0 + b.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+      IO += parallelAxis(b.I0, b.m, b.r0, M.O);
       M.m_sub += b.m;
       M.G0 += b.m * b.r0;
     }

@@ -149,22 +149,30 @@ std::string coveredLimitedByText(const TransientLimit& l) {
   }
 }
 
-SpeedLimitAnalysis::SpeedLimitAnalysis(const RobotModel& robot, const SpeedLimitOptions& o)
-    : robot_(robot), o_(o), mb_(std::make_unique<Multibody>(robot)) {
+IsoSimpleMass isoSimpleMass(const RobotModel& robot, const std::vector<int>& locked_joints, bool base_free) {
   // The standard's simple estimate m_R = M/2 + m_L, M = mass of the moving parts: the links with a
   // free (not locked) joint on their chain to the base.
+  IsoSimpleMass m;
   for (const auto& l : robot.links) {
     bool moves = false;
     for (int j : robot.chainToBase(robot.jointOfChild(l.name)))
-      moves = moves || std::find(o.locked_joints.begin(), o.locked_joints.end(), j) == o.locked_joints.end();
+      moves = moves || std::find(locked_joints.begin(), locked_joints.end(), j) == locked_joints.end();
     // a scenario's payload (merged into the tool link, issue 17) is the standard's m_L, not part of M
     const double m_payload = robot.payload && robot.payload->link == l.name ? robot.payload->mass : 0.0;
-    if (moves || o.base_free) {
-      moving_mass_ += l.mass - m_payload;  // a free base carries every link
-      payload_mass_ += m_payload;
+    if (moves || base_free) {
+      m.moving_kg += l.mass - m_payload;  // a free base carries every link
+      m.payload_kg += m_payload;
     }
   }
-  if (o.base_free) moving_mass_ += robot.base.mass;  // and itself (review of issue 14, finding 9)
+  if (base_free) m.moving_kg += robot.base.mass;  // and itself (review of issue 14, finding 9)
+  return m;
+}
+
+SpeedLimitAnalysis::SpeedLimitAnalysis(const RobotModel& robot, const SpeedLimitOptions& o)
+    : robot_(robot), o_(o), mb_(std::make_unique<Multibody>(robot)) {
+  const IsoSimpleMass m = isoSimpleMass(robot, o.locked_joints, o.base_free);
+  moving_mass_ = m.moving_kg;
+  payload_mass_ = m.payload_kg;
 }
 
 SpeedLimitAnalysis::~SpeedLimitAnalysis() = default;
