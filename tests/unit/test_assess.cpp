@@ -123,7 +123,7 @@ std::string inputError(const std::function<void(Json&)>& edit) {
 }  // namespace
 
 // Acceptance: one sample, one point, one region by hand. m_R = 1 / (u^T J M^-1 J^T u) (ISO/TS 15066 A.3
-// with Khatib's operational-space mass), u = v / |v|, v = J qdot; mu = (1/m_H + 1/m_R)^-1;
+// with Khatib's operational-space mass), u the worst normal (below), v = J qdot; mu = (1/m_H + 1/m_R)^-1;
 // v_max = F / sqrt(mu k) with hand/fingers F = 280 N, k = 75 N/mm, m_H = 0.6 kg (Tables A.2, A.3).
 TEST(Assess, HandCheckOneSampleOnePointOneRegion) {
   const Scenario sc = loadConfig(writeTemp("2r.json", k2R));
@@ -135,12 +135,21 @@ TEST(Assess, HandCheckOneSampleOnePointOneRegion) {
   const double q1 = 0.3, q2 = 0.7;
   const Eigen::Vector2d qd(0.4, -0.9);
   const Eigen::Matrix2d M = massMatrix2R(q2), J = jacobian2R(q1, q2);
-  const Eigen::Vector2d v = J * qd, u = v.normalized();
-  const double mR = 1.0 / u.dot(J * M.inverse() * J.transpose() * u);
-  const double mH = 0.6, F = 280, k = 75e3, mu = 1.0 / (1.0 / mH + 1.0 / mR), vmax = F / std::sqrt(mu * k);
+  const Eigen::Vector2d v = J * qd;
+  const double mH = 0.6, F = 280, k = 75e3;
+  // the worst normal of a bare point: with P = J M^-1 J^T and Q = P + E/m_H, mu(n) = 1/(n^T Q n), so the
+  // ratio (v.n) sqrt(k) / (F sqrt(n^T Q n)) is largest at n ∝ Q^-1 v (Cauchy-Schwarz); the point moves
+  // in the plane, so the 2 x 2 blocks suffice (the z row of the mobility is 0 and v_z = 0)
+  const Eigen::Matrix2d P = J * M.inverse() * J.transpose(), Q = P + Eigen::Matrix2d::Identity() / mH;
+  const Eigen::Vector2d u = (Q.inverse() * v).normalized();
+  const double mR = 1.0 / u.dot(P * u);
+  const double mu = 1.0 / (1.0 / mH + 1.0 / mR), vmax = F / std::sqrt(mu * k), speed = v.dot(u);
+  EXPECT_NEAR(speed / vmax, std::sqrt(v.dot(Q.inverse() * v)) * std::sqrt(k) / F, 1e-12);  // the maximum's closed form
+  const Eigen::Vector2d uv = v.normalized();                                               // the velocity direction is lower
+  EXPECT_LT(v.norm() / (F / std::sqrt(k / (1.0 / mH + uv.dot(P * uv)))), speed / vmax);
   const AssessRow& w = res.worst;
   ASSERT_EQ(w.sample, 0);
-  EXPECT_NEAR(w.speed_m_per_s, v.norm(), 1e-9);
+  EXPECT_NEAR(w.speed_m_per_s, speed, 1e-9);
   EXPECT_NEAR(w.normal_world.x(), u.x(), 1e-9);
   EXPECT_NEAR(w.normal_world.y(), u.y(), 1e-9);
   ASSERT_TRUE(w.m_R_kg.has_value());
@@ -148,11 +157,11 @@ TEST(Assess, HandCheckOneSampleOnePointOneRegion) {
   EXPECT_NEAR(w.limit.mu_kg, mu, 1e-9);
   EXPECT_NEAR(*w.limit.v_max_bare, vmax, 1e-9);
   EXPECT_NEAR(*w.limit.v_max, vmax, 1e-9);
-  EXPECT_NEAR(w.ratio, v.norm() / vmax, 1e-9);
-  EXPECT_NEAR(w.energy_J, 0.5 * mu * v.squaredNorm(), 1e-9);
+  EXPECT_NEAR(w.ratio, speed / vmax, 1e-9);
+  EXPECT_NEAR(w.energy_J, 0.5 * mu * speed * speed, 1e-9);
   EXPECT_NEAR(*w.limit.energy_limit_J, F * F / (2 * k), 1e-9);  // A.3: 1/2 mu v_max^2 = F^2 / (2k)
   ASSERT_TRUE(res.speed_scale_factor.has_value());
-  EXPECT_NEAR(*res.speed_scale_factor, vmax / v.norm(), 1e-9);
+  EXPECT_NEAR(*res.speed_scale_factor, vmax / speed, 1e-9);
   // a fixed normal: speed = v . n, m_R along n
   const Scenario sc2 = loadConfig(edited("2r-n.json", [](Json& j) { j["assess"]["normal_world"] = {{"link2", {0, 1, 0}}}; }));
   const AssessRow& w2 = run(sc2, scenarioTrajectory(sc2)).worst;
@@ -204,7 +213,8 @@ TEST(Assess, CentralDifferencesWithinTheirErrorBound) {
       }
       text += "\n";
     }
-    const Scenario sc = loadConfig(writeTemp("2r.json", k2R));
+    // a fixed normal (world y): the speed is max(0, v_y), whose error is at most |J| |qdot_fd - qdot| too
+    const Scenario sc = loadConfig(edited("2r-ny.json", [](Json& j) { j["assess"]["normal_world"] = {{"link2", {0, 1, 0}}}; }));
     const AssessTrajectory tr = readAssessTrajectory(writeTemp(with_qdot ? "sin-qd.csv" : "sin.csv", text), sc.robot, sc.state);
     EXPECT_EQ(tr.velocity_source.rfind(with_qdot ? "qdot columns" : "central differences", 0), 0u);
     const AssessResult res = run(sc, tr);
@@ -212,7 +222,7 @@ TEST(Assess, CentralDifferencesWithinTheirErrorBound) {
     for (int i = 0; i < n; ++i) {
       const double t = tr.t_s[static_cast<size_t>(i)];
       const Eigen::Matrix2d J = jacobian2R(q(0, t), q(1, t));
-      const double exact = (J * Eigen::Vector2d(qd(0, t), qd(1, t))).norm();
+      const double exact = std::max(0.0, (J * Eigen::Vector2d(qd(0, t), qd(1, t))).y());
       double dq = 0;  // the bound of |qdot_fd - qdot|
       for (int j = 0; j < 2; ++j) {
         const double e = i == 0 || i == n - 1 ? h * A[j] * w[j] * w[j] / 2 : h * h * A[j] * std::pow(w[j], 3) / 6;
@@ -394,8 +404,10 @@ TEST(Assess, IsoSimpleMassBesideTheEffectiveMass) {
   const AssessResult res = run(sc, scenarioTrajectory(sc));
   EXPECT_DOUBLE_EQ(res.m_R_iso_simple_kg, 1.75);
   const double mu = 1.0 / (1.0 / 0.6 + 1.0 / 1.75), vmax = 280 / std::sqrt(mu * 75e3);
-  EXPECT_NEAR(res.worst.ratio_iso_simple_m_R, res.worst.speed_m_per_s / vmax, 1e-12);
-  EXPECT_NEAR(res.max_ratio_iso_simple_m_R, res.worst.speed_m_per_s / vmax, 1e-12);  // one point, one sample
+  // with a constant m_R the worst normal is the velocity direction: the whole speed |v| = |J qdot|
+  const double speed = (jacobian2R(0.3, 0.7) * Eigen::Vector2d(0.4, -0.9)).norm();
+  EXPECT_NEAR(res.worst.ratio_iso_simple_m_R, speed / vmax, 1e-12);
+  EXPECT_NEAR(res.max_ratio_iso_simple_m_R, speed / vmax, 1e-12);  // one point, one sample
 }
 
 TEST(Assess, WarnsWhatCanMakeTheRatiosTooLow) {
@@ -408,7 +420,7 @@ TEST(Assess, WarnsWhatCanMakeTheRatiosTooLow) {
   };
   EXPECT_TRUE(has("joints 'j1', 'j2' have no drive")) << "no-drive";      // m_R without rotor inertia
   EXPECT_TRUE(has("the pressure limits are not checked")) << "pressure";  // no contact area
-  EXPECT_TRUE(has("the contact normal is the point's velocity direction")) << "normal";
+  EXPECT_FALSE(has("the contact normal is the point's velocity direction")) << "a bare point takes the worst normal";
   EXPECT_FALSE(has("differenced")) << "the scenario's qdot is given";
   // with a drive on each joint and a contact area the first two go
   const Scenario sd = loadConfig(edited("2r-drive.json", [](Json& j) {
@@ -458,6 +470,10 @@ TEST(Assess, CoveredPointsOnTheCoverSurfaceToolBareByDefault) {
     EXPECT_LE(rho, 0.02 + 1e-12) << p.name;
   }
   EXPECT_TRUE(tool_seen);
+  bool warned = false;
+  for (const auto& w : run(sc, scenarioTrajectory(sc)).warnings)
+    warned = warned || w.find("on covered points the contact normal is the point's velocity direction") != std::string::npos;
+  EXPECT_TRUE(warned);
   Json j = Json::parse(k2R);
   covered(j);
   j["assess"]["tool_cover"] = true;

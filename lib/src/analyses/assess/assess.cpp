@@ -171,19 +171,38 @@ class SampleEvaluator {
     row.sample = static_cast<int>(si);
     row.t_s = t;
     row.point = static_cast<int>(pi);
-    row.normal_world = n;
-    row.speed_m_per_s = std::max(0.0, v.dot(n));
-    if (n.squaredNorm() > 0) row.m_R_kg = effectiveMassFromMobility(mobility, n);
+    const double speed_along_n = std::max(0.0, v.dot(n));
+    std::optional<double> m_R_along_n;
+    if (n.squaredNorm() > 0) m_R_along_n = effectiveMassFromMobility(mobility, n);
     const Cover* cover = plan_.cover[pi];
+    // A bare point without a fixed normal: the worst normal in closed form. With Q = P + E/m_H (P the
+    // point's mobility), mu(n) = 1 / (n^T Q n) for a unit n and v_max = F' / sqrt(mu k) (F' the force or
+    // the pressure limit, both independent of n), so the ratio is (v.n) sqrt(k) / (F' sqrt(n^T Q n)),
+    // largest at n ∝ Q^-1 v (Cauchy-Schwarz), sqrt(v^T Q^-1 v) sqrt(k) / F'. A covered point keeps the
+    // velocity direction (its limit depends on mu through the cover's bottoming: no closed form; warned).
+    const bool worst_normal = !cp.normal_world && !cover && v.norm() > 1e-12;
     for (size_t kr = 0; kr < cp.regions.size(); ++kr) {
       const int ri = cp.regions[kr];
       row.region = ri;
+      row.normal_world = n;
+      row.speed_m_per_s = speed_along_n;
+      row.m_R_kg = m_R_along_n;
+      if (worst_normal) {
+        const Eigen::Matrix3d Q = mobility + Eigen::Matrix3d::Identity() / res_.regions[static_cast<size_t>(ri)]->m_H_kg;
+        const Eigen::Vector3d w = Q.ldlt().solve(v);
+        if (w.allFinite() && w.norm() > 0) {
+          row.normal_world = w.normalized();
+          row.speed_m_per_s = std::max(0.0, v.dot(row.normal_world));
+          row.m_R_kg = effectiveMassFromMobility(mobility, row.normal_world);
+        }
+      }
       row.limit = transientLimit(*res_.regions[static_cast<size_t>(ri)], row.m_R_kg, cover, o_.contact_area_cm2);
       row.ratio = row.speed_m_per_s / *row.limit.v_max;
       if (!std::isfinite(row.ratio))
         throw AnalysisError("sample " + std::to_string(si) + " (t = " + fmtNum(t) + " s), point '" + cp.name +
                             "': the ratio is not finite (speed " + fmtNum(row.speed_m_per_s) + " m/s)");
-      row.ratio_iso_simple_m_R = row.speed_m_per_s / plan_.v_max_iso_simple[pi][kr];
+      // with the constant m_R = M/2 + m_L the worst normal is the velocity direction (the whole speed)
+      row.ratio_iso_simple_m_R = speed_along_n / plan_.v_max_iso_simple[pi][kr];
       res_.max_ratio_iso_simple_m_R = std::max(res_.max_ratio_iso_simple_m_R, row.ratio_iso_simple_m_R);
       row.energy_J = 0.5 * row.limit.mu_kg * row.speed_m_per_s * row.speed_m_per_s;
       if (all_rows) all_rows(res_, row);
@@ -221,10 +240,17 @@ void modelWarnings(const RobotModel& robot, const AssessOptions& o, const Assess
     res.warnings.push_back(
         "the velocities are differenced from q (no qdot columns): differencing and sampling under-state the speed's peaks "
         "between samples (the unsafe side); give qdot columns at a fine time step");
-  res.warnings.push_back(
-      "the contact normal is the point's velocity direction (where normal_world does not fix it): the largest ratio over all "
-      "normals is higher where that direction is not an eigenvector of the point's mobility (a review measured +0.3 % on "
-      "the UR5 example's maximum, up to +63 % at single points): the ratios may be under-stated (the unsafe side)");
+  bool covered_free_normal = false;
+  for (const auto& p : res.points) {
+    const Link* l = robot.linkIndex(p.link) >= 0 ? &robot.links[static_cast<size_t>(robot.linkIndex(p.link))] : nullptr;
+    covered_free_normal = covered_free_normal || (p.use_cover && l && l->cover && !p.normal_world);
+  }
+  if (covered_free_normal)
+    res.warnings.push_back(
+        "on covered points the contact normal is the point's velocity direction (bare points take the worst normal in closed "
+        "form): the largest ratio over all normals can be higher where that direction is not an eigenvector of the point's "
+        "mobility, so the covered points' ratios may be under-stated (the unsafe side; a review measured up to +0.6 % on a "
+        "run's maximum for bare links with the velocity direction)");
 }
 
 void summarize(AssessResult& res, const AssessTrajectory& traj) {

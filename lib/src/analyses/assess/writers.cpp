@@ -7,7 +7,8 @@ namespace {
 
 const char* const kMethod =
     "ISO/TS 15066 Annex A.3 transient contact at every sample: candidate points on the links' shapes, contact normal the "
-    "point's velocity direction (not always the worst normal: see warnings) unless normal_world fixes it, m_R = 1/(u^T J N (N^T M N)^-1 "
+    "worst one on bare points (n ∝ Q^-1 v, Q = P + E/m_H), the velocity direction on covered points, unless normal_world fixes it, m_R = "
+    "1/(u^T J N (N^T M N)^-1 "
     "N^T J^T u) with the "
     "drives and payload in M, mu = (1/m_H + 1/m_R)^-1, v_max = F_transient / sqrt(mu k) (cover in series where the link has "
     "one), ratio = speed / v_max";
