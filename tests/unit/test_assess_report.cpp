@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <regex>
+#include <sstream>
 
 #include "hstool/analyses/assess_report.hpp"
 #include "hstool/analyses/iso15066.hpp"
@@ -97,13 +97,20 @@ TEST(AssessReport, PlotKeepsASingleSamplePeak) {
   // y axis runs to 1.05 x 1.7 = 1.785 over ph = 126 px from y = 10: ratio 1.7 is at
   // 10 + 126 (1 - 1.7 / 1.785) = 16.00 (hand calculation from the layout constants in report.cpp).
   const std::string a = assessHtmlReport(spikeResult(), {});
-  const std::regex poly("<polyline[^>]*points=\"([^\"]*)\"");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(a, m, poly));
-  const std::string pts = m[1];
-  double ymin = 1e9;
-  const std::regex pair("([0-9.]+),([0-9.]+)");
-  for (auto it = std::sregex_iterator(pts.begin(), pts.end(), pair); it != std::sregex_iterator(); ++it)
-    ymin = std::min(ymin, std::stod((*it)[2]));
+  // (parsed by hand: std::regex recurses per character and overflows the stack on this long attribute
+  // under AddressSanitizer)
+  const size_t at = a.find("<polyline");
+  ASSERT_NE(at, std::string::npos);
+  const size_t from = a.find("points=\"", at) + 8, to = a.find('"', from);
+  std::istringstream pts(a.substr(from, to - from));
+  double ymin = 1e9, x = 0, y = 0;
+  char comma = 0;
+  int n = 0;
+  while (pts >> x >> comma >> y) {
+    ASSERT_EQ(comma, ',');
+    ymin = std::min(ymin, y);
+    ++n;
+  }
+  EXPECT_GT(n, 900);  // one or two vertices per pixel column
   EXPECT_NEAR(ymin, 10 + 126 * (1 - 1.7 / 1.785), 0.006);
 }
