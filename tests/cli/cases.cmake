@@ -272,7 +272,7 @@ hs_cli_test(manipulability.optimize ARGS manipulability --config configs/scenari
 hs_cli_test(recovery.simulation1 ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json
             EXPECTED tests/cli/expected/recovery-simulation1.json REL 0 ABS 1e-3)
 hs_cli_test(recovery.experiment ARGS recovery-plan --config configs/scenarios/seed000-experiment-recovery.json --check
-            EXPECTED tests/cli/expected/recovery-experiment.json REL 0 ABS 1e-3)
+            EXPECTED tests/cli/expected/recovery-experiment.json REL 0 ABS 1e-3 EXIT 4)
 hs_cli_test(recovery.plan-only.csv ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --plan-only --format csv)
 hs_cli_test(recovery.series-plot ARGS recovery-plan --config configs/scenarios/seed000-experiment-recovery.json
             --series ${CMAKE_CURRENT_BINARY_DIR}/recovery-series.csv --plot ${CMAKE_CURRENT_BINARY_DIR}/recovery-paths.svg)

@@ -118,7 +118,7 @@ TEST(Recovery, SimulationOneArmOnlyReturnsTheToolAndFollowsTheFlatOutput) {
   ASSERT_TRUE(r.simulated);
   const auto& last = r.series.back();
   EXPECT_LT((last.tool - Eigen::Vector2d(1.49, 1.67)).norm(), 0.01);
-  EXPECT_TRUE(r.recovered) << r.verdict;
+  EXPECT_TRUE(r.nominal_recovered) << r.verdict;  // the robustness check is the next test's
   // De Luca & Oriolo: theta = atan2(y_P'', x_P'') (mod pi) wherever P'' != 0. Checked here from the
   // simulated positions only: P = O + K t(theta) with K = 2/3 m (closed form for the 1 m rod, not the
   // program's K), P'' by central differences of the 0.01 s samples.
@@ -402,7 +402,12 @@ TEST(Recovery, JointVelocityAndTorqueLimitsAreChecked) {
   }
   Scenario s = loadConfig(f, {{"robot.joints.0.limits.velocity", fmtNum(1.1 * v1)}, {"robot.joints.0.limits.torque", fmtNum(1.1 * t1)}});
   RecoveryResult ok = planRecovery(s.robot, s.state, parseRecoveryOptions(s));
-  EXPECT_TRUE(ok.recovered);
+  EXPECT_TRUE(ok.nominal_recovered);
+  // the margins: the nominal peaks over the limits are 1/1.1; prescribed motion, so every perturbed
+  // run has the same speeds (and its own torques)
+  ASSERT_EQ(ok.limit_names.size(), 2u);
+  EXPECT_NEAR(ok.limit_ratio[0], 1 / 1.1, 1e-9);
+  EXPECT_NEAR(ok.limit_ratio[1], 1 / 1.1, 1e-9);
   EXPECT_EQ(ok.limits_checked.size(), 2u);
 }
 
@@ -423,4 +428,75 @@ TEST(Recovery, AnIntegratorFailureIsAnAnalysisErrorWithoutTheLibrarysText) {
     EXPECT_EQ(m.find("SimTK"), std::string::npos) << m;
     EXPECT_EQ(m.find(".cpp"), std::string::npos) << m;
   }
+}
+
+TEST(Recovery, PerturbedRunsTurnANominalRecoveryIntoNotRecovered) {
+  // Issue 20: "recovered" must survive the differences between the model and the robot. Simulation I
+  // is recovered on its own model (previous test); the open loop has no feedback on the passive angle,
+  // so an unmodelled torque on the free joint (friction) or a wrong K (the passive inertia) leaves the
+  // angle, and the tool, off.
+  const std::string f = kSrc + "/configs/scenarios/seed000-simulation1-recovery.json";
+  Scenario sc = loadConfig(f);
+  RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  EXPECT_TRUE(r.nominal_recovered);
+  EXPECT_FALSE(r.recovered);
+  EXPECT_NE(r.verdict.find("passive-friction"), std::string::npos) << r.verdict;
+  ASSERT_EQ(r.perturbed.size(), 6u);
+  for (const auto& p : r.perturbed) {
+    // mass and inertia scaled together leave K = I_O / (m |OG|) (eq. 10) unchanged, and the drivers'
+    // motion is prescribed: the passive body moves as planned (closed form: the same equation of motion)
+    if (p.name == "mass-high" || p.name == "mass-low") {
+      EXPECT_TRUE(p.recovered) << p.verdict;
+      EXPECT_LT(p.final_tool_error_m, 1e-6);
+    }
+    if (p.name == "passive-friction" || p.name == "passive-inertia-high" || p.name == "passive-inertia-low") {
+      EXPECT_FALSE(p.recovered);
+    }
+  }
+  EXPECT_GT(r.worst_perturbed_tool_error_m, 0.5);
+  // The friction run is what it says: the same as the scenario on a robot whose passive joint has
+  // 0.1 N m s/rad of damping, checked without the robustness check.
+  Scenario damped = loadConfig(f, {{"robot.joints.2.damping", "0.1"}, {"recovery.robustness", "false"}});
+  RecoveryResult d = planRecovery(damped.robot, damped.state, parseRecoveryOptions(damped));
+  EXPECT_TRUE(d.perturbed.empty());
+  EXPECT_FALSE(d.recovered);
+  for (const auto& p : r.perturbed) {
+    if (p.name == "passive-friction") {
+      EXPECT_NEAR(p.final_tool_error_m, d.final_tool_error_m, 1e-9);
+    }
+  }
+  EXPECT_GT(d.final_tool_error_m, 1.0);  // the issue's "1.21 m off"
+  // the check can pass: without the perturbations that move the passive angle it is recovered
+  Scenario mild = loadConfig(f, {{"recovery.robustness.passive_friction_Nms_per_rad", "0"}, {"recovery.robustness.inertia_error", "0"}});
+  RecoveryResult m = planRecovery(mild.robot, mild.state, parseRecoveryOptions(mild));
+  EXPECT_TRUE(m.recovered) << m.verdict;
+  EXPECT_EQ(m.perturbed.size(), 3u);  // mass +-20 %, the 2 ms delay
+}
+
+TEST(Recovery, ClosedLoopRecoversWhereTheOpenLoopPlanFails) {
+  // Simulation I with 0.003 N m s/rad of passive-joint friction: the open loop leaves the tool 6.5 cm
+  // off (no feedback on the angle); the closed loop (feedback on theta and on P) brings the angle back
+  // and the tool within the 1 cm tolerance. Its rest is P's sideways drift while the body turns (the
+  // friction pushes P sideways at K tau / I_O, which the flat output cannot take back while P'' = 0):
+  // it grows with the friction (0.1 N m s/rad: 0.24 m, not recovered; docs/validation.md).
+  const std::string f = kSrc + "/configs/scenarios/seed000-simulation1-recovery.json";
+  const std::vector<Override> common{{"robot.joints.2.damping", "0.003"}, {"recovery.robustness", "false"}};
+  auto with = [&](const char* control) {
+    auto sets = common;
+    sets.push_back({"recovery.control", control});
+    Scenario sc = loadConfig(f, sets);
+    return planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  };
+  RecoveryResult open = with("open-loop"), closed = with("closed-loop");
+  EXPECT_FALSE(open.recovered);
+  EXPECT_GT(open.final_tool_error_m, 0.05);
+  EXPECT_GT(open.final_angle_error_rad, 0.05);
+  EXPECT_TRUE(closed.recovered) << closed.verdict;
+  EXPECT_LT(closed.final_tool_error_m, 0.01);
+  EXPECT_LT(closed.final_angle_error_rad, 1e-6);  // the angle is fed back
+  // without friction the closed loop follows the plan as the open loop does
+  Scenario nominal = loadConfig(f, {{"recovery.robustness", "false"}, {"recovery.control", "closed-loop"}});
+  RecoveryResult n = planRecovery(nominal.robot, nominal.state, parseRecoveryOptions(nominal));
+  EXPECT_TRUE(n.recovered);
+  EXPECT_LT(n.final_tool_error_m, 1e-6);
 }

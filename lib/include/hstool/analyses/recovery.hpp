@@ -57,10 +57,11 @@ struct RecoveryPhase {
   Eigen::Vector2d P_from = Eigen::Vector2d::Zero(), P_to = Eigen::Vector2d::Zero();
   Eigen::Vector2d O_from = Eigen::Vector2d::Zero(), O_to = Eigen::Vector2d::Zero();
   // internal parameters of the phase's reference
-  double omega0 = 0;                                       ///< stop: initial angular rate of the body
-  Eigen::Vector2d Odot0 = Eigen::Vector2d::Zero();         ///< stop: initial velocity of O
-  Eigen::VectorXd lambda;                                  ///< stop: coefficients of the along-line acceleration
-  double distance_m = 0;                                   ///< translate: signed travel of P along t(theta)
+  double omega0 = 0;                                ///< stop: initial angular rate of the body
+  Eigen::Vector2d Odot0 = Eigen::Vector2d::Zero();  ///< stop: initial velocity of O
+  Eigen::VectorXd lambda;                           ///< stop: coefficients of the along-line acceleration
+  double distance_m = 0;                            ///< translate: signed travel of P along t(theta)
+  int round = 0;  ///< 0: the plan; 1: re-planned from the measured state during the simulation (closed loop)
   std::vector<Eigen::Vector2d> grid_O, grid_Od, grid_Odd;  ///< stop: O(t) on a uniform grid (integrated a_O)
 };
 
@@ -78,6 +79,28 @@ const char* toString(RecoveryCase c);
 /// simulation's last sample (the scenario's "impact" block).
 enum class RecoveryStart { Scenario, Impact };
 
+/// How the drivers follow the plan (JSON "control"). OpenLoop (the default, the verified baseline):
+/// the drivers track the planned O(t); the passive angle follows only as far as the robot is the
+/// plan's model (the robustness check shows what a friction or inertia error does to it). ClosedLoop
+/// (experimental; docs/validation.md has what it does and does not achieve): the measured P and theta
+/// are fed back (seed 000 sec. 3.2.2's translational and rotational controllers around the plan's
+/// P(t), theta(t)): P's error along the body's line through O's along-line acceleration (exact:
+/// P'' = (t.O'' - K theta'^2) t), theta's error through O's normal acceleration (theta'' = -(n.O'')/K),
+/// P's sideways error by tilting the body while P accelerates (the flat output's direction
+/// theta = atan2(P'')), and the translation re-planned from the measured state.
+enum class RecoveryControl { ClosedLoop, OpenLoop };
+const char* toString(RecoveryControl c);
+
+/// The robustness check of the verdict (JSON "robustness"): the same plan and controller (the nominal
+/// model) simulated on perturbed robots. Each perturbation is its own run; "recovered" needs them all.
+struct RobustnessOptions {
+  bool enabled = true;
+  double friction_Nms_per_rad = 0.1;  ///< viscous friction added to the passive joint
+  double mass_error = 0.2;            ///< every link's mass and inertia scaled by 1 +- this
+  double inertia_error = 0.2;         ///< the passive body's inertias about their centres scaled by 1 +- this (changes K)
+  double delay_s = 0.002;             ///< the controller sees the state this long ago (first-order extrapolation)
+};
+
 struct RecoveryOptions {
   std::string collision_link;
   int passive_joint = -1;
@@ -89,9 +112,12 @@ struct RecoveryOptions {
   std::optional<double> target_angle;           ///< world angle of the passive link's x axis (rad)
   double stop_time_s = 2, rotate_time_s = 5, translate_time_s = 5, settle_time_s = 2;
   double tolerance_m = 0.01, tolerance_rad = 0.01;
-  double kp = 100, kv = 20;  ///< task-space PD of the drivers on O (1/s^2, 1/s)
-  double sample_s = 0.01;    ///< output sampling interval
-  double accuracy = 1e-9;    ///< integrator accuracy
+  double kp = 100, kv = 20;               ///< PD gains (1/s^2, 1/s): on O (open loop); on theta and on P along the line (closed loop)
+  double kp_lateral = 4, kv_lateral = 4;  ///< closed loop: P's sideways error through the body's tilt (1/s^2, 1/s)
+  RecoveryControl control = RecoveryControl::ClosedLoop;
+  RobustnessOptions robustness;
+  double sample_s = 0.01;  ///< output sampling interval
+  double accuracy = 1e-9;  ///< integrator accuracy
   bool simulate = true;
 };
 RecoveryOptions parseRecoveryOptions(const Scenario& sc);
@@ -104,6 +130,16 @@ struct RecoverySample {
   double flat_dev;                 ///< |theta_G - atan2(P'')| mod pi (rad), NaN-free: -1 where P'' ~ 0
   std::vector<double> q_active, tau_active;
   double base_x = 0, base_y = 0, base_yaw = 0, wheel_torque_L = 0, wheel_torque_R = 0, v = 0, omega = 0;
+};
+
+/// One run of the robustness check: the nominal plan and controller on a perturbed robot.
+struct PerturbedRun {
+  std::string name, what;  ///< e.g. "passive-friction", "passive joint viscous friction + 0.1 N m s/rad"
+  bool recovered = false;
+  std::string verdict;  ///< "recovered", "not recovered: ..." or "infeasible: ..." (a limit exceeded, the integrator)
+  double final_tool_error_m = -1, final_angle_error_rad = -1;  ///< -1 when the run did not finish
+  /// Per checked limit (the order of RecoveryResult::limit_names): the run's peak / the limit.
+  std::vector<double> limit_ratio;
 };
 
 struct RecoveryResult {
@@ -132,7 +168,14 @@ struct RecoveryResult {
   /// The limits checked along the plan and the simulation (a value over one is infeasible: an
   /// AnalysisError naming the limit, the phase and the time), and those not given, so not checked.
   std::vector<std::string> limits_checked, limits_unchecked;
-  bool recovered = false;
+  RecoveryControl control = RecoveryControl::OpenLoop;
+  /// The limits with a value (names as in limits_checked), their values and the nominal run's peak / value.
+  std::vector<std::string> limit_names;
+  std::vector<double> limit_values, limit_ratio;
+  bool nominal_recovered = false;
+  std::vector<PerturbedRun> perturbed;       ///< the robustness check's runs (empty when disabled)
+  double worst_perturbed_tool_error_m = -1;  ///< over the runs that finished; -1 when none ran
+  bool recovered = false;                    ///< the nominal run and every perturbed run within tolerance
   std::string verdict;
   std::vector<std::string> warnings;
   std::vector<RecoverySample> series;

@@ -99,6 +99,20 @@ void requireSampleCount(JsonView& v, const RecoveryOptions& o) {
                                                               fmtNum(kMaxRecoverySamples) + " (raise sample_s or shorten the phases)");
 }
 
+/// "robustness": false (skip the check) or the perturbations (each 0 turns its run off).
+void parseRobustness(JsonView& r, RobustnessOptions& o) {
+  if (r.raw().is_boolean()) {
+    o.enabled = r.raw().get<bool>();
+    return;
+  }
+  r.requireObject();
+  o.friction_Nms_per_rad = r.numberIn("passive_friction_Nms_per_rad", o.friction_Nms_per_rad, 0, 1e3);
+  o.mass_error = r.numberIn("mass_error", o.mass_error, 0, 0.9);
+  o.inertia_error = r.numberIn("inertia_error", o.inertia_error, 0, 0.9);
+  o.delay_s = r.numberIn("delay_s", o.delay_s, 0, 0.1);
+  r.finish();
+}
+
 }  // namespace
 
 RecoveryOptions parseRecoveryOptions(const Scenario& sc) {
@@ -118,8 +132,13 @@ RecoveryOptions parseRecoveryOptions(const Scenario& sc) {
     g->requireObject();
     o.kp = g->number("kp", o.kp, Check::Positive);
     o.kv = g->number("kv", o.kv, Check::Positive);
+    o.kp_lateral = g->number("kp_lateral", o.kp_lateral, Check::Positive);
+    o.kv_lateral = g->number("kv_lateral", o.kv_lateral, Check::Positive);
     g->finish();
   }
+  o.control = v.choice("control", {"open-loop", "closed-loop"}, "open-loop") == "closed-loop" ? RecoveryControl::ClosedLoop
+                                                                                              : RecoveryControl::OpenLoop;
+  if (auto r = v.get("robustness")) parseRobustness(*r, o.robustness);
   o.sample_s = v.number("sample_s", o.sample_s, Check::Positive);
   requireSampleCount(v, o);
   o.accuracy = v.numberIn("accuracy", o.accuracy, 1e-14, 1e-2);

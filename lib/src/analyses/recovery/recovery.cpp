@@ -359,8 +359,122 @@ void checkArmPlan(const RobotModel& robot, const RobotState& state, const Roles&
   for (int j : roles.active) res.active_targets.push_back(q[j]);
 }
 
+/// The limits with a value (planLimits' order) and a run's peak / limit for each; with `names`, the
+/// names and values too.
+void limitRatios(const RobotModel& robot, const Roles& roles, const RecoveryResult& run, std::vector<double>& ratio,
+                 RecoveryResult* names) {
+  std::vector<double> peaks;
+  for (size_t k = 0; k < roles.active.size(); ++k) {
+    peaks.push_back(k < run.peak_speed.size() ? run.peak_speed[k] : 0.0);
+    peaks.push_back(k < run.peak_torque.size() ? run.peak_torque[k] : 0.0);
+  }
+  if (run.base_drives)
+    for (double v : {run.peak_base_speed_m_s, run.peak_base_acceleration_m_s2, run.peak_yaw_rate_rad_s, run.peak_wheel_speed_rad_s,
+                     run.peak_wheel_torque_Nm})
+      peaks.push_back(v);
+  const std::vector<Limit> limits = planLimits(robot, roles, run);
+  ratio.clear();
+  for (size_t i = 0; i < limits.size() && i < peaks.size(); ++i) {
+    if (!(limits[i].value > 0)) continue;
+    ratio.push_back(peaks[i] / limits[i].value);
+    if (names) {
+      names->limit_names.push_back(limits[i].name);
+      names->limit_values.push_back(limits[i].value);
+    }
+  }
+}
+
+/// The robustness check's robots: the nominal one with one perturbation each (a value of 0 skips it).
+struct Perturbation {
+  std::string name, what;
+  RobotModel robot;
+  double delay_s = 0;
+};
+std::vector<Perturbation> perturbations(const RobotModel& robot, const Roles& roles, int p, const RobustnessOptions& ro) {
+  std::vector<Perturbation> out;
+  if (ro.friction_Nms_per_rad > 0) {
+    Perturbation x{"passive-friction", "passive joint viscous friction + " + fmtNum(ro.friction_Nms_per_rad) + " N m s/rad", robot};
+    x.robot.joints[static_cast<size_t>(p)].damping += ro.friction_Nms_per_rad;
+    out.push_back(std::move(x));
+  }
+  auto scaled = [](const Inertia& I, double f) { return Inertia::fromMatrix(I.matrix() * f); };
+  for (double sgn : {+1.0, -1.0}) {
+    if (!(ro.mass_error > 0)) break;
+    const double f = 1 + sgn * ro.mass_error;
+    Perturbation x{
+        sgn > 0 ? "mass-high" : "mass-low",
+        "every link's (and the base's) mass and inertia x " + fmtNum(f) + " (the plan and the controller keep the nominal model)", robot};
+    for (auto& L : x.robot.links) L.mass *= f, L.inertia = scaled(L.inertia, f);
+    x.robot.base.mass *= f;
+    x.robot.base.inertia = scaled(x.robot.base.inertia, f);
+    out.push_back(std::move(x));
+  }
+  for (double sgn : {+1.0, -1.0}) {
+    if (!(ro.inertia_error > 0)) break;
+    const double f = 1 + sgn * ro.inertia_error;
+    Perturbation x{sgn > 0 ? "passive-inertia-high" : "passive-inertia-low",
+                   "the passive body's inertias about their centres of mass x " + fmtNum(f) + " (its centre of percussion K moves)", robot};
+    std::vector<int> body = roles.blocked;
+    body.push_back(p);
+    for (int j : body) {
+      Link& L = x.robot.links[static_cast<size_t>(x.robot.linkIndex(robot.joints[static_cast<size_t>(j)].child))];
+      L.inertia = scaled(L.inertia, f);
+    }
+    out.push_back(std::move(x));
+  }
+  if (ro.delay_s > 0)
+    out.push_back({"sensing-delay", "the controller sees the state " + fmtNum(ro.delay_s) + " s late", robot, ro.delay_s});
+  return out;
+}
+
+void summarise(const RecoveryOptions& o, RecoveryResult& res);
+
+/// The same plan and controller (the nominal model's K, masses, gains) simulated on each perturbed
+/// robot; a run that exceeds a limit or fails is "not recovered" with its reason.
+void checkRobustness(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles, const PassiveFrame& f,
+                     const RecoveryResult& planned, RecoveryResult& res) {
+  for (Perturbation& x : perturbations(robot, roles, f.p, o.robustness)) {
+    RecoveryResult run = planned;
+    PerturbedRun pr;
+    pr.name = x.name;
+    pr.what = x.what;
+    try {
+      simulateRecovery(x.robot, state, o, roles, f, run, x.delay_s);
+      summarise(o, run);
+      pr.recovered = run.recovered;
+      pr.verdict = run.verdict;
+      pr.final_tool_error_m = run.final_tool_error_m;
+      pr.final_angle_error_rad = run.final_angle_error_rad;
+      if (pr.final_tool_error_m > res.worst_perturbed_tool_error_m) res.worst_perturbed_tool_error_m = pr.final_tool_error_m;
+    } catch (const AnalysisError& e) {
+      pr.recovered = false;
+      pr.verdict = e.what();
+    }
+    limitRatios(robot, roles, run, pr.limit_ratio, nullptr);
+    res.perturbed.push_back(std::move(pr));
+  }
+}
+
+/// The verdict: recovered when the nominal run and every perturbed run end within the tolerances.
+void verdict(const RecoveryOptions& o, RecoveryResult& res) {
+  std::vector<std::string> why;
+  if (!res.nominal_recovered) why.push_back(res.verdict.substr(std::string("not recovered: ").size()));
+  for (const auto& pr : res.perturbed)
+    if (!pr.recovered)
+      why.push_back("with " + pr.what + " ('" + pr.name + "'): " +
+                    (pr.verdict.rfind("not recovered: ", 0) == 0 ? pr.verdict.substr(std::string("not recovered: ").size()) : pr.verdict));
+  res.recovered = why.empty();
+  (void)o;
+  if (res.recovered) {
+    res.verdict = "recovered";
+    return;
+  }
+  res.verdict = "not recovered:";
+  for (size_t i = 0; i < why.size(); ++i) res.verdict += (i ? "; " : " ") + why[i];
+}
+
 /// The summary of the simulation: final errors, settle time (the last entry into the tolerances, for
-/// good), the verdict.
+/// good), the run's own verdict.
 void summarise(const RecoveryOptions& o, RecoveryResult& res) {
   const RecoverySample& last = res.series.back();
   res.final_time_s = last.t;
@@ -388,6 +502,7 @@ void summarise(const RecoveryOptions& o, RecoveryResult& res) {
 
 }  // namespace
 
+const char* toString(RecoveryControl c) { return c == RecoveryControl::ClosedLoop ? "closed-loop" : "open-loop"; }
 const char* toString(RecoveryCase c) { return c == RecoveryCase::ArmOnly ? "arm-only" : "base-assisted"; }
 const char* toString(RecoveryPhaseKind k) {
   switch (k) {
@@ -485,10 +600,18 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
   requirePlanarAxis(probe, PJ, "passive");
   selectCase(robot, probe, roles, PJ, state, res);
   listLimits(robot, roles, o, res);
+  res.control = o.control;
   if (PJ.damping > 0)
     res.warnings.push_back("joint '" + PJ.name + "' has damping " + fmtNum(PJ.damping) +
                            " N m s/rad: the plan assumes a frictionless passive joint (De Luca & Oriolo 2000); the simulation includes the "
-                           "damping, which the open-loop passive angle does not correct");
+                           "damping" +
+                           (o.control == RecoveryControl::OpenLoop ? std::string(", which the open-loop passive angle does not correct")
+                                                                   : std::string(", which the closed loop corrects")));
+  if (o.control == RecoveryControl::OpenLoop && !o.robustness.enabled)
+    res.warnings.push_back(
+        "open loop: the drivers follow the planned passive-joint path only; the passive angle follows only as far as "
+        "the robot is the plan's model (no feedback on the angle or on P), and the robustness check is off: the verdict holds for the "
+        "model only");
 
   // the lumped body (eq. 9-10), the initial state and the target
   const Start st0 = lumpedStart(robot, probe, o, res);
@@ -507,9 +630,15 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     return res;
   }
 
-  // verification by simulation (eq. 18): drivers prescribed, passive joint free; then the verdict
+  // verification by simulation (eq. 18): drivers prescribed, passive joint free; then the robustness
+  // check (the same plan and controller on perturbed robots) and the verdict
+  const RecoveryResult planned = res;
   simulateRecovery(robot, state, o, roles, f, res);
   summarise(o, res);
+  limitRatios(robot, roles, res, res.limit_ratio, &res);
+  res.nominal_recovered = res.recovered;
+  if (o.robustness.enabled) checkRobustness(robot, state, o, roles, f, planned, res);
+  verdict(o, res);
   return res;
 }
 

@@ -53,8 +53,13 @@ Roles findRoles(const RobotModel& robot, int p);
 // ---- the plan (reference.cpp) --------------------------------------------------------------------
 /// The phases from O0, O0', theta0, w0 (lumped angle theta_G) to Of, thetaf: stop (when moving),
 /// rotate about P, translate P along the line (eq. 27), rotate to the goal angle; "hold" when already there.
+/// What a re-plan from a measured state leaves to the closed loop (the defaults: nothing).
+struct PlanTolerances {
+  double min_turn_rad = 1e-9;      ///< a line-up turn smaller than this is not made (the translation goes straight for the goal)
+  double min_stop_rate_rad_s = 0;  ///< a body turning slower than this gets no stop phase (the closed loop takes up O's residual speed)
+};
 std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, double theta0, double w0, const Vector2d& Of, double thetaf,
-                                     double K, const RecoveryOptions& o);
+                                     double K, const RecoveryOptions& o, const PlanTolerances& tol = {});
 
 // ---- messages (recovery.cpp) ---------------------------------------------------------------------
 std::string num4(double v);  ///< a measured value in a message: 4 significant digits
@@ -74,7 +79,8 @@ struct PassiveFrame {
 /// Seed 000 eq. 18 by simulation: the drivers prescribed (resolved-acceleration control of O), the
 /// passive joint free, every other joint locked; fills res.series, the peaks, res.simulated. The
 /// limits are checked at every internal integrator step; over one: AnalysisError listing them all.
+/// delay_s: the robustness check's sensing delay (0 nominal).
 void simulateRecovery(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles, const PassiveFrame& f,
-                      RecoveryResult& res);
+                      RecoveryResult& res, double delay_s = 0);
 
 }  // namespace hstool::recovery

@@ -268,6 +268,12 @@ class PlanBuilder {
     plan_.push_back(tr);
     O_ = tr.O_to;
   }
+  /// The reference angle set to `to` without a rotate phase, P kept (a re-plan only: the closed loop
+  /// turns the body by the small difference).
+  void lineUpWithoutTurning(double to) {
+    O_ += K_ * (tvec(th_) - tvec(to));  // P kept
+    th_ = to;
+  }
   const Vector2d& O() const { return O_; }
   double theta() const { return th_; }
   std::vector<RecoveryPhase>& plan() { return plan_; }
@@ -284,25 +290,30 @@ double turnCost(double a, double th, double thetaf) { return std::abs(wrapPi(a -
 
 /// Line up the body with P's travel D (either way along it, the smaller turn), translate P, so that
 /// only the turn to the goal angle is left.
-void lineUpAndTranslate(PlanBuilder& b, const Vector2d& D, double thetaf) {
+void lineUpAndTranslate(PlanBuilder& b, const Vector2d& D, double thetaf, double min_turn) {
   const double th = b.theta();
   const double a1 = std::atan2(D.y(), D.x()), a2 = a1 + M_PI;
   const double a = turnCost(a2, th, thetaf) < turnCost(a1, th, thetaf) - 1e-12 ? a2 : a1;
   const double dist = a == a1 ? D.norm() : -D.norm();
   const double alpha = th + wrapPi(a - th);
-  if (std::abs(alpha - th) > 1e-9) b.rotate(alpha);
+  if (std::abs(alpha - th) > min_turn) {
+    b.rotate(alpha);
+  } else if (std::abs(alpha - th) > 1e-9) {
+    b.lineUpWithoutTurning(alpha);  // a re-plan: the closed loop removes the small offset during the translation
+  }
   b.translate(dist);
 }
 
 }  // namespace
 
 std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, double theta0, double w0, const Vector2d& Of, double thetaf,
-                                     double K, const RecoveryOptions& o) {
+                                     double K, const RecoveryOptions& o, const PlanTolerances& tol) {
   PlanBuilder b(O0, theta0, K, o);
-  if (K * std::abs(w0) * o.stop_time_s > 1e-6 || Od0.norm() * o.stop_time_s > 1e-6) b.stop(Od0, w0);
-  const Vector2d Ps = b.O() + K * tvec(b.theta()), Pf = Of + K * tvec(thetaf);
-  const Vector2d D = Pf - Ps;
-  if (D.norm() > 1e-6) lineUpAndTranslate(b, D, thetaf);
+  const bool moving = K * std::abs(w0) * o.stop_time_s > 1e-6 || Od0.norm() * o.stop_time_s > 1e-6;
+  if (moving && std::abs(w0) >= tol.min_stop_rate_rad_s) b.stop(Od0, w0);
+  const Vector2d Ps = O0 + K * tvec(theta0), Pf = Of + K * tvec(thetaf);
+  const Vector2d D = b.plan().empty() ? Vector2d(Pf - Ps) : Vector2d(Pf - (b.O() + K * tvec(b.theta())));
+  if (D.norm() > 1e-6) lineUpAndTranslate(b, D, thetaf, tol.min_turn_rad);
   const double th = b.theta();
   const double last = th + wrapPi(thetaf - th);
   if (std::abs(last - th) > 1e-9) b.rotate(last);

@@ -52,6 +52,15 @@ struct Drivers {
   const std::vector<RecoveryPhase>* plan = nullptr;
   double K = 0, kp = 0, kv = 0;
   bool base = false;
+  // closed loop (RecoveryControl::ClosedLoop): the passive body and the feedback on P and theta
+  bool closed = false;
+  st::MobilizedBodyIndex Pindex;                 ///< the passive joint's child body
+  st::Vec3 g_link;                               ///< the line O -> G in the passive body's frame
+  double kp_lat = 0, kv_lat = 0;                 ///< P's sideways error through the body's tilt
+  double delay = 0;                              ///< the sensing delay of the robustness check (s)
+  mutable Vector2d last_Odd = Vector2d::Zero();  ///< the last commanded O'' (the delay's extrapolation)
+  mutable double last_thdd = 0;                  ///< the last commanded theta''
+
   std::vector<int> active;
   // The body by index, not by handle: a MobilizedBody handle shares ownership of the body, and this
   // object is owned (through the Motions) by the bodies themselves: a handle here would be a cycle.
@@ -78,7 +87,7 @@ struct Drivers {
     const Vector2d O = xy(toEigen(Obody().findStationLocationInGround(s, Ostation)));
     const Vector2d Od = xy(toEigen(Obody().findStationVelocityInGround(s, Ostation)));
     RecoveryReference ref = recoveryReference(*plan, K, s.getTime());
-    tk.astar = ref.Odd + kv * (ref.Od - Od) + kp * (ref.O - O);
+    tk.astar = closed ? closedLoop(s, ref, O, Od) : ref.Odd + kv * (ref.Od - Od) + kp * (ref.O - O);
     st::Matrix Js;
     matter.calcStationJacobian(s, Oindex, Ostation, Js);
     const st::Vec3 bias = matter.calcBiasForStationJacobian(s, Oindex, Ostation);
@@ -113,6 +122,46 @@ struct Drivers {
       wcur[c + k] = s.getU()[ui];
     }
     return tk;
+  }
+
+  /// The closed loop on the flat output (seed 000 sec. 3.2.2's translational and rotational
+  /// controllers, eq. 26, 28, 32, written for O's acceleration O'' = xi t + sigma n): with the
+  /// frictionless body about O, P'' = (xi - K theta'^2) t(theta) and theta'' = -sigma / K (eq. 11, 26).
+  ///   along the line:  xi = K theta'^2 + t . (P_d'' + kv e_P' + kp e_P)     (eq. 28: P's error along t)
+  ///   normal:          sigma = -K (theta_d'' + kv e_theta' + kp e_theta)    (eq. 32: the rotation controller)
+  /// While the plan accelerates P (|P_d''| > kMinPdd: stop and translate), P's sideways error is fed
+  /// through the angle: the body is tilted by delta = (n . w) / (t . w), w = P_d'' + kv_lat e_P' +
+  /// kp_lat e_P, so that P'' = a t(theta + delta) points along w (eq. 29-31's role: y_p through beta;
+  /// |delta| <= kMaxTilt). Where P'' ~ 0 (rotate, hold) the sideways error is not controllable
+  /// (P'' can only lie along the body's line: the flat output's singularity, eq. 13's division by
+  /// K theta'^2 - xi); the correction rounds remove what is left.
+  Vector2d closedLoop(const st::State& s, const RecoveryReference& ref, Vector2d O, Vector2d Od) const {
+    constexpr double kMinPdd = 1e-3, kMaxTilt = 0.2;  // m/s^2, rad
+    const st::MobilizedBody& pb = m->matter.getMobilizedBody(Pindex);
+    const st::Vec3 g = pb.getBodyRotation(s) * g_link;
+    double th = std::atan2(g[1], g[0]), thd = pb.getBodyAngularVelocity(s)[2];
+    if (delay > 0) {  // what a sensor delay shows: the state `delay` ago (extrapolated back with the last command)
+      O -= delay * Od - 0.5 * delay * delay * last_Odd;
+      Od -= delay * last_Odd;
+      th -= delay * thd - 0.5 * delay * delay * last_thdd;
+      thd -= delay * last_thdd;
+    }
+    const Vector2d t = tvec(th), n = nvec(th);
+    const Vector2d P = O + K * t, Pd = Od + K * thd * n;
+    const Vector2d Pd_ref = ref.Od + K * ref.thetad * nvec(ref.theta);
+    const Vector2d eP = ref.P - P, ePd = Pd_ref - Pd;
+    const double w_along = t.dot(ref.Pdd + kv * ePd + kp * eP);
+    double e_th = wrapPi(ref.theta - th);
+    const double a_ref = t.dot(ref.Pdd);
+    if (std::abs(a_ref) > kMinPdd && w_along * a_ref > 0 && std::abs(w_along) > kMinPdd) {
+      const double w_lat = n.dot(ref.Pdd + kv_lat * ePd + kp_lat * eP);
+      e_th = std::clamp(w_lat / w_along, -kMaxTilt, kMaxTilt);  // theta's target: the direction of w
+    }
+    const double alpha = ref.thetadd + kv * (ref.thetad - thd) + kp * e_th;
+    const double xi = K * thd * thd + w_along, sigma = -K * alpha;
+    last_Odd = xi * t + sigma * n;
+    last_thdd = alpha;
+    return last_Odd;
   }
 
   void compute(const st::State& s) const {
@@ -224,38 +273,94 @@ class ExceededLimits {
 class RecoverySimulation {
  public:
   RecoverySimulation(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles, const PassiveFrame& f,
-                     RecoveryResult& res)
+                     RecoveryResult& res, double delay_s)
       : robot_(robot),
         o_(o),
         roles_(roles),
         f_(f),
         res_(res),
-        drv_(makeDrivers()),
+        drv_(makeDrivers(delay_s)),
         sim_(robot, AddDrivers{drv_, roles.active, res.base_drives, f.p, robot.joints[static_cast<size_t>(f.p)].damping}),
         m_(sim_.impl()),
         pbody_(m_.body(robot.joints[static_cast<size_t>(f.p)].child)) {
     drv_->m = &m_;
     drv_->Oindex = m_.body(f.Olink).getMobilizedBodyIndex();
     drv_->Ostation = m_.stationOnBody(f.Olink, f.Opt);
+    drv_->Pindex = pbody_.getMobilizedBodyIndex();
     sim_.setState(state);
     lockTheRest();
   }
 
-  /// Steps through the sample times, one sample at each; throws with every exceeded limit.
+  /// Steps through the plan phase by phase (a sample every sample_s and at each phase boundary), then
+  /// the settle window. Closed loop: before each translation of the plan the rest of the plan is
+  /// re-planned from the measured state, so that P's drift while the body turned is absorbed into the
+  /// translation. Throws with every exceeded limit.
   void run() {
-    const std::vector<double> times = sampleTimes();
     startIntegrator();
-    for (double t : times) {
-      advanceTo(t);
-      res_.series.push_back(sampleAt(s_));
+    const bool closed = o_.control == RecoveryControl::ClosedLoop;
+    double t = 0;
+    bool first = true;
+    for (size_t i = 0;; ++i) {
+      const bool settle = i >= res_.phases.size();
+      const double end = settle ? t + o_.settle_time_s : res_.phases[i].start_s + res_.phases[i].duration_s;
+      simulateWindow(t, end, first);
+      first = false;
+      t = end;
+      if (settle) break;
+      if (closed && limits_.empty() && i + 1 < res_.phases.size() && res_.phases[i + 1].kind == RecoveryPhaseKind::Translate &&
+          res_.phases[i + 1].round == 0)
+        replanFrom(i + 1);
     }
     if (!limits_.empty()) throw AnalysisError(limits_.text(robot_.file, res_.phases, f_.K));
     res_.simulated = true;
   }
 
+  void simulateWindow(double from, double to, bool include_from) {
+    for (double t : sampleTimes(from, to, include_from)) {
+      advanceTo(t);
+      res_.series.push_back(sampleAt(s_));
+    }
+  }
+
+  /// Phases i.. replaced by a plan from the measured state now to the goal (marked round 1: not
+  /// re-planned again). A line-up turn under kMinReplanTurn is not made: the translation goes
+  /// straight for P's goal and the angle's offset is the closed loop's to remove; a rate under
+  /// kMinReplanRate gets no stop phase. The integrator restarts there.
+  void replanFrom(size_t i) {
+    constexpr double kMinReplanTurn = 0.5, kMinReplanRate = 0.02;  // rad, rad/s
+    const st::State& s = s_;
+    const double t_now = s.getTime();
+    const Vector2d O = xy(toEigen(drv_->Obody().findStationLocationInGround(s, drv_->Ostation)));
+    const Vector2d Od = xy(toEigen(drv_->Obody().findStationVelocityInGround(s, drv_->Ostation)));
+    const double rate = pbody_.getBodyAngularVelocity(s)[2];
+    PlanTolerances tol;
+    tol.min_turn_rad = kMinReplanTurn;
+    tol.min_stop_rate_rad_s = kMinReplanRate;
+    std::vector<RecoveryPhase> more = buildPlan(O, Od, unwrapped_ + f_.off, rate, res_.O_target, res_.angle_target + f_.off, f_.K, o_, tol);
+    res_.phases.resize(i);
+    for (auto& ph : more) {
+      ph.start_s += t_now;
+      ph.round = 1;
+      res_.phases.push_back(ph);
+    }
+    restartIntegrator();
+  }
+
+  /// The integrator restarted at the current state (the plan changed: the drivers' cache is stale).
+  void restartIntegrator() {
+    drv_->key.t = -1;
+    st::State s = s_;
+    s.invalidateAllCacheAtOrAbove(st::Stage::Time);
+    integ_->initialize(s);
+  }
+
  private:
-  std::shared_ptr<Drivers> makeDrivers() const {
+  std::shared_ptr<Drivers> makeDrivers(double delay_s) const {
     auto drv = std::make_shared<Drivers>();
+    drv->closed = o_.control == RecoveryControl::ClosedLoop;
+    drv->kp_lat = o_.kp_lateral;
+    drv->kv_lat = o_.kv_lateral;
+    drv->delay = delay_s;
     drv->plan = &res_.phases;
     drv->K = f_.K;
     drv->kp = o_.kp;
@@ -276,41 +381,43 @@ class RecoverySimulation {
     m_.system.realize(s0_, st::Stage::Acceleration);
   }
 
-  /// The output samples (every sample_s to the plan's end plus the settle time) and the phase
-  /// boundaries (and a translation's switch of eq. 27), sorted, without duplicates.
-  std::vector<double> sampleTimes() const {
-    std::vector<double> times;
-    const double T_end = res_.plan_time_s + o_.settle_time_s;
-    for (long k = 0;; ++k) {
+  /// The output samples in [from, to] (every sample_s on the grid from 0) and the phase boundaries
+  /// there (and a translation's switch of eq. 27), sorted, without duplicates; `from` itself only
+  /// when include_from (the first window; a correction round starts at the last window's sample).
+  std::vector<double> sampleTimes(double from, double to, bool include_from) const {
+    std::vector<double> all;
+    for (long k = static_cast<long>(std::floor(from / o_.sample_s));; ++k) {
       double t = k * o_.sample_s;
-      if (t > T_end + 1e-12) break;
-      times.push_back(std::min(t, T_end));
+      if (t > to + 1e-12) break;
+      all.push_back(std::min(t, to));
     }
     for (const auto& ph : res_.phases) {
-      times.push_back(ph.start_s);
-      times.push_back(ph.start_s + ph.duration_s);
-      if (ph.kind == RecoveryPhaseKind::Translate) times.push_back(ph.start_s + ph.duration_s / 2);
+      all.push_back(ph.start_s);
+      all.push_back(ph.start_s + ph.duration_s);
+      if (ph.kind == RecoveryPhaseKind::Translate) all.push_back(ph.start_s + ph.duration_s / 2);
     }
-    times.push_back(T_end);
+    all.push_back(to);
+    std::vector<double> times;
+    for (double t : all)
+      if (t <= to + 1e-12 && (t > from + 1e-12 || (include_from && t > from - 1e-12))) times.push_back(t);
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end(), [](double a, double b) { return std::abs(a - b) < 1e-12; }), times.end());
     return times;
   }
 
   void startIntegrator() {
-    const double T_end = res_.plan_time_s + o_.settle_time_s;
     integ_ = std::make_unique<st::RungeKuttaMersonIntegrator>(m_.system);
     integ_->setAccuracy(o_.accuracy);
     // every internal step is returned, so that the limits are checked at each (and the steps are at
     // most 10 ms apart whatever sample_s: the output samples are not the checks' grid)
     integ_->setMaximumStepSize(std::min(o_.sample_s, kRecoveryMaxStepS));
     integ_->setReturnEveryInternalStep(true);
-    integ_->setFinalTime(T_end);
     integ_->initialize(s0_);
     res_.peak_torque.assign(roles_.active.size(), 0.0);
     for (int j : roles_.active) res_.torque_limit.push_back(robot_.joints[static_cast<size_t>(j)].limits.torque);
     angle_prev_ = unwrapped_ = res_.angle0;
     g_link_ = ~pbody_.getBodyRotation(s0_) * st::Vec3(res_.body.com_m.x() - f_.O0.x(), res_.body.com_m.y() - f_.O0.y(), 0);
+    drv_->g_link = g_link_;
     res_.peak_speed.assign(roles_.active.size(), 0.0);
   }
 
@@ -494,8 +601,8 @@ class RecoverySimulation {
 }  // namespace
 
 void simulateRecovery(const RobotModel& robot, const RobotState& state, const RecoveryOptions& o, const Roles& roles, const PassiveFrame& f,
-                      RecoveryResult& res) {
-  RecoverySimulation sim(robot, state, o, roles, f, res);
+                      RecoveryResult& res, double delay_s) {
+  RecoverySimulation sim(robot, state, o, roles, f, res, delay_s);
   sim.run();
 }
 

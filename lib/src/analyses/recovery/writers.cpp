@@ -72,6 +72,7 @@ OJson phasesJson(const RecoveryResult& r) {
     x["joint_from_m"] = xyJson(p.O_from);
     x["joint_to_m"] = xyJson(p.O_to);
     if (p.kind == RecoveryPhaseKind::Translate) x["distance_m"] = p.distance_m;
+    x["round"] = p.round;
     ph.push_back(x);
   }
   return ph;
@@ -138,6 +139,48 @@ void pathLine(Svg& svg, const PlaneMap& pm, const std::vector<RecoverySample>& s
   svg.polyline(px, color);
 }
 
+/// Each limit with a value: the nominal run's peak / limit, the worst over the perturbed runs, and
+/// the margin 1 - worst (negative: exceeded).
+OJson limitMarginsJson(const RecoveryResult& r) {
+  OJson a = OJson::array();
+  for (size_t i = 0; i < r.limit_names.size(); ++i) {
+    OJson x;
+    x["limit"] = r.limit_names[i];
+    x["value"] = r.limit_values[i];
+    const double nominal = i < r.limit_ratio.size() ? r.limit_ratio[i] : 0.0;
+    double worst = nominal;
+    for (const auto& p : r.perturbed)
+      if (i < p.limit_ratio.size()) worst = std::max(worst, p.limit_ratio[i]);
+    x["nominal_peak_over_limit"] = nominal;
+    x["worst_peak_over_limit"] = worst;
+    x["margin"] = 1 - worst;
+    a.push_back(x);
+  }
+  return a;
+}
+
+OJson robustnessJson(const RecoveryResult& r) {
+  OJson j;
+  j["nominal_recovered"] = r.nominal_recovered;
+  OJson runs = OJson::array();
+  for (const auto& p : r.perturbed) {
+    OJson x;
+    x["name"] = p.name;
+    x["perturbation"] = p.what;
+    x["recovered"] = p.recovered;
+    x["verdict"] = p.verdict;
+    if (p.final_tool_error_m >= 0) {
+      x[r.has_tool ? "final_tool_error_m" : "final_joint_error_m"] = p.final_tool_error_m;
+      x["final_angle_error_rad"] = p.final_angle_error_rad;
+    }
+    runs.push_back(x);
+  }
+  j["runs"] = runs;
+  if (r.worst_perturbed_tool_error_m >= 0)
+    j[r.has_tool ? "worst_perturbed_final_tool_error_m" : "worst_perturbed_final_joint_error_m"] = r.worst_perturbed_tool_error_m;
+  return j;
+}
+
 }  // namespace
 
 OJson toJson(const RecoveryResult& r) {
@@ -159,6 +202,11 @@ OJson toJson(const RecoveryResult& r) {
   if (r.simulated) j["simulation"] = simulationJson(r);
   j["limits_checked"] = r.limits_checked;
   j["limits_unchecked"] = r.limits_unchecked;
+  if (r.simulated) {
+    j["control"] = toString(r.control);
+    j["limit_margins"] = limitMarginsJson(r);
+    if (!r.perturbed.empty()) j["robustness"] = robustnessJson(r);
+  }
   j["recovered"] = r.recovered;
   j["verdict"] = r.verdict;
   j["warnings"] = r.warnings;
