@@ -290,7 +290,7 @@ hs_cli_test(bad.recovery.unreachable ARGS recovery-plan --config tests/cli/data/
             STDERR_HAS "infeasible: the target puts the passive joint 'j3' at")
 # issue 14 item 4: a base-assisted plan over the robot's base.limits is infeasible; an integrator
 # failure is an analysis error without Simbody's text
-hs_cli_test(bad.recovery.base-limits ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json EXIT 1
+hs_cli_test(bad.recovery.base-limits ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.control=open-loop EXIT 1
             STDERR_HAS "infeasible: the recovery exceeds 5 limits of configs/robots/seed000-planar3-diffdrive.json"
             "the base speed exceeds base.limits.speed_m_per_s = 1 m/s first at t = 0.1465 s in the stop phase (0 to 2 s)" "peak 4.02 m/s"
             "the base acceleration exceeds base.limits.acceleration_m_per_s2 = 1 m/s^2 first at t = 0.007222 s")

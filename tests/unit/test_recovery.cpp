@@ -76,7 +76,7 @@ TEST(Recovery, ReferenceIsConsistentAndEndsAtTheGoal) {
   // Each phase's reference: O' and O'' agree with central differences of O; P is fixed while the body
   // rotates; P'' is along the body's line (the flatness condition, by construction); the stop phase ends
   // at rest; the last phase ends at the goal.
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json");
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.control", "open-loop"}});
   RecoveryOptions o = parseRecoveryOptions(sc);
   o.simulate = false;
   RecoveryResult r = planRecovery(sc.robot, sc.state, o);
@@ -260,7 +260,7 @@ TEST(Recovery, HeldTorquesAtTheStartBalanceTheSpinningLinksPull) {
 TEST(Recovery, WheelsPushForwardWhileTheBaseSpeedsUp) {
   // experiment, first half of the translation (eq. 27: constant forward acceleration): the wheels'
   // torques drive the base forward, so their sum is positive (sign check of the motion forces)
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json");
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json", {{"recovery.control", "open-loop"}});
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   int checked = 0;
   for (const auto& x : r.series) {
@@ -275,8 +275,8 @@ TEST(Recovery, WheelsPushForwardWhileTheBaseSpeedsUp) {
 }
 
 TEST(Recovery, TargetEqualToTheStartHolds) {
-  Scenario sc =
-      loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"qdot_deg.2", "0"}, {"recovery.target.q_deg.2", "-101"}});
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json",
+                           {{"qdot_deg.2", "0"}, {"recovery.target.q_deg.2", "-101"}, {"recovery.control", "open-loop"}});
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   ASSERT_EQ(r.phases.size(), 1u);
   EXPECT_EQ(r.phases[0].kind, RecoveryPhaseKind::Hold);
@@ -432,16 +432,17 @@ TEST(Recovery, AnIntegratorFailureIsAnAnalysisErrorWithoutTheLibrarysText) {
 
 TEST(Recovery, PerturbedRunsTurnANominalRecoveryIntoNotRecovered) {
   // Issue 20: "recovered" must survive the differences between the model and the robot. Simulation I
-  // is recovered on its own model (previous test); the open loop has no feedback on the passive angle,
-  // so an unmodelled torque on the free joint (friction) or a wrong K (the passive inertia) leaves the
-  // angle, and the tool, off.
+  // is recovered on its own model (SimulationOne... above); the perturbed runs use the same plan and
+  // the same controller (the nominal K, masses, gains).
   const std::string f = kSrc + "/configs/scenarios/seed000-simulation1-recovery.json";
   Scenario sc = loadConfig(f);
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  EXPECT_EQ(r.control, RecoveryControl::ClosedLoop);  // the default
   EXPECT_TRUE(r.nominal_recovered);
   EXPECT_FALSE(r.recovered);
-  EXPECT_NE(r.verdict.find("passive-friction"), std::string::npos) << r.verdict;
+  EXPECT_NE(r.verdict.find("passive-inertia-high"), std::string::npos) << r.verdict;
   ASSERT_EQ(r.perturbed.size(), 6u);
+  double friction_error = -1;
   for (const auto& p : r.perturbed) {
     // mass and inertia scaled together leave K = I_O / (m |OG|) (eq. 10) unchanged, and the drivers'
     // motion is prescribed: the passive body moves as planned (closed form: the same equation of motion)
@@ -449,38 +450,33 @@ TEST(Recovery, PerturbedRunsTurnANominalRecoveryIntoNotRecovered) {
       EXPECT_TRUE(p.recovered) << p.verdict;
       EXPECT_LT(p.final_tool_error_m, 1e-6);
     }
-    if (p.name == "passive-friction" || p.name == "passive-inertia-high" || p.name == "passive-inertia-low") {
-      EXPECT_FALSE(p.recovered);
-    }
+    if (p.name == "passive-friction") friction_error = p.final_tool_error_m;
   }
-  EXPECT_GT(r.worst_perturbed_tool_error_m, 0.5);
+  // the issue's acceptance: Simulation I with 0.1 N m s/rad of passive-joint friction within 1 cm
+  EXPECT_GE(friction_error, 0);
+  EXPECT_LT(friction_error, 0.01);
+  EXPECT_GT(r.worst_perturbed_tool_error_m, 0.01);
   // The friction run is what it says: the same as the scenario on a robot whose passive joint has
   // 0.1 N m s/rad of damping, checked without the robustness check.
   Scenario damped = loadConfig(f, {{"robot.joints.2.damping", "0.1"}, {"recovery.robustness", "false"}});
   RecoveryResult d = planRecovery(damped.robot, damped.state, parseRecoveryOptions(damped));
   EXPECT_TRUE(d.perturbed.empty());
-  EXPECT_FALSE(d.recovered);
-  for (const auto& p : r.perturbed) {
-    if (p.name == "passive-friction") {
-      EXPECT_NEAR(p.final_tool_error_m, d.final_tool_error_m, 1e-9);
-    }
-  }
-  EXPECT_GT(d.final_tool_error_m, 1.0);  // the issue's "1.21 m off"
-  // the check can pass: without the perturbations that move the passive angle it is recovered
-  Scenario mild = loadConfig(f, {{"recovery.robustness.passive_friction_Nms_per_rad", "0"}, {"recovery.robustness.inertia_error", "0"}});
+  EXPECT_TRUE(d.recovered) << d.verdict;
+  EXPECT_NEAR(friction_error, d.final_tool_error_m, 1e-9);
+  // the check can pass: without the inertia error it is recovered
+  Scenario mild = loadConfig(f, {{"recovery.robustness.inertia_error", "0"}});
   RecoveryResult m = planRecovery(mild.robot, mild.state, parseRecoveryOptions(mild));
   EXPECT_TRUE(m.recovered) << m.verdict;
-  EXPECT_EQ(m.perturbed.size(), 3u);  // mass +-20 %, the 2 ms delay
+  EXPECT_EQ(m.perturbed.size(), 4u);  // friction, mass +-20 %, the 2 ms delay
 }
 
 TEST(Recovery, ClosedLoopRecoversWhereTheOpenLoopPlanFails) {
-  // Simulation I with 0.003 N m s/rad of passive-joint friction: the open loop leaves the tool 6.5 cm
-  // off (no feedback on the angle); the closed loop (feedback on theta and on P) brings the angle back
-  // and the tool within the 1 cm tolerance. Its rest is P's sideways drift while the body turns (the
-  // friction pushes P sideways at K tau / I_O, which the flat output cannot take back while P'' = 0):
-  // it grows with the friction (0.1 N m s/rad: 0.24 m, not recovered; docs/validation.md).
+  // Simulation I with 0.1 N m s/rad of passive-joint friction (the issue's case). The open loop has no
+  // feedback on the passive angle: the unmodelled torque on the free joint turns it away, the tool ends
+  // over a metre off (the issue's "1.21 m"). The closed loop feeds back theta and P and ends with a
+  // translation along the goal angle, where P's sideways error can be steered: within 1 cm.
   const std::string f = kSrc + "/configs/scenarios/seed000-simulation1-recovery.json";
-  const std::vector<Override> common{{"robot.joints.2.damping", "0.003"}, {"recovery.robustness", "false"}};
+  const std::vector<Override> common{{"robot.joints.2.damping", "0.1"}, {"recovery.robustness", "false"}};
   auto with = [&](const char* control) {
     auto sets = common;
     sets.push_back({"recovery.control", control});
@@ -489,14 +485,16 @@ TEST(Recovery, ClosedLoopRecoversWhereTheOpenLoopPlanFails) {
   };
   RecoveryResult open = with("open-loop"), closed = with("closed-loop");
   EXPECT_FALSE(open.recovered);
-  EXPECT_GT(open.final_tool_error_m, 0.05);
-  EXPECT_GT(open.final_angle_error_rad, 0.05);
+  EXPECT_GT(open.final_tool_error_m, 1.0);
+  EXPECT_GT(open.final_angle_error_rad, 0.5);
   EXPECT_TRUE(closed.recovered) << closed.verdict;
   EXPECT_LT(closed.final_tool_error_m, 0.01);
-  EXPECT_LT(closed.final_angle_error_rad, 1e-6);  // the angle is fed back
-  // without friction the closed loop follows the plan as the open loop does
-  Scenario nominal = loadConfig(f, {{"recovery.robustness", "false"}, {"recovery.control", "closed-loop"}});
+  EXPECT_LT(closed.final_angle_error_rad, 1e-4);                       // the angle is fed back
+  EXPECT_EQ(closed.phases.back().kind, RecoveryPhaseKind::Translate);  // the final approach along the goal angle
+  // without friction the closed loop follows the plan exactly (the model is the robot)
+  Scenario nominal = loadConfig(f, {{"recovery.robustness", "false"}});
   RecoveryResult n = planRecovery(nominal.robot, nominal.state, parseRecoveryOptions(nominal));
   EXPECT_TRUE(n.recovered);
   EXPECT_LT(n.final_tool_error_m, 1e-6);
+  EXPECT_LT(n.max_angle_tracking_error_rad, 1e-3);
 }

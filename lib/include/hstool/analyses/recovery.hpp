@@ -115,6 +115,10 @@ struct RecoveryOptions {
   double kp = 100, kv = 20;               ///< PD gains (1/s^2, 1/s): on O (open loop); on theta and on P along the line (closed loop)
   double kp_lateral = 4, kv_lateral = 4;  ///< closed loop: P's sideways error through the body's tilt (1/s^2, 1/s)
   RecoveryControl control = RecoveryControl::ClosedLoop;
+  /// > 0: the plan ends with a translation of this length along the goal angle (the closed loop's
+  /// default 0.3 m: P's sideways error can be taken back only while P accelerates); 0: it ends with
+  /// the turn to the goal angle (the open loop's plan).
+  double final_approach_m = 0.3;
   RobustnessOptions robustness;
   double sample_s = 0.01;  ///< output sampling interval
   double accuracy = 1e-9;  ///< integrator accuracy

@@ -136,9 +136,10 @@ RecoveryOptions parseRecoveryOptions(const Scenario& sc) {
     o.kv_lateral = g->number("kv_lateral", o.kv_lateral, Check::Positive);
     g->finish();
   }
-  o.control = v.choice("control", {"open-loop", "closed-loop"}, "open-loop") == "closed-loop" ? RecoveryControl::ClosedLoop
-                                                                                              : RecoveryControl::OpenLoop;
+  o.control = v.choice("control", {"closed-loop", "open-loop"}, "closed-loop") == "open-loop" ? RecoveryControl::OpenLoop
+                                                                                            : RecoveryControl::ClosedLoop;
   if (auto r = v.get("robustness")) parseRobustness(*r, o.robustness);
+  o.final_approach_m = v.numberIn("final_approach_m", o.control == RecoveryControl::ClosedLoop ? 0.3 : 0.0, 0, 10);
   o.sample_s = v.number("sample_s", o.sample_s, Check::Positive);
   requireSampleCount(v, o);
   o.accuracy = v.numberIn("accuracy", o.accuracy, 1e-14, 1e-2);

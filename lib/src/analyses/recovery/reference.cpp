@@ -311,12 +311,36 @@ std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, do
   PlanBuilder b(O0, theta0, K, o);
   const bool moving = K * std::abs(w0) * o.stop_time_s > 1e-6 || Od0.norm() * o.stop_time_s > 1e-6;
   if (moving && std::abs(w0) >= tol.min_stop_rate_rad_s) b.stop(Od0, w0);
-  const Vector2d Ps = O0 + K * tvec(theta0), Pf = Of + K * tvec(thetaf);
-  const Vector2d D = b.plan().empty() ? Vector2d(Pf - Ps) : Vector2d(Pf - (b.O() + K * tvec(b.theta())));
-  if (D.norm() > 1e-6) lineUpAndTranslate(b, D, thetaf, tol.min_turn_rad);
-  const double th = b.theta();
-  const double last = th + wrapPi(thetaf - th);
-  if (std::abs(last - th) > 1e-9) b.rotate(last);
+  const Vector2d Pf = Of + K * tvec(thetaf);
+  const Vector2d D = Pf - (b.O() + K * tvec(b.theta()));
+  if (o.final_approach_m > 0) {  // the closed loop's plan: the last phase a translation along the goal angle
+    const double L = o.final_approach_m;
+    const Vector2d tf = tvec(thetaf);
+    // D = D1 t(alpha) + s L t(thetaf): of the approaches from behind (s = +1) and in front (s = -1)
+    // and either way along the first line, the one with the smallest turns
+    double best = 1e300, best_s = 1;
+    for (double sgn : {1.0, -1.0}) {
+      const Vector2d R = D - sgn * L * tf;
+      const double th = b.theta();
+      const double a = std::atan2(R.y(), R.x());
+      const double cost = R.norm() < 1e-6 ? std::abs(wrapPi(thetaf - th)) : std::min(turnCost(a, th, thetaf), turnCost(a + M_PI, th, thetaf));
+      if (cost < best - 1e-12) best = cost, best_s = sgn;
+    }
+    const Vector2d R = D - best_s * L * tf;
+    if (R.norm() > 1e-6) lineUpAndTranslate(b, R, thetaf, tol.min_turn_rad);
+    const double th = b.theta(), last = th + wrapPi(thetaf - th);
+    if (std::abs(last - th) > tol.min_turn_rad) {
+      b.rotate(last);
+    } else if (std::abs(last - th) > 1e-9) {
+      b.lineUpWithoutTurning(last);
+    }
+    b.translate(best_s * L);
+  } else {
+    if (D.norm() > 1e-6) lineUpAndTranslate(b, D, thetaf, tol.min_turn_rad);
+    const double th = b.theta();
+    const double last = th + wrapPi(thetaf - th);
+    if (std::abs(last - th) > 1e-9) b.rotate(last);
+  }
   std::vector<RecoveryPhase>& plan = b.plan();
   if (plan.empty()) {  // already at the goal: hold it
     b.rotate(b.theta());

@@ -153,9 +153,12 @@ struct Drivers {
     const double w_along = t.dot(ref.Pdd + kv * ePd + kp * eP);
     double e_th = wrapPi(ref.theta - th);
     const double a_ref = t.dot(ref.Pdd);
-    if (std::abs(a_ref) > kMinPdd && w_along * a_ref > 0 && std::abs(w_along) > kMinPdd) {
+    const bool translating = ref.phase >= 0 && (*plan)[static_cast<size_t>(ref.phase)].kind == RecoveryPhaseKind::Translate;
+    if (translating && std::abs(a_ref) > kMinPdd && w_along * a_ref > 0 && std::abs(w_along) > kMinPdd) {
       const double w_lat = n.dot(ref.Pdd + kv_lat * ePd + kp_lat * eP);
-      e_th = std::clamp(w_lat / w_along, -kMaxTilt, kMaxTilt);  // theta's target: the direction of w
+      // theta's target: the direction of w (P'' = a t(theta) along w), at most kMaxTilt from the plan's
+      const double tilt = std::clamp(wrapPi(th + std::atan(w_lat / w_along) - ref.theta), -kMaxTilt, kMaxTilt);
+      e_th = wrapPi(ref.theta + tilt - th);
     }
     const double alpha = ref.thetadd + kv * (ref.thetad - thd) + kp * e_th;
     const double xi = K * thd * thd + w_along, sigma = -K * alpha;
@@ -288,6 +291,9 @@ class RecoverySimulation {
     drv_->Ostation = m_.stationOnBody(f.Olink, f.Opt);
     drv_->Pindex = pbody_.getMobilizedBodyIndex();
     sim_.setState(state);
+    // the line O -> G in the passive body (before the first realization: the closed loop reads it)
+    g_link_ = ~pbody_.getBodyRotation(m_.state) * st::Vec3(res.body.com_m.x() - f.O0.x(), res.body.com_m.y() - f.O0.y(), 0);
+    drv_->g_link = g_link_;
     lockTheRest();
   }
 
@@ -412,12 +418,11 @@ class RecoverySimulation {
     // most 10 ms apart whatever sample_s: the output samples are not the checks' grid)
     integ_->setMaximumStepSize(std::min(o_.sample_s, kRecoveryMaxStepS));
     integ_->setReturnEveryInternalStep(true);
+    drv_->key.t = -1;
     integ_->initialize(s0_);
     res_.peak_torque.assign(roles_.active.size(), 0.0);
     for (int j : roles_.active) res_.torque_limit.push_back(robot_.joints[static_cast<size_t>(j)].limits.torque);
     angle_prev_ = unwrapped_ = res_.angle0;
-    g_link_ = ~pbody_.getBodyRotation(s0_) * st::Vec3(res_.body.com_m.x() - f_.O0.x(), res_.body.com_m.y() - f_.O0.y(), 0);
-    drv_->g_link = g_link_;
     res_.peak_speed.assign(roles_.active.size(), 0.0);
   }
 
