@@ -137,7 +137,7 @@ RecoveryOptions parseRecoveryOptions(const Scenario& sc) {
     g->finish();
   }
   o.control = v.choice("control", {"closed-loop", "open-loop"}, "closed-loop") == "open-loop" ? RecoveryControl::OpenLoop
-                                                                                            : RecoveryControl::ClosedLoop;
+                                                                                              : RecoveryControl::ClosedLoop;
   if (auto r = v.get("robustness")) parseRobustness(*r, o.robustness);
   o.final_approach_m = v.numberIn("final_approach_m", o.control == RecoveryControl::ClosedLoop ? 0.3 : 0.0, 0, 10);
   o.sample_s = v.number("sample_s", o.sample_s, Check::Positive);

@@ -323,7 +323,8 @@ std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, do
       const Vector2d R = D - sgn * L * tf;
       const double th = b.theta();
       const double a = std::atan2(R.y(), R.x());
-      const double cost = R.norm() < 1e-6 ? std::abs(wrapPi(thetaf - th)) : std::min(turnCost(a, th, thetaf), turnCost(a + M_PI, th, thetaf));
+      const double cost =
+          R.norm() < 1e-6 ? std::abs(wrapPi(thetaf - th)) : std::min(turnCost(a, th, thetaf), turnCost(a + M_PI, th, thetaf));
       if (cost < best - 1e-12) best = cost, best_s = sgn;
     }
     const Vector2d R = D - best_s * L * tf;
