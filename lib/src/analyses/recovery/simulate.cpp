@@ -129,12 +129,13 @@ struct Drivers {
   /// frictionless body about O, P'' = (xi - K theta'^2) t(theta) and theta'' = -sigma / K (eq. 11, 26).
   ///   along the line:  xi = K theta'^2 + t . (P_d'' + kv e_P' + kp e_P)     (eq. 28: P's error along t)
   ///   normal:          sigma = -K (theta_d'' + kv e_theta' + kp e_theta)    (eq. 32: the rotation controller)
-  /// While the plan accelerates P (|P_d''| > kMinPdd: stop and translate), P's sideways error is fed
-  /// through the angle: the body is tilted by delta = (n . w) / (t . w), w = P_d'' + kv_lat e_P' +
-  /// kp_lat e_P, so that P'' = a t(theta + delta) points along w (eq. 29-31's role: y_p through beta;
-  /// |delta| <= kMaxTilt). Where P'' ~ 0 (rotate, hold) the sideways error is not controllable
-  /// (P'' can only lie along the body's line: the flat output's singularity, eq. 13's division by
-  /// K theta'^2 - xi); the correction rounds remove what is left.
+  /// While the plan translates P (|P_d''| > kMinPdd), P's sideways error is fed through the angle:
+  /// the body's target is the direction of w = P_d'' + kv_lat e_P' + kp_lat e_P (so that
+  /// P'' = a t(theta) points along w; eq. 29-31's role: y_p through beta), at most kMaxTilt from the
+  /// plan's angle. Where P'' ~ 0 (stop's zero crossings, rotate, hold) the sideways error is not
+  /// controllable (P'' can only lie along the body's line: the flat output's singularity, eq. 13's
+  /// division by K theta'^2 - xi); the plan's final approach (a translation along the goal angle,
+  /// RecoveryOptions::final_approach_m) takes up what the turns left.
   Vector2d closedLoop(const st::State& s, const RecoveryReference& ref, Vector2d O, Vector2d Od) const {
     constexpr double kMinPdd = 1e-3, kMaxTilt = 0.2;  // m/s^2, rad
     const st::MobilizedBody& pb = m->matter.getMobilizedBody(Pindex);
