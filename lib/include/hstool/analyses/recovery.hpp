@@ -79,15 +79,14 @@ const char* toString(RecoveryCase c);
 /// simulation's last sample (the scenario's "impact" block).
 enum class RecoveryStart { Scenario, Impact };
 
-/// How the drivers follow the plan (JSON "control"). OpenLoop (the default, the verified baseline):
-/// the drivers track the planned O(t); the passive angle follows only as far as the robot is the
-/// plan's model (the robustness check shows what a friction or inertia error does to it). ClosedLoop
-/// (experimental; docs/validation.md has what it does and does not achieve): the measured P and theta
-/// are fed back (seed 000 sec. 3.2.2's translational and rotational controllers around the plan's
-/// P(t), theta(t)): P's error along the body's line through O's along-line acceleration (exact:
-/// P'' = (t.O'' - K theta'^2) t), theta's error through O's normal acceleration (theta'' = -(n.O'')/K),
-/// P's sideways error by tilting the body while P accelerates (the flat output's direction
-/// theta = atan2(P'')), and the translation re-planned from the measured state.
+/// How the drivers follow the plan (JSON "control"). ClosedLoop (the default): the measured P and
+/// theta are fed back (seed 000 sec. 3.2.2's translational and rotational controllers around the
+/// plan's P(t), theta(t)): P's error along the body's line through O's along-line acceleration
+/// (exact: P'' = (t.O'' - K theta'^2) t), theta's error through O's normal acceleration
+/// (theta'' = -(n.O'')/K), P's sideways error by tilting the body while it translates (the flat
+/// output's direction theta = atan2(P'')); the translation re-planned from the measured state and a
+/// final approach along the goal angle. OpenLoop: the drivers track the planned O(t) only; the
+/// passive angle follows only as far as the robot is the plan's model (the baseline).
 enum class RecoveryControl { ClosedLoop, OpenLoop };
 const char* toString(RecoveryControl c);
 
