@@ -282,6 +282,20 @@ hs_cli_test(bad.recovery.plan-time ARGS recovery-plan --config configs/scenarios
             --set recovery.times_s.rotate=0 EXIT 3 STDERR_HAS "/recovery/times_s/rotate: must be > 0")
 hs_cli_test(bad.recovery.two-targets ARGS recovery-plan --config tests/cli/data/recovery-two-targets.json EXIT 3
             STDERR_HAS "recovery-two-targets.json: /recovery/target: give exactly one of")
+hs_cli_test(bad.recovery.control ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --set recovery.control=closed EXIT 3
+            STDERR_HAS "seed000-simulation1-recovery.json: /recovery/control: unknown value 'closed'" "did you mean 'closed-loop'")
+hs_cli_test(bad.recovery.robustness-type ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --set recovery.robustness=3 EXIT 3
+            STDERR_HAS "/recovery/robustness: expected false (no robustness check) or an object")
+hs_cli_test(bad.recovery.robustness-delay ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --set recovery.robustness.delay_s=1 EXIT 3
+            STDERR_HAS "/recovery/robustness/delay_s: must be in [0, 0.1] (got 1)")
+hs_cli_test(bad.recovery.robustness-key ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --set recovery.robustness.mass_errr=0.1 EXIT 3
+            STDERR_HAS "/recovery/robustness/mass_errr: unknown key 'mass_errr'; did you mean 'mass_error'?")
+# seed 000 Simulation II (issue 20): not reproduced. The base-assisted drivers (the pseudo-inverse of
+# [base v, omega; j1], not the paper's virtual link, eq. 37-38) cannot follow the stop phase's swing of
+# the passive joint (about 2K = 2.1 m): the robot's base limits are exceeded and the drivers become
+# singular; the tool tells so (exit 1) instead of claiming a recovery.
+hs_cli_test(recovery.simulation2-not-reproduced ARGS recovery-plan --config configs/scenarios/seed000-simulation2-recovery.json EXIT 1
+            STDERR_HAS "infeasible: the recovery exceeds" "base.limits.speed_m_per_s = 1 m/s" "in the stop phase (0 to 4 s)")
 hs_cli_test(bad.recovery.no-block ARGS recovery-plan --config configs/scenarios/seed000-planar3-posture.json EXIT 3
             STDERR_HAS "seed000-planar3-posture.json: /recovery: recovery-plan needs a \"recovery\" block")
 hs_cli_test(bad.recovery.infeasible-dof ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json

@@ -105,7 +105,8 @@ void parseRobustness(JsonView& r, RobustnessOptions& o) {
     o.enabled = r.raw().get<bool>();
     return;
   }
-  r.requireObject();
+  if (!r.raw().is_object())
+    r.fail("expected false (no robustness check) or an object {passive_friction_Nms_per_rad, mass_error, inertia_error, delay_s}");
   o.friction_Nms_per_rad = r.numberIn("passive_friction_Nms_per_rad", o.friction_Nms_per_rad, 0, 1e3);
   o.mass_error = r.numberIn("mass_error", o.mass_error, 0, 0.9);
   o.inertia_error = r.numberIn("inertia_error", o.inertia_error, 0, 0.9);
