@@ -290,12 +290,15 @@ hs_cli_test(bad.recovery.robustness-delay ARGS recovery-plan --config configs/sc
             STDERR_HAS "/recovery/robustness/delay_s: must be in [0, 0.1] (got 1)")
 hs_cli_test(bad.recovery.robustness-key ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --set recovery.robustness.mass_errr=0.1 EXIT 3
             STDERR_HAS "/recovery/robustness/mass_errr: unknown key 'mass_errr'; did you mean 'mass_error'?")
-# seed 000 Simulation II (issue 20): not reproduced. The base-assisted drivers (the pseudo-inverse of
-# [base v, omega; j1], not the paper's virtual link, eq. 37-38) cannot follow the stop phase's swing of
-# the passive joint (about 2K = 2.1 m): the robot's base limits are exceeded and the drivers become
-# singular; the tool tells so (exit 1) instead of claiming a recovery.
-hs_cli_test(recovery.simulation2-not-reproduced ARGS recovery-plan --config configs/scenarios/seed000-simulation2-recovery.json EXIT 1
-            STDERR_HAS "infeasible: the recovery exceeds" "base.limits.speed_m_per_s = 1 m/s" "in the stop phase (0 to 4 s)")
+# seed 000 Simulation II (issue 20): the tool back within 1 cm of (1.9546, 1.1671) m by 20 s (the
+# paper's goal and time; the issue's 1 cm), at rest; its robustness runs are not all recovered (exit 4
+# with --check). With seed000-planar3-diffdrive.json's assumed base limits it is infeasible (exit 1).
+hs_cli_test(recovery.simulation2 ARGS recovery-plan --config configs/scenarios/seed000-simulation2-recovery.json --check
+            EXPECTED tests/cli/expected/recovery-simulation2.json REL 0 ABS 0.01 EXIT 4)
+hs_cli_test(recovery.simulation2-base-limits ARGS recovery-plan --config configs/scenarios/seed000-simulation2-recovery.json
+            --set robot.base.limits.speed_m_per_s=1 --set robot.base.limits.acceleration_m_per_s2=1 --set robot.base.limits.yaw_rate_rad_per_s=1
+            --set robot.base.limits.wheel_speed_rad_per_s=10 EXIT 1
+            STDERR_HAS "infeasible: the recovery exceeds" "base.limits.acceleration_m_per_s2 = 1 m/s^2")
 hs_cli_test(bad.recovery.no-block ARGS recovery-plan --config configs/scenarios/seed000-planar3-posture.json EXIT 3
             STDERR_HAS "seed000-planar3-posture.json: /recovery: recovery-plan needs a \"recovery\" block")
 hs_cli_test(bad.recovery.infeasible-dof ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json
@@ -308,10 +311,10 @@ hs_cli_test(bad.recovery.base-limits ARGS recovery-plan --config tests/cli/data/
             STDERR_HAS "infeasible: the recovery exceeds 5 limits of configs/robots/seed000-planar3-diffdrive.json"
             "the base speed exceeds base.limits.speed_m_per_s = 1 m/s first at t = 0.1465 s in the stop phase (0 to 2 s)" "peak 4.02 m/s"
             "the base acceleration exceeds base.limits.acceleration_m_per_s2 = 1 m/s^2 first at t = 0.007222 s")
-hs_cli_test(bad.recovery.base-limits-stop5 ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.times_s.stop=5
+hs_cli_test(bad.recovery.base-limits-stop5 ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.times_s.stop=5 --set recovery.control=open-loop
             EXIT 1 STDERR_HAS "infeasible: the recovery exceeds" "(then the recovery simulation failed while simulating the stop phase (0 to 5 s) at t = 2.856 s"
             STDERR_NOT "SimTK" "Unable to advance")
-hs_cli_test(bad.recovery.integrator ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.times_s.stop=5
+hs_cli_test(bad.recovery.integrator ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json --set recovery.times_s.stop=5 --set recovery.control=open-loop
             --set robot.base.limits.speed_m_per_s=1e9 --set robot.base.limits.acceleration_m_per_s2=1e21
             --set robot.base.limits.yaw_rate_rad_per_s=1e9 --set robot.base.limits.wheel_speed_rad_per_s=1e9
             EXIT 1 STDERR_HAS "analysis failed: the recovery simulation failed while simulating the stop phase (0 to 5 s) at t = 2.856 s: the integrator could not"

@@ -292,7 +292,9 @@ TEST(Recovery, BaseAssistedRecoveryOverTheBaseLimitsIsInfeasible) {
   // finite differences of its simulated path (x, y, yaw every 10 ms) through the unicycle kinematics
   // written here: v = (dx cos(yaw) + dy sin(yaw)) / dt, omega = d(yaw) / dt, wheel = (v -+ omega b / 2) / r
   // (seed 000 eq. 19-20; b = 0.4 m track, r = 0.1 m wheels).
-  Scenario sc = loadConfig(kSrc + "/tests/cli/data/recovery-base-assisted.json");
+  // the open loop: the closed loop's heading posture (simulate.cpp headingError) keeps the base away
+  // from the singular configurations this case is about
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/recovery-base-assisted.json", {{"recovery.control", "open-loop"}});
   const RecoveryOptions o = parseRecoveryOptions(sc);
   RobotModel unlimited = sc.robot;
   unlimited.base.limits = BaseLimits{};  // nothing given: nothing checked, and the output says so
@@ -415,7 +417,8 @@ TEST(Recovery, AnIntegratorFailureIsAnAnalysisErrorWithoutTheLibrarysText) {
   // The issue's case with a 5 s stop: the drivers (j1 and the base) reach a singular configuration at
   // t = 2.856 s and Simbody's integrator cannot advance. On main the raw "SimTK Exception thrown at
   // AbstractIntegratorRep.cpp:..." escaped; now: what was simulated, when, and a short reason.
-  Scenario sc = loadConfig(kSrc + "/tests/cli/data/recovery-base-assisted.json", {{"recovery.times_s.stop", "5"}});
+  Scenario sc =
+      loadConfig(kSrc + "/tests/cli/data/recovery-base-assisted.json", {{"recovery.times_s.stop", "5"}, {"recovery.control", "open-loop"}});
   RobotModel unlimited = sc.robot;
   unlimited.base.limits = BaseLimits{};
   try {
@@ -461,40 +464,77 @@ TEST(Recovery, PerturbedRunsTurnANominalRecoveryIntoNotRecovered) {
   Scenario damped = loadConfig(f, {{"robot.joints.2.damping", "0.1"}, {"recovery.robustness", "false"}});
   RecoveryResult d = planRecovery(damped.robot, damped.state, parseRecoveryOptions(damped));
   EXPECT_TRUE(d.perturbed.empty());
-  EXPECT_TRUE(d.recovered) << d.verdict;
   EXPECT_NEAR(friction_error, d.final_tool_error_m, 1e-9);
-  // the check can pass: without the inertia error it is recovered
-  Scenario mild = loadConfig(f, {{"recovery.robustness.inertia_error", "0"}});
+  // ... within 1 cm, but the tool still creeps (P's sideways velocity left by the final approach,
+  // which nothing can take back at rest): "at rest" is part of the verdict (rest_speed_m_s, 1 mm/s)
+  EXPECT_FALSE(d.recovered);
+  EXPECT_GT(d.final_tool_speed_m_s, 0.001);
+  EXPECT_NE(d.verdict.find("the tool is still moving at"), std::string::npos) << d.verdict;
+  EXPECT_FALSE(d.warnings.empty());  // no robustness check ran: said
+  // the check can pass: without the friction and the inertia error it is recovered
+  Scenario mild = loadConfig(f, {{"recovery.robustness.inertia_error", "0"}, {"recovery.robustness.passive_friction_Nms_per_rad", "0"}});
   RecoveryResult m = planRecovery(mild.robot, mild.state, parseRecoveryOptions(mild));
   EXPECT_TRUE(m.recovered) << m.verdict;
-  EXPECT_EQ(m.perturbed.size(), 4u);  // friction, mass +-20 %, the 2 ms delay
+  EXPECT_EQ(m.perturbed.size(), 3u);  // mass +-20 %, the 2 ms delay
 }
 
 TEST(Recovery, ClosedLoopRecoversWhereTheOpenLoopPlanFails) {
-  // Simulation I with 0.1 N m s/rad of passive-joint friction (the issue's case). The open loop has no
-  // feedback on the passive angle: the unmodelled torque on the free joint turns it away, the tool ends
-  // over a metre off (the issue's "1.21 m"). The closed loop feeds back theta and P and ends with a
-  // translation along the goal angle, where P's sideways error can be steered: within 1 cm.
+  // Simulation I with 0.01 N m s/rad of passive-joint friction. The open loop has no feedback on the
+  // passive angle: the unmodelled torque on the free joint turns it away and the tool ends about 0.2 m
+  // off. The closed loop feeds back theta and P and ends with a translation along the goal angle,
+  // where P's sideways error can be steered: within 1 cm and at rest.
   const std::string f = kSrc + "/configs/scenarios/seed000-simulation1-recovery.json";
-  const std::vector<Override> common{{"robot.joints.2.damping", "0.1"}, {"recovery.robustness", "false"}};
-  auto with = [&](const char* control) {
-    auto sets = common;
-    sets.push_back({"recovery.control", control});
-    Scenario sc = loadConfig(f, sets);
+  auto with = [&](const char* control, const char* damping) {
+    Scenario sc = loadConfig(f, {{"robot.joints.2.damping", damping}, {"recovery.robustness", "false"}, {"recovery.control", control}});
     return planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   };
-  RecoveryResult open = with("open-loop"), closed = with("closed-loop");
+  RecoveryResult open = with("open-loop", "0.01"), closed = with("closed-loop", "0.01");
   EXPECT_FALSE(open.recovered);
-  EXPECT_GT(open.final_tool_error_m, 1.0);
-  EXPECT_GT(open.final_angle_error_rad, 0.5);
+  EXPECT_GT(open.final_tool_error_m, 0.1);
+  EXPECT_GT(open.final_angle_error_rad, 0.1);
   EXPECT_TRUE(closed.recovered) << closed.verdict;
-  EXPECT_LT(closed.final_tool_error_m, 0.01);
-  EXPECT_LT(closed.final_angle_error_rad, 1e-4);                       // the angle is fed back
+  EXPECT_LT(closed.final_tool_error_m, 0.001);
+  EXPECT_LT(closed.final_angle_error_rad, 1e-6);                       // the angle is fed back
   EXPECT_EQ(closed.phases.back().kind, RecoveryPhaseKind::Translate);  // the final approach along the goal angle
+  // the issue's case, 0.1 N m s/rad: the open loop ends over a metre off (the issue's "1.21 m"); the
+  // closed loop ends within 1 cm but still creeping sideways (not "at rest": not recovered)
+  RecoveryResult open1 = with("open-loop", "0.1"), closed1 = with("closed-loop", "0.1");
+  EXPECT_GT(open1.final_tool_error_m, 1.0);
+  EXPECT_LT(closed1.final_tool_error_m, 0.01);
+  EXPECT_FALSE(closed1.recovered);
   // without friction the closed loop follows the plan exactly (the model is the robot)
   Scenario nominal = loadConfig(f, {{"recovery.robustness", "false"}});
   RecoveryResult n = planRecovery(nominal.robot, nominal.state, parseRecoveryOptions(nominal));
   EXPECT_TRUE(n.recovered);
   EXPECT_LT(n.final_tool_error_m, 1e-6);
   EXPECT_LT(n.max_angle_tracking_error_rad, 1e-3);
+}
+
+TEST(Recovery, SimulationTwoBaseAssistedReturnsTheToolWithinTwentySeconds) {
+  // seed 000 sec. 4.4 Simulation II: the tool from (2.5, 2.5) m back to (1.9546, 1.1671) m "within
+  // 20s"; the issue: within 1 cm by 20 s. Base-assisted: joint 1 and the differential-drive base.
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation2-recovery.json", {{"recovery.robustness", "false"}});
+  RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
+  EXPECT_EQ(r.kind, RecoveryCase::BaseAssisted);
+  EXPECT_NEAR(r.tool0.x(), 2.5, 1e-6);  // the paper's initial tool position
+  EXPECT_NEAR(r.tool0.y(), 2.5, 1e-6);
+  EXPECT_NEAR(r.body.K_m, 1.0541, 1e-4);  // the paper's K
+  EXPECT_NEAR(r.rate0, 0.5, 1e-9);
+  ASSERT_TRUE(r.simulated);
+  EXPECT_LE(r.final_time_s, 20 + 1e-9);
+  EXPECT_LT((r.series.back().tool - Eigen::Vector2d(1.9546, 1.1671)).norm(), 0.01);
+  EXPECT_TRUE(r.recovered) << r.verdict;
+  // the base keeps its no-slip constraint (eq. 20): its sideways speed, by central differences of the
+  // sampled base path (independent of the program's v), stays near zero
+  double worst_vlat = 0;
+  for (size_t i = 1; i + 1 < r.series.size(); ++i) {
+    const auto &a = r.series[i - 1], &b = r.series[i + 1], &x = r.series[i];
+    const double dt = b.t - a.t;
+    if (dt < 1e-6) continue;
+    const double vx = (b.base_x - a.base_x) / dt, vy = (b.base_y - a.base_y) / dt;
+    worst_vlat = std::max(worst_vlat, std::abs(-vx * std::sin(x.base_yaw) + vy * std::cos(x.base_yaw)));
+  }
+  EXPECT_LT(worst_vlat, 2e-3);
+  ASSERT_TRUE(r.settle_time_s.has_value());
+  EXPECT_LT(*r.settle_time_s, 20.0);
 }

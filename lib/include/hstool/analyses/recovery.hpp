@@ -97,7 +97,7 @@ struct RobustnessOptions {
   double friction_Nms_per_rad = 0.1;  ///< viscous friction added to the passive joint
   double mass_error = 0.2;            ///< every link's mass and inertia scaled by 1 +- this
   double inertia_error = 0.2;         ///< the passive body's inertias about their centres scaled by 1 +- this (changes K)
-  double delay_s = 0.002;             ///< the controller sees the state this long ago (first-order extrapolation)
+  double delay_s = 0.002;             ///< the controller sees the state this long ago (extrapolated back with its last command)
 };
 
 struct RecoveryOptions {
@@ -111,6 +111,9 @@ struct RecoveryOptions {
   std::optional<double> target_angle;           ///< world angle of the passive link's x axis (rad)
   double stop_time_s = 2, rotate_time_s = 5, translate_time_s = 5, settle_time_s = 2;
   double tolerance_m = 0.01, tolerance_rad = 0.01;
+  /// At the end the tool (the passive joint without a tool) and the passive body must be at rest:
+  /// a recovery that is within tolerance but still drifting is not one (review of issue 20).
+  double rest_speed_m_s = 0.001, rest_rate_rad_s = 0.001;
   double kp = 100, kv = 20;               ///< PD gains (1/s^2, 1/s): on O (open loop); on theta and on P along the line (closed loop)
   double kp_lateral = 4, kv_lateral = 4;  ///< closed loop: P's sideways error through the body's tilt (1/s^2, 1/s)
   RecoveryControl control = RecoveryControl::ClosedLoop;
@@ -118,6 +121,7 @@ struct RecoveryOptions {
   /// default 0.3 m: P's sideways error can be taken back only while P accelerates); 0: it ends with
   /// the turn to the goal angle (the open loop's plan).
   double final_approach_m = 0.3;
+  double final_approach_s = 0;  ///< the final approach's duration (0: times_s.translate)
   RobustnessOptions robustness;
   double sample_s = 0.01;  ///< output sampling interval
   double accuracy = 1e-9;  ///< integrator accuracy
@@ -130,6 +134,7 @@ struct RecoverySample {
   int phase;
   Eigen::Vector2d tool, O, P;
   double angle, angle_plan, rate;  ///< passive link's world angle (rad), planned, rate (rad/s)
+  double tool_speed = 0;           ///< the tool's (or, without one on the passive body, O's) speed (m/s)
   double flat_dev;                 ///< |theta_G - atan2(P'')| mod pi (rad), NaN-free: -1 where P'' ~ 0
   std::vector<double> q_active, tau_active;
   double base_x = 0, base_y = 0, base_yaw = 0, wheel_torque_L = 0, wheel_torque_R = 0, v = 0, omega = 0;
@@ -162,6 +167,7 @@ struct RecoveryResult {
   // simulation
   bool simulated = false;
   double final_time_s = 0, final_tool_error_m = 0, final_joint_error_m = 0, final_angle_error_rad = 0;
+  double final_tool_speed_m_s = 0, final_passive_rate_rad_s = 0;  ///< at the end: must be at rest
   std::optional<double> settle_time_s;
   double max_flatness_deviation_rad = 0, max_angle_tracking_error_rad = 0;
   std::vector<double> peak_torque, torque_limit;  ///< per active joint (N m)

@@ -129,6 +129,8 @@ RecoveryOptions parseRecoveryOptions(const Scenario& sc) {
   if (auto t = v.get("times_s")) parseTimes(*t, o);
   o.tolerance_m = v.number("tolerance_m", o.tolerance_m, Check::Positive);
   o.tolerance_rad = v.number("tolerance_rad", o.tolerance_rad, Check::Positive);
+  o.rest_speed_m_s = v.number("rest_speed_m_s", o.rest_speed_m_s, Check::Positive);
+  o.rest_rate_rad_s = v.number("rest_rate_rad_s", o.rest_rate_rad_s, Check::Positive);
   if (auto g = v.get("gains")) {
     g->requireObject();
     o.kp = g->number("kp", o.kp, Check::Positive);
@@ -140,6 +142,7 @@ RecoveryOptions parseRecoveryOptions(const Scenario& sc) {
   o.control = v.choice("control", {"closed-loop", "open-loop"}, "closed-loop") == "open-loop" ? RecoveryControl::OpenLoop
                                                                                               : RecoveryControl::ClosedLoop;
   if (auto r = v.get("robustness")) parseRobustness(*r, o.robustness);
+  o.final_approach_s = v.numberIn("final_approach_s", 0, 0, kMaxRecoveryPhaseS);
   o.final_approach_m = v.numberIn("final_approach_m", o.control == RecoveryControl::ClosedLoop ? 0.3 : 0.0, 0, 10);
   o.sample_s = v.number("sample_s", o.sample_s, Check::Positive);
   requireSampleCount(v, o);

@@ -487,10 +487,19 @@ void summarise(const RecoveryOptions& o, RecoveryResult& res) {
     if (!ok) break;
     res.settle_time_s = x.t;
   }
+  res.final_tool_speed_m_s = last.tool_speed;
+  res.final_passive_rate_rad_s = std::abs(last.rate);
+  // !(x <= limit): a NaN is a failure, never a pass
   std::vector<std::string> why;
-  if (res.final_tool_error_m > o.tolerance_m) why.push_back("the tool ends " + fmtNum(res.final_tool_error_m) + " m from the target");
-  if (res.final_angle_error_rad > o.tolerance_rad)
+  if (!(res.final_tool_error_m <= o.tolerance_m)) why.push_back("the tool ends " + fmtNum(res.final_tool_error_m) + " m from the target");
+  if (!(res.final_angle_error_rad <= o.tolerance_rad))
     why.push_back("the passive angle ends " + fmtNum(res.final_angle_error_rad) + " rad off");
+  if (!(res.final_tool_speed_m_s <= o.rest_speed_m_s))
+    why.push_back("the tool is still moving at " + num4(res.final_tool_speed_m_s) +
+                  " m/s at the end (at rest means below rest_speed_m_s = " + fmtNum(o.rest_speed_m_s) + ")");
+  if (!(res.final_passive_rate_rad_s <= o.rest_rate_rad_s))
+    why.push_back("the passive body still turns at " + num4(res.final_passive_rate_rad_s) +
+                  " rad/s at the end (at rest means below rest_rate_rad_s = " + fmtNum(o.rest_rate_rad_s) + ")");
   res.recovered = why.empty();
   if (res.recovered) {
     res.verdict = "recovered";
@@ -498,6 +507,7 @@ void summarise(const RecoveryOptions& o, RecoveryResult& res) {
     res.verdict = "not recovered:";
     for (size_t i = 0; i < why.size(); ++i) res.verdict += (i ? "; " : " ") + why[i];
   }
+  if (!res.phases.empty()) res.plan_time_s = res.phases.back().start_s + res.phases.back().duration_s;  // after a re-plan
 }
 
 }  // namespace
@@ -638,6 +648,10 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
   limitRatios(robot, roles, res, res.limit_ratio, &res);
   res.nominal_recovered = res.recovered;
   if (o.robustness.enabled) checkRobustness(robot, state, o, roles, f, planned, res);
+  if (res.perturbed.empty())
+    res.warnings.push_back(
+        "no robustness check ran (recovery.robustness is false or every perturbation is 0): the verdict holds for the "
+        "model only");
   verdict(o, res);
   return res;
 }

@@ -255,10 +255,10 @@ class PlanBuilder {
     O_ = ph.O_to;
     th_ = to;
   }
-  void translate(double dist) {
+  void translate(double dist, double duration_s = 0) {
     RecoveryPhase tr;
     tr.kind = RecoveryPhaseKind::Translate;
-    tr.duration_s = o_.translate_time_s;
+    tr.duration_s = duration_s > 0 ? duration_s : o_.translate_time_s;
     tr.theta_from_rad = tr.theta_to_rad = th_;
     tr.distance_m = dist;
     tr.O_from = O_;
@@ -335,7 +335,7 @@ std::vector<RecoveryPhase> buildPlan(const Vector2d& O0, const Vector2d& Od0, do
     } else if (std::abs(last - th) > 1e-9) {
       b.lineUpWithoutTurning(last);
     }
-    b.translate(best_s * L);
+    b.translate(best_s * L, o.final_approach_s > 0 ? o.final_approach_s : o.translate_time_s);
   } else {
     if (D.norm() > 1e-6) lineUpAndTranslate(b, D, thetaf, tol.min_turn_rad);
     const double th = b.theta();

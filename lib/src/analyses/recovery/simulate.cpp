@@ -87,7 +87,12 @@ struct Drivers {
     const Vector2d O = xy(toEigen(Obody().findStationLocationInGround(s, Ostation)));
     const Vector2d Od = xy(toEigen(Obody().findStationVelocityInGround(s, Ostation)));
     RecoveryReference ref = recoveryReference(*plan, K, s.getTime());
-    tk.astar = closed ? closedLoop(s, ref, O, Od) : ref.Odd + kv * (ref.Od - Od) + kp * (ref.O - O);
+    if (closed) {
+      tk.astar = closedLoop(s, ref, O, Od);
+    } else {  // the open loop's PD on O, with the robustness check's sensing delay too
+      const Vector2d Om = O - delay * Od + 0.5 * delay * delay * last_Odd, Odm = Od - delay * last_Odd;
+      tk.astar = last_Odd = ref.Odd + kv * (ref.Od - Odm) + kp * (ref.O - Om);
+    }
     st::Matrix Js;
     matter.calcStationJacobian(s, Oindex, Ostation, Js);
     const st::Vec3 bias = matter.calcBiasForStationJacobian(s, Oindex, Ostation);
@@ -132,9 +137,10 @@ struct Drivers {
   /// While the plan translates P (|P_d''| > kMinPdd), P's sideways error is fed through the angle:
   /// the body's target is the direction of w = P_d'' + kv_lat e_P' + kp_lat e_P (so that
   /// P'' = a t(theta) points along w; eq. 29-31's role: y_p through beta), at most kMaxTilt from the
-  /// plan's angle. Where P'' ~ 0 (stop's zero crossings, rotate, hold) the sideways error is not
-  /// controllable (P'' can only lie along the body's line: the flat output's singularity, eq. 13's
-  /// division by K theta'^2 - xi); the plan's final approach (a translation along the goal angle,
+  /// plan's angle. Where P'' ~ 0 (stop's zero crossings, rotate, hold) this loop does not steer the
+  /// sideways error (P'' can only lie along the body's line: the flat output's singularity, eq. 13's
+  /// division by K theta'^2 - xi; the paper's eq. 34-35 would steer it through the rotating frame
+  /// while theta' != 0, not built); the plan's final approach (a translation along the goal angle,
   /// RecoveryOptions::final_approach_m) takes up what the turns left.
   Vector2d closedLoop(const st::State& s, const RecoveryReference& ref, Vector2d O, Vector2d Od) const {
     constexpr double kMinPdd = 1e-3, kMaxTilt = 0.2;  // m/s^2, rad
@@ -168,6 +174,19 @@ struct Drivers {
     return last_Odd;
   }
 
+  /// The angle by which the base's heading should turn so that O lies ahead of (or behind) the base
+  /// centre: with O on the wheel axle's line the drivers cannot move O along it (the nonholonomic
+  /// constraint, eq. 20, makes [base v, omega; joints] singular); the null space (the base turning
+  /// while the joints turn back) keeps O where it is.
+  double headingError(const st::State& s) const {
+    const Vector2d O = xy(toEigen(Obody().findStationLocationInGround(s, Ostation)));
+    const double phi = m->baseBody.getOneQ(s, 0);
+    const Vector2d c(m->baseBody.getOneQ(s, 1), m->baseBody.getOneQ(s, 2));
+    double g = wrapPi(std::atan2(O.y() - c.y(), O.x() - c.x()) - phi);
+    if (std::abs(g) > M_PI / 2) g = wrapPi(g - M_PI);  // behind the base is as good as ahead
+    return g;
+  }
+
   void compute(const st::State& s) const {
     if (key.matches(s)) return;
     const Task tk = task(s);
@@ -184,7 +203,9 @@ struct Drivers {
     if (nw > 2) {  // null-space damping of the redundant drivers
       Eigen::MatrixXd Ap = svd.solve(Eigen::MatrixXd::Identity(2, 2));
       Eigen::MatrixXd N = Eigen::MatrixXd::Identity(nw, nw) - Ap * A;
-      wd += N * (-kv * tk.wcur);
+      Eigen::VectorXd post = -kv * tk.wcur;
+      if (base && closed) post[1] += kp * headingError(s);  // the base turns towards O (closed loop)
+      wd += N * post;
     }
     joint_udot = wd.tail(na);
     if (base) {  // (v', omega') -> the Planar mobilizer's (yaw'', x'', y''), the sideways speed damped
@@ -241,9 +262,19 @@ std::string phaseAt(const std::vector<RecoveryPhase>& phases, double K, double t
 // and the simulation goes on, so that the error lists them all (a later integrator failure too).
 class ExceededLimits {
  public:
+  /// A joint position outside [lower, upper] (the re-planned path included, review of issue 20).
+  void checkRange(double q, double lower, double upper, const std::string& what, const std::string& unit, const std::string& key,
+                  double t) {
+    if (q >= lower - 1e-9 && q <= upper + 1e-9) return;
+    const bool low = q < lower;
+    record(q, low ? lower : upper, what, unit, key + (low ? ".lower" : ".upper"), t);
+  }
   void check(double value, double limit, const std::string& what, const std::string& unit, const std::string& key, double t) {
     const double a = std::abs(value);
     if (!(limit > 0) || !(a > limit * (1 + 1e-9))) return;
+    record(a, limit, what, unit, key, t);
+  }
+  void record(double a, double limit, const std::string& what, const std::string& unit, const std::string& key, double t) {
     for (auto& x : exceeded_)
       if (x.what == what) {
         if (a > x.peak) x.peak = a, x.peak_t = t;
@@ -299,9 +330,9 @@ class RecoverySimulation {
   }
 
   /// Steps through the plan phase by phase (a sample every sample_s and at each phase boundary), then
-  /// the settle window. Closed loop: before each translation of the plan the rest of the plan is
-  /// re-planned from the measured state, so that P's drift while the body turned is absorbed into the
-  /// translation. Throws with every exceeded limit.
+  /// the settle window. Closed loop: before the plan's first translation the rest of the plan is
+  /// re-planned from the measured state (once: the new phases are round 1), so that P's drift while
+  /// the body turned is absorbed into the translation. Throws with every exceeded limit.
   void run() {
     startIntegrator();
     const bool closed = o_.control == RecoveryControl::ClosedLoop;
@@ -314,8 +345,7 @@ class RecoverySimulation {
       first = false;
       t = end;
       if (settle) break;
-      if (closed && limits_.empty() && i + 1 < res_.phases.size() && res_.phases[i + 1].kind == RecoveryPhaseKind::Translate &&
-          res_.phases[i + 1].round == 0)
+      if (closed && i + 1 < res_.phases.size() && res_.phases[i + 1].kind == RecoveryPhaseKind::Translate && res_.phases[i + 1].round == 0)
         replanFrom(i + 1);
     }
     if (!limits_.empty()) throw AnalysisError(limits_.text(robot_.file, res_.phases, f_.K));
@@ -493,9 +523,12 @@ class RecoverySimulation {
     res_.max_angle_tracking_error_rad = std::max(res_.max_angle_tracking_error_rad, std::abs(smp.angle - smp.angle_plan));
     if (res_.has_tool) {
       const st::MobilizedBody& tb = m_.body(robot_.tool->link);
-      smp.tool = xy(toEigen(tb.findStationLocationInGround(s, m_.stationOnBody(robot_.tool->link, robot_.tool->offset.p))));
+      const st::Vec3 station = m_.stationOnBody(robot_.tool->link, robot_.tool->offset.p);
+      smp.tool = xy(toEigen(tb.findStationLocationInGround(s, station)));
+      smp.tool_speed = xy(toEigen(tb.findStationVelocityInGround(s, station))).norm();
     } else {
       smp.tool = O;
+      smp.tool_speed = xy(toEigen(drv_->Obody().findStationVelocityInGround(s, drv_->Ostation))).norm();
     }
     limitsAt(s, &smp);
     return smp;
@@ -535,6 +568,8 @@ class RecoverySimulation {
       const bool rev = J.type == JointType::Revolute;
       const double rate = mob.getOneU(s, 0);
       res_.peak_speed[k] = std::max(res_.peak_speed[k], std::abs(rate));
+      limits_.checkRange(mob.getOneQ(s, 0), J.limits.lower, J.limits.upper, "the position of joint '" + J.name + "'", rev ? "rad" : "m",
+                         "joint '" + J.name + "' limits", t);
       limits_.check(rate, J.limits.velocity, "the speed of joint '" + J.name + "'", rev ? "rad/s" : "m/s",
                     "joint '" + J.name + "' limits.velocity", t);
       limits_.check(tau, J.limits.torque, std::string("the ") + (rev ? "torque" : "force") + " of joint '" + J.name + "'",

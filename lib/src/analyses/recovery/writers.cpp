@@ -84,6 +84,8 @@ OJson simulationJson(const RecoveryResult& r) {
   if (r.has_tool) s["final_tool_error_m"] = r.final_tool_error_m;
   s["final_joint_error_m"] = r.final_joint_error_m;
   s["final_angle_error_rad"] = r.final_angle_error_rad;
+  s[r.has_tool ? "final_tool_speed_m_s" : "final_joint_speed_m_s"] = r.final_tool_speed_m_s;
+  s["final_passive_rate_rad_s"] = r.final_passive_rate_rad_s;
   s["settle_time_s"] = optJson(r.settle_time_s);
   s["max_flatness_deviation_rad"] = r.max_flatness_deviation_rad;
   s["max_angle_tracking_error_rad"] = r.max_angle_tracking_error_rad;
