@@ -20,12 +20,13 @@ Command registerRecoveryPlan(CLI::App& app) {
       "  hs-tool recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json | jq .simulation.final_tool_error_m\n"
       "  hs-tool recovery-plan --config configs/scenarios/seed000-experiment-recovery.json --series r.csv --plot r.svg\n"
       "  hs-tool recovery-plan --config s.json --set recovery.times_s.rotate=8 --check\n"
-      "  hs-tool recovery-plan --config s.json --set recovery.robustness=false --set recovery.control=closed-loop\n"
+      "  hs-tool recovery-plan --config s.json --set recovery.robustness=false --set recovery.control=open-loop\n"
       "The plan works in the horizontal x-y plane: the passive body's centre of percussion P is held still while the body\n"
       "turns (rotate) or moved along the body's line with seed 000's eq. 27 (translate). Exit 1 (with the reason) when the\n"
-      "recovery is infeasible, a joint or base limit exceeded included; exit 4 with --check when the simulated recovery ends\n"
-      "outside its tolerance (recovery.tolerance_m, recovery.tolerance_rad). \"recovered\" also needs the robustness check: the\n"
-      "same plan on perturbed robots (passive friction, mass and inertia errors, a sensing delay; recovery.robustness).");
+      "recovery is infeasible, a joint or base limit exceeded in the nominal run included; exit 4 with --check when the recovery ends\n"
+      "outside its tolerance or not at rest (recovery.tolerance_m, tolerance_rad, rest_speed_m_s, rest_rate_rad_s). \"recovered\"\n"
+      "also needs the robustness check: the same plan on perturbed robots (passive friction, mass and inertia errors, a sensing\n"
+      "delay; recovery.robustness); a perturbed run that exceeds a limit is \"not recovered\", not exit 1.");
   addConfigOptions(sub, o->c);
   sub->add_option("--series", o->series,
                   "write the simulated time series (tool, passive joint, P, angles, joints, torques, base) as CSV to FILE");
