@@ -456,7 +456,7 @@ void checkRobustness(const RobotModel& robot, const RobotState& state, const Rec
 }
 
 /// The verdict: recovered when the nominal run and every perturbed run end within the tolerances.
-void verdict(const RecoveryOptions& o, RecoveryResult& res) {
+void verdict(RecoveryResult& res) {
   std::vector<std::string> why;
   if (!res.nominal_recovered) why.push_back(res.verdict.substr(std::string("not recovered: ").size()));
   for (const auto& pr : res.perturbed)
@@ -464,7 +464,6 @@ void verdict(const RecoveryOptions& o, RecoveryResult& res) {
       why.push_back("with " + pr.what + " ('" + pr.name + "'): " +
                     (pr.verdict.rfind("not recovered: ", 0) == 0 ? pr.verdict.substr(std::string("not recovered: ").size()) : pr.verdict));
   res.recovered = why.empty();
-  (void)o;
   if (res.recovered) {
     res.verdict = "recovered";
     return;
@@ -652,7 +651,7 @@ RecoveryResult planRecovery(const RobotModel& robot, const RobotState& state0, c
     res.warnings.push_back(
         "no robustness check ran (recovery.robustness is false or every perturbation is 0): the verdict holds for the "
         "model only");
-  verdict(o, res);
+  verdict(res);
   return res;
 }
 
