@@ -282,6 +282,9 @@ hs_cli_test(bad.recovery.plan-time ARGS recovery-plan --config configs/scenarios
             --set recovery.times_s.rotate=0 EXIT 3 STDERR_HAS "/recovery/times_s/rotate: must be > 0")
 hs_cli_test(bad.recovery.two-targets ARGS recovery-plan --config tests/cli/data/recovery-two-targets.json EXIT 3
             STDERR_HAS "recovery-two-targets.json: /recovery/target: give exactly one of")
+# the closed loop (the default) on the issue-14 base-assisted case is still over the base's limits
+hs_cli_test(bad.recovery.base-limits-closed-loop ARGS recovery-plan --config tests/cli/data/recovery-base-assisted.json EXIT 1
+            STDERR_HAS "infeasible: the recovery exceeds" "of configs/robots/seed000-planar3-diffdrive.json")
 hs_cli_test(bad.recovery.control ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --set recovery.control=closed EXIT 3
             STDERR_HAS "seed000-simulation1-recovery.json: /recovery/control: unknown value 'closed'" "did you mean 'closed-loop'")
 hs_cli_test(bad.recovery.robustness-type ARGS recovery-plan --config configs/scenarios/seed000-simulation1-recovery.json --set recovery.robustness=3 EXIT 3

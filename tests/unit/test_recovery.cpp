@@ -521,8 +521,11 @@ TEST(Recovery, SimulationTwoBaseAssistedReturnsTheToolWithinTwentySeconds) {
   EXPECT_NEAR(r.body.K_m, 1.0541, 1e-4);  // the paper's K
   EXPECT_NEAR(r.rate0, 0.5, 1e-9);
   ASSERT_TRUE(r.simulated);
+  // the run ends at 14 s by the scenario's phase times (the paper's "within 20s"); what can fail is
+  // where the tool is then and whether it is at rest
   EXPECT_LE(r.final_time_s, 20 + 1e-9);
   EXPECT_LT((r.series.back().tool - Eigen::Vector2d(1.9546, 1.1671)).norm(), 0.01);
+  EXPECT_LT(r.final_tool_speed_m_s, 0.001);
   EXPECT_TRUE(r.recovered) << r.verdict;
   // the base keeps its no-slip constraint (eq. 20): its sideways speed, by central differences of the
   // sampled base path (independent of the program's v), stays near zero
@@ -536,5 +539,5 @@ TEST(Recovery, SimulationTwoBaseAssistedReturnsTheToolWithinTwentySeconds) {
   }
   EXPECT_LT(worst_vlat, 2e-3);
   ASSERT_TRUE(r.settle_time_s.has_value());
-  EXPECT_LT(*r.settle_time_s, 20.0);
+  EXPECT_LT(*r.settle_time_s, r.final_time_s);
 }

@@ -167,7 +167,8 @@ struct RecoveryResult {
   // simulation
   bool simulated = false;
   double final_time_s = 0, final_tool_error_m = 0, final_joint_error_m = 0, final_angle_error_rad = 0;
-  double final_tool_speed_m_s = 0, final_passive_rate_rad_s = 0;  ///< at the end: must be at rest
+  /// the largest over the second half of the settle window (the verdict's "at rest")
+  double final_tool_speed_m_s = 0, final_passive_rate_rad_s = 0;
   std::optional<double> settle_time_s;
   double max_flatness_deviation_rad = 0, max_angle_tracking_error_rad = 0;
   std::vector<double> peak_torque, torque_limit;  ///< per active joint (N m)

@@ -445,7 +445,7 @@ void checkRobustness(const RobotModel& robot, const RobotState& state, const Rec
       pr.verdict = run.verdict;
       pr.final_tool_error_m = run.final_tool_error_m;
       pr.final_angle_error_rad = run.final_angle_error_rad;
-      if (pr.final_tool_error_m > res.worst_perturbed_tool_error_m) res.worst_perturbed_tool_error_m = pr.final_tool_error_m;
+      if (!(pr.final_tool_error_m <= res.worst_perturbed_tool_error_m)) res.worst_perturbed_tool_error_m = pr.final_tool_error_m;
     } catch (const AnalysisError& e) {
       pr.recovered = false;
       pr.verdict = e.what();
@@ -486,8 +486,16 @@ void summarise(const RecoveryOptions& o, RecoveryResult& res) {
     if (!ok) break;
     res.settle_time_s = x.t;
   }
-  res.final_tool_speed_m_s = last.tool_speed;
-  res.final_passive_rate_rad_s = std::abs(last.rate);
+  // at rest: the largest speed over the second half of the settle window (the last sample when there is
+  // none), so that a sample at an oscillation's turning point does not pass for rest; the first half
+  // lets the loop's tracking lag at the plan's end die out
+  res.final_tool_speed_m_s = res.final_passive_rate_rad_s = 0;
+  for (size_t i = res.series.size(); i-- > 0;) {
+    const auto& x = res.series[i];
+    if (x.t < last.t - 0.5 * o.settle_time_s - 1e-9) break;
+    res.final_tool_speed_m_s = std::max(res.final_tool_speed_m_s, x.tool_speed);
+    res.final_passive_rate_rad_s = std::max(res.final_passive_rate_rad_s, std::abs(x.rate));
+  }
   // !(x <= limit): a NaN is a failure, never a pass
   std::vector<std::string> why;
   if (!(res.final_tool_error_m <= o.tolerance_m)) why.push_back("the tool ends " + fmtNum(res.final_tool_error_m) + " m from the target");

@@ -182,9 +182,10 @@ struct Drivers {
     const Vector2d O = xy(toEigen(Obody().findStationLocationInGround(s, Ostation)));
     const double phi = m->baseBody.getOneQ(s, 0);
     const Vector2d c(m->baseBody.getOneQ(s, 1), m->baseBody.getOneQ(s, 2));
-    double g = wrapPi(std::atan2(O.y() - c.y(), O.x() - c.x()) - phi);
-    if (std::abs(g) > M_PI / 2) g = wrapPi(g - M_PI);  // behind the base is as good as ahead
-    return g;
+    const double g = wrapPi(std::atan2(O.y() - c.y(), O.x() - c.x()) - phi);
+    // ~g near 0 and near pi (behind the base is as good as ahead), smooth through +-pi/2 (no step
+    // where the drivers are singular)
+    return 0.5 * std::sin(2 * g);
   }
 
   void compute(const st::State& s) const {
@@ -539,6 +540,11 @@ class RecoverySimulation {
   void limitsAt(const st::State& s, RecoverySample* smp) {
     m_.matter.findMotionForces(s, mf_);
     jointLimitsAt(s, smp);
+    {  // the passive joint swings freely: its range too (the blocked joints are locked where they start)
+      const Joint& PJ = robot_.joints[static_cast<size_t>(f_.p)];
+      limits_.checkRange(m_.joints[static_cast<size_t>(f_.p)].getOneQ(s, 0), PJ.limits.lower, PJ.limits.upper,
+                         "the position of the passive joint '" + PJ.name + "'", "rad", "joint '" + PJ.name + "' limits", s.getTime());
+    }
     if (smp && robot_.base.moving()) {
       smp->base_yaw = m_.baseBody.getOneQ(s, 0);
       smp->base_x = m_.baseBody.getOneQ(s, 1);
