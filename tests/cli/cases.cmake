@@ -520,3 +520,21 @@ hs_cli_test(bad.assess.trajectory-time ARGS assess --config configs/scenarios/ur
 # form M(q), J(q), m_R = 1/(u^T J M^-1 J^T u), mu, v_max = F/sqrt(mu k) evaluated in NumPy (docs/validation.md).
 hs_cli_test(assess.2r.hand-check ARGS assess --config tests/cli/data/assess-2r.json
             EXPECTED tests/cli/expected/assess-2r.json REL 1e-9 ABS 1e-12)
+
+# ---- issue 21, seed 002 (impedance) ----
+# (seed-002 cases go here)
+# ---- end of seed 002 ----
+
+# separator line one
+# separator line two
+
+# ---- issue 21, seed 003 (manipulability, admittance) ----
+# (seed-003 cases go here)
+# ---- end of seed 003 ----
+
+# separator line one
+# separator line two
+
+# ---- issue 21, seed 004 (passive-select) ----
+# (seed-004 cases go here)
+# ---- end of seed 004 ----
