@@ -245,8 +245,11 @@ TEST(Drive, RecoveryTorquesCarryTheDrivesInertiaAndFriction) {
   const std::string f = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-simulation1-recovery.json";
   const double B = 0.4, c = 0.3;
   auto run = [&](bool drive) {
-    std::vector<Override> ov;
-    if (drive) ov = {{"robot.joints.0.drive.reflected_inertia", std::to_string(B)}, {"robot.joints.0.drive.viscous", std::to_string(c)}};
+    std::vector<Override> ov = {{"recovery.robustness", "false"}};  // the nominal run's torques are the subject
+    if (drive) {
+      ov.push_back({"robot.joints.0.drive.reflected_inertia", std::to_string(B)});
+      ov.push_back({"robot.joints.0.drive.viscous", std::to_string(c)});
+    }
     const Scenario sc = loadConfig(f, ov);
     return planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   };

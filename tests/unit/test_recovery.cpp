@@ -108,7 +108,8 @@ TEST(Recovery, ReferenceIsConsistentAndEndsAtTheGoal) {
 
 TEST(Recovery, SimulationOneArmOnlyReturnsTheToolAndFollowsTheFlatOutput) {
   // seed 000 sec. 4.4 Simulation I: the tool must return to (1.49, 1.67) m; below 1 cm (issue).
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json");
+  // the nominal run only (robustness off: its perturbed runs are PerturbedRunsTurnANominalRecoveryIntoNotRecovered's)
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.robustness", "false"}});
   RecoveryOptions o = parseRecoveryOptions(sc);
   RecoveryResult r = planRecovery(sc.robot, sc.state, o);
   EXPECT_EQ(r.kind, RecoveryCase::ArmOnly);
@@ -154,7 +155,7 @@ TEST(Recovery, PlanOnlyPassiveJointLimitsMatchTheSimulatedPassiveAngle) {
   // from t = 0 (independent of the plan's prediction). Limits just outside its simulated range pass
   // the plan-only check; an upper limit 0.05 rad inside it is refused.
   const std::string f = kSrc + "/configs/scenarios/seed000-simulation1-recovery.json";
-  Scenario sc = loadConfig(f);
+  Scenario sc = loadConfig(f, {{"recovery.robustness", "false"}});  // the nominal simulated angle is the reference
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   ASSERT_TRUE(r.simulated);
   const double c = sc.state.q[2] - (r.series[0].angle - r.series[0].q_active[0] - r.series[0].q_active[1]);
@@ -177,7 +178,7 @@ TEST(Recovery, PlanOnlyPassiveJointLimitsMatchTheSimulatedPassiveAngle) {
 
 TEST(Recovery, ExperimentBaseAssistedEndsWithinOneCentimetreAndOneHundredthRadian) {
   // seed 000 sec. 4.5: the free link 0.1351 rad -> 0, then a 0.40 m translation (issue: 1 cm, 0.01 rad)
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json");
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json", {{"recovery.robustness", "false"}});  // the nominal run
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   EXPECT_EQ(r.kind, RecoveryCase::BaseAssisted);
   EXPECT_NEAR(r.angle0 - M_PI / 2, 0.1351, 1e-12);
@@ -244,7 +245,7 @@ TEST(Recovery, HeldTorquesAtTheStartBalanceTheSpinningLinksPull) {
   // joint outward along O -> G with m a w^2 = 5 * 0.5 * 0.47^2 = 0.55225 N (the centripetal force its
   // pin supplies); joints 1 and 2 (O not accelerating at t = 0: the stop phase starts at rest) hold
   // it with tau = -J_O^T F, J_O's columns by hand: z x (O - p_j).
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json");
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.robustness", "false"}});  // t = 0 only
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   const double q1 = sc.state.q[0], q12 = q1 + sc.state.q[1], th = q12 + sc.state.q[2];
   const Eigen::Vector2d p2(1.5 * std::cos(q1), 1.5 * std::sin(q1)), O = p2 + Eigen::Vector2d(std::cos(q12), std::sin(q12));
@@ -379,12 +380,13 @@ TEST(Recovery, JointVelocityAndTorqueLimitsAreChecked) {
   // the plan's rate is infeasible along the plan (inverse kinematics on the 10 ms grid); a torque
   // limit below the simulated peak is infeasible in the simulation; limits above both pass.
   const std::string f = kSrc + "/configs/scenarios/seed000-simulation1-recovery.json";
-  Scenario sc = loadConfig(f);
+  // the nominal peaks and the two refusals need no perturbed runs; the last case (the margins) keeps them
+  Scenario sc = loadConfig(f, {{"recovery.robustness", "false"}});
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   ASSERT_EQ(r.peak_speed.size(), 2u);
   const double v1 = r.peak_speed[0], t1 = r.peak_torque[0];
   {
-    Scenario s = loadConfig(f, {{"robot.joints.0.limits.velocity", fmtNum(0.9 * v1)}});
+    Scenario s = loadConfig(f, {{"robot.joints.0.limits.velocity", fmtNum(0.9 * v1)}, {"recovery.robustness", "false"}});
     try {
       planRecovery(s.robot, s.state, parseRecoveryOptions(s));
       FAIL();
@@ -394,7 +396,7 @@ TEST(Recovery, JointVelocityAndTorqueLimitsAreChecked) {
     }
   }
   {
-    Scenario s = loadConfig(f, {{"robot.joints.0.limits.torque", fmtNum(0.9 * t1)}});
+    Scenario s = loadConfig(f, {{"robot.joints.0.limits.torque", fmtNum(0.9 * t1)}, {"recovery.robustness", "false"}});
     try {
       planRecovery(s.robot, s.state, parseRecoveryOptions(s));
       FAIL();
