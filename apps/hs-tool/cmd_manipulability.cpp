@@ -1,4 +1,5 @@
 // hs-tool manipulability: posture quality indices at a configuration (seeds 002, 003).
+#include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
@@ -85,6 +86,7 @@ Command registerManipulability(CLI::App& app) {
               OptimizeOptions oo;
               oo.max_iterations = o->iterations;
               PostureOptimization r = optimizePosture(sc.robot, sc.state, opts, oo);
+              for (const auto& w : r.warnings) std::cerr << "hs-tool: warning: " << w << "\n";
               writeText(toJsonText(optimizationToJson(sc.robot, r)), o->c.output);
               if (!o->series.empty()) {
                 Table t;

@@ -8,6 +8,7 @@
 #include "hstool/analyses/manipulability.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/model/config.hpp"
+#include "hstool/multibody/multibody.hpp"
 
 using namespace hstool;
 
@@ -281,4 +282,82 @@ TEST(Manipulability, SetCreatesTheBlockAndBuildsWLimInOrder) {
               std::string::npos)
         << e.what();
   }
+}
+
+namespace {
+
+/// The potential of the arm's weights and of a constant tool force F (world), by forward
+/// kinematics only: V = -sum_i m_i g . c_i(q) - F . p_tool(q) (the work of the load's weight m g z).
+double potential(Multibody& mb, const RobotState& s, const ManipulabilityOptions& o, const Eigen::Vector3d& F) {
+  mb.setState(s);
+  const RobotModel& r = mb.model();
+  double V = 0;
+  for (const auto& l : r.links) V -= l.mass * r.gravity.dot(mb.pointInWorld(l.name, l.com));
+  return V - F.dot(mb.pointInWorld(o.link, o.point_link_m));
+}
+
+}  // namespace
+
+TEST(Manipulability, LoadedTorquesAreTheGradientOfThePotentialWithTheLoadsWork) {
+  // seed 003 Table 4: tau = g(q) - J_v^T F_load holds the arm and a 6 N downward load at the tool;
+  // independently, the static holding torque is dV/dq of the potential with the load's work
+  // (central differences of forward kinematics, no Jacobian and no gravity routine involved)
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/ur3e-scout-optimize.json");
+  ManipulabilityOptions o = parseManipulabilityOptions(sc);
+  ASSERT_TRUE(o.reference_q_rad);
+  EXPECT_NEAR(o.tool_load_N.z(), -6, 0);  // the default: seed 003 sec. 5.3, about 6 N down
+  Multibody mb(sc.robot), probe(sc.robot);
+  for (const Eigen::VectorXd& q : {Eigen::VectorXd(sc.state.q), *o.reference_q_rad}) {
+    RobotState s = sc.state;
+    s.q = q;
+    LoadedTorques t = loadedTorques(mb, s, o, "x");
+    const double h = 1e-6;
+    for (int j = 0; j < 6; ++j) {
+      RobotState a = s, b = s;
+      a.q[j] += h;
+      b.q[j] -= h;
+      double dV0 = (potential(probe, a, o, Eigen::Vector3d::Zero()) - potential(probe, b, o, Eigen::Vector3d::Zero())) / (2 * h);
+      double dV = (potential(probe, a, o, o.tool_load_N) - potential(probe, b, o, o.tool_load_N)) / (2 * h);
+      EXPECT_NEAR(t.no_load_Nm[j], dV0, 1e-6) << "joint " << j;
+      EXPECT_NEAR(t.with_load_Nm[j], dV, 1e-6) << "joint " << j;
+    }
+  }
+}
+
+TEST(Manipulability, RelativeTorqueChangeReproducesTableFoursPercentages) {
+  // seed 003 Table 4's measured torques (no load): joints 2-4 fall by 50.78, 28.11, 55.02 %
+  Eigen::VectorXd before(6), after(6);
+  before << -0.1009, 1.6417, 1.0701, 0.7636, -0.2169, -0.0280;
+  after << -0.0565, 0.8080, 0.7693, 0.3435, -0.1486, -0.0188;
+  auto r = relativeMagnitudeChange(before, after);
+  EXPECT_NEAR(*r[1], -0.5078, 5e-5);
+  EXPECT_NEAR(*r[2], -0.2811, 5e-5);
+  EXPECT_NEAR(*r[3], -0.5502, 5e-5);
+  EXPECT_NEAR(after.norm() / before.norm() - 1, -0.4434, 5e-4);  // the paper's -44.34 % (its norms 2.1169 -> 1.1782)
+  Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  EXPECT_FALSE(relativeMagnitudeChange(zero, after)[0]);  // from 0: no relative change (null, never inf)
+}
+
+TEST(Manipulability, OptimizerFlagsF1CollapsingWhileFRises) {
+  // the shipped case: F rises (1.89 -> 15.2) while F1 = det(J J^T) falls by ~99 % (Yoshikawa's index
+  // 0.0159 -> 0.0012, issue 21): above the 50 % threshold, so a warning and the changes are reported
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/ur3e-scout-optimize.json");
+  ManipulabilityOptions o = parseManipulabilityOptions(sc);
+  PostureOptimization r = optimizePosture(sc.robot, sc.state, o, OptimizeOptions{});
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("F1 (det(J J^T), seed 003 eq. 29) fell by"), std::string::npos);
+  ASSERT_EQ(r.objective_changes[0].first, "F1");
+  EXPECT_LT(*r.objective_changes[0].second, -0.5);
+  EXPECT_NEAR(*r.objective_changes[0].second, r.indices_after.F1 / r.indices_before.F1 - 1, 1e-12);
+  ASSERT_EQ(r.torques.size(), 3u);  // before, after, the paper's q_m2
+  EXPECT_EQ(r.torques[2].name, "seed 003 q_m2");
+  EXPECT_NEAR(r.torques[2].q_rad[2], -31 * M_PI / 40, 1e-9);  // seed 003 sec. 5.2's q_m2
+  // F1 alone (weights 1, 0, 0): F rises only with F1, which therefore does not fall: no warning
+  o.w1 = 1;
+  o.w2 = o.w3 = 0;
+  OptimizeOptions few;
+  few.max_iterations = 50;
+  PostureOptimization r1 = optimizePosture(sc.robot, sc.state, o, few);
+  EXPECT_GT(r1.indices_after.F1, r1.indices_before.F1);
+  EXPECT_TRUE(r1.warnings.empty());
 }

@@ -29,6 +29,14 @@ struct ManipulabilityOptions {
   double w1 = 0.1, w2 = 0.8, w3 = 0.1, a1 = 40, a2 = 1.0 / 1600, a3 = 1.0 / 200;
   // seed 002 eq. 12: singularity-avoidance potential
   double k_s = 1.0, m_0 = 0.01;
+  // the optimizer's report (seed 003 sec. 5.3, Table 4)
+  /// the load's force on the tool point (world, N): seed 003's 550 mL bottle, about 6 N down
+  Eigen::Vector3d tool_load_N = Eigen::Vector3d(0, 0, -6);
+  /// a further posture at which the optimizer reports the joint torques (e.g. the paper's q_m2)
+  std::optional<Eigen::VectorXd> reference_q_rad;
+  std::string reference_name = "reference";
+  /// the optimizer warns when F rises while F1 falls by more than this fraction of its start value
+  double F1_drop_warning = 0.5;
 };
 
 ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc);
@@ -58,6 +66,17 @@ class Multibody;
 /// The same on an already built system (no rebuild per configuration: for grids, CSVs, optimizers).
 ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& state, const ManipulabilityOptions& o);
 
+/// The static joint torques at one posture (seed 003 Table 4): the gravity holding torques g(q) and
+/// the torques holding the tool load too, tau = g(q) - J_v^T F_load (F_load the load's force on the
+/// tool; a 6 N downward load gives g(q) + J_v^T [0, 0, 6]).
+struct LoadedTorques {
+  std::string name;
+  Eigen::VectorXd q_rad, no_load_Nm, with_load_Nm;
+};
+LoadedTorques loadedTorques(Multibody& mb, const RobotState& state, const ManipulabilityOptions& o, const std::string& name);
+/// (|b| - |a|) / |a| per entry; none where |a| is below 1e-9 N m (a joint that carries nothing).
+std::vector<std::optional<double>> relativeMagnitudeChange(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
 /// Seed 003 eq. 39-40, 45-47 (needs W_lim: AnalysisError without): gradient projection of F in the null space of the tool pose task, with
 /// the mobile base moving through its nonholonomic map (diff-drive: v, omega) when it has one.
 struct PostureOptimization {
@@ -67,6 +86,12 @@ struct PostureOptimization {
   int iterations = 0;
   std::string stopped_by;
   std::vector<double> history_F;
+  /// before, after and (when given) the reference posture, in that order (seed 003 Table 4)
+  std::vector<LoadedTorques> torques;
+  Eigen::Vector3d tool_load_N = Eigen::Vector3d::Zero();  ///< the load of `torques` (the options')
+  /// the relative change of F1, F2, F3, F and Yoshikawa's index, after against before (none from 0)
+  std::vector<std::pair<std::string, std::optional<double>>> objective_changes;
+  std::vector<std::string> warnings;  ///< e.g. F1 collapsing while F rises
 };
 struct OptimizeOptions {
   int max_iterations = 3000;

@@ -3,6 +3,7 @@
 // J+ (eq. 41-45), the joint and torque limits (eq. 38) and a final Gauss-Newton clean-up of the pose.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/Dense>
 
@@ -101,7 +102,66 @@ RobotState poseCleanup(Multibody& mb, const RobotModel& robot, RobotState s, con
   return s;
 }
 
+/// v with d significant digits (the warning's numbers).
+std::string sig(double v, int d) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", d, v);
+  return buf;
+}
+
+std::optional<double> relChange(double a, double b) {
+  if (!(std::abs(a) > 0)) return std::nullopt;
+  return (b - a) / std::abs(a);
+}
+
+/// The sub-objectives' relative changes and the warning when F1 (eq. 29) collapses while F (eq. 38)
+/// rises: the weighted objective traded the manipulability away for F2's force capacity.
+void tradeOffs(PostureOptimization& res, const ManipulabilityOptions& o) {
+  const ManipulabilityResult &a = res.indices_before, &b = res.indices_after;
+  res.objective_changes = {{"F1", relChange(a.F1, b.F1)},
+                           {"F2", relChange(*a.F2, *b.F2)},
+                           {"F3", relChange(a.F3, b.F3)},
+                           {"F", relChange(*a.F, *b.F)},
+                           {"yoshikawa", relChange(a.yoshikawa, b.yoshikawa)}};
+  const auto dF1 = relChange(a.F1, b.F1);
+  if (*b.F > *a.F && dF1 && *dF1 < -o.F1_drop_warning)
+    res.warnings.push_back("F1 (det(J J^T), seed 003 eq. 29) fell by " + sig(-100 * *dF1, 3) + " % (" + sig(a.F1, 3) + " -> " +
+                           sig(b.F1, 3) + "; Yoshikawa's index " + sig(a.yoshikawa, 3) + " -> " + sig(b.yoshikawa, 3) + ") while F rose " +
+                           sig(*a.F, 4) + " -> " + sig(*b.F, 4) +
+                           ": the weighted objective (eq. 38) traded manipulability for the other terms (F2 " + sig(*a.F2, 4) + " -> " +
+                           sig(*b.F2, 4) + ", F3 " + sig(a.F3, 4) + " -> " + sig(b.F3, 4) +
+                           "); the threshold is manipulability.F1_drop_warning = " + fmtNum(o.F1_drop_warning) +
+                           ", the trade is set by manipulability.weights");
+}
+
 }  // namespace
+
+LoadedTorques loadedTorques(Multibody& mb, const RobotState& state, const ManipulabilityOptions& o, const std::string& name) {
+  const RobotModel& robot = mb.model();
+  const size_t n = robot.dof();
+  mb.setState(state);
+  const Eigen::VectorXd g = mb.gravityTorques();
+  const Eigen::MatrixXd Jf = mb.frameJacobian(o.link, o.point_link_m);
+  LoadedTorques t;
+  t.name = name;
+  t.q_rad = state.q;
+  t.no_load_Nm = Eigen::VectorXd(static_cast<Eigen::Index>(n));
+  t.with_load_Nm = Eigen::VectorXd(static_cast<Eigen::Index>(n));
+  for (size_t j = 0; j < n; ++j) {
+    const int u = mb.jointU(static_cast<int>(j));
+    t.no_load_Nm[static_cast<Eigen::Index>(j)] = g[u];
+    // static balance: tau + J^T F_load = g(q), so the motors hold tau = g(q) - J_v^T F_load
+    t.with_load_Nm[static_cast<Eigen::Index>(j)] = g[u] - Jf.col(u).head<3>().dot(o.tool_load_N);
+  }
+  return t;
+}
+
+std::vector<std::optional<double>> relativeMagnitudeChange(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  std::vector<std::optional<double>> r;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    r.push_back(std::abs(a[i]) < 1e-9 ? std::nullopt : std::optional<double>((std::abs(b[i]) - std::abs(a[i])) / std::abs(a[i])));
+  return r;
+}
 
 PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o,
                                     const OptimizeOptions& opt) {
@@ -160,6 +220,15 @@ PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& s
   res.orientation_error_rad = Eigen::AngleAxisd(target.R_d * mb.linkRotation(o.link).transpose()).angle();
   res.after = s;
   res.indices_after = analyseManipulability(probe, s, o);
+  res.tool_load_N = o.tool_load_N;
+  res.torques.push_back(loadedTorques(probe, res.before, o, "before"));
+  res.torques.push_back(loadedTorques(probe, res.after, o, "after"));
+  if (o.reference_q_rad) {  // at the start's base pose: g(q) and J_v^T F of a vertical load do not depend on it
+    RobotState ref = res.before;
+    ref.q = *o.reference_q_rad;
+    res.torques.push_back(loadedTorques(probe, ref, o, o.reference_name));
+  }
+  tradeOffs(res, o);
   return res;
 }
 

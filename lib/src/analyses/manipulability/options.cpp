@@ -80,6 +80,24 @@ void readWLim(const Scenario& sc, JsonView& v, ManipulabilityOptions& o) {
                     (one ? " has" : " have") + " no torque limit; " + how;
 }
 
+/// The optimizer's report (seed 003 sec. 5.3, Table 4): the tool load, a reference posture, the
+/// threshold of the F1 warning.
+void readOptimizerReport(const RobotModel& r, JsonView& v, ManipulabilityOptions& o) {
+  if (auto f = v.vec3("tool_load_N")) {
+    if (f->norm() > 1e6) v.failKey("tool_load_N", "|F| must be <= 1e6 N");
+    o.tool_load_N = *f;
+  }
+  if (auto rp = v.get("reference_posture")) {
+    rp->requireObject();
+    o.reference_name = rp->string("name", "reference");
+    auto q = rp->numbers("q", r.dof(), true);
+    if (!q) rp->fail("needs \"q\" (rad) or \"q_deg\": one value per joint");
+    o.reference_q_rad = Eigen::Map<const Eigen::VectorXd>(q->data(), static_cast<Eigen::Index>(q->size()));
+    rp->finish();
+  }
+  o.F1_drop_warning = v.numberIn("F1_drop_warning", 0.5, 0.0, 1.0);
+}
+
 }  // namespace
 
 ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
@@ -114,6 +132,7 @@ ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
   }
   o.k_s = v.number("k_s", 1.0, Check::NonNegative);
   o.m_0 = v.number("m_0", 0.01, Check::Positive);
+  readOptimizerReport(r, v, o);
   v.finish();
   return o;
 }

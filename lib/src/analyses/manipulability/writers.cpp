@@ -35,6 +35,46 @@ OJson manipulabilityToJson(const RobotModel& robot, const ManipulabilityResult& 
   return j;
 }
 
+namespace {
+
+OJson optArray(const std::vector<std::optional<double>>& v) {
+  OJson a = OJson::array();
+  for (const auto& x : v) a.push_back(optJson(x));
+  return a;
+}
+
+/// seed 003 Table 4: the torques per posture and their relative changes against "before".
+OJson torquesToJson(const PostureOptimization& r) {
+  const Eigen::Vector3d& load = r.tool_load_N;
+  OJson j;
+  j["load_force_N"] = OJson::array({load.x(), load.y(), load.z()});
+  j["convention"] = "holding torques: no_load = g(q); with_load = g(q) - J_v^T load_force_N (the load's force on the tool, world)";
+  OJson ps = OJson::array();
+  for (const auto& t : r.torques)
+    ps.push_back(OJson{{"name", t.name},
+                       {"q_rad", toJson(t.q_rad)},
+                       {"no_load_Nm", toJson(t.no_load_Nm)},
+                       {"no_load_norm_Nm", t.no_load_Nm.norm()},
+                       {"with_load_Nm", toJson(t.with_load_Nm)},
+                       {"with_load_norm_Nm", t.with_load_Nm.norm()}});
+  j["postures"] = ps;
+  OJson ch = OJson::array();
+  for (size_t i = 1; i < r.torques.size(); ++i) {
+    const LoadedTorques &a = r.torques[0], &b = r.torques[i];
+    auto rel = [](double x, double y) { return x > 0 ? OJson(y / x - 1) : OJson(nullptr); };
+    ch.push_back(OJson{{"from", a.name},
+                       {"to", b.name},
+                       {"no_load_per_joint", optArray(relativeMagnitudeChange(a.no_load_Nm, b.no_load_Nm))},
+                       {"no_load_norm", rel(a.no_load_Nm.norm(), b.no_load_Nm.norm())},
+                       {"with_load_per_joint", optArray(relativeMagnitudeChange(a.with_load_Nm, b.with_load_Nm))},
+                       {"with_load_norm", rel(a.with_load_Nm.norm(), b.with_load_Nm.norm())}});
+  }
+  j["relative_change"] = ch;
+  return j;
+}
+
+}  // namespace
+
 OJson optimizationToJson(const RobotModel& robot, const PostureOptimization& r) {
   auto side = [&](const RobotState& s, const ManipulabilityResult& m) {
     OJson j;
@@ -59,6 +99,11 @@ OJson optimizationToJson(const RobotModel& robot, const PostureOptimization& r) 
   j["tool_orientation_error_rad"] = r.orientation_error_rad;
   j["iterations"] = r.iterations;
   j["stopped_by"] = r.stopped_by;
+  OJson oc;
+  for (const auto& [k, v] : r.objective_changes) oc[k] = optJson(v);
+  j["objective_changes"] = oc;
+  j["warnings"] = r.warnings;
+  j["joint_torques"] = torquesToJson(r);
   return j;
 }
 
