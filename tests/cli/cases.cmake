@@ -529,7 +529,16 @@ hs_cli_test(assess.2r.hand-check ARGS assess --config tests/cli/data/assess-2r.j
 # separator line two
 
 # ---- issue 21, seed 003 (manipulability, admittance) ----
-# (seed-003 cases go here)
+hs_cli_test(manipulability.seed003.table4 ARGS manipulability --config configs/scenarios/ur3e-scout-optimize.json --optimize
+            EXPECTED tests/cli/expected/manipulability-seed003-table4.json REL 0 ABS 1e-3
+            STDERR_HAS "hs-tool: warning: F1 (det(J J^T), seed 003 eq. 29) fell by")
+hs_cli_test(manipulability.seed003.no-f1-warning ARGS manipulability --config configs/scenarios/ur3e-scout-optimize.json --optimize
+            --iterations 50 --set manipulability.weights=[1,0,0] STDERR_NOT "warning: F1")
+hs_cli_test(admittance.seed003.assisted-walk ARGS admittance --config configs/scenarios/ur3e-scout-assisted-walk.json
+            EXPECTED tests/cli/expected/admittance-seed003-assisted-walk.json REL 0 ABS 1e-4)
+hs_cli_test(bad.admittance.split-fixed-base ARGS admittance --config configs/scenarios/ur3e-scout-admittance.json
+            --set admittance.velocity_split=true --set robot=../robots/ur3e.json EXIT 3
+            STDERR_HAS "/admittance/velocity_split: the split of seed 003 eq. 47-48 needs a diff-drive base")
 # ---- end of seed 003 ----
 
 # separator line one

@@ -6,9 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "hstool/analyses/admittance.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/io/output.hpp"
+#include "hstool/model/config.hpp"
+#include "hstool/multibody/multibody.hpp"
 
 using namespace hstool;
 
@@ -253,4 +257,131 @@ TEST(Admittance, HugeParametersAreRefusedOrComputedNotNaN) {
   }
   // each method once (a list of 10000 "I" ran it 10000 times)
   EXPECT_EQ(pointer({{"admittance.methods", "[\"I\", \"I\"]"}}), "/admittance/methods/1");
+}
+
+namespace {
+// the UR3e on the SCOUT at the admittance scenario's q (seed 003's optimized q_m2)
+Scenario scoutAtQ2() { return loadConfig(kSrc + "/configs/scenarios/ur3e-scout-admittance.json"); }
+
+// the UR3e flange in its arm base frame from the published standard DH table (shared/reference/robots.md),
+// written here independently of hs-tool: A_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)
+Eigen::Vector3d ur3eFlange(const Eigen::VectorXd& q) {
+  const double a[6] = {0, -0.24355, -0.2132, 0, 0, 0}, d[6] = {0.15185, 0, 0, 0.13105, 0.08535, 0.0921},
+               al[6] = {M_PI / 2, 0, 0, M_PI / 2, -M_PI / 2, 0};
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  for (int i = 0; i < 6; ++i) {
+    double c = std::cos(q[i]), s = std::sin(q[i]), ca = std::cos(al[i]), sa = std::sin(al[i]);
+    Eigen::Matrix4d A;
+    A << c, -s * ca, s * sa, a[i] * c, s, c * ca, -c * sa, a[i] * s, 0, sa, ca, d[i], 0, 0, 0, 1;
+    T = T * A;
+  }
+  return T.block<3, 1>(0, 3);
+}
+}  // namespace
+
+TEST(Admittance, VelocitySplitForwardForceDrivesThePlatformAtTheHandSpeed) {
+  // seed 003 eq. 47-48: the horizontal tool velocity goes to the platform. The tool sits d ahead of the
+  // axle midpoint (base frame), so v_tool = v e_x + omega e_z x d (eq. 2): Jh0 = [[1, -d_y], [0, d_x]] (hand),
+  // and a forward velocity needs omega = 0, v = the tool's speed: the base moves as the constant
+  // admittance's closed form x(t) = F/C (t - M/C (1 - exp(-t C / M))) (eq. 4-5)
+  Scenario sc = scoutAtQ2();
+  PlatformSplitModel s = platformSplitModel(sc.robot, sc.state);
+  const Eigen::Vector2d d = s.tool_offset_m;
+  // the tool: the mount 0.3212 m ahead of the axle midpoint (ur3e-scout.json, Table 2) + the DH flange
+  const Eigen::Vector3d flange = ur3eFlange(sc.state.q);
+  EXPECT_NEAR(d.x(), 0.3212 + flange.x(), 1e-9);
+  EXPECT_NEAR(d.y(), flange.y(), 1e-9);
+  Eigen::Matrix2d hand;
+  hand << 1, -d.y(), 0, d.x();
+  EXPECT_LT((s.Jh0 - hand).norm(), 1e-12);
+  AdmittanceParams p;
+  const double F = 10, D = 5, C = 50, M = 62.5;
+  AdmittanceMethodResult r = runAdmittance(stepInput({F, 0, 0}, D, p.T_s), AdmittanceMethod::I, p, nullptr, &s);
+  ASSERT_TRUE(r.platform);
+  const double xD = F / C * (D - M / C * (1 - std::exp(-D * C / M)));
+  EXPECT_NEAR(r.platform->final_x_m, xD, 1e-6);
+  EXPECT_NEAR(r.platform->final_y_m, 0, 1e-12);
+  EXPECT_NEAR(r.platform->final_yaw_rad, 0, 1e-12);
+  EXPECT_NEAR(r.platform->max_yaw_rate_rad_s, 0, 1e-12);
+  // platform speed = the hand's: over the last period the trapezoid of the exact samples (eq. 4-5's step)
+  auto v = [&](double t) { return F / C * (1 - std::exp(-t * C / M)); };
+  EXPECT_NEAR(r.platform->max_forward_speed_m_s, 0.5 * (v(D - p.T_s) + v(D)), 1e-9);
+  EXPECT_NEAR(r.platform->distance_m, xD, 1e-6);
+  EXPECT_LT(r.platform->max_tool_tracking_error_m, 1e-9);
+}
+
+TEST(Admittance, VelocitySplitSidewaysForceTurnsTheNonholonomicPlatform) {
+  // a lateral hand velocity: the no-slip base cannot move sideways, so it turns: at yaw 0,
+  // omega = v_y / d_x and v = v_y d_y / d_x (the hand inverse of Jh0); the tool still follows the
+  // commanded path (its position equals the start + the integrated admittance velocity)
+  Scenario sc = scoutAtQ2();
+  PlatformSplitModel s = platformSplitModel(sc.robot, sc.state);
+  AdmittanceParams p;
+  AdmittanceInput short_in = stepInput({0, 5, 0}, p.T_s, p.T_s);  // one control period
+  AdmittanceMethodResult r0 = runAdmittance(short_in, AdmittanceMethod::I, p, nullptr, &s);
+  const double vy1 = 5.0 / 50 * (1 - std::exp(-p.T_s * 50 / 62.5));  // the velocity after one period (eq. 4-5)
+  // the first period's commanded displacement is the trapezoid 0.5 T vy1, over T: 0.5 vy1
+  EXPECT_NEAR(r0.platform->max_yaw_rate_rad_s, 0.5 * vy1 / s.tool_offset_m.x(), 1e-12);
+  EXPECT_NEAR(r0.platform->max_forward_speed_m_s, std::max(0.0, 0.5 * vy1 * s.tool_offset_m.y() / s.tool_offset_m.x()), 1e-12);
+  EXPECT_NEAR(r0.platform->min_forward_speed_m_s, std::min(0.0, 0.5 * vy1 * s.tool_offset_m.y() / s.tool_offset_m.x()), 1e-12);
+  AdmittanceMethodResult r = runAdmittance(stepInput({0, 5, 0}, 5, p.T_s), AdmittanceMethod::I, p, nullptr, &s);
+  EXPECT_GT(std::abs(r.platform->final_yaw_rad), 0.05);  // it turned
+  EXPECT_LT(r.platform->max_tool_tracking_error_m, 1e-6);
+}
+
+TEST(Admittance, VelocitySplitVerticalForceDeflectsTheSupportByFOverK) {
+  // the vertical share: the z support M z'' + B z' + K z = F_z settles at F / K (eq. 24-25: 30 N / 1500 N/m
+  // = 2 cm; seed 003 sec. 5.4 measures about 1.7 cm under about 30 N); the platform does not move, and the
+  // arm's joint rates per unit vertical speed raise the tool straight up (forward kinematics, finite step)
+  Scenario sc = scoutAtQ2();
+  PlatformSplitModel s = platformSplitModel(sc.robot, sc.state);
+  AdmittanceParams p;
+  AdmittanceMethodResult r = runAdmittance(stepInput({0, 0, 30}, 30, p.T_s), AdmittanceMethod::I, p, nullptr, &s);
+  EXPECT_NEAR(r.series.z_final, 30.0 / 1500, 1e-6);  // e^(-zeta w 30 s) = e^(-15): settled
+  EXPECT_NEAR(r.platform->final_z_deflection_m, 30.0 / 1500, 1e-6);
+  EXPECT_NEAR(r.platform->distance_m, 0, 1e-12);
+  EXPECT_NEAR(r.platform->max_arm_joint_speed_rad_s, s.arm_per_vz.cwiseAbs().maxCoeff() * r.max_z_speed_m_s, 1e-12);
+  Multibody mb(sc.robot);
+  RobotState a = sc.state, b = sc.state;
+  const double h = 1e-6;
+  a.q += h * s.arm_per_vz;
+  b.q -= h * s.arm_per_vz;
+  mb.setState(a);
+  Eigen::Vector3d pa = mb.pointInWorld(sc.robot.tool->link, sc.robot.tool->offset.p);
+  Eigen::Matrix3d Ra = mb.linkRotation(sc.robot.tool->link);
+  mb.setState(b);
+  Eigen::Vector3d dp = (pa - mb.pointInWorld(sc.robot.tool->link, sc.robot.tool->offset.p)) / (2 * h);
+  EXPECT_NEAR(dp.z(), 1, 1e-6);
+  EXPECT_NEAR(dp.head<2>().norm(), 0, 1e-6);
+  EXPECT_NEAR(Eigen::AngleAxisd(Ra * mb.linkRotation(sc.robot.tool->link).transpose()).angle() / (2 * h), 0, 1e-6);
+}
+
+TEST(Admittance, VelocitySplitIsOffByDefaultAndNeedsADiffDriveBase) {
+  Scenario sc = scoutAtQ2();
+  EXPECT_FALSE(parseAdmittanceOptions(sc).velocity_split);
+  Scenario fixed = loadConfig(kSrc + "/configs/robots/ur3e.json");
+  EXPECT_THROW(platformSplitModel(fixed.robot, fixed.state), AnalysisError);
+}
+
+TEST(Admittance, AssistedWalkLeanSettlesAtTheLoadOverTheParallelStiffnesses) {
+  // the shipped assisted walk: a 30 N lean from 28 s on the z support (K_z = 1500 N/m, eq. 24-25) in
+  // parallel with the person's arm (100 N/m): the deflection settles at -30 / 1600 m (hand); after 12 s
+  // e^(-B t / 2M) = e^(-520 * 12 / 1000) = 0.002 of the 2.6 cm overshoot is left. The peak vertical
+  // speed of that underdamped step (zeta = 520 / (2 sqrt(1600 * 500)) = 0.29, w = sqrt(1600 / 500)) is
+  // F/K w / sqrt(1 - zeta^2) e^(-zeta w t*) sin(wd t*), t* = atan(sqrt(1 - zeta^2) / zeta) / wd (hand):
+  // 0.0228 m/s (seed 003 sec. 5.4 measures about 0.02 m/s and 1.7 cm under about 30 N)
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/ur3e-scout-assisted-walk.json");
+  AdmittanceOptions o = parseAdmittanceOptions(sc);
+  ASSERT_TRUE(o.velocity_split);
+  o.methods = {AdmittanceMethod::I};
+  AdmittanceResult r = analyseAdmittance(sc.robot, sc.state, o);
+  ASSERT_TRUE(r.methods[0].platform);
+  EXPECT_NEAR(r.methods[0].platform->final_z_deflection_m, -30.0 / 1600, 1e-4);
+  const double K = 1600, B = 520, M = 500, w = std::sqrt(K / M), zeta = B / (2 * std::sqrt(K * M)), s1 = std::sqrt(1 - zeta * zeta);
+  const double wd = w * s1, ts = std::atan(s1 / zeta) / wd;
+  EXPECT_NEAR(r.methods[0].max_z_speed_m_s, 30 / K * w / s1 * std::exp(-zeta * w * ts) * std::sin(wd * ts), 2e-4);
+  EXPECT_NEAR(r.methods[0].max_z_deflection_m, 30 / K * (1 + std::exp(-M_PI * zeta / s1)), 2e-4);  // the overshoot
+  EXPECT_LT(r.methods[0].platform->max_tool_tracking_error_m, 1e-5);
+  EXPECT_LT(r.methods[0].platform->max_yaw_rate_rad_s, 0.5235);  // within the SCOUT's yaw-rate limit: no warning
+  EXPECT_TRUE(r.methods[0].warnings.empty());
 }

@@ -58,6 +58,8 @@ struct AdmittanceInput {
   /// F_h = K_h (x_h - x_r) + D_h (v_h - v_r) (forward simulation; speeds differ slightly per method).
   bool human = false;
   double human_stiffness = 0, human_damping = 0;  ///< N/m, N s/m
+  /// walking: the person leans on the hand with this downward force (N) from vertical_load_start_s on
+  double vertical_load_N = 0, vertical_load_start_s = 0;
   std::vector<Eigen::Vector3d> position;
   std::string description;
   std::vector<double> t;
@@ -75,8 +77,30 @@ inline constexpr size_t kAdmittanceMaxCsvRows = 1000000;
 /// grows past it during a run (a walk or the inverse problem) ends the run (exit 1).
 inline constexpr double kAdmittanceMaxForce_N = 1e6;
 
+/// Seed 003 eq. 47-48 during assisted walking (sec. 4.4): the hand's horizontal velocity allocated to the
+/// nonholonomic platform (v, omega), the vertical to the arm, the arm's configuration otherwise held (the
+/// null-space controller keeps the optimized posture). From the robot at the scenario's configuration.
+struct PlatformSplitModel {
+  Eigen::Matrix2d Jh0;                                      ///< the tool's world (x, y) velocity per (v, omega) at yaw 0
+  Eigen::Vector2d tool_offset_m = Eigen::Vector2d::Zero();  ///< the tool relative to the base frame (base axes)
+  Eigen::VectorXd arm_per_vz;                               ///< the arm's joint rates per unit vertical tool speed, J_arm^+ e_z
+  double speed_limit_m_s = 0, yaw_rate_limit_rad_s = 0;     ///< the base's limits (0: not given)
+};
+PlatformSplitModel platformSplitModel(const RobotModel& robot, const RobotState& state);
+
+/// The platform's motion under the split (AdmittanceOptions::velocity_split).
+struct PlatformMotion {
+  double final_x_m = 0, final_y_m = 0, final_yaw_rad = 0;  ///< from the start (base frame at the start: x forward)
+  double distance_m = 0;                                   ///< the path length of the base frame origin
+  double max_forward_speed_m_s = 0, min_forward_speed_m_s = 0, max_yaw_rate_rad_s = 0;
+  double max_tool_tracking_error_m = 0;  ///< |tool - commanded tool position| (horizontal)
+  double max_arm_joint_speed_rad_s = 0;  ///< the vertical share on the arm
+  double final_z_deflection_m = 0;       ///< z - z_d at the end (the support's deflection under a held load)
+};
+
 struct AdmittanceOptions {
   AdmittanceParams p;
+  bool velocity_split = false;  ///< eq. 47-48's split onto the platform and the arm (off: the hand alone)
   std::vector<AdmittanceMethod> methods{AdmittanceMethod::I, AdmittanceMethod::II, AdmittanceMethod::III, AdmittanceMethod::IV};
   AdmittanceInput input;
 };
@@ -108,10 +132,13 @@ struct AdmittanceMethodResult {
   double max_inverse_residual_m_s = 0;  ///< inverse problem: the largest miss of the hand velocity
   std::vector<std::string> warnings;
   AdmittanceSeries series;
+  std::optional<PlatformMotion> platform;  ///< with the velocity split
 };
 
 /// One method over the input (the time step is the control period T). Needs `ff` for method IV.
-AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod m, const AdmittanceParams& p, const FeedForwardModel* ff);
+/// With `split`, the platform and arm follow the commanded tool velocity (eq. 47-48).
+AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod m, const AdmittanceParams& p, const FeedForwardModel* ff,
+                                     const PlatformSplitModel* split = nullptr);
 
 struct AdmittanceResult {
   std::string robot, scenario;

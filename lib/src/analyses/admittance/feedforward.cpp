@@ -40,6 +40,43 @@ FeedForwardModel feedForwardModel(const RobotModel& robot, const RobotState& sta
   return f;
 }
 
+PlatformSplitModel platformSplitModel(const RobotModel& robot, const RobotState& state) {
+  if (robot.base.type != BaseType::DiffDrive)
+    throw AnalysisError("admittance velocity_split (seed 003 eq. 47-48) needs a diff-drive base (robot '" + robot.name + "' has none)");
+  if (!robot.tool) throw AnalysisError("admittance velocity_split needs the robot's tool (the hand holds it)");
+  PlatformSplitModel s;
+  s.speed_limit_m_s = robot.base.limits.speed;
+  s.yaw_rate_limit_rad_s = robot.base.limits.yaw_rate;
+  RobotState at = state;  // the base at the origin, heading x: the map at yaw 0
+  at.base_x = at.base_y = at.base_yaw = 0;
+  at.qdot.setZero();
+  Eigen::MatrixXd Jf;
+  std::optional<Multibody> mb;
+  try {
+    mb.emplace(robot);
+    mb->setState(at);
+    Jf = mb->frameJacobian(robot.tool->link, robot.tool->offset.p);
+    s.tool_offset_m = mb->pointInWorld(robot.tool->link, robot.tool->offset.p).head<2>();
+    // eq. 1-3: the base's columns over (v, omega) by the one no-slip definition
+    s.Jh0 = (Jf * mb->diffDriveBasis()).topRows(2);
+  } catch (const AnalysisError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw AnalysisError("admittance velocity_split: the tool Jacobian of robot '" + robot.name +
+                        "' could not be computed: " + libraryReason(e.what()));
+  }
+  if (!(std::abs(s.Jh0.determinant()) > 1e-6))
+    throw AnalysisError("admittance velocity_split: the tool is on the platform's axle line (offset " + fmtNum(s.tool_offset_m.x()) +
+                        " m ahead): the nonholonomic platform cannot move it sideways");
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  Eigen::MatrixXd Ja(6, n);
+  for (Eigen::Index a = 0; a < n; ++a) Ja.col(a) = Jf.col(mb->jointU(static_cast<int>(a)));
+  Eigen::Matrix<double, 6, 1> ez = Eigen::Matrix<double, 6, 1>::Zero();
+  ez[2] = 1;  // the vertical tool velocity, orientation and horizontal position held (eq. 48's arm share)
+  s.arm_per_vz = Ja.completeOrthogonalDecomposition().solve(ez);
+  return s;
+}
+
 namespace admittance {
 
 // eq. 22 as read here: joint j (j < 3) gets gain kf when |tau_j| >= tau_dl or |dtau_j| >= dtau_du, the

@@ -77,9 +77,13 @@ AdmittanceInput synthetic(const JsonView& v, double T) {
     in.human_stiffness = v.number("arm_stiffness_N_per_m", 100.0, Check::Positive);
     in.human_damping = v.number("arm_damping_Ns_per_m", 20.0, Check::NonNegative);
     if (2 * ramp > D) v.failKey("ramp_s", "twice the ramp must fit in duration_s");
+    in.vertical_load_N = v.numberIn("vertical_load_N", 0.0, 0.0, kAdmittanceMaxForce_N);  // seed 003 sec. 5.4: about 30 N
+    in.vertical_load_start_s = v.numberIn("vertical_load_start_s", 0.0, 0.0, D);
     in.description = "walking: speed " + fmtNum(V) + " m/s along y = " + fmtNum(A) + " sin(2 pi x / " + fmtNum(lambda) + "), " +
                      fmtNum(ramp) + " s ramps, " + fmtNum(D) + " s; arm " + fmtNum(in.human_stiffness) + " N/m, " +
                      fmtNum(in.human_damping) + " N s/m";
+    if (in.vertical_load_N > 0)
+      in.description += "; leaning " + fmtNum(in.vertical_load_N) + " N down from " + fmtNum(in.vertical_load_start_s) + " s";
     auto speed = [&](double tt) { return V * std::min(smooth01(tt / ramp), smooth01((D - tt) / ramp)); };
     double x = 0;
     for (long k = 0; k <= n; ++k) {
@@ -245,6 +249,9 @@ AdmittanceOptions parseAdmittanceOptions(const Scenario& sc, const std::string& 
   readSupportAndFeedForward(v, p);
   p.T_s = v.numberIn("control_period_s", p.T_s, 1e-5, 0.1);
   readMethods(v, o.methods);
+  o.velocity_split = v.boolean("velocity_split", false);  // seed 003 eq. 47-48
+  if (o.velocity_split && sc.robot.base.type != BaseType::DiffDrive)
+    v.failKey("velocity_split", "the split of seed 003 eq. 47-48 needs a diff-drive base (robot '" + sc.robot.name + "' has none)");
   o.input = readInput(v, sc, force_csv, velocity_csv, p.T_s);
   v.finish();
   return o;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include "analyses/admittance/admittance_impl.hpp"
 #include "hstool/core/error.hpp"
@@ -134,6 +135,7 @@ Eigen::Vector3d ControlLoop::force(long k, long n, double t, const std::vector<E
   if (in.human) {  // the person's arm: F_h = K_h (x_h - x_r) + D_h (v_h - v_r)
     const size_t kk = std::min(static_cast<size_t>(k), in.t.size() - 1);
     Eigen::Vector3d F = in.human_stiffness * (in.position[kk] - xr) + in.human_damping * (in.value[kk] - vr);
+    if (in.vertical_load_N > 0 && t >= in.vertical_load_start_s - 1e-12) F.z() -= in.vertical_load_N;  // leaning on the hand
     return F;
   }
   if (!in.inverse || k == n) return in.inverse ? (past_F.empty() ? Eigen::Vector3d::Zero() : past_F.back()) : in.at(t);
@@ -253,10 +255,59 @@ struct Recorder {
   }
 };
 
+// seed 003 eq. 47-48: the commanded tool position's horizontal part tracked by the nonholonomic platform
+// (v, omega over each period, eq. 2 integrated exactly as an arc), the vertical by the arm. Per period,
+// (v, omega) = (R(yaw) Jh0)^-1 (x_cmd(t + T) - x_tool(t)) / T: eq. 48's velocity term plus eq. 41's
+// position term with K_v = 1/T (the displacement of the period, so no drift accumulates).
+struct PlatformTracker {
+  const PlatformSplitModel& s;
+  PlatformMotion out;
+  Eigen::Vector2d pb = Eigen::Vector2d::Zero();  ///< the base frame origin (world; start at 0)
+  double yaw = 0;
+
+  explicit PlatformTracker(const PlatformSplitModel& s_) : s(s_) {}
+  Eigen::Matrix2d rot(double a) const { return Eigen::Rotation2Dd(a).toRotationMatrix(); }
+  Eigen::Vector2d tool() const { return pb + rot(yaw) * s.tool_offset_m; }
+  /// The period ending at the controller's tool position x1 (from the start) with vertical speed vz, T long.
+  void step(const Eigen::Vector3d& x1, double vz, double T) {
+    const Eigen::Vector2d target = s.tool_offset_m + x1.head<2>();
+    const Eigen::Vector2d u = (rot(yaw) * s.Jh0).inverse() * ((target - tool()) / T);
+    const double v = u[0], w = u[1];
+    if (std::abs(w * T) > 1e-9) {  // the unicycle's arc (eq. 2: x' = v cos yaw, y' = v sin yaw, yaw' = w)
+      pb += v / w * Eigen::Vector2d(std::sin(yaw + w * T) - std::sin(yaw), std::cos(yaw) - std::cos(yaw + w * T));
+    } else {
+      pb += v * T * Eigen::Vector2d(std::cos(yaw + 0.5 * w * T), std::sin(yaw + 0.5 * w * T));
+    }
+    yaw += w * T;
+    out.distance_m += std::abs(v) * T;
+    out.max_forward_speed_m_s = std::max(out.max_forward_speed_m_s, v);
+    out.min_forward_speed_m_s = std::min(out.min_forward_speed_m_s, v);
+    out.max_yaw_rate_rad_s = std::max(out.max_yaw_rate_rad_s, std::abs(w));
+    out.max_tool_tracking_error_m = std::max(out.max_tool_tracking_error_m, (tool() - target).norm());
+    out.max_arm_joint_speed_rad_s = std::max(out.max_arm_joint_speed_rad_s, (s.arm_per_vz * vz).cwiseAbs().maxCoeff());
+    if (!pb.allFinite() || !std::isfinite(yaw)) throw AnalysisError("admittance velocity_split: the platform's motion is not finite");
+  }
+  PlatformMotion finish(const ControlLoop& L, std::vector<std::string>& warnings) {
+    out.final_x_m = pb.x();
+    out.final_y_m = pb.y();
+    out.final_yaw_rad = yaw;
+    out.final_z_deflection_m = L.ez[0];
+    const double vmax = std::max(out.max_forward_speed_m_s, -out.min_forward_speed_m_s);
+    if (s.speed_limit_m_s > 0 && vmax > s.speed_limit_m_s)
+      warnings.push_back(L.who + ": the platform's speed reaches " + fmtNum(vmax) + " m/s, above the base's limit " +
+                         fmtNum(s.speed_limit_m_s) + " m/s");
+    if (s.yaw_rate_limit_rad_s > 0 && out.max_yaw_rate_rad_s > s.yaw_rate_limit_rad_s)
+      warnings.push_back(L.who + ": the platform's yaw rate reaches " + fmtNum(out.max_yaw_rate_rad_s) + " rad/s, above the base's limit " +
+                         fmtNum(s.yaw_rate_limit_rad_s) + " rad/s");
+    return out;
+  }
+};
+
 }  // namespace
 }  // namespace admittance
 
-AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod m, const AdmittanceParams& p, const FeedForwardModel* ff) {
+AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod m, const AdmittanceParams& p, const FeedForwardModel* ff,
+                                     const PlatformSplitModel* split) {
   using namespace admittance;
   AdmittanceMethodResult res;
   res.method = m;
@@ -264,6 +315,8 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
   const long n = controlPeriods(in, m, p, ff, who);
   ControlLoop L(in, m, p, ff, who);
   Recorder rec(res, n);
+  std::optional<PlatformTracker> platform;
+  if (split) platform.emplace(*split);
   for (long k = 0; k <= n; ++k) {
     const double t = k * L.T;
     if (m == AdmittanceMethod::IV) L.gate = feedForwardGate(*ff, p, L.Fhat, L.Fhat_dot);  // eq. 22, from the period's start
@@ -275,8 +328,10 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
     rec.record(L, t, F, C, M);
     if (k == n) break;
     L.advance(F, C, M);  // the step to t + T
+    if (platform) platform->step(L.xr, L.vr.z(), L.T);
   }
   rec.finish(L);
+  if (platform) res.platform = platform->finish(L, res.warnings);
   return res;
 }
 
@@ -287,7 +342,9 @@ AdmittanceResult analyseAdmittance(const RobotModel& robot, const RobotState& st
   r.params = o.p;
   std::optional<FeedForwardModel> ff;
   if (std::find(o.methods.begin(), o.methods.end(), AdmittanceMethod::IV) != o.methods.end()) ff = feedForwardModel(robot, state);
-  for (auto m : o.methods) r.methods.push_back(runAdmittance(o.input, m, o.p, ff ? &*ff : nullptr));
+  std::optional<PlatformSplitModel> split;
+  if (o.velocity_split) split = platformSplitModel(robot, state);
+  for (auto m : o.methods) r.methods.push_back(runAdmittance(o.input, m, o.p, ff ? &*ff : nullptr, split ? &*split : nullptr));
   return r;
 }
 

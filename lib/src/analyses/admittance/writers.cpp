@@ -41,6 +41,20 @@ OJson toJson(const AdmittanceResult& r) {
     x["max_z_speed_m_s"] = m.max_z_speed_m_s;
     x["max_z_deflection_m"] = m.max_z_deflection_m;
     if (r.input.inverse) x["max_inverse_residual_m_s"] = m.max_inverse_residual_m_s;
+    if (m.platform) {  // seed 003 eq. 47-48
+      const PlatformMotion& pm = *m.platform;
+      x["velocity_split"] =
+          OJson{{"equations", "seed 003 eq. 47-48: the tool's horizontal velocity to the platform (v, omega), the vertical to the arm"},
+                {"platform", OJson{{"final_x_m", pm.final_x_m},
+                                   {"final_y_m", pm.final_y_m},
+                                   {"final_yaw_rad", pm.final_yaw_rad},
+                                   {"distance_m", pm.distance_m},
+                                   {"max_forward_speed_m_s", pm.max_forward_speed_m_s},
+                                   {"min_forward_speed_m_s", pm.min_forward_speed_m_s},
+                                   {"max_yaw_rate_rad_s", pm.max_yaw_rate_rad_s},
+                                   {"max_tool_tracking_error_m", pm.max_tool_tracking_error_m}}},
+                {"arm", OJson{{"max_joint_speed_rad_s", pm.max_arm_joint_speed_rad_s}, {"final_z_deflection_m", pm.final_z_deflection_m}}}};
+    }
     x["warnings"] = m.warnings;
     ms.push_back(x);
   }
