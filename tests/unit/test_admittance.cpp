@@ -308,6 +308,11 @@ TEST(Admittance, VelocitySplitForwardForceDrivesThePlatformAtTheHandSpeed) {
   EXPECT_NEAR(r.platform->max_forward_speed_m_s, 0.5 * (v(D - p.T_s) + v(D)), 1e-9);
   EXPECT_NEAR(r.platform->distance_m, xD, 1e-6);
   EXPECT_LT(r.platform->max_tool_tracking_error_m, 1e-9);
+  // the series: a base pose and command per sample, the last pose the summary's
+  ASSERT_EQ(r.series.base_pose.size(), r.series.t.size());
+  ASSERT_EQ(r.series.base_cmd.size(), r.series.t.size());
+  EXPECT_EQ(r.series.base_pose.back().x(), r.platform->final_x_m);
+  EXPECT_NEAR(r.series.base_cmd[r.series.t.size() - 2].x(), r.platform->max_forward_speed_m_s, 1e-15);  // speed rises to the end
 }
 
 TEST(Admittance, VelocitySplitSidewaysForceTurnsTheNonholonomicPlatform) {

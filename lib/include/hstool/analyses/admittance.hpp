@@ -120,6 +120,10 @@ struct AdmittanceSeries {
   std::vector<double> t;
   std::vector<Eigen::Vector3d> F, v, dvf;
   std::vector<Eigen::Vector2d> C, M;
+  /// with the velocity split: the base pose (x, y, yaw) at t and its command (v, omega) over [t, t + T]
+  /// (0 in the last row)
+  std::vector<Eigen::Vector3d> base_pose;
+  std::vector<Eigen::Vector2d> base_cmd;
   double z_final = 0;
 };
 

@@ -265,7 +265,11 @@ struct PlatformTracker {
   Eigen::Vector2d pb = Eigen::Vector2d::Zero();  ///< the base frame origin (world; start at 0)
   double yaw = 0;
 
-  explicit PlatformTracker(const PlatformSplitModel& s_) : s(s_) {}
+  AdmittanceSeries& series;
+
+  PlatformTracker(const PlatformSplitModel& s_, AdmittanceSeries& S) : s(s_), series(S) {
+    series.base_pose.push_back(Eigen::Vector3d::Zero());
+  }
   Eigen::Matrix2d rot(double a) const { return Eigen::Rotation2Dd(a).toRotationMatrix(); }
   Eigen::Vector2d tool() const { return pb + rot(yaw) * s.tool_offset_m; }
   /// The period ending at the controller's tool position x1 (from the start) with vertical speed vz, T long.
@@ -279,6 +283,8 @@ struct PlatformTracker {
       pb += v * T * Eigen::Vector2d(std::cos(yaw + 0.5 * w * T), std::sin(yaw + 0.5 * w * T));
     }
     yaw += w * T;
+    series.base_cmd.push_back(Eigen::Vector2d(v, w));
+    series.base_pose.push_back(Eigen::Vector3d(pb.x(), pb.y(), yaw));
     out.distance_m += std::abs(v) * T;
     out.max_forward_speed_m_s = std::max(out.max_forward_speed_m_s, v);
     out.min_forward_speed_m_s = std::min(out.min_forward_speed_m_s, v);
@@ -292,6 +298,7 @@ struct PlatformTracker {
     out.final_y_m = pb.y();
     out.final_yaw_rad = yaw;
     out.final_z_deflection_m = L.ez[0];
+    series.base_cmd.push_back(Eigen::Vector2d::Zero());
     const double vmax = std::max(out.max_forward_speed_m_s, -out.min_forward_speed_m_s);
     if (s.speed_limit_m_s > 0 && vmax > s.speed_limit_m_s)
       warnings.push_back(L.who + ": the platform's speed reaches " + fmtNum(vmax) + " m/s, above the base's limit " +
@@ -316,7 +323,7 @@ AdmittanceMethodResult runAdmittance(const AdmittanceInput& in, AdmittanceMethod
   ControlLoop L(in, m, p, ff, who);
   Recorder rec(res, n);
   std::optional<PlatformTracker> platform;
-  if (split) platform.emplace(*split);
+  if (split) platform.emplace(*split, res.series);
   for (long k = 0; k <= n; ++k) {
     const double t = k * L.T;
     if (m == AdmittanceMethod::IV) L.gate = feedForwardGate(*ff, p, L.Fhat, L.Fhat_dot);  // eq. 22, from the period's start

@@ -78,6 +78,9 @@ void seriesCsvPieces(const AdmittanceResult& r, const std::function<void(const s
   Table t;
   t.header = {"method",      "t_s",         "Fx_N",  "Fy_N",  "Fz_N",      "vx_m_s",    "vy_m_s",   "vz_m_s",
               "Cx_Ns_per_m", "Cy_Ns_per_m", "Mx_kg", "My_kg", "dvf_x_m_s", "dvf_y_m_s", "dvf_z_m_s"};
+  const bool split = !r.methods.empty() && r.methods[0].platform;  // seed 003 eq. 47-48's platform columns
+  if (split)
+    for (const char* c : {"base_x_m", "base_y_m", "base_yaw_rad", "base_v_m_s", "base_omega_rad_s"}) t.header.push_back(c);
   bool header = true;
   auto flush = [&] {
     put(toCsvText(t, header));
@@ -89,6 +92,9 @@ void seriesCsvPieces(const AdmittanceResult& r, const std::function<void(const s
     for (size_t k = 0; k < s.t.size(); ++k) {
       t.rows.push_back({toString(m.method), s.t[k], s.F[k].x(), s.F[k].y(), s.F[k].z(), s.v[k].x(), s.v[k].y(), s.v[k].z(), s.C[k].x(),
                         s.C[k].y(), s.M[k].x(), s.M[k].y(), s.dvf[k].x(), s.dvf[k].y(), s.dvf[k].z()});
+      if (split)
+        for (double x : {s.base_pose[k].x(), s.base_pose[k].y(), s.base_pose[k].z(), s.base_cmd[k].x(), s.base_cmd[k].y()})
+          t.rows.back().push_back(x);
       if (t.rows.size() == 4096) flush();
     }
   }
