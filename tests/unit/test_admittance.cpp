@@ -331,7 +331,64 @@ TEST(Admittance, VelocitySplitSidewaysForceTurnsTheNonholonomicPlatform) {
   EXPECT_NEAR(r0.platform->min_forward_speed_m_s, std::min(0.0, 0.5 * vy1 * s.tool_offset_m.y() / s.tool_offset_m.x()), 1e-12);
   AdmittanceMethodResult r = runAdmittance(stepInput({0, 5, 0}, 5, p.T_s), AdmittanceMethod::I, p, nullptr, &s);
   EXPECT_GT(std::abs(r.platform->final_yaw_rad), 0.05);  // it turned
+  // the sign (hand): a push to the left (+y) with the tool ahead of the axle (d_x > 0) needs omega = v_y / d_x > 0
+  EXPECT_GT(s.tool_offset_m.x(), 0);
+  EXPECT_GT(r.platform->final_yaw_rad, 0.05);
   EXPECT_LT(r.platform->max_tool_tracking_error_m, 1e-6);
+}
+
+TEST(Admittance, VelocitySplitBackwardWalkHoldsTheHeading) {
+  // hs-tool's heading treatment: the exact inverse of Jh0 gives psi' = -(u_x / d_x) sin psi, unstable for
+  // u_x d_x < 0 (the reviewer's backward walk turned the platform 0 -> 3.14 rad). While the tool trails the
+  // axle the platform holds its heading, so a straight backward push reverses it in a straight line: the
+  // constant admittance's closed form x(t) = F/C (t - M/C (1 - exp(-t C / M))) (eq. 4-5), F < 0, yaw 0
+  Scenario sc = scoutAtQ2();
+  PlatformSplitModel s = platformSplitModel(sc.robot, sc.state);
+  AdmittanceParams p;
+  const double F = -8, D = 5, C = 50, M = 62.5;
+  AdmittanceMethodResult r = runAdmittance(stepInput({F, 0, 0}, D, p.T_s), AdmittanceMethod::I, p, nullptr, &s);
+  ASSERT_TRUE(r.platform);
+  EXPECT_NEAR(r.platform->final_x_m, F / C * (D - M / C * (1 - std::exp(-D * C / M))), 1e-6);
+  EXPECT_EQ(r.platform->final_yaw_rad, 0);
+  EXPECT_EQ(r.platform->max_yaw_rate_rad_s, 0);
+  EXPECT_NEAR(r.platform->heading_held_s, D, 1e-9);  // every period reverses
+  EXPECT_NEAR(r.platform->max_arm_lateral_offset_m, 0, 1e-12);
+  EXPECT_LT(r.platform->max_tool_tracking_error_m, 1e-9);
+
+  // the reviewer's case: 5 N to the left for 2 s, then 8 N backward to 40 s. The sideways part turns the
+  // platform left (omega = v_y / d_x > 0); once the tool trails, the heading stays: it never passes
+  // 90 degrees (before the fix: 3.14 rad) and stays constant over the backward part
+  AdmittanceInput in;
+  for (long k = 0; k <= std::llround(40 / p.T_s); ++k) {
+    in.t.push_back(k * p.T_s);
+    in.value.push_back(k * p.T_s < 2 ? Eigen::Vector3d(0, 5, 0) : Eigen::Vector3d(-8, 0, 0));
+  }
+  AdmittanceMethodResult b = runAdmittance(in, AdmittanceMethod::I, p, nullptr, &s);
+  EXPECT_GT(b.platform->final_yaw_rad, 0);
+  EXPECT_LT(b.platform->final_yaw_rad, M_PI / 2);
+  const auto& pose = b.series.base_pose;
+  EXPECT_EQ(pose[pose.size() / 2].z(), pose.back().z());  // held from 20 s to 40 s
+  EXPECT_LT(b.platform->max_tool_tracking_error_m, 1e-6);
+  EXPECT_GT(b.platform->heading_held_s, 30);
+}
+
+TEST(Admittance, VelocitySplitToolBehindTheAxleWalksForwardWithoutTurning) {
+  // the mirror case: a tool 0.6 m behind the axle midpoint (Jh0 = [[1, 0], [0, -0.6]], hand) pushed
+  // forward trails the axle: the heading is held (the exact inverse turned the platform to -3.48 rad),
+  // and the base moves as the closed form of eq. 4-5
+  PlatformSplitModel s;
+  s.Jh0 << 1, 0, 0, -0.6;
+  s.tool_offset_m = Eigen::Vector2d(-0.6, 0);
+  s.arm_per_vz = Eigen::VectorXd::Zero(6);
+  s.speed_limit_m_s = 1.5;
+  s.yaw_rate_limit_rad_s = 0.5;
+  AdmittanceParams p;
+  const double F = 8, D = 5, C = 50, M = 62.5;
+  AdmittanceMethodResult r = runAdmittance(stepInput({F, 0, 0}, D, p.T_s), AdmittanceMethod::I, p, nullptr, &s);
+  EXPECT_NEAR(r.platform->final_x_m, F / C * (D - M / C * (1 - std::exp(-D * C / M))), 1e-6);
+  EXPECT_EQ(r.platform->final_yaw_rad, 0);
+  EXPECT_LT(r.platform->max_tool_tracking_error_m, 1e-9);
+  EXPECT_TRUE(r.warnings.empty());
 }
 
 TEST(Admittance, VelocitySplitVerticalForceDeflectsTheSupportByFOverK) {

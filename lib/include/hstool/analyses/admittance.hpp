@@ -95,6 +95,9 @@ struct PlatformMotion {
   double max_forward_speed_m_s = 0, min_forward_speed_m_s = 0, max_yaw_rate_rad_s = 0;
   double max_tool_tracking_error_m = 0;  ///< |tool - commanded tool position| (horizontal)
   double max_arm_joint_speed_rad_s = 0;  ///< the vertical share on the arm
+  /// hs-tool's heading treatment: while the tool trails the axle the platform holds its heading and the
+  /// arm takes the lateral part of the tool's motion (its largest horizontal offset; the time held)
+  double max_arm_lateral_offset_m = 0, heading_held_s = 0;
   double final_z_deflection_m = 0;       ///< z - z_d at the end (the support's deflection under a held load)
 };
 

@@ -257,12 +257,21 @@ struct Recorder {
 
 // seed 003 eq. 47-48: the commanded tool position's horizontal part tracked by the nonholonomic platform
 // (v, omega over each period, eq. 2 integrated exactly as an arc), the vertical by the arm. Per period,
-// (v, omega) = (R(yaw) Jh0)^-1 (x_cmd(t + T) - x_tool(t)) / T: eq. 48's velocity term plus eq. 41's
-// position term with K_v = 1/T (the displacement of the period, so no drift accumulates).
+// (v, omega) = (R(yaw) Jh)^-1 (x_cmd(t + T) - x_tool(t)) / T: eq. 48's velocity term plus eq. 41's
+// position term with K_v = 1/T (hs-tool's assumption: ideal platform tracking, a deadbeat gain, not
+// Table 2's K_v = diag(1, 1, 1)). The heading (hs-tool's treatment, not the paper's): that exact
+// inverse leaves the heading free, psi' = -(u_x / d_x) sin psi for a straight tool velocity u_x, stable
+// only while the tool leads the axle (u_x d_x > 0). When the period's displacement in the base frame
+// points to the axle's side (the tool trails: reversing with the tool ahead, or forward with it behind),
+// the platform holds its heading (omega = 0), drives the longitudinal part and the arm takes the lateral
+// part (arm_offset, reported; warned above kArmLateralWarn_m).
+constexpr double kArmLateralWarn_m = 0.05;
+constexpr double kTrackingFail_m = 1e-3;
 struct PlatformTracker {
   const PlatformSplitModel& s;
   PlatformMotion out;
-  Eigen::Vector2d pb = Eigen::Vector2d::Zero();  ///< the base frame origin (world; start at 0)
+  Eigen::Vector2d pb = Eigen::Vector2d::Zero();        ///< the base frame origin (world; start at 0)
+  Eigen::Vector2d arm_off = Eigen::Vector2d::Zero();   ///< the arm's horizontal share (base axes)
   double yaw = 0;
 
   AdmittanceSeries& series;
@@ -271,12 +280,25 @@ struct PlatformTracker {
     series.base_pose.push_back(Eigen::Vector3d::Zero());
   }
   Eigen::Matrix2d rot(double a) const { return Eigen::Rotation2Dd(a).toRotationMatrix(); }
-  Eigen::Vector2d tool() const { return pb + rot(yaw) * s.tool_offset_m; }
+  Eigen::Vector2d tool() const { return pb + rot(yaw) * (s.tool_offset_m + arm_off); }
   /// The period ending at the controller's tool position x1 (from the start) with vertical speed vz, T long.
   void step(const Eigen::Vector3d& x1, double vz, double T) {
     const Eigen::Vector2d target = s.tool_offset_m + x1.head<2>();
-    const Eigen::Vector2d u = (rot(yaw) * s.Jh0).inverse() * ((target - tool()) / T);
-    const double v = u[0], w = u[1];
+    const Eigen::Vector2d need = rot(yaw).transpose() * (target - tool());  // the period's displacement, base axes
+    const double dx = s.tool_offset_m.x() + arm_off.x();
+    double v = 0, w = 0;
+    if (need.x() * dx < 0) {  // the tool trails the axle: hold the heading, the lateral part to the arm
+      v = need.x() / T;
+      arm_off.y() += need.y();
+      out.heading_held_s += T;
+    } else {
+      Eigen::Matrix2d Jh = s.Jh0;  // omega also turns the arm's share about the base origin
+      Jh(0, 1) -= arm_off.y();
+      Jh(1, 1) += arm_off.x();
+      const Eigen::Vector2d u = (rot(yaw) * Jh).inverse() * ((target - tool()) / T);
+      v = u[0];
+      w = u[1];
+    }
     if (std::abs(w * T) > 1e-9) {  // the unicycle's arc (eq. 2: x' = v cos yaw, y' = v sin yaw, yaw' = w)
       pb += v / w * Eigen::Vector2d(std::sin(yaw + w * T) - std::sin(yaw), std::cos(yaw) - std::cos(yaw + w * T));
     } else {
@@ -290,6 +312,7 @@ struct PlatformTracker {
     out.min_forward_speed_m_s = std::min(out.min_forward_speed_m_s, v);
     out.max_yaw_rate_rad_s = std::max(out.max_yaw_rate_rad_s, std::abs(w));
     out.max_tool_tracking_error_m = std::max(out.max_tool_tracking_error_m, (tool() - target).norm());
+    out.max_arm_lateral_offset_m = std::max(out.max_arm_lateral_offset_m, arm_off.norm());
     out.max_arm_joint_speed_rad_s = std::max(out.max_arm_joint_speed_rad_s, (s.arm_per_vz * vz).cwiseAbs().maxCoeff());
     if (!pb.allFinite() || !std::isfinite(yaw)) throw AnalysisError("admittance velocity_split: the platform's motion is not finite");
   }
@@ -299,6 +322,18 @@ struct PlatformTracker {
     out.final_yaw_rad = yaw;
     out.final_z_deflection_m = L.ez[0];
     series.base_cmd.push_back(Eigen::Vector2d::Zero());
+    if (!(out.max_tool_tracking_error_m <= kTrackingFail_m))
+      throw AnalysisError(L.who + ": admittance velocity_split: the platform misses the commanded tool position by " +
+                          fmtNum(out.max_tool_tracking_error_m) + " m (more than 1 mm)");
+    if (out.max_arm_lateral_offset_m > kArmLateralWarn_m)
+      warnings.push_back(L.who + ": the arm's horizontal share reaches " + fmtNum(out.max_arm_lateral_offset_m) +
+                         " m (the platform held its heading for " + fmtNum(out.heading_held_s) +
+                         " s while the tool trailed its axle); the arm's reach is not checked");
+    if (s.speed_limit_m_s <= 0 || s.yaw_rate_limit_rad_s <= 0)
+      warnings.push_back(L.who + ": the base's limits not given (" +
+                         std::string(s.speed_limit_m_s <= 0 ? "speed" : "") +
+                         (s.speed_limit_m_s <= 0 && s.yaw_rate_limit_rad_s <= 0 ? ", " : "") +
+                         (s.yaw_rate_limit_rad_s <= 0 ? "yaw_rate" : "") + "): unchecked");
     const double vmax = std::max(out.max_forward_speed_m_s, -out.min_forward_speed_m_s);
     if (s.speed_limit_m_s > 0 && vmax > s.speed_limit_m_s)
       warnings.push_back(L.who + ": the platform's speed reaches " + fmtNum(vmax) + " m/s, above the base's limit " +

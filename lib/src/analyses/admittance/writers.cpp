@@ -52,8 +52,11 @@ OJson toJson(const AdmittanceResult& r) {
                                    {"max_forward_speed_m_s", pm.max_forward_speed_m_s},
                                    {"min_forward_speed_m_s", pm.min_forward_speed_m_s},
                                    {"max_yaw_rate_rad_s", pm.max_yaw_rate_rad_s},
-                                   {"max_tool_tracking_error_m", pm.max_tool_tracking_error_m}}},
-                {"arm", OJson{{"max_joint_speed_rad_s", pm.max_arm_joint_speed_rad_s}, {"final_z_deflection_m", pm.final_z_deflection_m}}}};
+                                   {"max_tool_tracking_error_m", pm.max_tool_tracking_error_m},
+                                   {"heading_held_s", pm.heading_held_s}}},
+                {"arm", OJson{{"max_joint_speed_rad_s", pm.max_arm_joint_speed_rad_s},
+                              {"max_lateral_offset_m", pm.max_arm_lateral_offset_m},
+                              {"final_z_deflection_m", pm.final_z_deflection_m}}}};
     }
     x["warnings"] = m.warnings;
     ms.push_back(x);
