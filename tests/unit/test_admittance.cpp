@@ -391,6 +391,50 @@ TEST(Admittance, VelocitySplitToolBehindTheAxleWalksForwardWithoutTurning) {
   EXPECT_TRUE(r.warnings.empty());
 }
 
+TEST(Admittance, VelocitySplitRefusesAToolNearTheAxleLineOrNoToolAtParseTime) {
+  // omega = v_lateral / d_x (the hand inverse of Jh0 = [[1, -d_y], [0, d_x]]): d_x = -5.5e-6 m gave
+  // 6.9e8 rad/s. Shifting the arm's mount by -d_x along the base x puts the tool on the axle line
+  // (d_x = 0), by -(d_x - 0.01) 1 cm ahead of it: both below the 5 cm bound, exit 3 naming the key
+  Scenario sc = loadConfig(kSrc + "/configs/scenarios/ur3e-scout-assisted-walk.json");
+  const double dx = platformSplitModel(sc.robot, sc.state).tool_offset_m.x();
+  auto refused = [&](double shift, const std::string& what) {
+    Scenario c = sc;
+    c.robot.joints[0].origin.p.x() += shift;
+    try {
+      parseAdmittanceOptions(c);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.pointer(), "/admittance/velocity_split");
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused(-dx, "axle line"));
+  EXPECT_TRUE(refused(-dx + 0.01, "axle line"));
+  EXPECT_FALSE(refused(-dx + 0.06, "axle line"));
+  EXPECT_FALSE(refused(-dx - 0.06, "axle line"));  // 6 cm behind: accepted (the heading is held while it trails)
+  Scenario none = sc;
+  none.robot.tool.reset();
+  try {
+    parseAdmittanceOptions(none);
+    ADD_FAILURE() << "no tool accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "/admittance/velocity_split");
+    EXPECT_NE(std::string(e.what()).find("/tool"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Admittance, VelocitySplitSaysWhenTheBaseLimitsAreNotGiven) {
+  PlatformSplitModel s;
+  s.Jh0 << 1, 0, 0, 0.5;  // a tool 0.5 m ahead of the axle
+  s.tool_offset_m = Eigen::Vector2d(0.5, 0);
+  s.arm_per_vz = Eigen::VectorXd::Zero(6);
+  AdmittanceParams p;
+  AdmittanceMethodResult r = runAdmittance(stepInput({8, 0, 0}, 1, p.T_s), AdmittanceMethod::I, p, nullptr, &s);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("limits not given (speed, yaw_rate): unchecked"), std::string::npos) << r.warnings[0];
+}
+
 TEST(Admittance, VelocitySplitVerticalForceDeflectsTheSupportByFOverK) {
   // the vertical share: the z support M z'' + B z' + K z = F_z settles at F / K (eq. 24-25: 30 N / 1500 N/m
   // = 2 cm; seed 003 sec. 5.4 measures about 1.7 cm under about 30 N); the platform does not move, and the

@@ -86,6 +86,8 @@ struct PlatformSplitModel {
   Eigen::VectorXd arm_per_vz;                               ///< the arm's joint rates per unit vertical tool speed, J_arm^+ e_z
   double speed_limit_m_s = 0, yaw_rate_limit_rad_s = 0;     ///< the base's limits (0: not given)
 };
+/// The split refuses a tool closer than this to the axle line (|det Jh0| = |d_x|; omega = v_lateral / d_x).
+inline constexpr double kSplitMinAxleOffset_m = 0.05;
 PlatformSplitModel platformSplitModel(const RobotModel& robot, const RobotState& state);
 
 /// The platform's motion under the split (AdmittanceOptions::velocity_split).

@@ -13,6 +13,8 @@ namespace hstool {
 namespace admittance {
 
 /// eq. 22's gate per joint, decided from the observer's state at the start of the control period.
+/// platformSplitModel without the axle-line check (the parser's check names the file and key).
+PlatformSplitModel platformSplitGeometry(const RobotModel& robot, const RobotState& state);
 Eigen::VectorXd feedForwardGate(const FeedForwardModel& ff, const AdmittanceParams& p, const Eigen::Vector3d& Fhat,
                                 const Eigen::Vector3d& Fhat_dot);
 /// eq. 21-23: the velocity feed-forward J_v T K_f gate M^-1 J_v^T F_hat.

@@ -40,7 +40,7 @@ FeedForwardModel feedForwardModel(const RobotModel& robot, const RobotState& sta
   return f;
 }
 
-PlatformSplitModel platformSplitModel(const RobotModel& robot, const RobotState& state) {
+PlatformSplitModel admittance::platformSplitGeometry(const RobotModel& robot, const RobotState& state) {
   if (robot.base.type != BaseType::DiffDrive)
     throw AnalysisError("admittance velocity_split (seed 003 eq. 47-48) needs a diff-drive base (robot '" + robot.name + "' has none)");
   if (!robot.tool) throw AnalysisError("admittance velocity_split needs the robot's tool (the hand holds it)");
@@ -65,15 +65,21 @@ PlatformSplitModel platformSplitModel(const RobotModel& robot, const RobotState&
     throw AnalysisError("admittance velocity_split: the tool Jacobian of robot '" + robot.name +
                         "' could not be computed: " + libraryReason(e.what()));
   }
-  if (!(std::abs(s.Jh0.determinant()) > 1e-6))
-    throw AnalysisError("admittance velocity_split: the tool is on the platform's axle line (offset " + fmtNum(s.tool_offset_m.x()) +
-                        " m ahead): the nonholonomic platform cannot move it sideways");
   const auto n = static_cast<Eigen::Index>(robot.dof());
   Eigen::MatrixXd Ja(6, n);
   for (Eigen::Index a = 0; a < n; ++a) Ja.col(a) = Jf.col(mb->jointU(static_cast<int>(a)));
   Eigen::Matrix<double, 6, 1> ez = Eigen::Matrix<double, 6, 1>::Zero();
   ez[2] = 1;  // the vertical tool velocity, orientation and horizontal position held (eq. 48's arm share)
   s.arm_per_vz = Ja.completeOrthogonalDecomposition().solve(ez);
+  return s;
+}
+
+PlatformSplitModel platformSplitModel(const RobotModel& robot, const RobotState& state) {
+  PlatformSplitModel s = admittance::platformSplitGeometry(robot, state);
+  if (!(std::abs(s.Jh0.determinant()) >= kSplitMinAxleOffset_m))
+    throw AnalysisError("admittance velocity_split: the tool is on the platform's axle line (offset " + fmtNum(s.tool_offset_m.x()) +
+                        " m ahead, less than " + fmtNum(kSplitMinAxleOffset_m) +
+                        " m): the nonholonomic platform's yaw rate for a sideways motion would be unbounded");
   return s;
 }
 

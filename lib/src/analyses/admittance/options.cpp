@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analyses/admittance/admittance_impl.hpp"
 #include "hstool/analyses/admittance.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/model/json_reader.hpp"
@@ -237,6 +238,23 @@ AdmittanceInput readInput(const JsonView& v, const Scenario& sc, const std::stri
 }
 }  // namespace
 
+namespace {
+/// The split's geometry at parse time: the robot needs a tool (the hand holds it) and the tool must sit at
+/// least kSplitMinAxleOffset_m ahead of or behind the axle line: omega = v_lateral / d_x (eq. 47-48's
+/// inverse) grows without bound as d_x -> 0 (d_x = -5.5e-6 m gave 6.9e8 rad/s).
+void checkSplitGeometry(const Scenario& sc, const JsonView& v) {
+  if (!sc.robot.tool)
+    v.failKey("velocity_split", "the split of seed 003 eq. 47-48 needs the robot's tool (the hand holds it): " + sc.robot.file +
+                                    " has no /tool");
+  const double dx = admittance::platformSplitGeometry(sc.robot, sc.state).tool_offset_m.x();
+  if (!(std::abs(dx) >= kSplitMinAxleOffset_m))
+    v.failKey("velocity_split", "the tool is " + fmtNum(dx) + " m ahead of the platform's axle line, less than " +
+                                    fmtNum(kSplitMinAxleOffset_m) + " m: the nonholonomic platform's yaw rate omega = v_lateral / d_x" +
+                                    " would be unbounded (move the tool: the robot file " + sc.robot.file +
+                                    " /tool, the base mount, or the scenario's /q)");
+}
+}  // namespace
+
 AdmittanceOptions parseAdmittanceOptions(const Scenario& sc, const std::string& force_csv, const std::string& velocity_csv) {
   AdmittanceOptions o;
   Json empty = Json::object();
@@ -252,6 +270,7 @@ AdmittanceOptions parseAdmittanceOptions(const Scenario& sc, const std::string& 
   o.velocity_split = v.boolean("velocity_split", false);  // seed 003 eq. 47-48
   if (o.velocity_split && sc.robot.base.type != BaseType::DiffDrive)
     v.failKey("velocity_split", "the split of seed 003 eq. 47-48 needs a diff-drive base (robot '" + sc.robot.name + "' has none)");
+  if (o.velocity_split) checkSplitGeometry(sc, v);
   o.input = readInput(v, sc, force_csv, velocity_csv, p.T_s);
   v.finish();
   return o;
