@@ -1,5 +1,6 @@
 // hs-tool admittance: seed 003's variable admittance controller (Methods I-IV) on a force or hand-velocity profile.
 #include <algorithm>
+#include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
@@ -53,6 +54,8 @@ Command registerAdmittance(CLI::App& app) {
             }
             AdmittanceResult r = analyseAdmittance(sc.robot, sc.state, opts);
             r.scenario = sc.name;
+            for (const auto& m : r.methods)
+              for (const auto& w : m.warnings) std::cerr << "hs-tool: warning: " << w << "\n";
             writeText(o->c.format == "csv" ? toCsvText(toTable(r)) : toJsonText(toJson(r)), o->c.output);
             if (!o->series.empty()) writeSeriesCsv(r, o->series);
             return 0;

@@ -539,6 +539,8 @@ hs_cli_test(admittance.seed003.assisted-walk ARGS admittance --config configs/sc
 hs_cli_test(bad.admittance.split-fixed-base ARGS admittance --config configs/scenarios/ur3e-scout-admittance.json
             --set admittance.velocity_split=true --set robot=../robots/ur3e.json EXIT 3
             STDERR_HAS "/admittance/velocity_split: the split of seed 003 eq. 47-48 needs a diff-drive base")
+hs_cli_test(admittance.seed003.split-limit-warning ARGS admittance --config configs/scenarios/ur3e-scout-assisted-walk.json --method I
+            --set robot.base.limits.yaw_rate_rad_per_s=0.1 STDERR_HAS "hs-tool: warning: admittance method I: the platform's yaw rate reaches")
 # ---- end of seed 003 ----
 
 # separator line one
