@@ -361,3 +361,37 @@ TEST(Manipulability, OptimizerFlagsF1CollapsingWhileFRises) {
   EXPECT_GT(r1.indices_after.F1, r1.indices_before.F1);
   EXPECT_TRUE(r1.warnings.empty());
 }
+
+TEST(Manipulability, LoadedTorquesNameTheJointsOverTheirTorqueLimit) {
+  // the review's case: a 200 N downward tool load at the start posture. The holding torques are dV/dq of
+  // the potential with the load's work (central differences of forward kinematics, as above); the joints
+  // expected over their limit are those whose |dV/dq| exceeds limits.torque (the UR3e's 56/56/28/12/12/12 N m)
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/ur3e-scout-optimize.json");
+  ManipulabilityOptions o = parseManipulabilityOptions(sc);
+  o.tool_load_N = Eigen::Vector3d(0, 0, -200);
+  Multibody mb(sc.robot), probe(sc.robot);
+  LoadedTorques t = loadedTorques(mb, sc.state, o, "before");
+  std::vector<std::string> expected;
+  const double h = 1e-6;
+  for (int j = 0; j < 6; ++j) {
+    RobotState a = sc.state, b = sc.state;
+    a.q[j] += h;
+    b.q[j] -= h;
+    const double tau = (potential(probe, a, o, o.tool_load_N) - potential(probe, b, o, o.tool_load_N)) / (2 * h);
+    const double lim = sc.robot.joints[static_cast<size_t>(j)].limits.torque;
+    ASSERT_GT(lim, 0);
+    if (std::abs(std::abs(tau) - lim) < 1e-3) ADD_FAILURE() << "joint " << j << " too close to its limit for this test";
+    if (std::abs(tau) > lim) expected.push_back(sc.robot.joints[static_cast<size_t>(j)].name);
+  }
+  EXPECT_FALSE(expected.empty());  // 200 N at ~0.4 m from the shoulder: ~80 N m > 56 N m (hand)
+  EXPECT_EQ(t.exceeds_torque_limit, expected);
+  // the optimizer warns (default 6 N load: none over)
+  OptimizeOptions oo;
+  oo.max_iterations = 20;
+  PostureOptimization r = optimizePosture(sc.robot, sc.state, o, oo);
+  bool warned = false;
+  for (const auto& w : r.warnings) warned = warned || w.find("posture 'before': holding the tool load") != std::string::npos;
+  EXPECT_TRUE(warned);
+  o.tool_load_N = Eigen::Vector3d(0, 0, -6);
+  EXPECT_TRUE(loadedTorques(mb, sc.state, o, "before").exceeds_torque_limit.empty());
+}

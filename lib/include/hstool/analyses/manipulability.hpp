@@ -72,6 +72,10 @@ ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& stat
 struct LoadedTorques {
   std::string name;
   Eigen::VectorXd q_rad, no_load_Nm, with_load_Nm;
+  /// the joints whose |with_load_Nm| exceeds their torque limit (the joint's limits.torque, else 1 / W_lim):
+  /// eq. 38's constraint as the optimizer applies it uses g(q) alone, so the loaded torques are checked here
+  std::vector<std::string> exceeds_torque_limit;
+  std::string exceed_detail;  ///< "'j2' 91.4 > 56 N m, ..." (empty when none)
 };
 LoadedTorques loadedTorques(Multibody& mb, const RobotState& state, const ManipulabilityOptions& o, const std::string& name);
 /// (|b| - |a|) / |a| per entry; none where |a| is below 1e-9 N m (a joint that carries nothing).

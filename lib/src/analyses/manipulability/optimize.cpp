@@ -152,6 +152,15 @@ LoadedTorques loadedTorques(Multibody& mb, const RobotState& state, const Manipu
     t.no_load_Nm[static_cast<Eigen::Index>(j)] = g[u];
     // static balance: tau + J^T F_load = g(q), so the motors hold tau = g(q) - J_v^T F_load
     t.with_load_Nm[static_cast<Eigen::Index>(j)] = g[u] - Jf.col(u).head<3>().dot(o.tool_load_N);
+    const double lim = robot.joints[j].limits.torque > 0                 ? robot.joints[j].limits.torque
+                       : o.W_lim && (*o.W_lim)[static_cast<Eigen::Index>(j)] > 0 ? 1 / (*o.W_lim)[static_cast<Eigen::Index>(j)]
+                                                                                     : 0;
+    const double tau = t.with_load_Nm[static_cast<Eigen::Index>(j)];
+    if (lim > 0 && std::abs(tau) > lim) {
+      t.exceeds_torque_limit.push_back(robot.joints[j].name);
+      t.exceed_detail += (t.exceed_detail.empty() ? "'" : ", '") + robot.joints[j].name + "' " + sig(std::abs(tau), 3) + " > " +
+                         sig(lim, 3) + " N m";
+    }
   }
   return t;
 }
@@ -229,6 +238,11 @@ PostureOptimization optimizePosture(const RobotModel& robot, const RobotState& s
     res.torques.push_back(loadedTorques(probe, ref, o, o.reference_name));
   }
   tradeOffs(res, o);
+  for (const auto& t : res.torques)
+    if (!t.exceeds_torque_limit.empty())
+      res.warnings.push_back("posture '" + t.name + "': holding the tool load (" + sig(o.tool_load_N.x(), 4) + ", " +
+                             sig(o.tool_load_N.y(), 4) + ", " + sig(o.tool_load_N.z(), 4) + ") N needs |tau| above the torque limit at " +
+                             t.exceed_detail + " (eq. 38's constraint here uses g(q) without the load)");
   return res;
 }
 

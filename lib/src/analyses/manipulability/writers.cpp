@@ -56,7 +56,8 @@ OJson torquesToJson(const PostureOptimization& r) {
                        {"no_load_Nm", toJson(t.no_load_Nm)},
                        {"no_load_norm_Nm", t.no_load_Nm.norm()},
                        {"with_load_Nm", toJson(t.with_load_Nm)},
-                       {"with_load_norm_Nm", t.with_load_Nm.norm()}});
+                       {"with_load_norm_Nm", t.with_load_Nm.norm()},
+                       {"exceeds_torque_limit", t.exceeds_torque_limit}});
   j["postures"] = ps;
   OJson ch = OJson::array();
   for (size_t i = 1; i < r.torques.size(); ++i) {
