@@ -460,6 +460,7 @@ TEST(Admittance, VelocitySplitVerticalForceDeflectsTheSupportByFOverK) {
   EXPECT_NEAR(dp.z(), 1, 1e-6);
   EXPECT_NEAR(dp.head<2>().norm(), 0, 1e-6);
   EXPECT_NEAR(Eigen::AngleAxisd(Ra * mb.linkRotation(sc.robot.tool->link).transpose()).angle() / (2 * h), 0, 1e-6);
+  EXPECT_TRUE(s.arm_warning.empty());  // q2 is far from the UR3e's singularities: J_arm J_arm^+ e_z = e_z
 }
 
 TEST(Admittance, VelocitySplitIsOffByDefaultAndNeedsADiffDriveBase) {

@@ -85,6 +85,7 @@ struct PlatformSplitModel {
   Eigen::Vector2d tool_offset_m = Eigen::Vector2d::Zero();  ///< the tool relative to the base frame (base axes)
   Eigen::VectorXd arm_per_vz;                               ///< the arm's joint rates per unit vertical tool speed, J_arm^+ e_z
   double speed_limit_m_s = 0, yaw_rate_limit_rad_s = 0;     ///< the base's limits (0: not given)
+  std::string arm_warning;  ///< non-empty when J_arm^+ e_z does not move the tool vertically (rank-deficient arm)
 };
 /// The split refuses a tool closer than this to the axle line (|det Jh0| = |d_x|; omega = v_lateral / d_x).
 inline constexpr double kSplitMinAxleOffset_m = 0.05;

@@ -71,6 +71,10 @@ PlatformSplitModel admittance::platformSplitGeometry(const RobotModel& robot, co
   Eigen::Matrix<double, 6, 1> ez = Eigen::Matrix<double, 6, 1>::Zero();
   ez[2] = 1;  // the vertical tool velocity, orientation and horizontal position held (eq. 48's arm share)
   s.arm_per_vz = Ja.completeOrthogonalDecomposition().solve(ez);
+  const double miss = (Ja * s.arm_per_vz - ez).norm();  // a rank-deficient arm: least squares, not vertical
+  if (!(miss <= 1e-6))
+    s.arm_warning = "the arm cannot move the tool straight up at the scenario's q (J_arm J_arm^+ e_z misses e_z by " + fmtNum(miss) +
+                    "): the vertical share is a least-squares motion";
   return s;
 }
 

@@ -325,6 +325,7 @@ struct PlatformTracker {
     if (!(out.max_tool_tracking_error_m <= kTrackingFail_m))
       throw AnalysisError(L.who + ": admittance velocity_split: the platform misses the commanded tool position by " +
                           fmtNum(out.max_tool_tracking_error_m) + " m (more than 1 mm)");
+    if (!s.arm_warning.empty()) warnings.push_back(L.who + ": " + s.arm_warning);
     if (out.max_arm_lateral_offset_m > kArmLateralWarn_m)
       warnings.push_back(L.who + ": the arm's horizontal share reaches " + fmtNum(out.max_arm_lateral_offset_m) +
                          " m (the platform held its heading for " + fmtNum(out.heading_held_s) +
