@@ -395,3 +395,28 @@ TEST(Manipulability, LoadedTorquesNameTheJointsOverTheirTorqueLimit) {
   o.tool_load_N = Eigen::Vector3d(0, 0, -6);
   EXPECT_TRUE(loadedTorques(mb, sc.state, o, "before").exceeds_torque_limit.empty());
 }
+
+TEST(Manipulability, ReferencePostureIsCheckedAndRelativeChangeCutoffIsRelative) {
+  // review 10: the reference posture must be within the joint limits and must not take the optimizer's
+  // own names; review 9: a joint is "carrying nothing" relative to the posture's torque norm
+  const std::string src = HSTOOL_SOURCE_DIR;
+  const std::string f = src + "/configs/scenarios/ur3e-scout-optimize.json";
+  auto pointer = [&](const std::vector<Override>& set) {
+    try {
+      parseManipulabilityOptions(loadConfig(f, set));
+    } catch (const InputError& e) {
+      return e.pointer();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(pointer({{"manipulability.reference_posture.q.1", "1e300"}}), "/manipulability/reference_posture/q");
+  EXPECT_EQ(pointer({{"manipulability.reference_posture.name", "\"before\""}}), "/manipulability/reference_posture/name");
+  EXPECT_EQ(pointer({{"manipulability.reference_posture.name", "\"after\""}}), "/manipulability/reference_posture/name");
+  EXPECT_EQ(pointer({}), "accepted");
+  // |a_2| = 1e-4 <= 1e-6 x |a| (~1e3): null (the absolute 1e-9 cutoff gave +9999 = +999900 %); a_1 doubles: +1
+  Eigen::Vector2d a(1e3, 1e-4), b(-2e3, 1);
+  auto r = relativeMagnitudeChange(a, b);
+  ASSERT_TRUE(r[0]);
+  EXPECT_DOUBLE_EQ(*r[0], 1.0);  // the magnitude doubled (the sign flip is reported apart, *_sign_changed)
+  EXPECT_FALSE(r[1]);
+}

@@ -78,7 +78,8 @@ struct LoadedTorques {
   std::string exceed_detail;  ///< "'j2' 91.4 > 56 N m, ..." (empty when none)
 };
 LoadedTorques loadedTorques(Multibody& mb, const RobotState& state, const ManipulabilityOptions& o, const std::string& name);
-/// (|b| - |a|) / |a| per entry; none where |a| is below 1e-9 N m (a joint that carries nothing).
+/// (|b| - |a|) / |a| per entry; none where |a| <= 1e-6 |a|_2 (a joint that carries nothing). A magnitude
+/// change hides a sign flip: the writers add the sign changes beside it.
 std::vector<std::optional<double>> relativeMagnitudeChange(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 /// Seed 003 eq. 39-40, 45-47 (needs W_lim: AnalysisError without): gradient projection of F in the null space of the tool pose task, with

@@ -168,7 +168,8 @@ LoadedTorques loadedTorques(Multibody& mb, const RobotState& state, const Manipu
 std::vector<std::optional<double>> relativeMagnitudeChange(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   std::vector<std::optional<double>> r;
   for (Eigen::Index i = 0; i < a.size(); ++i)
-    r.push_back(std::abs(a[i]) < 1e-9 ? std::nullopt : std::optional<double>((std::abs(b[i]) - std::abs(a[i])) / std::abs(a[i])));
+    r.push_back(!(std::abs(a[i]) > 1e-6 * a.norm()) ? std::nullopt
+                                                    : std::optional<double>((std::abs(b[i]) - std::abs(a[i])) / std::abs(a[i])));
   return r;
 }
 

@@ -90,8 +90,16 @@ void readOptimizerReport(const RobotModel& r, JsonView& v, ManipulabilityOptions
   if (auto rp = v.get("reference_posture")) {
     rp->requireObject();
     o.reference_name = rp->string("name", "reference");
+    if (o.reference_name == "before" || o.reference_name == "after")
+      rp->failKey("name", "'" + o.reference_name + "' is the optimizer's own posture name; choose another");
     auto q = rp->numbers("q", r.dof(), true);
     if (!q) rp->fail("needs \"q\" (rad) or \"q_deg\": one value per joint");
+    for (size_t i = 0; i < q->size(); ++i) {
+      const auto& L = r.joints[i].limits;
+      if ((*q)[i] < L.lower - 1e-12 || (*q)[i] > L.upper + 1e-12)
+        rp->failKey(rp->has("q") ? "q" : "q_deg", "joint '" + r.joints[i].name + "' at " + fmtNum((*q)[i]) + " rad is outside its limits [" +
+                                                      fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]");
+    }
     o.reference_q_rad = Eigen::Map<const Eigen::VectorXd>(q->data(), static_cast<Eigen::Index>(q->size()));
     rp->finish();
   }

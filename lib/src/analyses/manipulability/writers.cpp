@@ -43,6 +43,14 @@ OJson optArray(const std::vector<std::optional<double>>& v) {
   return a;
 }
 
+/// per joint: the torque's sign flipped (a relative magnitude change cannot show it); false where either is ~0 (<= 1e-6 of its norm)
+OJson signChanged(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  OJson r = OJson::array();
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    r.push_back(a[i] * b[i] < 0 && std::abs(a[i]) > 1e-6 * a.norm() && std::abs(b[i]) > 1e-6 * b.norm());
+  return r;
+}
+
 /// seed 003 Table 4: the torques per posture and their relative changes against "before".
 OJson torquesToJson(const PostureOptimization& r) {
   const Eigen::Vector3d& load = r.tool_load_N;
@@ -68,7 +76,9 @@ OJson torquesToJson(const PostureOptimization& r) {
                        {"no_load_per_joint", optArray(relativeMagnitudeChange(a.no_load_Nm, b.no_load_Nm))},
                        {"no_load_norm", rel(a.no_load_Nm.norm(), b.no_load_Nm.norm())},
                        {"with_load_per_joint", optArray(relativeMagnitudeChange(a.with_load_Nm, b.with_load_Nm))},
-                       {"with_load_norm", rel(a.with_load_Nm.norm(), b.with_load_Nm.norm())}});
+                       {"with_load_norm", rel(a.with_load_Nm.norm(), b.with_load_Nm.norm())},
+                       {"no_load_sign_changed", signChanged(a.no_load_Nm, b.no_load_Nm)},
+                       {"with_load_sign_changed", signChanged(a.with_load_Nm, b.with_load_Nm)}});
   }
   j["relative_change"] = ch;
   return j;
