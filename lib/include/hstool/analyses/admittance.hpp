@@ -101,7 +101,7 @@ struct PlatformMotion {
   /// hs-tool's heading treatment: while the tool trails the axle the platform holds its heading and the
   /// arm takes the lateral part of the tool's motion (its largest horizontal offset; the time held)
   double max_arm_lateral_offset_m = 0, heading_held_s = 0;
-  double final_z_deflection_m = 0;       ///< z - z_d at the end (the support's deflection under a held load)
+  double final_z_deflection_m = 0;  ///< z - z_d at the end (the support's deflection under a held load)
 };
 
 struct AdmittanceOptions {

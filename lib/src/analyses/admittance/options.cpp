@@ -244,8 +244,8 @@ namespace {
 /// inverse) grows without bound as d_x -> 0 (d_x = -5.5e-6 m gave 6.9e8 rad/s).
 void checkSplitGeometry(const Scenario& sc, const JsonView& v) {
   if (!sc.robot.tool)
-    v.failKey("velocity_split", "the split of seed 003 eq. 47-48 needs the robot's tool (the hand holds it): " + sc.robot.file +
-                                    " has no /tool");
+    v.failKey("velocity_split",
+              "the split of seed 003 eq. 47-48 needs the robot's tool (the hand holds it): " + sc.robot.file + " has no /tool");
   const double dx = admittance::platformSplitGeometry(sc.robot, sc.state).tool_offset_m.x();
   if (!(std::abs(dx) >= kSplitMinAxleOffset_m))
     v.failKey("velocity_split", "the tool is " + fmtNum(dx) + " m ahead of the platform's axle line, less than " +

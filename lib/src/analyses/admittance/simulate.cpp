@@ -270,8 +270,8 @@ constexpr double kTrackingFail_m = 1e-3;
 struct PlatformTracker {
   const PlatformSplitModel& s;
   PlatformMotion out;
-  Eigen::Vector2d pb = Eigen::Vector2d::Zero();        ///< the base frame origin (world; start at 0)
-  Eigen::Vector2d arm_off = Eigen::Vector2d::Zero();   ///< the arm's horizontal share (base axes)
+  Eigen::Vector2d pb = Eigen::Vector2d::Zero();       ///< the base frame origin (world; start at 0)
+  Eigen::Vector2d arm_off = Eigen::Vector2d::Zero();  ///< the arm's horizontal share (base axes)
   double yaw = 0;
 
   AdmittanceSeries& series;
@@ -331,8 +331,7 @@ struct PlatformTracker {
                          " m (the platform held its heading for " + fmtNum(out.heading_held_s) +
                          " s while the tool trailed its axle); the arm's reach is not checked");
     if (s.speed_limit_m_s <= 0 || s.yaw_rate_limit_rad_s <= 0)
-      warnings.push_back(L.who + ": the base's limits not given (" +
-                         std::string(s.speed_limit_m_s <= 0 ? "speed" : "") +
+      warnings.push_back(L.who + ": the base's limits not given (" + std::string(s.speed_limit_m_s <= 0 ? "speed" : "") +
                          (s.speed_limit_m_s <= 0 && s.yaw_rate_limit_rad_s <= 0 ? ", " : "") +
                          (s.yaw_rate_limit_rad_s <= 0 ? "yaw_rate" : "") + "): unchecked");
     const double vmax = std::max(out.max_forward_speed_m_s, -out.min_forward_speed_m_s);

@@ -152,14 +152,14 @@ LoadedTorques loadedTorques(Multibody& mb, const RobotState& state, const Manipu
     t.no_load_Nm[static_cast<Eigen::Index>(j)] = g[u];
     // static balance: tau + J^T F_load = g(q), so the motors hold tau = g(q) - J_v^T F_load
     t.with_load_Nm[static_cast<Eigen::Index>(j)] = g[u] - Jf.col(u).head<3>().dot(o.tool_load_N);
-    const double lim = robot.joints[j].limits.torque > 0                 ? robot.joints[j].limits.torque
+    const double lim = robot.joints[j].limits.torque > 0                         ? robot.joints[j].limits.torque
                        : o.W_lim && (*o.W_lim)[static_cast<Eigen::Index>(j)] > 0 ? 1 / (*o.W_lim)[static_cast<Eigen::Index>(j)]
-                                                                                     : 0;
+                                                                                 : 0;
     const double tau = t.with_load_Nm[static_cast<Eigen::Index>(j)];
     if (lim > 0 && std::abs(tau) > lim) {
       t.exceeds_torque_limit.push_back(robot.joints[j].name);
-      t.exceed_detail += (t.exceed_detail.empty() ? "'" : ", '") + robot.joints[j].name + "' " + sig(std::abs(tau), 3) + " > " +
-                         sig(lim, 3) + " N m";
+      t.exceed_detail +=
+          (t.exceed_detail.empty() ? "'" : ", '") + robot.joints[j].name + "' " + sig(std::abs(tau), 3) + " > " + sig(lim, 3) + " N m";
     }
   }
   return t;

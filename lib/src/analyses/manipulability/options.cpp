@@ -97,8 +97,8 @@ void readOptimizerReport(const RobotModel& r, JsonView& v, ManipulabilityOptions
     for (size_t i = 0; i < q->size(); ++i) {
       const auto& L = r.joints[i].limits;
       if ((*q)[i] < L.lower - 1e-12 || (*q)[i] > L.upper + 1e-12)
-        rp->failKey(rp->has("q") ? "q" : "q_deg", "joint '" + r.joints[i].name + "' at " + fmtNum((*q)[i]) + " rad is outside its limits [" +
-                                                      fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]");
+        rp->failKey(rp->has("q") ? "q" : "q_deg", "joint '" + r.joints[i].name + "' at " + fmtNum((*q)[i]) +
+                                                      " rad is outside its limits [" + fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]");
     }
     o.reference_q_rad = Eigen::Map<const Eigen::VectorXd>(q->data(), static_cast<Eigen::Index>(q->size()));
     rp->finish();
