@@ -13,6 +13,7 @@ Command registerAdmittance(CLI::App& app) {
   struct Opts {
     ConfigOptions c;
     std::string force_csv, velocity_csv, methods, series;
+    bool check = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
@@ -28,6 +29,7 @@ Command registerAdmittance(CLI::App& app) {
   sub->add_option("--force-csv", o->force_csv, "force profile CSV (t_s, Fx_N, Fy_N, Fz_N): replaces the scenario's input");
   sub->add_option("--velocity-csv", o->velocity_csv, "hand velocity CSV (t_s, vx_m_s, vy_m_s, vz_m_s): the inverse problem");
   sub->add_option("--method", o->methods, "methods to run, comma-separated: I,II,III,IV (default all, or the scenario's)");
+  sub->add_flag("--check", o->check, "exit 4 when the platform exceeds the base's speed or yaw-rate limit (velocity_split)");
   sub->add_option("--series", o->series,
                   "write the time series of every method (force, velocity, damping, mass, feed-forward) as CSV to FILE");
   return {sub, [o]() {
@@ -58,6 +60,8 @@ Command registerAdmittance(CLI::App& app) {
               for (const auto& w : m.warnings) std::cerr << "hs-tool: warning: " << w << "\n";
             writeText(o->c.format == "csv" ? toCsvText(toTable(r)) : toJsonText(toJson(r)), o->c.output);
             if (!o->series.empty()) writeSeriesCsv(r, o->series);
+            for (const auto& m : r.methods)
+              if (o->check && m.platform && m.platform->limit_exceeded) return static_cast<int>(kExitLimitExceeded);
             return 0;
           }};
 }

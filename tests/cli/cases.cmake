@@ -541,6 +541,10 @@ hs_cli_test(bad.admittance.split-fixed-base ARGS admittance --config configs/sce
             STDERR_HAS "/admittance/velocity_split: the split of seed 003 eq. 47-48 needs a diff-drive base")
 hs_cli_test(admittance.seed003.split-limit-warning ARGS admittance --config configs/scenarios/ur3e-scout-assisted-walk.json --method I
             --set robot.base.limits.yaw_rate_rad_per_s=0.1 STDERR_HAS "hs-tool: warning: admittance method I: the platform's yaw rate reaches")
+hs_cli_test(admittance.seed003.split-limit-check ARGS admittance --config configs/scenarios/ur3e-scout-assisted-walk.json --method I
+            --set robot.base.limits.yaw_rate_rad_per_s=0.1 --check EXIT 4)
+hs_cli_test(admittance.seed003.split-check-within ARGS admittance --config configs/scenarios/ur3e-scout-assisted-walk.json --method I
+            --check)
 # ---- end of seed 003 ----
 
 # separator line one

@@ -335,6 +335,8 @@ struct PlatformTracker {
                          (s.speed_limit_m_s <= 0 && s.yaw_rate_limit_rad_s <= 0 ? ", " : "") +
                          (s.yaw_rate_limit_rad_s <= 0 ? "yaw_rate" : "") + "): unchecked");
     const double vmax = std::max(out.max_forward_speed_m_s, -out.min_forward_speed_m_s);
+    out.limit_exceeded = (s.speed_limit_m_s > 0 && vmax > s.speed_limit_m_s) ||
+                         (s.yaw_rate_limit_rad_s > 0 && out.max_yaw_rate_rad_s > s.yaw_rate_limit_rad_s);
     if (s.speed_limit_m_s > 0 && vmax > s.speed_limit_m_s)
       warnings.push_back(L.who + ": the platform's speed reaches " + fmtNum(vmax) + " m/s, above the base's limit " +
                          fmtNum(s.speed_limit_m_s) + " m/s");
