@@ -102,7 +102,7 @@ struct PlatformMotion {
   /// arm takes the lateral part of the tool's motion (its largest horizontal offset; the time held)
   double max_arm_lateral_offset_m = 0, heading_held_s = 0;
   double final_z_deflection_m = 0;  ///< z - z_d at the end (the support's deflection under a held load)
-  bool limit_exceeded = false;  ///< the base's speed or yaw-rate limit exceeded (hs-tool admittance --check: exit 4)
+  bool limit_exceeded = false;      ///< the base's speed or yaw-rate limit exceeded (hs-tool admittance --check: exit 4)
 };
 
 struct AdmittanceOptions {
