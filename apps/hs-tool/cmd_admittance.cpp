@@ -1,5 +1,6 @@
 // hs-tool admittance: seed 003's variable admittance controller (Methods I-IV) on a force or hand-velocity profile.
 #include <algorithm>
+#include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
@@ -12,6 +13,7 @@ Command registerAdmittance(CLI::App& app) {
   struct Opts {
     ConfigOptions c;
     std::string force_csv, velocity_csv, methods, series;
+    bool check = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand(
@@ -27,6 +29,7 @@ Command registerAdmittance(CLI::App& app) {
   sub->add_option("--force-csv", o->force_csv, "force profile CSV (t_s, Fx_N, Fy_N, Fz_N): replaces the scenario's input");
   sub->add_option("--velocity-csv", o->velocity_csv, "hand velocity CSV (t_s, vx_m_s, vy_m_s, vz_m_s): the inverse problem");
   sub->add_option("--method", o->methods, "methods to run, comma-separated: I,II,III,IV (default all, or the scenario's)");
+  sub->add_flag("--check", o->check, "exit 4 when the platform exceeds the base's speed or yaw-rate limit (velocity_split)");
   sub->add_option("--series", o->series,
                   "write the time series of every method (force, velocity, damping, mass, feed-forward) as CSV to FILE");
   return {sub, [o]() {
@@ -53,8 +56,12 @@ Command registerAdmittance(CLI::App& app) {
             }
             AdmittanceResult r = analyseAdmittance(sc.robot, sc.state, opts);
             r.scenario = sc.name;
+            for (const auto& m : r.methods)
+              for (const auto& w : m.warnings) std::cerr << "hs-tool: warning: " << w << "\n";
             writeText(o->c.format == "csv" ? toCsvText(toTable(r)) : toJsonText(toJson(r)), o->c.output);
             if (!o->series.empty()) writeSeriesCsv(r, o->series);
+            for (const auto& m : r.methods)
+              if (o->check && m.platform && m.platform->limit_exceeded) return static_cast<int>(kExitLimitExceeded);
             return 0;
           }};
 }

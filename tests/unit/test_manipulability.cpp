@@ -8,6 +8,7 @@
 #include "hstool/analyses/manipulability.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/model/config.hpp"
+#include "hstool/multibody/multibody.hpp"
 
 using namespace hstool;
 
@@ -281,4 +282,141 @@ TEST(Manipulability, SetCreatesTheBlockAndBuildsWLimInOrder) {
               std::string::npos)
         << e.what();
   }
+}
+
+namespace {
+
+/// The potential of the arm's weights and of a constant tool force F (world), by forward
+/// kinematics only: V = -sum_i m_i g . c_i(q) - F . p_tool(q) (the work of the load's weight m g z).
+double potential(Multibody& mb, const RobotState& s, const ManipulabilityOptions& o, const Eigen::Vector3d& F) {
+  mb.setState(s);
+  const RobotModel& r = mb.model();
+  double V = 0;
+  for (const auto& l : r.links) V -= l.mass * r.gravity.dot(mb.pointInWorld(l.name, l.com));
+  return V - F.dot(mb.pointInWorld(o.link, o.point_link_m));
+}
+
+}  // namespace
+
+TEST(Manipulability, LoadedTorquesAreTheGradientOfThePotentialWithTheLoadsWork) {
+  // seed 003 Table 4: tau = g(q) - J_v^T F_load holds the arm and a 6 N downward load at the tool;
+  // independently, the static holding torque is dV/dq of the potential with the load's work
+  // (central differences of forward kinematics, no Jacobian and no gravity routine involved)
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/ur3e-scout-optimize.json");
+  ManipulabilityOptions o = parseManipulabilityOptions(sc);
+  ASSERT_TRUE(o.reference_q_rad);
+  EXPECT_NEAR(o.tool_load_N.z(), -6, 0);  // the default: seed 003 sec. 5.3, about 6 N down
+  Multibody mb(sc.robot), probe(sc.robot);
+  for (const Eigen::VectorXd& q : {Eigen::VectorXd(sc.state.q), *o.reference_q_rad}) {
+    RobotState s = sc.state;
+    s.q = q;
+    LoadedTorques t = loadedTorques(mb, s, o, "x");
+    const double h = 1e-6;
+    for (int j = 0; j < 6; ++j) {
+      RobotState a = s, b = s;
+      a.q[j] += h;
+      b.q[j] -= h;
+      double dV0 = (potential(probe, a, o, Eigen::Vector3d::Zero()) - potential(probe, b, o, Eigen::Vector3d::Zero())) / (2 * h);
+      double dV = (potential(probe, a, o, o.tool_load_N) - potential(probe, b, o, o.tool_load_N)) / (2 * h);
+      EXPECT_NEAR(t.no_load_Nm[j], dV0, 1e-6) << "joint " << j;
+      EXPECT_NEAR(t.with_load_Nm[j], dV, 1e-6) << "joint " << j;
+    }
+  }
+}
+
+TEST(Manipulability, RelativeTorqueChangeReproducesTableFoursPercentages) {
+  // seed 003 Table 4's measured torques (no load): joints 2-4 fall by 50.78, 28.11, 55.02 %
+  Eigen::VectorXd before(6), after(6);
+  before << -0.1009, 1.6417, 1.0701, 0.7636, -0.2169, -0.0280;
+  after << -0.0565, 0.8080, 0.7693, 0.3435, -0.1486, -0.0188;
+  auto r = relativeMagnitudeChange(before, after);
+  EXPECT_NEAR(*r[1], -0.5078, 5e-5);
+  EXPECT_NEAR(*r[2], -0.2811, 5e-5);
+  EXPECT_NEAR(*r[3], -0.5502, 5e-5);
+  EXPECT_NEAR(after.norm() / before.norm() - 1, -0.4434, 5e-4);  // the paper's -44.34 % (its norms 2.1169 -> 1.1782)
+  Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  EXPECT_FALSE(relativeMagnitudeChange(zero, after)[0]);  // from 0: no relative change (null, never inf)
+}
+
+TEST(Manipulability, OptimizerFlagsF1CollapsingWhileFRises) {
+  // the shipped case: F rises (1.89 -> 15.2) while F1 = det(J J^T) falls by ~99 % (Yoshikawa's index
+  // 0.0159 -> 0.0012, issue 21): above the 50 % threshold, so a warning and the changes are reported
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/ur3e-scout-optimize.json");
+  ManipulabilityOptions o = parseManipulabilityOptions(sc);
+  PostureOptimization r = optimizePosture(sc.robot, sc.state, o, OptimizeOptions{});
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("F1 (det(J J^T), seed 003 eq. 29) fell by"), std::string::npos);
+  ASSERT_EQ(r.objective_changes[0].first, "F1");
+  EXPECT_LT(*r.objective_changes[0].second, -0.5);
+  EXPECT_NEAR(*r.objective_changes[0].second, r.indices_after.F1 / r.indices_before.F1 - 1, 1e-12);
+  ASSERT_EQ(r.torques.size(), 3u);  // before, after, the paper's q_m2
+  EXPECT_EQ(r.torques[2].name, "seed 003 q_m2");
+  EXPECT_NEAR(r.torques[2].q_rad[2], -31 * M_PI / 40, 1e-9);  // seed 003 sec. 5.2's q_m2
+  // F1 alone (weights 1, 0, 0): F rises only with F1, which therefore does not fall: no warning
+  o.w1 = 1;
+  o.w2 = o.w3 = 0;
+  OptimizeOptions few;
+  few.max_iterations = 50;
+  PostureOptimization r1 = optimizePosture(sc.robot, sc.state, o, few);
+  EXPECT_GT(r1.indices_after.F1, r1.indices_before.F1);
+  EXPECT_TRUE(r1.warnings.empty());
+}
+
+TEST(Manipulability, LoadedTorquesNameTheJointsOverTheirTorqueLimit) {
+  // the review's case: a 200 N downward tool load at the start posture. The holding torques are dV/dq of
+  // the potential with the load's work (central differences of forward kinematics, as above); the joints
+  // expected over their limit are those whose |dV/dq| exceeds limits.torque (the UR3e's 56/56/28/12/12/12 N m)
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/ur3e-scout-optimize.json");
+  ManipulabilityOptions o = parseManipulabilityOptions(sc);
+  o.tool_load_N = Eigen::Vector3d(0, 0, -200);
+  Multibody mb(sc.robot), probe(sc.robot);
+  LoadedTorques t = loadedTorques(mb, sc.state, o, "before");
+  std::vector<std::string> expected;
+  const double h = 1e-6;
+  for (int j = 0; j < 6; ++j) {
+    RobotState a = sc.state, b = sc.state;
+    a.q[j] += h;
+    b.q[j] -= h;
+    const double tau = (potential(probe, a, o, o.tool_load_N) - potential(probe, b, o, o.tool_load_N)) / (2 * h);
+    const double lim = sc.robot.joints[static_cast<size_t>(j)].limits.torque;
+    ASSERT_GT(lim, 0);
+    if (std::abs(std::abs(tau) - lim) < 1e-3) ADD_FAILURE() << "joint " << j << " too close to its limit for this test";
+    if (std::abs(tau) > lim) expected.push_back(sc.robot.joints[static_cast<size_t>(j)].name);
+  }
+  EXPECT_FALSE(expected.empty());  // 200 N at ~0.4 m from the shoulder: ~80 N m > 56 N m (hand)
+  EXPECT_EQ(t.exceeds_torque_limit, expected);
+  // the optimizer warns (default 6 N load: none over)
+  OptimizeOptions oo;
+  oo.max_iterations = 20;
+  PostureOptimization r = optimizePosture(sc.robot, sc.state, o, oo);
+  bool warned = false;
+  for (const auto& w : r.warnings) warned = warned || w.find("posture 'before': holding the tool load") != std::string::npos;
+  EXPECT_TRUE(warned);
+  o.tool_load_N = Eigen::Vector3d(0, 0, -6);
+  EXPECT_TRUE(loadedTorques(mb, sc.state, o, "before").exceeds_torque_limit.empty());
+}
+
+TEST(Manipulability, ReferencePostureIsCheckedAndRelativeChangeCutoffIsRelative) {
+  // review 10: the reference posture must be within the joint limits and must not take the optimizer's
+  // own names; review 9: a joint is "carrying nothing" relative to the posture's torque norm
+  const std::string src = HSTOOL_SOURCE_DIR;
+  const std::string f = src + "/configs/scenarios/ur3e-scout-optimize.json";
+  auto pointer = [&](const std::vector<Override>& set) {
+    try {
+      parseManipulabilityOptions(loadConfig(f, set));
+    } catch (const InputError& e) {
+      return e.pointer();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(pointer({{"manipulability.reference_posture.q.1", "1e300"}}), "/manipulability/reference_posture/q");
+  EXPECT_EQ(pointer({{"manipulability.reference_posture.name", "\"before\""}}), "/manipulability/reference_posture/name");
+  EXPECT_EQ(pointer({{"manipulability.reference_posture.name", "\"after\""}}), "/manipulability/reference_posture/name");
+  EXPECT_EQ(pointer({}), "accepted");
+  // |a_2| = 1e-4 <= 1e-6 x |a| (~1e3): null (the absolute 1e-9 cutoff gave +9999 = +999900 %); a_1 doubles: +1
+  Eigen::Vector2d a(1e3, 1e-4), b(-2e3, 1);
+  auto r = relativeMagnitudeChange(a, b);
+  ASSERT_TRUE(r[0]);
+  EXPECT_DOUBLE_EQ(*r[0], 1.0);  // the magnitude doubled (the sign flip is reported apart, *_sign_changed)
+  EXPECT_FALSE(r[1]);
 }

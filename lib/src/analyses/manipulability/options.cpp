@@ -80,6 +80,32 @@ void readWLim(const Scenario& sc, JsonView& v, ManipulabilityOptions& o) {
                     (one ? " has" : " have") + " no torque limit; " + how;
 }
 
+/// The optimizer's report (seed 003 sec. 5.3, Table 4): the tool load, a reference posture, the
+/// threshold of the F1 warning.
+void readOptimizerReport(const RobotModel& r, JsonView& v, ManipulabilityOptions& o) {
+  if (auto f = v.vec3("tool_load_N")) {
+    if (f->norm() > 1e6) v.failKey("tool_load_N", "|F| must be <= 1e6 N");
+    o.tool_load_N = *f;
+  }
+  if (auto rp = v.get("reference_posture")) {
+    rp->requireObject();
+    o.reference_name = rp->string("name", "reference");
+    if (o.reference_name == "before" || o.reference_name == "after")
+      rp->failKey("name", "'" + o.reference_name + "' is the optimizer's own posture name; choose another");
+    auto q = rp->numbers("q", r.dof(), true);
+    if (!q) rp->fail("needs \"q\" (rad) or \"q_deg\": one value per joint");
+    for (size_t i = 0; i < q->size(); ++i) {
+      const auto& L = r.joints[i].limits;
+      if ((*q)[i] < L.lower - 1e-12 || (*q)[i] > L.upper + 1e-12)
+        rp->failKey(rp->has("q") ? "q" : "q_deg", "joint '" + r.joints[i].name + "' at " + fmtNum((*q)[i]) +
+                                                      " rad is outside its limits [" + fmtNum(L.lower) + ", " + fmtNum(L.upper) + "]");
+    }
+    o.reference_q_rad = Eigen::Map<const Eigen::VectorXd>(q->data(), static_cast<Eigen::Index>(q->size()));
+    rp->finish();
+  }
+  o.F1_drop_warning = v.numberIn("F1_drop_warning", 0.5, 0.0, 1.0);
+}
+
 }  // namespace
 
 ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
@@ -114,6 +140,7 @@ ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc) {
   }
   o.k_s = v.number("k_s", 1.0, Check::NonNegative);
   o.m_0 = v.number("m_0", 0.01, Check::Positive);
+  readOptimizerReport(r, v, o);
   v.finish();
   return o;
 }
