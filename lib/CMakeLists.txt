@@ -39,6 +39,10 @@ add_library(hstool
   src/analyses/passive_select/response.cpp
   src/analyses/passive_select/ranking.cpp
   src/analyses/passive_select/writers.cpp
+  src/analyses/passive_select/sweep.cpp
+  src/analyses/passive_select/writers_sweep.cpp
+  src/analyses/passive_select/online.cpp
+  src/analyses/passive_select/writers_online.cpp
   src/analyses/manipulability/manipulability.cpp
   src/analyses/manipulability/options.cpp
   src/analyses/manipulability/optimize.cpp

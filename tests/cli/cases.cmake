@@ -536,5 +536,16 @@ hs_cli_test(assess.2r.hand-check ARGS assess --config tests/cli/data/assess-2r.j
 # separator line two
 
 # ---- issue 21, seed 004 (passive-select) ----
-# (seed-004 cases go here)
+hs_cli_test(passive-select.sweep.grid.csv ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --grid j2_deg=-180:180:45 --format csv)
+hs_cli_test(passive-select.sweep.path.json ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --path-from-deg 60,-60,-60 --path-to-deg 0,0,0 --steps 5)
+hs_cli_test(passive-select.online.json ARGS passive-select --config configs/scenarios/seed004-online.json --online
+            --set passive_select.online.step_s=0.002)
+hs_cli_test(bad.passive-select.grid-joint ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --grid j9_deg=0:10:5 EXIT 3 STDERR_HAS "--grid: unknown joint 'j9'")
+hs_cli_test(bad.passive-select.series ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --series t.csv EXIT 3 STDERR_HAS "--series: the time series is --online's")
+hs_cli_test(bad.passive-select.online-gain ARGS passive-select --config configs/scenarios/seed004-online.json --online
+            --set passive_select.online.kp=-1 EXIT 3 STDERR_HAS "/passive_select/online/kp: must be within 0 ... 1e+08")
 # ---- end of seed 004 ----

@@ -16,19 +16,32 @@ using namespace hstool;
 namespace {
 
 // Independent planar model of seed 004 Table 1 (not the implementation): coordinates
-// [x, y, theta, q1, q2, q3] at the stretched posture; base 500 kg, Izz 100 kg m^2, plus the locked
-// reaction wheel (1 kg at the base centre, spin inertia 0.1); links 10 kg, Izz 1.05 kg m^2 about
-// their centres, 1 m, mounted at (0.5, 0). M = sum m Jv^T Jv + I Jw^T Jw; partition: theta and the
-// active joints have zero acceleration, x, y and the passive joint are free.
-double planarReactionTorque(const std::vector<int>& passive, double fx, double fy, double tz, double m_base = 501, double I_base = 100.1) {
+// [x, y, theta, q1, q2, q3] at a posture q (joint angles about z; the stretched one by default); base 500 kg, Izz 100 kg m^2, plus the
+// locked reaction wheel (1 kg at the base centre, spin inertia 0.1); links 10 kg, Izz 1.05 kg m^2 about their centres, 1 m, mounted at
+// (0.5, 0). M = sum m Jv^T Jv + I Jw^T Jw; partition: theta and the active joints have zero acceleration, x, y and the passive joint are
+// free.
+struct PlanarModel {
+  Eigen::Matrix<double, 6, 6> M;
+  Eigen::Matrix<double, 2, 6> Jtool;  // tool point velocity
+  Eigen::Matrix<double, 1, 6> Jw3;    // link 3 angular velocity
+};
+PlanarModel planarModel(const Eigen::Vector3d& q, double m_base, double I_base) {
   auto perp = [](Eigen::Vector2d v) { return Eigen::Vector2d(-v.y(), v.x()); };
-  const Eigen::Vector2d joint[3] = {{0.5, 0}, {1.5, 0}, {2.5, 0}};
-  auto Jv = [&](Eigen::Vector2d p, int upto) {  // point on link `upto` (-1: base)
+  Eigen::Vector2d joint[3], dir[3];
+  double ang = 0;
+  Eigen::Vector2d p(0.5, 0);
+  for (int i = 0; i < 3; ++i) {
+    ang += q[i];
+    joint[i] = p;
+    dir[i] = Eigen::Vector2d(std::cos(ang), std::sin(ang));
+    p += dir[i];
+  }
+  auto Jv = [&](Eigen::Vector2d pt, int upto) {  // point on link `upto` (-1: base)
     Eigen::Matrix<double, 2, 6> J = Eigen::Matrix<double, 2, 6>::Zero();
     J.col(0) << 1, 0;
     J.col(1) << 0, 1;
-    J.col(2) = perp(p);
-    for (int j = 0; j <= upto; ++j) J.col(3 + j) = perp(p - joint[j]);
+    J.col(2) = perp(pt);
+    for (int j = 0; j <= upto; ++j) J.col(3 + j) = perp(pt - joint[j]);
     return J;
   };
   auto Jw = [](int upto) {
@@ -37,12 +50,29 @@ double planarReactionTorque(const std::vector<int>& passive, double fx, double f
     for (int j = 0; j <= upto; ++j) J(3 + j) = 1;
     return J;
   };
-  Eigen::Matrix<double, 6, 6> M = m_base * Jv({0, 0}, -1).transpose() * Jv({0, 0}, -1) + I_base * Jw(-1).transpose() * Jw(-1);
+  PlanarModel pm;
+  pm.M = m_base * Jv({0, 0}, -1).transpose() * Jv({0, 0}, -1) + I_base * Jw(-1).transpose() * Jw(-1);
   for (int i = 0; i < 3; ++i) {
-    Eigen::Vector2d c(1.0 + i, 0);
-    M += 10 * Jv(c, i).transpose() * Jv(c, i) + 1.05 * Jw(i).transpose() * Jw(i);
+    const Eigen::Vector2d c = joint[i] + 0.5 * dir[i];
+    pm.M += 10 * Jv(c, i).transpose() * Jv(c, i) + 1.05 * Jw(i).transpose() * Jw(i);
   }
-  Eigen::Matrix<double, 6, 1> f = Jv({3.5, 0}, 2).transpose() * Eigen::Vector2d(fx, fy) + Jw(2).transpose() * tz;
+  pm.Jtool = Jv(joint[2] + dir[2], 2);
+  pm.Jw3 = Jw(2);
+  return pm;
+}
+
+struct PlanarSolve {
+  double reaction = 0;  // N m about z the attitude control supplies
+  Eigen::Matrix<double, 6, 1> acc = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Vector2d tool_accel = Eigen::Vector2d::Zero();
+  double tool_alpha = 0;
+};
+// extra: a generalized force added at the coordinates (e.g. a friction torque at a passive joint)
+PlanarSolve planarSolve(const Eigen::Vector3d& q, const std::vector<int>& passive, double fx, double fy, double tz, double m_base = 501,
+                        double I_base = 100.1, const Eigen::Matrix<double, 6, 1>& extra = Eigen::Matrix<double, 6, 1>::Zero()) {
+  const PlanarModel pm = planarModel(q, m_base, I_base);
+  const Eigen::Matrix<double, 6, 6>& M = pm.M;
+  Eigen::Matrix<double, 6, 1> f = pm.Jtool.transpose() * Eigen::Vector2d(fx, fy) + pm.Jw3.transpose() * tz + extra;
   std::vector<int> U = {0, 1};
   for (int p : passive) U.push_back(3 + p);
   Eigen::MatrixXd Muu(U.size(), U.size());
@@ -52,10 +82,21 @@ double planarReactionTorque(const std::vector<int>& passive, double fx, double f
     for (size_t b = 0; b < U.size(); ++b) Muu(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = M(U[a], U[b]);
   }
   Eigen::VectorXd au = Muu.lu().solve(fu);
-  Eigen::Matrix<double, 6, 1> acc = Eigen::Matrix<double, 6, 1>::Zero();
-  for (size_t a = 0; a < U.size(); ++a) acc[U[a]] = au[static_cast<Eigen::Index>(a)];
-  return (M * acc - f)[2];  // the generalized force the attitude control supplies about z
+  PlanarSolve r;
+  for (size_t a = 0; a < U.size(); ++a) r.acc[U[a]] = au[static_cast<Eigen::Index>(a)];
+  r.reaction = (M * r.acc - f)[2];  // the generalized force the attitude control supplies about z
+  r.tool_accel = pm.Jtool * r.acc;
+  r.tool_alpha = (pm.Jw3 * r.acc)(0);
+  return r;
 }
+
+double planarReactionTorque(const std::vector<int>& passive, double fx, double fy, double tz, double m_base = 501, double I_base = 100.1) {
+  return planarSolve(Eigen::Vector3d::Zero(), passive, fx, fy, tz, m_base, I_base).reaction;
+}
+
+}  // namespace
+
+namespace {
 
 Scenario seed004() {
   Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed004-passive-select.json");
@@ -364,4 +405,216 @@ TEST(PassiveSelect, TheUnresistedTorqueRanksFirst) {
   bool warned = false;
   for (const auto& w : r.warnings) warned = warned || w.find("would select j1") != std::string::npos;
   EXPECT_TRUE(warned);
+}
+
+// ---- issue 21, seed 004: the configuration sweep (Figs. 4-5), the online selection (sec. 4.2,
+// Fig. 7), the passive joints' friction (eq. 12)
+
+namespace {
+
+std::vector<RobotState> j2Sweep(const Scenario& sc, const std::vector<double>& deg, std::vector<double>& x) {
+  std::vector<RobotState> states;
+  for (double d : deg) {
+    RobotState s = sc.state;
+    s.q[1] = d * M_PI / 180;
+    states.push_back(s);
+    x.push_back(d);
+  }
+  return states;
+}
+
+}  // namespace
+
+TEST(PassiveSelect, Seed004SweepPointsEqualThePlanarSolveAtTheirAngles) {
+  // Figs. 4-5: the sweep's reaction (signed, about z) and tool acceleration along the wrench, per
+  // candidate and unit wrench (Fx, Fy, Mz), at every point; reference: the hand-written planar solve
+  // (planarSolve, seed 004 Table 1) at the same joint angles, and the single-configuration analysis.
+  Scenario sc = seed004();
+  sc.blocks["passive_select"].erase("wrench");
+  const PassiveSelectOptions o = parsePassiveSelectOptions(sc);
+  std::vector<double> x;
+  const std::vector<RobotState> states = j2Sweep(sc, {-180, -135, -90, -30, 0, 45, 120, 180}, x);
+  const PassiveSweepResult r = sweepPassiveSelect(sc.robot, states, x, "q_j2_deg", o);
+  ASSERT_EQ(r.points.size(), states.size());
+  ASSERT_EQ(r.candidate_names.size(), 4u);
+  ASSERT_EQ(r.wrench_set.wrenches.size(), 3u);
+  const std::vector<std::vector<int>> sets = {{}, {0}, {1}, {2}};
+  const double w[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (size_t p = 0; p < states.size(); ++p) {
+    const Eigen::Vector3d q = states[p].q;
+    for (size_t c = 0; c < sets.size(); ++c)
+      for (int k = 0; k < 3; ++k) {
+        const PlanarSolve ps = planarSolve(q, sets[c], w[k][0], w[k][1], w[k][2]);
+        EXPECT_NEAR(r.points[p].reaction_Nm[c][static_cast<size_t>(k)], ps.reaction, 1e-9) << x[p] << " " << c << " " << k;
+        const double along = k < 2 ? ps.tool_accel[k] : ps.tool_alpha;
+        EXPECT_NEAR(r.points[p].tool_accel[c][static_cast<size_t>(k)], along, 1e-9) << x[p] << " " << c << " " << k;
+      }
+    // the single-configuration analysis at this point: the same worst case per candidate
+    Scenario at = sc;
+    at.state = states[p];
+    const PassiveSelectResult single = analysePassiveSelect(at, o);
+    for (size_t c = 0; c < sets.size(); ++c) {
+      double worst = 0;
+      for (double v : r.points[p].reaction_Nm[c]) worst = std::max(worst, std::abs(v));
+      EXPECT_NEAR(single.candidates[c].reaction_worst, worst, 1e-9);
+    }
+  }
+  // at q2 = 0 (stretched) the points are the stretched test's numbers (the planar solve above)
+  EXPECT_NEAR(std::abs(r.points[4].reaction_Nm[1][2]), 0.244468951, 1e-6);
+  EXPECT_NEAR(std::abs(r.points[4].reaction_Nm[3][2]), 3.420606973, 1e-6);
+  EXPECT_EQ(r.points[4].selected_reaction[2], "j1");
+  // the writers: one CSV row per point and candidate, and an SVG with a panel per wrench and measure
+  const Table t = toTable(r);
+  EXPECT_EQ(t.rows.size(), states.size() * 4);
+  EXPECT_EQ(t.header[1], "q_j2_deg");
+  const std::string svg = plotSvg(r);
+  EXPECT_NE(svg.find("base reaction, unit Mz (Fig. 4)"), std::string::npos);
+  EXPECT_NE(svg.find("tool acceleration, unit Fy (Fig. 5)"), std::string::npos);
+}
+
+TEST(PassiveSelect, Seed004SweepFollowsTheTextOfSec41AlongThePath) {
+  // seed 004 sec. 4.1 along the straight joint path from a bent posture to the stretched one (Fig. 3's
+  // angles are lost in extraction but for a "60 deg"; here q = (60, -60, -60) deg, assumed):
+  // "when a force along the Y direction is applied, any of the three joints can operate in passive
+  // mode to reduce the reaction" and, for the torque about Z, joint 1 reduces it, joint 3 magnifies
+  // it. Checked at every point of the path where they hold (validation.md says where they do not).
+  Scenario sc = seed004();
+  sc.blocks["passive_select"].erase("wrench");
+  std::vector<RobotState> states;
+  std::vector<double> x;
+  for (int i = 0; i <= 10; ++i) {
+    const double s = i / 10.0;
+    RobotState st = sc.state;
+    st.q = (1 - s) * Eigen::Vector3d(60, -60, -60) * M_PI / 180;
+    states.push_back(st);
+    x.push_back(s);
+  }
+  const PassiveSweepResult r = sweepPassiveSelect(sc.robot, states, x, "s", parsePassiveSelectOptions(sc));
+  // Fx: "selection of the first joint ... results in negligible reduction" (here: the all-active Fx
+  // reaction is itself below 0.033 N m on this path, and j1 changes it by less than 0.05 N m)
+  for (const auto& p : r.points) {
+    EXPECT_LT(std::abs(p.reaction_Nm[1][0] - p.reaction_Nm[0][0]), 0.05) << p.x;
+    for (size_t c = 1; c < 4; ++c) EXPECT_LT(std::abs(p.reaction_Nm[c][1]), std::abs(p.reaction_Nm[0][1])) << p.x << " j" << c;
+    EXPECT_LT(std::abs(p.reaction_Nm[1][2]), std::abs(p.reaction_Nm[0][2])) << p.x;  // Mz: j1 lowers it
+    // Mz: j3 raises it from s = 0.2 on (at s = 0, 0.1 this model has j3 lowering it: 0.35, 0.79 N m)
+    if (p.x > 0.15) EXPECT_GT(std::abs(p.reaction_Nm[3][2]), std::abs(p.reaction_Nm[0][2])) << p.x;
+  }
+  EXPECT_LT(std::abs(r.points[0].reaction_Nm[3][2]), 1.0);
+}
+
+namespace {
+
+Scenario seed004Online(double magnitude, double kp, double kd, const std::vector<std::string>& seq, const std::vector<double>& q_deg) {
+  Scenario sc = seed004();
+  sc.blocks["passive_select"] = Json{{"online", {{"sequence", seq}, {"magnitude", magnitude}, {"kp", kp}, {"kd", kd}, {"step_s", 1e-3}}}};
+  for (size_t j = 0; j < 3; ++j) sc.state.q[static_cast<Eigen::Index>(j)] = q_deg[j] * M_PI / 180;
+  return sc;
+}
+
+}  // namespace
+
+TEST(PassiveSelect, Seed004OnlineAllActiveIsTheRigidRobotsReaction) {
+  // hand calculation: all joints active on their set-point (no error, so no motion) make the robot one
+  // rigid body that translates freely with its attitude held: stretched along x, a unit Fx at the tool
+  // passes through the centre of mass (0 N m), a unit Fy needs its lever 3.5 - 60/531 m, a unit Mz
+  // 1 N m, constant over each segment.
+  Scenario sc = seed004Online(1, 100, 20, {"Fx", "Fy", "Mz"}, {0, 0, 0});
+  const OnlineResult r = simulateOnline(sc.robot, sc.state, parsePassiveSelectOptions(sc));
+  const double expect[3] = {0, 3.5 - 60.0 / 531.0, 1};
+  ASSERT_EQ(r.segments.size(), 3u);
+  for (const auto& s : r.samples) EXPECT_NEAR(std::abs(s.wheel_torque_all_active[0]), expect[s.segment], 1e-9) << s.t;
+  for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(r.segments[k].peak_wheel_torque_all_active, expect[k], 1e-9);
+  // the selection (eq. 26 at the stretched posture): Fx loads no joint (none is switched), Fy and Mz: j1
+  EXPECT_EQ(r.segments[0].passive, "none");
+  EXPECT_EQ(r.segments[1].passive, "j1");
+  EXPECT_EQ(r.segments[2].passive, "j1");
+  EXPECT_LT(r.segments[2].peak_wheel_torque, 1.0);
+}
+
+TEST(PassiveSelect, Seed004OnlineSteadyPartApproachesTheStaticReaction) {
+  // sec. 4.2 vs sec. 3.1: within each segment, once the re-activated joint's error has decayed (stiff
+  // gains, kp = 400 1/s^2, kd = 40 1/s: e^(-20 t)(1 + 20 t) < 1e-7 after 1 s), the wheel torque equals
+  // the static reaction of the selected set (eq. 22) up to the motion the small wrench causes (1e-2 N
+  // or N m: displacements ~1e-3 rad, velocity terms ~1e-6): relative 2e-3. At t = 0 (at rest, on the
+  // set-point) it is the static reaction exactly.
+  const double mag = 1e-2;
+  Scenario sc = seed004Online(mag, 400, 40, {"Fx", "Fy", "Fz", "Mx", "My", "Mz"}, {60, -60, -60});
+  const PassiveSelectOptions o = parsePassiveSelectOptions(sc);
+  const OnlineResult r = simulateOnline(sc.robot, sc.state, o);
+  ASSERT_EQ(r.segments.size(), 6u);
+  EXPECT_NEAR(r.samples[0].wheel_torque[0], r.segments[0].static_selected[0], 1e-12);
+  int switched = 0;
+  for (const auto& sg : r.segments) {
+    const double st = sg.static_selected[0];
+    EXPECT_NEAR(sg.end_wheel_torque[0], st, 2e-3 * std::max(std::abs(sg.static_all_active[0]), mag)) << sg.wrench;
+    EXPECT_LE(std::abs(st), std::abs(sg.static_all_active[0]) + 1e-12) << sg.wrench;  // the selection never raises it
+    switched += sg.passive != "none";
+  }
+  EXPECT_GE(switched, 2);  // the in-plane wrenches switch a joint
+  // the out-of-plane segments (Fz, Mx, My) load no joint about z: nothing is switched, and their
+  // attitude torque about x/y is unresisted by the single wheel (reported)
+  EXPECT_EQ(r.segments[2].passive, "none");
+  EXPECT_EQ(r.segments[3].passive, "none");
+  EXPECT_EQ(r.segments[4].passive, "none");
+  EXPECT_GT(r.segments[3].static_unresisted_Nm, 0.9 * mag);
+  EXPECT_FALSE(r.warnings.empty());
+}
+
+TEST(PassiveSelect, Seed004OnlineReactivationErrorIsTheAccumulatedPassiveMotion) {
+  // sec. 4.2: the joint leaving passive mode carries its accumulated error into the active
+  // controller. Hand check: from rest, a passive joint under a small constant wrench moves by
+  // e = a T^2 / 2 in a segment of T = 1 s, a its initial acceleration from the planar solve (stretched
+  // arm, unit-scaled Mz 1e-3 N m, j1 passive); then a segment of Fz (out of the plane: none passive) re-activates it.
+  const double mag = 1e-3;
+  Scenario sc = seed004Online(mag, 100, 20, {"Mz", "Fz"}, {0, 0, 0});
+  const OnlineResult r = simulateOnline(sc.robot, sc.state, parsePassiveSelectOptions(sc));
+  ASSERT_EQ(r.segments[0].passive, "j1");
+  ASSERT_EQ(r.segments[1].reactivated, "j1");
+  const double a = planarSolve(Eigen::Vector3d::Zero(), {0}, 0, 0, mag).acc[3];
+  EXPECT_NEAR(r.segments[1].reactivated_error_deg, a / 2 * 180 / M_PI, 1e-3 * std::abs(a / 2 * 180 / M_PI));
+  // the re-activation's transient: the Fz segment's peak about z is far above its static reaction (0: Fz
+  // loads no joint about z), and it decays: the end is below 1 % of the peak
+  EXPECT_GT(r.segments[1].peak_wheel_torque, 10 * std::abs(r.segments[1].static_selected[0]) + 1e-9);
+  EXPECT_LT(std::abs(r.segments[1].end_wheel_torque[0]), 0.01 * r.segments[1].peak_wheel_torque);
+  const std::string csv = seriesCsv(r);
+  EXPECT_EQ(csv.rfind("t_s,segment,wrench,passive,q_j1_deg", 0), 0u);
+  EXPECT_NE(plotSvg(r).find("Fig. 7"), std::string::npos);
+}
+
+TEST(PassiveSelect, Seed004PassiveFrictionAppearsInTheBaseReactionAsThePlanarModelSays) {
+  // eq. 12 (the residual friction of a passive joint, off by default): a viscous torque -F_v qd and a
+  // Coulomb -F_c sgn(qd) at the passive joint 1, moving at 0.5 rad/s, change the attitude torque by
+  // the planar model's response to that generalized force (closed form: the reaction is linear in it,
+  // so the velocity terms cancel in the difference): Delta = (M a - f)_theta with M_UU a_U = e_j1 tau_f.
+  Scenario sc = seed004();
+  RobotState s = sc.state;
+  s.qdot = Eigen::Vector3d(0.5, 0, 0);
+  const Eigen::VectorXd q_set = s.q;
+  Eigen::Matrix<double, 6, 1> W;
+  W << 0, 1, 0, 0, 0, 0;
+  OnlineOptions off, visc, coul;
+  visc.friction.viscous_Nms_per_rad = 2;
+  coul.friction.coulomb_Nm = 0.3;
+  const double base = instantaneousResponse(sc.robot, s, {0}, W, q_set, off).base_torque.z();
+  for (const auto& [on, tau_f] : {std::pair<OnlineOptions, double>{visc, -2 * 0.5}, {coul, -0.3}}) {
+    Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Zero();
+    e[3] = tau_f;
+    const double delta = planarSolve(Eigen::Vector3d::Zero(), {0}, 0, 0, 0, 501, 100.1, e).reaction;
+    const InstantResponse ir = instantaneousResponse(sc.robot, s, {0}, W, q_set, on);
+    EXPECT_NEAR(ir.base_torque.z() - base, delta, 1e-9);
+    EXPECT_GT(std::abs(delta), 1e-3);
+  }
+  // at rest the friction vanishes (qd = 0): the static criterion is unchanged
+  s.qdot.setZero();
+  EXPECT_NEAR(instantaneousResponse(sc.robot, s, {0}, W, q_set, visc).base_torque.z(),
+              instantaneousResponse(sc.robot, s, {0}, W, q_set, off).base_torque.z(), 1e-12);
+  EXPECT_NEAR(instantaneousResponse(sc.robot, s, {0}, W, q_set, off).base_torque.z(), planarReactionTorque({0}, 0, 1, 0), 1e-9);
+  // eq. 12's shape: F_c + (F_s - F_c) exp(-(qd/v_s)^2) at speeds >> v_eps, plus F_v qd
+  PassiveFriction f;
+  f.coulomb_Nm = 0.3;
+  f.static_Nm = 0.5;
+  f.viscous_Nms_per_rad = 2;
+  f.stribeck_velocity_rad_s = 0.1;
+  EXPECT_NEAR(f.torque(0.1), (0.3 + 0.2 * std::exp(-1.0)) + 0.2, 1e-9);
+  EXPECT_NEAR(f.torque(-1.0), -(0.3 + 0.2 * std::exp(-100.0)) - 2, 1e-9);
 }

@@ -13,6 +13,33 @@
 
 namespace hstool {
 
+/// The residual friction at a passive joint (seed 004 eq. 12, the part the passive-mode controller
+/// of eq. 16 leaves uncompensated; off by default): the joint torque is -tau_f with
+/// tau_f = [F_c + (F_s - F_c) exp(-(qd/v_s)^2)] sgn(qd) + F_v qd, sgn regularized as tanh(qd / v_eps)
+/// (the Stribeck exponent delta was lost in extraction: 2 assumed).
+struct PassiveFriction {
+  double viscous_Nms_per_rad = 0;         ///< F_v
+  double coulomb_Nm = 0;                  ///< F_c
+  double static_Nm = -1;                  ///< F_s (the Stribeck peak); < 0: equal to F_c (no Stribeck hump)
+  double stribeck_velocity_rad_s = 0.01;  ///< v_s
+  double sign_velocity_rad_s = 1e-3;      ///< v_eps of the regularized sign
+  bool any() const { return viscous_Nms_per_rad > 0 || coulomb_Nm > 0 || static_Nm > 0; }
+  /// tau_f(qd): the friction torque that opposes the motion (the joint sees -tau_f).
+  double torque(double qdot) const;
+};
+
+/// The online passive selection of seed 004 sec. 4.2 (Fig. 7): the block's "online" object.
+struct OnlineOptions {
+  std::vector<std::string> sequence = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};  ///< the wrench of each segment (unit, world axes)
+  double magnitude = 1;                                                      ///< N or N m
+  double segment_s = 1;                                                      ///< s per segment
+  double kp = 100;         ///< 1/s^2, the active joints' error dynamics (eq. 15): e'' + kd e' + kp e = 0
+  double kd = 20;          ///< 1/s
+  double step_s = 1e-3;    ///< RK4 step
+  double sample_s = 0.01;  ///< output sampling
+  PassiveFriction friction;
+};
+
 struct PassiveSelectOptions {
   std::string contact_link;                           ///< for the distance rule and the simulated criterion
   double contact_distance_m = -1;                     ///< m along the contact link
@@ -24,6 +51,7 @@ struct PassiveSelectOptions {
   /// The unit wrenches of the worst case, by name ("Fx" ... "Mz", world axes) from the scenario's
   /// passive_select.worst_case_wrenches; empty: decided from the model (worstCaseWrenches).
   std::vector<std::string> worst_case_wrenches;
+  OnlineOptions online;  ///< the block's "online" (defaults when absent)
 };
 
 PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passive_cli = 0, const std::vector<double>& wrench_cli = {});
@@ -54,6 +82,7 @@ struct UnitWrench {
 struct WrenchSet {
   std::vector<UnitWrench> wrenches;
   std::string reason;
+  std::optional<Eigen::Vector3d> plane_normal;  ///< a planar robot's n (world); none: spatial or an explicit list
 };
 WrenchSet worstCaseWrenches(const RobotModel& robot, const RobotState& state, const PassiveSelectOptions& o);
 
@@ -102,5 +131,80 @@ PassiveSelectResult analysePassiveSelect(const Scenario& sc, const PassiveSelect
 
 OJson toJson(const PassiveSelectResult& r);
 Table toTable(const PassiveSelectResult& r);
+
+/// Configuration sweep (seed 004 sec. 4.1, Figs. 4-5): at each configuration, for the all-active
+/// baseline and every candidate set, the static base reaction and tool acceleration per unit wrench
+/// of the worst-case set (the same wrenchResponse as the single-configuration analysis).
+struct PassiveSweepPoint {
+  Eigen::VectorXd q;  ///< arm joints, rad
+  double x = 0;       ///< the abscissa of the plot (see PassiveSweepResult::x_name)
+  /// [candidate][wrench]: the reaction about the plane normal (signed) for a planar robot, else |base torque|
+  std::vector<std::vector<double>> reaction_Nm;
+  /// [candidate][wrench]: the tool acceleration along the wrench's axis (linear for a force, m/s^2;
+  /// angular for a moment, rad/s^2)
+  std::vector<std::vector<double>> tool_accel;
+  std::vector<std::string> selected_reaction, selected_deformation;  ///< [wrench]: argmin over the candidates (not the baseline)
+};
+struct PassiveSweepResult {
+  std::vector<std::string> joint_names, candidate_names;  ///< candidate 0: the all-active baseline
+  WrenchSet wrench_set;                                   ///< from the first configuration
+  std::string reaction_measure, x_name;
+  std::vector<PassiveSweepPoint> points;
+};
+PassiveSweepResult sweepPassiveSelect(const RobotModel& robot, const std::vector<RobotState>& states, const std::vector<double>& x,
+                                      const std::string& x_name, const PassiveSelectOptions& o);
+OJson toJson(const PassiveSweepResult& r);
+Table toTable(const PassiveSweepResult& r);
+std::string plotSvg(const PassiveSweepResult& r);
+
+/// The dynamics of one instant with the given joints passive (seed 004 eq. 6-9 with the working-mode
+/// controller of eq. 14-20): the base attitude held (its angular acceleration zero), its translation
+/// free, the reaction wheels held on the base, the active joints on their error dynamics
+/// q'' = -kp (q - q_set) - kd q' (eq. 15), the passive joints free but for the residual friction
+/// (eq. 12); gravity, the velocity terms C(q, q') and the wrench at the tool act.
+struct InstantResponse {
+  Eigen::Vector3d base_torque = Eigen::Vector3d::Zero();  ///< N m the attitude control supplies (world)
+  Eigen::VectorXd qddot;                                  ///< arm joints, rad/s^2
+  Eigen::VectorXd joint_torque;                           ///< arm joints' control torques (0 at the passive ones), N m
+};
+/// The base is free-floating with zero angular velocity; state.q, state.qdot are the arm's.
+InstantResponse instantaneousResponse(const RobotModel& robot, const RobotState& state, const std::vector<int>& passive,
+                                      const Eigen::Matrix<double, 6, 1>& wrench, const Eigen::VectorXd& q_set, const OnlineOptions& on);
+
+/// The online passive selection (seed 004 sec. 4.2, Fig. 7).
+struct OnlineSample {
+  double t = 0;
+  int segment = 0;
+  Eigen::VectorXd q;                                      ///< arm joints, rad
+  Eigen::Vector3d base_torque = Eigen::Vector3d::Zero();  ///< N m, switched run
+  Eigen::VectorXd wheel_torque;                           ///< u = A^+ tau, N m, switched run
+  Eigen::Vector3d base_torque_all_active = Eigen::Vector3d::Zero();
+  Eigen::VectorXd wheel_torque_all_active;
+};
+struct OnlineSegment {
+  double t_start = 0, t_end = 0;
+  std::string wrench;                                              ///< "Fx" ... "Mz"
+  std::string passive;                                             ///< the selected joint, or "none"
+  std::string reactivated;                                         ///< the joint that went back to active at t_start ("": none)
+  double reactivated_error_deg = 0;                                ///< its accumulated position error then
+  Eigen::VectorXd static_selected, static_all_active;              ///< the static wheel torques at t_start (eq. 22), N m
+  double static_unresisted_Nm = 0;                                 ///< |the static base torque no wheel resists| at t_start
+  Eigen::VectorXd end_wheel_torque, end_wheel_torque_all_active;   ///< at the segment's last sample
+  double peak_wheel_torque = 0, peak_wheel_torque_all_active = 0;  ///< max over the segment and wheels of |u|
+};
+struct OnlineResult {
+  std::vector<std::string> joint_names, wheel_names;
+  std::string selection_rule;
+  std::vector<OnlineSegment> segments;
+  std::vector<OnlineSample> samples;
+  double peak_wheel_torque = 0, peak_wheel_torque_all_active = 0;
+  double rms_wheel_torque = 0, rms_wheel_torque_all_active = 0;
+  double max_passive_excursion_deg = 0;
+  std::vector<std::string> warnings;
+};
+OnlineResult simulateOnline(const RobotModel& robot, const RobotState& state, const PassiveSelectOptions& o);
+OJson toJson(const OnlineResult& r);
+std::string seriesCsv(const OnlineResult& r);
+std::string plotSvg(const OnlineResult& r);
 
 }  // namespace hstool

@@ -86,6 +86,55 @@ void readWorstCaseWrenches(JsonView& v, PassiveSelectOptions& o) {
   }
 }
 
+/// A number within [lo, hi] (the block's ranges, docs/formats.md).
+double ranged(JsonView& v, const std::string& key, double def, double lo, double hi) {
+  const double x = v.number(key, def);
+  if (!(x >= lo && x <= hi)) v.child(key).fail("must be within " + fmtNum(lo) + " ... " + fmtNum(hi) + " (got " + fmtNum(x) + ")");
+  return x;
+}
+
+/// The passive joints' residual friction (seed 004 eq. 12; off by default).
+void readFriction(JsonView& v, PassiveFriction& f) {
+  auto fr = v.get("passive_friction");
+  if (!fr) return;
+  fr->requireObject();
+  f.viscous_Nms_per_rad = ranged(*fr, "viscous_Nms_per_rad", 0, 0, 1e6);
+  f.coulomb_Nm = ranged(*fr, "coulomb_Nm", 0, 0, 1e6);
+  f.static_Nm = fr->get("static_Nm") ? ranged(*fr, "static_Nm", 0, 0, 1e6) : -1;
+  f.stribeck_velocity_rad_s = ranged(*fr, "stribeck_velocity_rad_s", 0.01, 1e-9, 1e3);
+  f.sign_velocity_rad_s = ranged(*fr, "sign_velocity_rad_s", 1e-3, 1e-9, 1e3);
+  fr->finish();
+}
+
+/// The online simulation (seed 004 sec. 4.2): the wrench sequence, the gains, the steps.
+void readOnline(JsonView& v, OnlineOptions& on) {
+  auto ov = v.get("online");
+  if (!ov) return;
+  ov->requireObject();
+  if (auto sq = ov->get("sequence")) {
+    static const std::vector<std::string> known = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
+    if (sq->size() == 0 || sq->size() > 1000) sq->fail("give 1 ... 1000 of \"Fx\", \"Fy\", \"Fz\", \"Mx\", \"My\", \"Mz\"");
+    on.sequence.clear();
+    for (size_t i = 0; i < sq->size(); ++i) {
+      std::string n = (*sq)[i].string();
+      if (std::find(known.begin(), known.end(), n) == known.end()) (*sq)[i].fail(unknownName("wrench component", n, known));
+      on.sequence.push_back(n);
+    }
+  }
+  on.magnitude = ranged(*ov, "magnitude", 1, 0, 1e6);
+  on.segment_s = ranged(*ov, "segment_s", 1, 1e-3, 3600);
+  on.kp = ranged(*ov, "kp", 100, 0, 1e8);
+  on.kd = ranged(*ov, "kd", 20, 0, 1e6);
+  on.step_s = ranged(*ov, "step_s", 1e-3, 1e-6, 0.1);
+  on.sample_s = ranged(*ov, "sample_s", 0.01, 1e-6, 10);
+  if (on.step_s > on.segment_s) ov->child("step_s").fail("must not exceed segment_s");
+  if (on.sample_s < on.step_s) ov->child("sample_s").fail("must be at least step_s");
+  const double steps = on.segment_s * static_cast<double>(on.sequence.size()) / on.step_s;
+  if (steps > 2e7) ov->fail("too many steps (" + fmtNum(steps) + " > 2e7): raise step_s or shorten the sequence");
+  readFriction(*ov, on.friction);
+  ov->finish();
+}
+
 }  // namespace
 
 PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passive_cli, const std::vector<double>& wrench_cli) {
@@ -101,6 +150,7 @@ PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passi
   readCandidates(sc, v, max_passive_cli, o);
   readWrench(v, wrench_cli, o);
   readWorstCaseWrenches(v, o);
+  readOnline(v, o.online);
   o.simulate = v.boolean("simulate", imp != nullptr && !o.contact_link.empty());
   if (o.simulate && !imp) v.failKey("simulate", "the simulated criterion needs the scenario's \"impact\" block");
   if (!r.tool) v.fail("the robot has no tool point (the wrench acts there)");

@@ -16,9 +16,7 @@
 
 namespace hstool {
 
-namespace {
-
-using namespace passive_select;
+namespace passive_select {
 
 /// The candidate sets: all active, then every combination of 1..max_passive candidates, by size.
 std::vector<std::vector<int>> candidateSets(const PassiveSelectOptions& o) {
@@ -37,6 +35,12 @@ std::vector<std::vector<int>> candidateSets(const PassiveSelectOptions& o) {
   std::stable_sort(sets.begin() + 1, sets.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
   return sets;
 }
+
+}  // namespace passive_select
+
+namespace {
+
+using namespace passive_select;
 
 /// What resists the base reaction: a free-floating base's attitude, the reaction wheels (their torques
 /// u = A^+ tau, A = the wheels' axes in the world; what A cannot reach is unresisted, seed 004's

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "hstool/analyses/passive_select.hpp"
+#include "hstool/io/svg.hpp"
 #include "hstool/multibody/multibody.hpp"
 
 namespace hstool {
@@ -37,6 +38,9 @@ struct ReactionResistance {
   bool all_sat = false;   ///< floating, with wheels, every wheel with a saturation (seed 004 eq. 23 applies)
 };
 
+/// The candidate sets: all active (empty), then every combination of 1..max_passive candidates, by size.
+std::vector<std::vector<int>> candidateSets(const PassiveSelectOptions& o);
+
 /// A ranking key: compared component by component (lexicographic), two components equal when they
 /// agree within a relative 1e-9.
 using RankKey = std::vector<double>;
@@ -58,6 +62,22 @@ void rankReaction(PassiveSelectResult& res, const PassiveSelectOptions& o, const
 void rankDeformation(PassiveSelectResult& res, const PassiveSelectOptions& o);
 /// The selected candidate of each criterion (rank 1; the distance rule's joint).
 void selectFirst(PassiveSelectResult& res);
+
+}  // namespace passive_select
+}  // namespace hstool
+
+namespace hstool {
+namespace passive_select {
+
+/// One line of a plot panel: a name (the legend) and its points (data units).
+struct PlotLine {
+  std::string name;
+  std::vector<std::pair<double, double>> pts;
+};
+/// A plot panel at (x0, y0) of size w x h (pixels) with signed data ranges taken from the lines:
+/// axes with five ticks each way, the zero line, a title, axis titles and a legend.
+void plotPanel(Svg& svg, double x0, double y0, double w, double h, const std::vector<PlotLine>& lines, const std::string& title,
+               const std::string& xtitle, const std::string& ytitle);
 
 }  // namespace passive_select
 }  // namespace hstool

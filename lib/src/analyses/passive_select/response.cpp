@@ -175,6 +175,7 @@ WrenchSet worstCaseWrenches(const RobotModel& robot, const RobotState& state, co
       u.w.tail<3>() = d;
     ws.wrenches.push_back(u);
   }
+  ws.plane_normal = nn;
   ws.reason = "planar robot: every revolute joint axis along " + axisName("", nn) +
               (robot.gravity.norm() > 0 ? ", gravity in the plane" : ", no gravity") +
               ": the plane's two unit forces and the unit moment about its normal (seed 004 sec. 4.1)";
