@@ -618,3 +618,24 @@ TEST(PassiveSelect, Seed004PassiveFrictionAppearsInTheBaseReactionAsThePlanarMod
   EXPECT_NEAR(f.torque(0.1), (0.3 + 0.2 * std::exp(-1.0)) + 0.2, 1e-9);
   EXPECT_NEAR(f.torque(-1.0), -(0.3 + 0.2 * std::exp(-100.0)) - 2, 1e-9);
 }
+
+TEST(PassiveSelect, Seed004ServicerStandInHasTable2sNumbersAndTheRigidBodyReaction) {
+  // Table 2 (seed 004): base 1000 kg, links 35.01 + 30 + 22.69 + 21.38 + 16.75 + 26.17 + 18.07 kg, three
+  // 1 kg wheels: 1173.07 kg (the geometry is a stand-in: the DH table is the paper's reference [21]).
+  // Hand calculation: all joints active (no error, no motion) make a rigid body whose attitude is held,
+  // so a unit moment about a world axis at the tool needs exactly 1 N m from that axis's wheel.
+  Scenario sc = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed004-servicer7-online.json");
+  double m = sc.robot.base.mass;
+  for (const auto& l : sc.robot.links) m += l.mass;
+  for (const auto& w : sc.robot.base.reaction_wheels) m += w.mass;
+  EXPECT_NEAR(m, 1173.07, 1e-9);
+  ASSERT_EQ(sc.robot.base.reaction_wheels.size(), 3u);
+  EXPECT_DOUBLE_EQ(sc.robot.links[2].inertia.iyy, 3.378);
+  sc.blocks["passive_select"]["online"]["sequence"] = {"Mx", "My", "Mz"};
+  sc.blocks["passive_select"]["online"]["step_s"] = 0.002;
+  const OnlineResult r = simulateOnline(sc.robot, sc.state, parsePassiveSelectOptions(sc));
+  for (const auto& s : r.samples)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(s.wheel_torque_all_active[k]), k == s.segment ? 1.0 : 0.0, 1e-9) << s.t;
+  for (const auto& sg : r.segments)  // the selection never raises the static reaction (eq. 26)
+    EXPECT_LE(sg.static_selected.cwiseAbs().maxCoeff(), sg.static_all_active.cwiseAbs().maxCoeff() + 1e-12) << sg.wrench;
+}

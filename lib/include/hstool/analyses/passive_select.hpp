@@ -16,7 +16,8 @@ namespace hstool {
 /// The residual friction at a passive joint (seed 004 eq. 12, the part the passive-mode controller
 /// of eq. 16 leaves uncompensated; off by default): the joint torque is -tau_f with
 /// tau_f = [F_c + (F_s - F_c) exp(-(qd/v_s)^2)] sgn(qd) + F_v qd, sgn regularized as tanh(qd / v_eps)
-/// (the Stribeck exponent delta was lost in extraction: 2 assumed).
+/// (the Stribeck exponent delta was lost in extraction: 2 assumed; the equation follows "is modelled
+/// by" as (12) by count, while the text of eq. 16 cites "friction from (13)": the numbering is ambiguous).
 struct PassiveFriction {
   double viscous_Nms_per_rad = 0;         ///< F_v
   double coulomb_Nm = 0;                  ///< F_c
