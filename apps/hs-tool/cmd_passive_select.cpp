@@ -84,9 +84,12 @@ int run(const Opts& o) {
   PassiveSelectOptions opts = parsePassiveSelectOptions(sc, o.max_passive, w);
   const bool sweep = !o.grid.empty() || !o.path_from.empty() || !o.path_to.empty();
   if (sweep && o.online) throw InputError("--online", "", "give either a sweep (--grid, --path-from-deg) or --online");
+  if (o.steps != 0 && o.path_from.empty()) throw InputError("--steps", "", "counts the configurations of --path-from-deg/--path-to-deg");
   if (!o.series.empty() && !o.online) throw InputError("--series", "", "the time series is --online's");
   if (!o.plot.empty() && !sweep && !o.online) throw InputError("--plot", "", "plots a sweep (--grid, --path-from-deg) or --online");
   if (o.online) {
+    if (sc.robot.base.type != BaseType::FreeFloating || sc.robot.base.reaction_wheels.empty())
+      throw InputError("--online", "", "the online selection (seed 004 sec. 4.2) needs a free-floating base with reaction wheels");
     const OnlineResult r = simulateOnline(sc.robot, sc.state, opts);
     writeText(toJsonText(toJson(r)), o.c.output);
     if (!o.series.empty()) writeText(seriesCsv(r), o.series);

@@ -548,4 +548,6 @@ hs_cli_test(bad.passive-select.series ARGS passive-select --config configs/scena
             --series t.csv EXIT 3 STDERR_HAS "--series: the time series is --online's")
 hs_cli_test(bad.passive-select.online-gain ARGS passive-select --config configs/scenarios/seed004-online.json --online
             --set passive_select.online.kp=-1 EXIT 3 STDERR_HAS "/passive_select/online/kp: must be within 0 ... 1e+08")
+hs_cli_test(bad.passive-select.online-fixed-base ARGS passive-select --config configs/scenarios/seed000-passive-select.json --online
+            EXIT 3 STDERR_HAS "--online: the online selection (seed 004 sec. 4.2) needs a free-floating base")
 # ---- end of seed 004 ----

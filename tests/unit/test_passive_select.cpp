@@ -466,7 +466,7 @@ TEST(PassiveSelect, Seed004SweepPointsEqualThePlanarSolveAtTheirAngles) {
   // the writers: one CSV row per point and candidate, and an SVG with a panel per wrench and measure
   const Table t = toTable(r);
   EXPECT_EQ(t.rows.size(), states.size() * 4);
-  EXPECT_EQ(t.header[1], "q_j2_deg");
+  EXPECT_EQ(t.header[1], "sweep_q_j2_deg");
   const std::string svg = plotSvg(r);
   EXPECT_NE(svg.find("base reaction, unit Mz (Fig. 4)"), std::string::npos);
   EXPECT_NE(svg.find("tool acceleration, unit Fy (Fig. 5)"), std::string::npos);

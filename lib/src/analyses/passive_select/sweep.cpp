@@ -2,6 +2,7 @@
 // and the tool acceleration per candidate and unit wrench, at each configuration of a list (a --grid
 // over joint values or a --path between two postures), with the same wrenchResponse as the
 // single-configuration analysis (eq. 21-22, 26; sec. 3.2).
+#include <algorithm>
 #include <cmath>
 
 #include "hstool/analyses/passive_select.hpp"
@@ -52,6 +53,16 @@ PassiveSweepResult sweepPassiveSelect(const RobotModel& robot, const std::vector
       }
       pt.reaction_Nm.push_back(rx);
       pt.tool_accel.push_back(ax);
+    }
+    // round-off residue (1e-16 N m where a wrench loads no joint) written as 0, as in the JSON
+    // writer's arrays: entries below 1e-13 times the largest of the point's reactions (accelerations)
+    for (auto* m : {&pt.reaction_Nm, &pt.tool_accel}) {
+      double big = 0;
+      for (const auto& row : *m)
+        for (double v : row) big = std::max(big, std::abs(v));
+      for (auto& row : *m)
+        for (double& v : row)
+          if (std::abs(v) < 1e-13 * big) v = 0;
     }
     if (sets.size() > 1)
       for (size_t w = 0; w < res.wrench_set.wrenches.size(); ++w) {

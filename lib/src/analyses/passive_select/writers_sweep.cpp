@@ -113,7 +113,7 @@ OJson toJson(const PassiveSweepResult& r) {
 
 Table toTable(const PassiveSweepResult& r) {
   Table t;
-  t.header = {"point", r.x_name};
+  t.header = {"point", "sweep_" + r.x_name};
   for (const auto& n : r.joint_names) t.header.push_back("q_" + n + "_deg");
   t.header.push_back("passive");
   for (const auto& w : r.wrench_set.wrenches) t.header.push_back("reaction_" + w.name + "_Nm");
