@@ -130,7 +130,9 @@ void readOnline(JsonView& v, OnlineOptions& on) {
   if (on.step_s > on.segment_s) ov->child("step_s").fail("must not exceed segment_s");
   if (on.sample_s < on.step_s) ov->child("sample_s").fail("must be at least step_s");
   const double steps = on.segment_s * static_cast<double>(on.sequence.size()) / on.step_s;
-  if (steps > 2e7) ov->fail("too many steps (" + fmtNum(steps) + " > 2e7): raise step_s or shorten the sequence");
+  if (steps > 1e6) ov->fail("too many steps (" + fmtNum(steps) + " > 1e6): raise step_s or shorten the sequence");
+  const double samples = on.segment_s * static_cast<double>(on.sequence.size()) / on.sample_s;
+  if (samples > 1e6) ov->fail("too many samples (" + fmtNum(samples) + " > 1e6): raise sample_s or shorten the sequence");
   readFriction(*ov, on.friction);
   ov->finish();
 }
