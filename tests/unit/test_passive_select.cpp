@@ -639,3 +639,17 @@ TEST(PassiveSelect, Seed004ServicerStandInHasTable2sNumbersAndTheRigidBodyReacti
   for (const auto& sg : r.segments)  // the selection never raises the static reaction (eq. 26)
     EXPECT_LE(sg.static_selected.cwiseAbs().maxCoeff(), sg.static_all_active.cwiseAbs().maxCoeff() + 1e-12) << sg.wrench;
 }
+
+TEST(PassiveSelect, Seed004OnlineMinReductionKeepsAJointActiveForASmallGain) {
+  // the planar solve (stretched, unit Mz): j1 passive lowers the wheel torque from 1 to 0.2445 N m, a
+  // reduction by 0.7555 of the all-active one; min_reduction 0.7 still switches it, 0.8 does not.
+  const double reduction = 1 - std::abs(planarReactionTorque({0}, 0, 0, 1)) / std::abs(planarReactionTorque({}, 0, 0, 1));
+  EXPECT_NEAR(reduction, 1 - 0.244468951, 1e-6);
+  for (const auto& [mr, expect] : {std::pair<double, const char*>{0.7, "j1"}, {0.8, "none"}}) {
+    Scenario sc = seed004Online(1, 100, 20, {"Mz"}, {0, 0, 0});
+    sc.blocks["passive_select"]["online"]["min_reduction"] = mr;
+    sc.blocks["passive_select"]["online"]["step_s"] = 0.01;
+    const OnlineResult r = simulateOnline(sc.robot, sc.state, parsePassiveSelectOptions(sc));
+    EXPECT_EQ(r.segments[0].passive, expect) << mr;
+  }
+}

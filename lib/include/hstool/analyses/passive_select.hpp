@@ -38,6 +38,9 @@ struct OnlineOptions {
   double kd = 20;          ///< 1/s
   double step_s = 1e-3;    ///< RK4 step
   double sample_s = 0.01;  ///< output sampling
+  /// a joint is switched only when it lowers the largest wheel torque by at least this fraction (0:
+  /// the paper's argmin, any reduction)
+  double min_reduction = 0;
   PassiveFriction friction;
 };
 

@@ -145,13 +145,15 @@ bool lower(const std::pair<double, double>& a, const std::pair<double, double>& 
 }
 
 /// The passive joint for a wrench at configuration q (eq. 26 over the single candidates; none when
-/// no candidate lowers the all-active reaction).
+/// no candidate lowers the all-active reaction, or lowers its wheel torque by less than the fraction
+/// min_reduction with the same unresisted part).
 int selectPassive(const RobotModel& robot, const RobotState& s0, const Eigen::VectorXd& q, const Eigen::Matrix<double, 6, 1>& W,
-                  const std::vector<int>& candidates, const Wheels& w) {
+                  const std::vector<int>& candidates, const Wheels& w, double min_reduction) {
   RobotState s = s0;
   s.q = q;
   s.qdot.setZero();
-  auto best = selectionKey(w, wrenchResponse(robot, s, {}, W).base_torque);
+  const auto all = selectionKey(w, wrenchResponse(robot, s, {}, W).base_torque);
+  auto best = all;
   int sel = -1;
   for (int j : candidates) {
     const auto k = selectionKey(w, wrenchResponse(robot, s, {j}, W).base_torque);
@@ -160,6 +162,8 @@ int selectPassive(const RobotModel& robot, const RobotState& s0, const Eigen::Ve
       sel = j;
     }
   }
+  const bool same_unresisted = !lower(best, {all.first, -1e300});  // best.first is not below all.first
+  if (sel >= 0 && same_unresisted && best.second > all.second * (1 - min_reduction)) return -1;
   return sel;
 }
 
@@ -227,7 +231,7 @@ Run runOnline(const RobotModel& robot, const RobotState& s0, const PassiveSelect
   for (size_t k = 0; k < on.sequence.size(); ++k) {
     const Eigen::Matrix<double, 6, 1> W = unitWrench(on.sequence[k], on.magnitude);
     const Eigen::VectorXd qk = s.q;
-    const int sel = switching ? selectPassive(robot, s, qk, W, o.candidates, w) : -1;
+    const int sel = switching ? selectPassive(robot, s, qk, W, o.candidates, w, on.min_reduction) : -1;
     run.selected.push_back(sel);
     run.reactivated_error.push_back(prev >= 0 && prev != sel ? Eigen::VectorXd::Constant(1, qk[prev] - q_set[prev]) : Eigen::VectorXd());
     prev = sel;

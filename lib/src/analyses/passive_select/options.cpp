@@ -127,6 +127,7 @@ void readOnline(JsonView& v, OnlineOptions& on) {
   on.kd = ranged(*ov, "kd", 20, 0, 1e6);
   on.step_s = ranged(*ov, "step_s", 1e-3, 1e-6, 0.1);
   on.sample_s = ranged(*ov, "sample_s", 0.01, 1e-6, 10);
+  on.min_reduction = ranged(*ov, "min_reduction", 0, 0, 1);
   if (on.step_s > on.segment_s) ov->child("step_s").fail("must not exceed segment_s");
   if (on.sample_s < on.step_s) ov->child("sample_s").fail("must be at least step_s");
   const double steps = on.segment_s * static_cast<double>(on.sequence.size()) / on.step_s;
