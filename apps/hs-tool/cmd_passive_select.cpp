@@ -18,7 +18,7 @@ struct Opts {
   std::vector<std::string> grid;
   std::string path_from, path_to;
   int steps = 0;
-  bool online = false;
+  bool online = false, check = false;
   std::string series, plot;
 };
 
@@ -94,7 +94,7 @@ int run(const Opts& o) {
     writeText(toJsonText(toJson(r)), o.c.output);
     if (!o.series.empty()) writeText(seriesCsv(r), o.series);
     if (!o.plot.empty()) writeText(plotSvg(r), o.plot);
-    return 0;
+    return o.check && !r.joints_outside_limits.empty() ? static_cast<int>(kExitLimitExceeded) : 0;
   }
   if (sweep) {
     std::vector<RobotState> states;
@@ -138,6 +138,7 @@ Command registerPassiveSelect(CLI::App& app) {
   sub->add_option("--path-to-deg", o->path_to, "... to these (deg)");
   sub->add_option("--steps", o->steps, "configurations along the path (>= 2)");
   sub->add_flag("--online", o->online, "the online selection (seed 004 sec. 4.2): simulate the switching wrench sequence");
+  sub->add_flag("--check", o->check, "with --online: exit 4 when a joint leaves its limits during the run");
   sub->add_option("--series", o->series, "with --online: CSV time series");
   sub->add_option("--plot", o->plot, "SVG: the sweep's reactions and tool accelerations, or --online's wheel torques");
   return {sub, [o]() { return run(*o); }};

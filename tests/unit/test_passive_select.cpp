@@ -653,3 +653,69 @@ TEST(PassiveSelect, Seed004OnlineMinReductionKeepsAJointActiveForASmallGain) {
     EXPECT_EQ(r.segments[0].passive, expect) << mr;
   }
 }
+
+TEST(PassiveSelect, Seed004OnlineRefusesAStepAtWhichRk4IsUnstable) {
+  // review 004 items 3-4. Closed form: RK4 on y' = lambda y is stable for |h lambda| <= 2.785 on the
+  // real axis; the active error dynamics e'' + kd e' + kp e = 0 have roots of size ~kd (kd^2 >> kp) or
+  // sqrt(kp) (underdamped), the regularized Coulomb friction a slope F_c / v_eps over the joint's
+  // inertia. The check refuses h * rate > 2 (exit 3 at /passive_select/online/step_s).
+  auto refused = [](Scenario sc) {
+    try {
+      simulateOnline(sc.robot, sc.state, parsePassiveSelectOptions(sc));
+    } catch (const InputError& e) {
+      return e.pointer() == "/passive_select/online/step_s";
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused(seed004Online(1, 100, 5000, {"Mz"}, {0, 0, 0})));  // h kd = 5
+  EXPECT_TRUE(refused(seed004Online(1, 1e8, 2e4, {"Mz"}, {0, 0, 0})));   // h kd = 20, h sqrt(kp) = 10
+  EXPECT_FALSE(refused(seed004Online(1, 100, 1500, {"Mz"}, {0, 0, 0})));  // h kd = 1.5: stable, kept
+  // the servicer's wrist roll j7 (effective inertia ~0.135 kg m^2, review 004: I ~ 0.14): Coulomb 2 N m with
+  // v_eps 1e-3 rad/s is a rate 2 / (1e-3 * 0.135) ~ 1.5e4 1/s, so h = 1e-3 is refused and h = 1e-4 kept
+  Scenario sv = loadConfig(std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed004-servicer7-online.json");
+  sv.blocks["passive_select"]["online"]["sequence"] = {"Mz"};
+  sv.blocks["passive_select"]["online"]["passive_friction"] = {{"coulomb_Nm", 2.0}};
+  EXPECT_TRUE(refused(sv));
+  sv.blocks["passive_select"]["online"]["passive_friction"] = {{"viscous_Nms_per_rad", 450.0}};  // 450 / 0.135 * 1e-3 = 3.3
+  EXPECT_TRUE(refused(sv));
+  sv.blocks["passive_select"]["online"]["passive_friction"] = {{"viscous_Nms_per_rad", 200.0}};  // 1.48: kept
+  EXPECT_FALSE(refused(sv));
+}
+
+TEST(PassiveSelect, Seed004OnlineCoulombFrictionHoldsThePassiveJointAtTheRegularizedCreep) {
+  // review 004 item 4. Stretched planar arm, unit Mz, j1 passive: the load at j1 is the moment itself,
+  // 1 N m (a revolute joint about z; no gravity). Coulomb 2 N m > 1 N m holds it: in the steady state
+  // (qdd = 0) 2 tanh(qd / v_eps) = 1, so the joint creeps at qd = v_eps atanh(1/2) = 5.493e-4 rad/s (closed
+  // form of the tanh regularization), and the base sees the rigid robot's 1 N m (hand calculation).
+  Scenario sc = seed004Online(1, 100, 20, {"Mz"}, {0, 0, 0});
+  sc.blocks["passive_select"]["online"]["passive_friction"] = {{"coulomb_Nm", 2.0}};
+  const OnlineResult r = simulateOnline(sc.robot, sc.state, parsePassiveSelectOptions(sc));
+  ASSERT_EQ(r.segments[0].passive, "j1");
+  const size_t n = r.samples.size();
+  const double qd = (r.samples[n - 1].q[0] - r.samples[n - 2].q[0]) / (r.samples[n - 1].t - r.samples[n - 2].t);
+  EXPECT_NEAR(std::abs(qd), 1e-3 * std::atanh(0.5), 1e-3 * 1e-3 * std::atanh(0.5));
+  EXPECT_NEAR(std::abs(r.segments[0].end_wheel_torque[0]), 1.0, 1e-3);
+}
+
+TEST(PassiveSelect, Seed004OnlineWarnsWhenAJointLeavesItsLimitsAndRefusesAnUnresolvedStep) {
+  // review 004 item 5. Hand check (as the re-activation test): from rest, j1 passive under a constant
+  // Mz 1e-3 N m turns by e = a T^2 / 2 in T = 1 s, a from the planar solve. A limit inside e is left
+  // (warned, recorded); one 10 % beyond it is not.
+  const double mag = 1e-3;
+  const double e = std::abs(planarSolve(Eigen::Vector3d::Zero(), {0}, 0, 0, mag).acc[3]) / 2;
+  for (const auto& [lim, left] : {std::pair<double, bool>{0.5 * e, true}, {1.1 * e, false}}) {
+    Scenario sc = seed004Online(mag, 100, 20, {"Mz"}, {0, 0, 0});
+    sc.robot.joints[0].limits.lower = -lim;
+    sc.robot.joints[0].limits.upper = lim;
+    const OnlineResult r = simulateOnline(sc.robot, sc.state, parsePassiveSelectOptions(sc));
+    EXPECT_EQ(r.joints_outside_limits.size(), left ? 1u : 0u) << lim;
+    bool warned = false;
+    for (const auto& w : r.warnings) warned = warned || w.find("left their limits") != std::string::npos;
+    EXPECT_EQ(warned, left);
+  }
+  // Mz 1e6 N m: j1's acceleration is 1e6 * (2 e / 1e-3) rad/s^2 (linear in the moment), so without the
+  // check its speed at T = 1 s times h = 1e-3 s would far exceed 0.1 rad per step: refused (exit 1)
+  Scenario big = seed004Online(1e6, 100, 20, {"Mz"}, {0, 0, 0});
+  ASSERT_GT(1e6 * (2 * e / mag) * 1.0 * 1e-3, 0.1);  // |qdot| h at the segment's end without the check
+  EXPECT_THROW(simulateOnline(big.robot, big.state, parsePassiveSelectOptions(big)), AnalysisError);
+}

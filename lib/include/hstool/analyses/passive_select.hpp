@@ -42,6 +42,7 @@ struct OnlineOptions {
   /// the paper's argmin, any reduction)
   double min_reduction = 0;
   PassiveFriction friction;
+  std::string file;  ///< the scenario file (for the step check's error)
 };
 
 struct PassiveSelectOptions {
@@ -204,6 +205,8 @@ struct OnlineResult {
   double peak_wheel_torque = 0, peak_wheel_torque_all_active = 0;
   double rms_wheel_torque = 0, rms_wheel_torque_all_active = 0;
   double max_passive_excursion_deg = 0;
+  /// the joints that left their limits during the switched run (first time, rad), empty: none
+  std::vector<std::string> joints_outside_limits;
   std::vector<std::string> warnings;
 };
 OnlineResult simulateOnline(const RobotModel& robot, const RobotState& state, const PassiveSelectOptions& o);

@@ -6,6 +6,7 @@
 // The passive joints carry the residual friction of eq. 12 (off by default).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "hstool/analyses/passive_select.hpp"
 #include "hstool/core/error.hpp"
@@ -191,7 +192,63 @@ struct Run {
   std::vector<Eigen::VectorXd> q;
   std::vector<Eigen::Vector3d> tau;
   std::vector<Eigen::Vector3d> static_tau;
+  std::vector<std::string> outside;  ///< "joint at t = ... s (q ... deg)", first time each joint left its limits
 };
+
+/// The stiffest rate of the integrated equations (1/s), for the RK4 step bound (docs/formats.md):
+/// an active joint's error dynamics e'' + kd e' + kp e = 0 has eigenvalues of size at most
+/// max(kd, sqrt(kp)); a passive joint's friction (eq. 12) has d tau_f / d qd at most
+/// F_v + max(F_c, F_s) / v_eps, over the joint's effective inertia I (the base translating freely,
+/// the other joints held: 1 / (M_UU^-1)_jj at the start configuration). `joint` is set to the
+/// passive joint that sets the rate, -1 when the gains do.
+double stiffestRate(const RobotModel& robot, const RobotState& s0, const PassiveSelectOptions& o, int& joint) {
+  const OnlineOptions& on = o.online;
+  double rate = std::max(on.kd, std::sqrt(on.kp));
+  joint = -1;
+  const PassiveFriction& f = on.friction;
+  if (!f.any()) return rate;
+  const double slope = f.viscous_Nms_per_rad + std::max(f.coulomb_Nm, std::max(f.static_Nm, 0.0)) / f.sign_velocity_rad_s;
+  Multibody mb(robot);
+  RobotState s = s0;
+  s.qdot.setZero();
+  s.base_vx = s.base_vy = s.base_wz = 0;
+  mb.setState(s);
+  const Eigen::MatrixXd M = mb.rigidMassMatrix();
+  const std::vector<int> bu = mb.baseU();
+  for (int j : o.candidates) {
+    const int idx[4] = {mb.jointU(j), bu[3], bu[4], bu[5]};
+    Eigen::Matrix4d Muu;
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b) Muu(a, b) = M(idx[a], idx[b]);
+    const double inertia = 1.0 / Muu.inverse()(0, 0);
+    if (slope / inertia > rate) {
+      rate = slope / inertia;
+      joint = j;
+    }
+  }
+  return rate;
+}
+
+/// Refuses a step at which the fixed-step RK4 is unstable: h * rate must be at most 2 (RK4's real-axis
+/// stability limit is 2.785; its imaginary-axis one 2.83).
+void checkStep(const RobotModel& robot, const RobotState& s0, const PassiveSelectOptions& o) {
+  const OnlineOptions& on = o.online;
+  int joint = -1;
+  const double rate = stiffestRate(robot, s0, o, joint);
+  const double h = on.segment_s / static_cast<double>(std::max(1L, std::lround(on.segment_s / on.step_s)));
+  if (h * rate <= 2) return;
+  auto g3 = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", x);
+    return std::string(b);
+  };
+  const std::string why = joint < 0 ? "the error dynamics' max(kd, sqrt(kp)) = " + g3(rate) + " 1/s"
+                                    : "the passive friction's (F_v + max(F_c, F_s) / sign_velocity_rad_s) / I at joint '" +
+                                          robot.joints[static_cast<size_t>(joint)].name + "' = " + g3(rate) + " 1/s";
+  throw InputError(on.file, "/passive_select/online/step_s",
+                   "too large for the RK4 integration: step_s x " + why + " = " + g3(h * rate) + " > 2 (unstable); use step_s <= " +
+                       g3(2 / rate) + (joint < 0 ? " or lower the gains" : " or raise sign_velocity_rad_s"));
+}
 
 /// One RK4 step of the arm's (q, q'). The base attitude is held (zero angular velocity) and its
 /// translation enters no other equation (Galilean invariance, uniform gravity), so only the arm
@@ -212,6 +269,27 @@ void rk4Step(Multibody& mb, RobotState& s, const std::vector<bool>& pm, const Ei
   s.q = q0 + (h / 6) * (kq[0] + 2 * kq[1] + 2 * kq[2] + kq[3]);
   s.qdot = v0 + (h / 6) * (kv[0] + 2 * kv[1] + 2 * kv[2] + kv[3]);
   mb.setState(s);
+}
+
+/// After each step: a finite state, at most 0.1 rad of motion per step (else the fixed step resolves
+/// nothing: an AnalysisError), and each joint's first exit from its limits recorded.
+void checkMotion(const RobotModel& robot, const RobotState& s, double h, double t, Run& run) {
+  for (size_t j = 0; j < robot.joints.size(); ++j) {
+    const Eigen::Index ji = static_cast<Eigen::Index>(j);
+    const std::string& name = robot.joints[j].name;
+    if (!std::isfinite(s.q[ji]) || !std::isfinite(s.qdot[ji]))
+      throw AnalysisError("the online simulation diverged at t = " + fmtNum(t) + " s (joint '" + name + "'): lower step_s");
+    if (std::abs(s.qdot[ji]) * h > 0.1)
+      throw AnalysisError("joint '" + name + "' moves " + fmtNum(std::abs(s.qdot[ji]) * h) + " rad per step at t = " + fmtNum(t) +
+                          " s (|qdot| = " + fmtNum(std::abs(s.qdot[ji])) +
+                          " rad/s; at most 0.1 rad per step resolves the motion): lower step_s or magnitude");
+    const JointLimits& l = robot.joints[j].limits;
+    if (s.q[ji] >= l.lower && s.q[ji] <= l.upper) continue;
+    const std::string tag = "'" + name + "'";
+    bool seen = false;
+    for (const auto& o : run.outside) seen = seen || o.rfind(tag, 0) == 0;
+    if (!seen) run.outside.push_back(tag + " at t = " + fmtNum(t) + " s (" + fmtNum(s.q[ji] * 180 / M_PI) + " deg)");
+  }
 }
 
 Run runOnline(const RobotModel& robot, const RobotState& s0, const PassiveSelectOptions& o, bool switching) {
@@ -247,6 +325,7 @@ Run runOnline(const RobotModel& robot, const RobotState& s0, const PassiveSelect
         run.tau.push_back(evaluate(mb, pm, W, q_set, on).r.base_torque);
       }
       rk4Step(mb, s, pm, W, q_set, on, h);
+      checkMotion(robot, s, h, static_cast<double>(k) * on.segment_s + static_cast<double>(i + 1) * h, run);
     }
     // the segment's last state, under its own wrench and set (the sample just before the switch)
     run.t.push_back(static_cast<double>(k + 1) * on.segment_s);
@@ -314,6 +393,7 @@ void summarize(OnlineResult& r, const RobotModel& robot, const OnlineOptions& on
 
 OnlineResult simulateOnline(const RobotModel& robot, const RobotState& state, const PassiveSelectOptions& o) {
   requireFloating(robot);
+  checkStep(robot, state, o);
   OnlineResult r;
   r.joint_names = robot.jointNames();
   for (const auto& wh : robot.base.reaction_wheels) r.wheel_names.push_back(wh.name);
@@ -330,6 +410,12 @@ OnlineResult simulateOnline(const RobotModel& robot, const RobotState& state, co
   const Run sw = runOnline(robot, state, o, true);
   const Run aa = runOnline(robot, state, o, false);
   summarize(r, robot, o.online, sw, aa, w);
+  r.joints_outside_limits = sw.outside;
+  if (!sw.outside.empty()) {
+    std::string list;
+    for (const auto& x : sw.outside) list += (list.empty() ? "" : ", ") + x;
+    r.warnings.push_back("joints left their limits during the switched run (the simulation does not stop them): " + list);
+  }
   bool unres = false;
   for (const auto& sg : r.segments) unres = unres || sg.static_unresisted_Nm > 1e-9;
   if (unres)

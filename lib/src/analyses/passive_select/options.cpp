@@ -154,6 +154,7 @@ PassiveSelectOptions parsePassiveSelectOptions(const Scenario& sc, int max_passi
   readWrench(v, wrench_cli, o);
   readWorstCaseWrenches(v, o);
   readOnline(v, o.online);
+  o.online.file = sc.file;
   o.simulate = v.boolean("simulate", imp != nullptr && !o.contact_link.empty());
   if (o.simulate && !imp) v.failKey("simulate", "the simulated criterion needs the scenario's \"impact\" block");
   if (!r.tool) v.fail("the robot has no tool point (the wrench acts there)");
