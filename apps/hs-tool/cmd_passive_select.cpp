@@ -1,6 +1,8 @@
 // hs-tool passive-select: which joint should go passive, ranked by every criterion of seeds 000 and 004;
 // the configuration sweep (seed 004 Figs. 4-5) and the online selection (sec. 4.2, Fig. 7).
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
 
 #include "commands.hpp"
 #include "hstool/analyses/passive_select.hpp"
@@ -38,7 +40,7 @@ void sweepStates(const Opts& o, const Scenario& sc, std::vector<RobotState>& sta
     std::vector<SweepAxis> axes;
     std::vector<std::pair<int, double>> js;
     for (const auto& g : o.grid) {
-      SweepAxis a = parseSweep(g);
+      SweepAxis a = parseSweep(g, "--grid");
       std::string name = a.key;
       double scale = 1;
       if (name.size() > 4 && name.compare(name.size() - 4, 4, "_deg") == 0) {
@@ -47,6 +49,14 @@ void sweepStates(const Opts& o, const Scenario& sc, std::vector<RobotState>& sta
       }
       const int j = r.jointIndex(name);
       if (j < 0) throw InputError("--grid", "", unknownName("joint", name, r.jointNames()));
+      for (const auto& p : js)
+        if (p.first == j) throw InputError("--grid " + a.key, "", "joint '" + name + "' is gridded twice; give one --grid per joint");
+      for (const auto& v : a.values) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0' || !std::isfinite(x))
+          throw InputError("--grid " + a.key, "", "expected finite numbers, got '" + v + "'");
+      }
       js.push_back({j, scale});
       axes.push_back(a);
     }
@@ -71,7 +81,7 @@ void sweepStates(const Opts& o, const Scenario& sc, std::vector<RobotState>& sta
     const double s = static_cast<double>(i) / (o.steps - 1);
     RobotState st = sc.state;
     for (size_t j = 0; j < r.joints.size(); ++j) st.q[static_cast<Eigen::Index>(j)] = ((1 - s) * a[j] + s * b[j]) * M_PI / 180;
-    within(st, "--path-from-deg");
+    within(st, i == 0 ? "--path-from-deg" : (i == o.steps - 1 ? "--path-to-deg" : "--path-from-deg/--path-to-deg"));
     states.push_back(st);
     x.push_back(s);
   }
@@ -83,13 +93,25 @@ int run(const Opts& o) {
   if (!o.wrench.empty()) w = parseNumberList(o.wrench, "--wrench");
   PassiveSelectOptions opts = parsePassiveSelectOptions(sc, o.max_passive, w);
   const bool sweep = !o.grid.empty() || !o.path_from.empty() || !o.path_to.empty();
-  if (sweep && o.online) throw InputError("--online", "", "give either a sweep (--grid, --path-from-deg) or --online");
+  // flags that do not apply (CLI11 refuses --online or --wrench with a sweep, --grid with a path: exit 2)
+  auto usage = [](const std::string& m) {
+    std::cerr << "hs-tool: error: " << m << "\n";
+    return static_cast<int>(kExitUsage);
+  };
+  if (o.online && o.c.format == "csv") return usage("--format csv: --online writes JSON (its time series: --series)");
+  if (o.check && !o.online) return usage("--check: exits 4 when a joint leaves its limits in --online's run; give --online");
   if (o.steps != 0 && o.path_from.empty()) throw InputError("--steps", "", "counts the configurations of --path-from-deg/--path-to-deg");
   if (!o.series.empty() && !o.online) throw InputError("--series", "", "the time series is --online's");
   if (!o.plot.empty() && !sweep && !o.online) throw InputError("--plot", "", "plots a sweep (--grid, --path-from-deg) or --online");
   if (o.online) {
-    if (sc.robot.base.type != BaseType::FreeFloating || sc.robot.base.reaction_wheels.empty())
-      throw InputError("--online", "", "the online selection (seed 004 sec. 4.2) needs a free-floating base with reaction wheels");
+    const bool own = !sc.robot.file.empty() && sc.robot.file != sc.file;  // the robot in its own file, else in the scenario's "robot"
+    const std::string rf = own ? sc.robot.file : sc.file, pre = own ? "" : "/robot";
+    if (sc.robot.base.type != BaseType::FreeFloating)
+      throw InputError(rf, pre + "/base/type",
+                       "the online selection (--online, seed 004 sec. 4.2) needs a free-floating base (this one is " +
+                           std::string(toString(sc.robot.base.type)) + ")");
+    if (sc.robot.base.reaction_wheels.empty())
+      throw InputError(rf, pre + "/base/reaction_wheels", "the online selection (--online, seed 004 sec. 4.2) needs reaction wheels");
     const OnlineResult r = simulateOnline(sc.robot, sc.state, opts);
     writeText(toJsonText(toJson(r)), o.c.output);
     if (!o.series.empty()) writeText(seriesCsv(r), o.series);
@@ -128,16 +150,20 @@ Command registerPassiveSelect(CLI::App& app) {
       "  hs-tool passive-select --config configs/scenarios/seed004-online.json --online --series t.csv --plot f7.svg\n"
       "Sets of N passive joints: the number of candidates grows as the binomial coefficient (n choose N).");
   addConfigOptions(sub, o->c);
-  sub->add_option("--max-passive", o->max_passive, "largest number of joints passive at once (default 1, or the scenario's)")
+  CLI::Option* mp = sub->add_option("--max-passive", o->max_passive, "largest number of joints passive at once (default 1, or the scenario's)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--wrench", o->wrench, "the disturbance at the tool: fx,fy,fz,tx,ty,tz (world frame)");
-  sub->add_option("--grid", o->grid,
+  CLI::Option* wr = sub->add_option("--wrench", o->wrench, "the disturbance at the tool: fx,fy,fz,tx,ty,tz (world frame)");
+  CLI::Option* gr = sub->add_option("--grid", o->grid,
                   "sweep (seed 004 Figs. 4-5): a grid over joint values, JOINT=FROM:TO:STEP or JOINT=A,B,C (rad; JOINT_deg=... in "
                   "degrees), repeatable");
-  sub->add_option("--path-from-deg", o->path_from, "sweep along the straight joint-space path from these joint values (deg)");
-  sub->add_option("--path-to-deg", o->path_to, "... to these (deg)");
-  sub->add_option("--steps", o->steps, "configurations along the path (>= 2)");
-  sub->add_flag("--online", o->online, "the online selection (seed 004 sec. 4.2): simulate the switching wrench sequence");
+  CLI::Option* pf = sub->add_option("--path-from-deg", o->path_from, "sweep along the straight joint-space path from these joint values (deg)");
+  CLI::Option* pt = sub->add_option("--path-to-deg", o->path_to, "... to these (deg)");
+  CLI::Option* ns = sub->add_option("--steps", o->steps, "configurations along the path (>= 2)");
+  CLI::Option* on =
+      sub->add_flag("--online", o->online, "the online selection (seed 004 sec. 4.2): simulate the switching wrench sequence");
+  gr->excludes(pf)->excludes(pt)->excludes(ns);                      // give either --grid or the path
+  wr->excludes(gr)->excludes(pf)->excludes(pt);                      // the sweep uses the unit wrenches only
+  on->excludes(gr)->excludes(pf)->excludes(pt)->excludes(ns)->excludes(wr)->excludes(mp);  // online: its sequence, one joint
   sub->add_flag("--check", o->check, "with --online: exit 4 when a joint leaves its limits during the run");
   sub->add_option("--series", o->series, "with --online: CSV time series");
   sub->add_option("--plot", o->plot, "SVG: the sweep's reactions and tool accelerations, or --online's wheel torques");

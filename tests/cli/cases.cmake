@@ -549,5 +549,24 @@ hs_cli_test(bad.passive-select.series ARGS passive-select --config configs/scena
 hs_cli_test(bad.passive-select.online-gain ARGS passive-select --config configs/scenarios/seed004-online.json --online
             --set passive_select.online.kp=-1 EXIT 3 STDERR_HAS "/passive_select/online/kp: must be within 0 ... 1e+08")
 hs_cli_test(bad.passive-select.online-fixed-base ARGS passive-select --config configs/scenarios/seed000-passive-select.json --online
-            EXIT 3 STDERR_HAS "--online: the online selection (seed 004 sec. 4.2) needs a free-floating base")
+            EXIT 3 STDERR_HAS "seed000-planar3-fixed.json: /base/type: the online selection (--online, seed 004 sec. 4.2) needs a free-floating base")
+# review 004 items 3, 6-10
+hs_cli_test(bad.passive-select.online-step ARGS passive-select --config configs/scenarios/seed004-online.json --online
+            --set passive_select.online.kd=5000 EXIT 3 STDERR_HAS "/passive_select/online/step_s: too large for the RK4 integration")
+hs_cli_test(bad.passive-select.grid-nan ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --grid j2_deg=nan EXIT 3 STDERR_HAS "--grid j2_deg: expected finite numbers, got 'nan'")
+hs_cli_test(bad.passive-select.grid-twice ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --grid j2_deg=0:10:5 --grid j2=0,1 EXIT 3 STDERR_HAS "joint 'j2' is gridded twice")
+hs_cli_test(bad.passive-select.grid-step ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --grid j2_deg=0:10:0 EXIT 3 STDERR_HAS "--grid j2_deg: STEP must be > 0")
+hs_cli_test(bad.passive-select.grid-and-path ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --grid j2_deg=0:10:5 --path-from-deg 0,0,0 EXIT 2 STDERR_HAS "--grid excludes --path-from-deg")
+hs_cli_test(bad.passive-select.sweep-wrench ARGS passive-select --config configs/scenarios/seed004-passive-select.json
+            --grid j2_deg=0:10:5 --wrench 0,1,0,0,0,0 EXIT 2 STDERR_HAS "--wrench excludes --grid")
+hs_cli_test(bad.passive-select.online-csv ARGS passive-select --config configs/scenarios/seed004-online.json --online --format csv
+            EXIT 2 STDERR_HAS "--format csv: --online writes JSON")
+hs_cli_test(bad.passive-select.online-wrench ARGS passive-select --config configs/scenarios/seed004-online.json --online
+            --wrench 0,1,0,0,0,0 EXIT 2 STDERR_HAS "--wrench excludes --online")
+hs_cli_test(bad.passive-select.check-no-online ARGS passive-select --config configs/scenarios/seed004-online.json --check
+            EXIT 2 STDERR_HAS "--check: exits 4")
 # ---- end of seed 004 ----

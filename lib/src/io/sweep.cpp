@@ -116,10 +116,10 @@ std::optional<std::vector<std::string>> decimalRange(const std::string& f, const
 }
 }  // namespace
 
-SweepAxis parseSweep(const std::string& text) {
+SweepAxis parseSweep(const std::string& text, const std::string& flag) {
   auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw InputError("--sweep", "", "expected KEY=FROM:TO:STEP or KEY=A,B,C, got '" + text + "'");
+    throw InputError(flag, "", "expected KEY=FROM:TO:STEP or KEY=A,B,C, got '" + text + "'");
   SweepAxis a;
   a.key = text.substr(0, eq);
   std::string spec = text.substr(eq + 1);
@@ -130,11 +130,11 @@ SweepAxis parseSweep(const std::string& text) {
     while (std::getline(ss, p, ':')) parts.push_back(p);
     double from, to, step;
     if (parts.size() != 3 || !toNumber(parts[0], from) || !toNumber(parts[1], to) || !toNumber(parts[2], step))
-      throw InputError("--sweep " + a.key, "", "expected FROM:TO:STEP with three numbers, got '" + spec + "'");
-    if (!(step > 0)) throw InputError("--sweep " + a.key, "", "STEP must be > 0 (got " + fmtNum(step) + ")");
-    if (to < from) throw InputError("--sweep " + a.key, "", "empty sweep range: TO (" + fmtNum(to) + ") < FROM (" + fmtNum(from) + ")");
+      throw InputError(flag + " " + a.key, "", "expected FROM:TO:STEP with three numbers, got '" + spec + "'");
+    if (!(step > 0)) throw InputError(flag + " " + a.key, "", "STEP must be > 0 (got " + fmtNum(step) + ")");
+    if (to < from) throw InputError(flag + " " + a.key, "", "empty sweep range: TO (" + fmtNum(to) + ") < FROM (" + fmtNum(from) + ")");
     double count = std::floor((to - from) / step + 1e-9) + 1;
-    if (count > 1e7) throw InputError("--sweep " + a.key, "", "more than 10^7 values");
+    if (count > 1e7) throw InputError(flag + " " + a.key, "", "more than 10^7 values");
     if (auto exact = decimalRange(parts[0], parts[1], parts[2])) {
       a.values = std::move(*exact);  // decimal arithmetic: 0.1:0.3:0.1 is 0.1, 0.2, 0.3, every digit kept
     } else {
@@ -145,11 +145,11 @@ SweepAxis parseSweep(const std::string& text) {
     std::stringstream ss(spec);
     std::string p;
     while (std::getline(ss, p, ',')) {
-      if (p.empty()) throw InputError("--sweep " + a.key, "", "empty value in list '" + spec + "'");
+      if (p.empty()) throw InputError(flag + " " + a.key, "", "empty value in list '" + spec + "'");
       a.values.push_back(p);
     }
   }
-  if (a.values.empty()) throw InputError("--sweep " + a.key, "", "empty sweep");
+  if (a.values.empty()) throw InputError(flag + " " + a.key, "", "empty sweep");
   return a;
 }
 

@@ -17,7 +17,7 @@ struct SweepAxis {
 };
 
 /// Parses one --sweep argument; InputError("--sweep", ...) when malformed or empty.
-SweepAxis parseSweep(const std::string& text);
+SweepAxis parseSweep(const std::string& text, const std::string& flag = "--sweep");  ///< flag: named in errors
 
 /// Refuses a key swept twice, and a key both --set and swept (the rows would be labelled with one
 /// value and computed with another). InputError("--sweep KEY" or "--set KEY", ...).
