@@ -574,7 +574,28 @@ TEST(PassiveSelect, Seed004OnlineReactivationErrorIsTheAccumulatedPassiveMotion)
   EXPECT_NEAR(r.segments[1].reactivated_error_deg, a / 2 * 180 / M_PI, 1e-3 * std::abs(a / 2 * 180 / M_PI));
   // the re-activation's transient: the Fz segment's peak about z is far above its static reaction (0: Fz
   // loads no joint about z), and it decays: the end is below 1 % of the peak
-  EXPECT_GT(r.segments[1].peak_wheel_torque, 10 * std::abs(r.segments[1].static_selected[0]) + 1e-9);
+  // the first sample after the switch (review 004 item 11), hand model: from rest under a constant
+  // acceleration a, j1 reaches e = a T^2 / 2 and e' = a T at T = 1 s; re-activated it is driven at
+  // q1'' = -kp e - kd e' (eq. 15, e = q - q_set here) with j2, j3 held and the base translating
+  // freely; Fz loads nothing in the plane and the velocity terms are O(e'^2) ~ 1e-12: the planar
+  // model's reaction to that prescribed acceleration, (M a)_theta with M_UU a_U = -M_U1 a_1.
+  {
+    const double e = a / 2, ed = a, a1 = -100 * e - 20 * ed;
+    const Eigen::Matrix<double, 6, 6> M = planarModel(Eigen::Vector3d(e, 0, 0), 501, 100.1).M;
+    const Eigen::Vector2d axy = -M.block<2, 2>(0, 0).lu().solve(M.block<2, 1>(0, 3) * a1);
+    const double hand = M(2, 0) * axy[0] + M(2, 1) * axy[1] + M(2, 3) * a1;
+    size_t first = 0;
+    while (r.samples[first].segment != 1) ++first;
+    EXPECT_NEAR(r.samples[first].t, 1.0, 1e-12);
+    EXPECT_NEAR(r.samples[first].wheel_torque[0], hand, 1e-2 * std::abs(hand));
+    EXPECT_NEAR(r.segments[1].reactivation_peak_wheel_torque, std::abs(hand), 1e-2 * std::abs(hand));  // the peak is at the switch
+  }
+  // it decays: after the re-activation window (7 / sigma, sigma = kd / 2 = 10 1/s when critically damped:
+  // (1 + 7) e^-7 = 0.7 % of the error left) the steady peak is below 1 % of the transient's; the
+  // static reaction of this segment is 0 (Fz loads no joint about z)
+  EXPECT_NEAR(r.segments[1].reactivation_window_s, 0.7, 1e-12);
+  EXPECT_LT(r.segments[1].steady_peak_wheel_torque, 0.01 * r.segments[1].reactivation_peak_wheel_torque);
+  EXPECT_NEAR(r.segments[1].static_selected[0], 0.0, 1e-12);
   EXPECT_LT(std::abs(r.segments[1].end_wheel_torque[0]), 0.01 * r.segments[1].peak_wheel_torque);
   const std::string csv = seriesCsv(r);
   EXPECT_EQ(csv.rfind("t_s,segment,wrench,passive,q_j1_deg", 0), 0u);

@@ -195,7 +195,9 @@ struct OnlineSegment {
   Eigen::VectorXd static_selected, static_all_active;              ///< the static wheel torques at t_start (eq. 22), N m
   double static_unresisted_Nm = 0;                                 ///< |the static base torque no wheel resists| at t_start
   Eigen::VectorXd end_wheel_torque, end_wheel_torque_all_active;   ///< at the segment's last sample
-  double peak_wheel_torque = 0, peak_wheel_torque_all_active = 0;  ///< max over the segment and wheels of |u|
+  double peak_wheel_torque = 0, peak_wheel_torque_all_active = 0;  ///< max over the segment's steps and wheels of |u|
+  /// the re-activation window (0: no re-activation) and the peak inside it / after it (the steady part)
+  double reactivation_window_s = 0, reactivation_peak_wheel_torque = 0, steady_peak_wheel_torque = 0;
 };
 struct OnlineResult {
   std::vector<std::string> joint_names, wheel_names;
@@ -203,6 +205,7 @@ struct OnlineResult {
   std::vector<OnlineSegment> segments;
   std::vector<OnlineSample> samples;
   double peak_wheel_torque = 0, peak_wheel_torque_all_active = 0;
+  double reactivation_peak_wheel_torque = 0, steady_peak_wheel_torque = 0;  ///< max over the segments
   double rms_wheel_torque = 0, rms_wheel_torque_all_active = 0;
   double max_passive_excursion_deg = 0;
   /// the joints that left their limits during the switched run (first time, rad), empty: none

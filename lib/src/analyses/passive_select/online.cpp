@@ -193,6 +193,10 @@ struct Run {
   std::vector<Eigen::Vector3d> tau;
   std::vector<Eigen::Vector3d> static_tau;
   std::vector<std::string> outside;  ///< "joint at t = ... s (q ... deg)", first time each joint left its limits
+  /// per segment, over every step and the segment's end: max |u| inside the re-activation window
+  /// (0 without a re-activation) and after it; the sum of |u|^2 h over the run
+  std::vector<double> peak_react, peak_steady;
+  double sum_sq = 0;
 };
 
 /// The stiffest rate of the integrated equations (1/s), for the RK4 step bound (docs/formats.md):
@@ -250,13 +254,23 @@ void checkStep(const RobotModel& robot, const RobotState& s0, const PassiveSelec
                        g3(2 / rate) + (joint < 0 ? " or lower the gains" : " or raise sign_velocity_rad_s"));
 }
 
+/// The re-activation window (s): the re-activated joint's error follows e'' + kd e' + kp e = 0, whose
+/// slowest decay rate is sigma = kd/2 (underdamped) or kd/2 - sqrt(kd^2/4 - kp); after 7 / sigma the
+/// error is below ~1 % of its value at the switch ((1 + 7) e^-7 = 0.7 % when critically damped).
+double reactivationWindow(const OnlineOptions& on) {
+  const double disc = on.kd * on.kd / 4 - on.kp;
+  const double sigma = disc < 0 ? on.kd / 2 : on.kd / 2 - std::sqrt(disc);
+  return sigma > 0 ? std::min(on.segment_s, 7 / sigma) : on.segment_s;
+}
+
 /// One RK4 step of the arm's (q, q'). The base attitude is held (zero angular velocity) and its
 /// translation enters no other equation (Galilean invariance, uniform gravity), so only the arm
 /// state is integrated; the Multibody is set through Multibody::setState (the base at rest).
-void rk4Step(Multibody& mb, RobotState& s, const std::vector<bool>& pm, const Eigen::Matrix<double, 6, 1>& W, const Eigen::VectorXd& q_set,
+Eigen::Vector3d rk4Step(Multibody& mb, RobotState& s, const std::vector<bool>& pm, const Eigen::Matrix<double, 6, 1>& W, const Eigen::VectorXd& q_set,
              const OnlineOptions& on, double h) {
   const Eigen::VectorXd q0 = s.q, v0 = s.qdot;
   Eigen::VectorXd kq[4], kv[4];
+  Eigen::Vector3d tau0 = Eigen::Vector3d::Zero();
   for (int i = 0; i < 4; ++i) {
     const double c = i == 0 ? 0.0 : (i == 3 ? h : h / 2);
     RobotState si = s;
@@ -264,11 +278,14 @@ void rk4Step(Multibody& mb, RobotState& s, const std::vector<bool>& pm, const Ei
     si.qdot = i ? Eigen::VectorXd(v0 + c * kv[i - 1]) : v0;
     mb.setState(si);
     kq[i] = si.qdot;
-    kv[i] = evaluate(mb, pm, W, q_set, on).r.qddot;
+    const Eval e = evaluate(mb, pm, W, q_set, on);
+    kv[i] = e.r.qddot;
+    if (i == 0) tau0 = e.r.base_torque;
   }
   s.q = q0 + (h / 6) * (kq[0] + 2 * kq[1] + 2 * kq[2] + kq[3]);
   s.qdot = v0 + (h / 6) * (kv[0] + 2 * kv[1] + 2 * kv[2] + kv[3]);
   mb.setState(s);
+  return tau0;
 }
 
 /// After each step: a finite state, at most 0.1 rad of motion per step (else the fixed step resolves
@@ -317,6 +334,16 @@ Run runOnline(const RobotModel& robot, const RobotState& s0, const PassiveSelect
     sk.q = qk;
     run.static_tau.push_back(wrenchResponse(robot, sk, sel >= 0 ? std::vector<int>{sel} : std::vector<int>{}, W).base_torque);
     const std::vector<bool> pm = passiveMask(robot.joints.size(), sel >= 0 ? std::vector<int>{sel} : std::vector<int>{});
+    const double window = run.reactivated_error.back().size() ? reactivationWindow(on) : 0;
+    run.peak_react.push_back(0);
+    run.peak_steady.push_back(0);
+    auto peak = [&](double t_in, const Eigen::Vector3d& tau) {
+      const Eigen::VectorXd u = w.Apinv * tau;
+      const double m = u.size() ? u.cwiseAbs().maxCoeff() : 0.0;
+      double& p = t_in < window - 1e-12 * on.segment_s ? run.peak_react.back() : run.peak_steady.back();
+      p = std::max(p, m);
+      return u.squaredNorm();
+    };
     for (long i = 0; i < steps_per_seg; ++i) {
       if (i % every == 0) {
         run.t.push_back(static_cast<double>(k) * on.segment_s + static_cast<double>(i) * h);
@@ -324,7 +351,7 @@ Run runOnline(const RobotModel& robot, const RobotState& s0, const PassiveSelect
         run.q.push_back(s.q);
         run.tau.push_back(evaluate(mb, pm, W, q_set, on).r.base_torque);
       }
-      rk4Step(mb, s, pm, W, q_set, on, h);
+      run.sum_sq += h * peak(static_cast<double>(i) * h, rk4Step(mb, s, pm, W, q_set, on, h));
       checkMotion(robot, s, h, static_cast<double>(k) * on.segment_s + static_cast<double>(i + 1) * h, run);
     }
     // the segment's last state, under its own wrench and set (the sample just before the switch)
@@ -332,6 +359,7 @@ Run runOnline(const RobotModel& robot, const RobotState& s0, const PassiveSelect
     run.seg.push_back(static_cast<int>(k));
     run.q.push_back(s.q);
     run.tau.push_back(evaluate(mb, pm, W, q_set, on).r.base_torque);
+    peak(on.segment_s, run.tau.back());
   }
   return run;
 }
@@ -340,7 +368,6 @@ Run runOnline(const RobotModel& robot, const RobotState& s0, const PassiveSelect
 
 namespace {
 
-double maxAbs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
 /// The segments' summary from the two runs (same time grid).
 void summarize(OnlineResult& r, const RobotModel& robot, const OnlineOptions& on, const Run& sw, const Run& aa, const Wheels& w) {
@@ -357,9 +384,13 @@ void summarize(OnlineResult& r, const RobotModel& robot, const OnlineOptions& on
     sg.static_selected = w.Apinv * sw.static_tau[k];
     sg.static_all_active = w.Apinv * aa.static_tau[k];
     sg.static_unresisted_Nm = (sw.static_tau[k] - w.A * sg.static_selected).norm();
+    sg.reactivation_window_s = sg.reactivated.empty() ? 0 : reactivationWindow(on);
+    sg.reactivation_peak_wheel_torque = sw.peak_react[k];
+    sg.steady_peak_wheel_torque = sw.peak_steady[k];
+    sg.peak_wheel_torque = std::max(sw.peak_react[k], sw.peak_steady[k]);
+    sg.peak_wheel_torque_all_active = std::max(aa.peak_react[k], aa.peak_steady[k]);
     r.segments.push_back(sg);
   }
-  double ss = 0, sa = 0;
   for (size_t i = 0; i < sw.t.size(); ++i) {
     OnlineSample smp;
     smp.t = sw.t[i];
@@ -370,12 +401,8 @@ void summarize(OnlineResult& r, const RobotModel& robot, const OnlineOptions& on
     smp.base_torque_all_active = aa.tau[i];
     smp.wheel_torque_all_active = w.Apinv * aa.tau[i];
     OnlineSegment& sg = r.segments[static_cast<size_t>(smp.segment)];
-    sg.peak_wheel_torque = std::max(sg.peak_wheel_torque, maxAbs(smp.wheel_torque));
-    sg.peak_wheel_torque_all_active = std::max(sg.peak_wheel_torque_all_active, maxAbs(smp.wheel_torque_all_active));
     sg.end_wheel_torque = smp.wheel_torque;
     sg.end_wheel_torque_all_active = smp.wheel_torque_all_active;
-    ss += smp.wheel_torque.squaredNorm();
-    sa += smp.wheel_torque_all_active.squaredNorm();
     for (Eigen::Index j = 0; j < smp.q.size(); ++j)
       r.max_passive_excursion_deg = std::max(r.max_passive_excursion_deg, std::abs(smp.q[j] - sw.q[0][j]) * 180 / M_PI);
     r.samples.push_back(std::move(smp));
@@ -383,10 +410,12 @@ void summarize(OnlineResult& r, const RobotModel& robot, const OnlineOptions& on
   for (const auto& sg : r.segments) {
     r.peak_wheel_torque = std::max(r.peak_wheel_torque, sg.peak_wheel_torque);
     r.peak_wheel_torque_all_active = std::max(r.peak_wheel_torque_all_active, sg.peak_wheel_torque_all_active);
+    r.reactivation_peak_wheel_torque = std::max(r.reactivation_peak_wheel_torque, sg.reactivation_peak_wheel_torque);
+    r.steady_peak_wheel_torque = std::max(r.steady_peak_wheel_torque, sg.steady_peak_wheel_torque);
   }
-  const double n = static_cast<double>(std::max<size_t>(1, sw.t.size()));
-  r.rms_wheel_torque = std::sqrt(ss / n);
-  r.rms_wheel_torque_all_active = std::sqrt(sa / n);
+  const double T = on.segment_s * static_cast<double>(on.sequence.size());  // the time average over every step
+  r.rms_wheel_torque = std::sqrt(sw.sum_sq / T);
+  r.rms_wheel_torque_all_active = std::sqrt(aa.sum_sq / T);
 }
 
 }  // namespace

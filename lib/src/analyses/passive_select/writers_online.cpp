@@ -36,10 +36,15 @@ OJson toJson(const OnlineResult& r) {
                          {"end_wheel_torque_Nm", perWheel(r, s.end_wheel_torque)},
                          {"end_wheel_torque_all_active_Nm", perWheel(r, s.end_wheel_torque_all_active)},
                          {"peak_wheel_torque_Nm", s.peak_wheel_torque},
-                         {"peak_wheel_torque_all_active_Nm", s.peak_wheel_torque_all_active}});
+                         {"peak_wheel_torque_all_active_Nm", s.peak_wheel_torque_all_active},
+                         {"reactivation_window_s", s.reactivation_window_s},
+                         {"reactivation_peak_wheel_torque_Nm", s.reactivated.empty() ? OJson(nullptr) : OJson(s.reactivation_peak_wheel_torque)},
+                         {"steady_peak_wheel_torque_Nm", s.steady_peak_wheel_torque}});
   out["segments"] = segs;
   out["peak_wheel_torque_Nm"] = r.peak_wheel_torque;
   out["peak_wheel_torque_all_active_Nm"] = r.peak_wheel_torque_all_active;
+  out["reactivation_peak_wheel_torque_Nm"] = r.reactivation_peak_wheel_torque;
+  out["steady_peak_wheel_torque_Nm"] = r.steady_peak_wheel_torque;
   out["rms_wheel_torque_Nm"] = r.rms_wheel_torque;
   out["rms_wheel_torque_all_active_Nm"] = r.rms_wheel_torque_all_active;
   out["max_joint_excursion_deg"] = r.max_passive_excursion_deg;
