@@ -492,14 +492,25 @@ TEST(PassiveSelect, Seed004SweepFollowsTheTextOfSec41AlongThePath) {
   const PassiveSweepResult r = sweepPassiveSelect(sc.robot, states, x, "s", parsePassiveSelectOptions(sc));
   // Fx: "selection of the first joint ... results in negligible reduction" (here: the all-active Fx
   // reaction is itself below 0.033 N m on this path, and j1 changes it by less than 0.05 N m)
-  for (const auto& p : r.points) {
-    EXPECT_LT(std::abs(p.reaction_Nm[1][0] - p.reaction_Nm[0][0]), 0.05) << p.x;
+  // The thresholds (0.05 N m, s > 0.15, 1.0 N m) are not the paper's: they are where the hand-written
+  // planar solve (Table 1) puts the statements on this path, checked here against it at every point
+  // (review 004 item 12), so they are regression bounds of this model read from the planar solve.
+  const std::vector<std::vector<int>> sets = {{}, {0}, {1}, {2}};
+  for (size_t i = 0; i < r.points.size(); ++i) {
+    const auto& p = r.points[i];
+    const Eigen::Vector3d q = states[i].q;
+    for (size_t c = 0; c < 4; ++c)
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(p.reaction_Nm[c][static_cast<size_t>(k)], planarSolve(q, sets[c], k == 0, k == 1, k == 2).reaction, 1e-9);
+    const double fx_change = std::abs(planarSolve(q, {0}, 1, 0, 0).reaction - planarSolve(q, {}, 1, 0, 0).reaction);
+    EXPECT_LT(fx_change, 0.05) << p.x;  // "negligible" on this path per the planar solve
     for (size_t c = 1; c < 4; ++c) EXPECT_LT(std::abs(p.reaction_Nm[c][1]), std::abs(p.reaction_Nm[0][1])) << p.x << " j" << c;
     EXPECT_LT(std::abs(p.reaction_Nm[1][2]), std::abs(p.reaction_Nm[0][2])) << p.x;  // Mz: j1 lowers it
-    // Mz: j3 raises it from s = 0.2 on (at s = 0, 0.1 this model has j3 lowering it: 0.35, 0.79 N m)
-    if (p.x > 0.15) EXPECT_GT(std::abs(p.reaction_Nm[3][2]), std::abs(p.reaction_Nm[0][2])) << p.x;
+    // Mz: j3 raises it where the planar solve says so: from s = 0.2 on (at s = 0, 0.1 it lowers it: 0.35, 0.79 N m)
+    const bool j3_raises = std::abs(planarSolve(q, {2}, 0, 0, 1).reaction) > std::abs(planarSolve(q, {}, 0, 0, 1).reaction);
+    EXPECT_EQ(j3_raises, p.x > 0.15) << p.x;
+    EXPECT_EQ(std::abs(p.reaction_Nm[3][2]) > std::abs(p.reaction_Nm[0][2]), j3_raises) << p.x;
   }
-  EXPECT_LT(std::abs(r.points[0].reaction_Nm[3][2]), 1.0);
 }
 
 namespace {
@@ -716,6 +727,16 @@ TEST(PassiveSelect, Seed004OnlineCoulombFrictionHoldsThePassiveJointAtTheRegular
   const double qd = (r.samples[n - 1].q[0] - r.samples[n - 2].q[0]) / (r.samples[n - 1].t - r.samples[n - 2].t);
   EXPECT_NEAR(std::abs(qd), 1e-3 * std::atanh(0.5), 1e-3 * 1e-3 * std::atanh(0.5));
   EXPECT_NEAR(std::abs(r.segments[0].end_wheel_torque[0]), 1.0, 1e-3);
+  // review 004 item 13: the creep warning also for a static (Stribeck) peak without Coulomb friction
+  auto warns = [](const OnlineResult& x, const char* what) {
+    bool w = false;
+    for (const auto& m : x.warnings) w = w || m.find(what) != std::string::npos;
+    return w;
+  };
+  EXPECT_TRUE(warns(r, "creeps"));
+  EXPECT_TRUE(warns(r, "ignores the passive friction"));
+  sc.blocks["passive_select"]["online"]["passive_friction"] = {{"static_Nm", 2.0}};
+  EXPECT_TRUE(warns(simulateOnline(sc.robot, sc.state, parsePassiveSelectOptions(sc)), "creeps"));
 }
 
 TEST(PassiveSelect, Seed004OnlineWarnsWhenAJointLeavesItsLimitsAndRefusesAnUnresolvedStep) {

@@ -18,6 +18,9 @@ namespace hstool {
 /// tau_f = [F_c + (F_s - F_c) exp(-(qd/v_s)^2)] sgn(qd) + F_v qd, sgn regularized as tanh(qd / v_eps)
 /// (the Stribeck exponent delta was lost in extraction: 2 assumed; the equation follows "is modelled
 /// by" as (12) by count, while the text of eq. 16 cites "friction from (13)": the numbering is ambiguous).
+/// The parameters are link-side (eq. 11 puts the friction motor-side, behind the gear ratio); the
+/// whole of tau_f acts (eq. 16 compensates only the static part: F_s, F_c here are what is left). The
+/// selection (static, qd = 0) ignores it.
 struct PassiveFriction {
   double viscous_Nms_per_rad = 0;         ///< F_v
   double coulomb_Nm = 0;                  ///< F_c

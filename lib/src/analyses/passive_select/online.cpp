@@ -451,9 +451,13 @@ OnlineResult simulateOnline(const RobotModel& robot, const RobotState& state, co
     r.warnings.push_back(
         "some segments load the base attitude about an axis no reaction wheel resists (static_unresisted_Nm): the simulation "
         "holds the attitude ideally there, as the static analysis does");
-  if (o.online.friction.any() && o.online.friction.coulomb_Nm > 0)
-    r.warnings.push_back("Coulomb friction is regularized with tanh(qd / " + fmtNum(o.online.friction.sign_velocity_rad_s) +
-                         " rad/s): a passive joint under a torque below it creeps instead of sticking");
+  const PassiveFriction& fr = o.online.friction;
+  if (fr.coulomb_Nm > 0 || fr.static_Nm > 0)
+    r.warnings.push_back("Coulomb/static friction is regularized with tanh(qd / " + fmtNum(fr.sign_velocity_rad_s) +
+                         " rad/s): a passive joint under a torque below it creeps (at v_eps atanh(load / F_c)) instead of sticking");
+  if (fr.any())
+    r.warnings.push_back("the selection (static, qd = 0) ignores the passive friction: a selected joint whose friction exceeds its load "
+                         "holds instead of relieving the base");
   return r;
 }
 
