@@ -150,19 +150,22 @@ Command registerPassiveSelect(CLI::App& app) {
       "  hs-tool passive-select --config configs/scenarios/seed004-online.json --online --series t.csv --plot f7.svg\n"
       "Sets of N passive joints: the number of candidates grows as the binomial coefficient (n choose N).");
   addConfigOptions(sub, o->c);
-  CLI::Option* mp = sub->add_option("--max-passive", o->max_passive, "largest number of joints passive at once (default 1, or the scenario's)")
-      ->check(CLI::PositiveNumber);
+  CLI::Option* mp =
+      sub->add_option("--max-passive", o->max_passive, "largest number of joints passive at once (default 1, or the scenario's)")
+          ->check(CLI::PositiveNumber);
   CLI::Option* wr = sub->add_option("--wrench", o->wrench, "the disturbance at the tool: fx,fy,fz,tx,ty,tz (world frame)");
-  CLI::Option* gr = sub->add_option("--grid", o->grid,
-                  "sweep (seed 004 Figs. 4-5): a grid over joint values, JOINT=FROM:TO:STEP or JOINT=A,B,C (rad; JOINT_deg=... in "
-                  "degrees), repeatable");
-  CLI::Option* pf = sub->add_option("--path-from-deg", o->path_from, "sweep along the straight joint-space path from these joint values (deg)");
+  CLI::Option* gr =
+      sub->add_option("--grid", o->grid,
+                      "sweep (seed 004 Figs. 4-5): a grid over joint values, JOINT=FROM:TO:STEP or JOINT=A,B,C (rad; JOINT_deg=... in "
+                      "degrees), repeatable");
+  CLI::Option* pf =
+      sub->add_option("--path-from-deg", o->path_from, "sweep along the straight joint-space path from these joint values (deg)");
   CLI::Option* pt = sub->add_option("--path-to-deg", o->path_to, "... to these (deg)");
   CLI::Option* ns = sub->add_option("--steps", o->steps, "configurations along the path (>= 2)");
   CLI::Option* on =
       sub->add_flag("--online", o->online, "the online selection (seed 004 sec. 4.2): simulate the switching wrench sequence");
-  gr->excludes(pf)->excludes(pt)->excludes(ns);                      // give either --grid or the path
-  wr->excludes(gr)->excludes(pf)->excludes(pt);                      // the sweep uses the unit wrenches only
+  gr->excludes(pf)->excludes(pt)->excludes(ns);                                            // give either --grid or the path
+  wr->excludes(gr)->excludes(pf)->excludes(pt);                                            // the sweep uses the unit wrenches only
   on->excludes(gr)->excludes(pf)->excludes(pt)->excludes(ns)->excludes(wr)->excludes(mp);  // online: its sequence, one joint
   sub->add_flag("--check", o->check, "with --online: exit 4 when a joint leaves its limits during the run");
   sub->add_option("--series", o->series, "with --online: CSV time series");

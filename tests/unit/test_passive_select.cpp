@@ -699,8 +699,8 @@ TEST(PassiveSelect, Seed004OnlineRefusesAStepAtWhichRk4IsUnstable) {
     }
     return false;
   };
-  EXPECT_TRUE(refused(seed004Online(1, 100, 5000, {"Mz"}, {0, 0, 0})));  // h kd = 5
-  EXPECT_TRUE(refused(seed004Online(1, 1e8, 2e4, {"Mz"}, {0, 0, 0})));   // h kd = 20, h sqrt(kp) = 10
+  EXPECT_TRUE(refused(seed004Online(1, 100, 5000, {"Mz"}, {0, 0, 0})));   // h kd = 5
+  EXPECT_TRUE(refused(seed004Online(1, 1e8, 2e4, {"Mz"}, {0, 0, 0})));    // h kd = 20, h sqrt(kp) = 10
   EXPECT_FALSE(refused(seed004Online(1, 100, 1500, {"Mz"}, {0, 0, 0})));  // h kd = 1.5: stable, kept
   // the servicer's wrist roll j7 (effective inertia ~0.135 kg m^2, review 004: I ~ 0.14): Coulomb 2 N m with
   // v_eps 1e-3 rad/s is a rate 2 / (1e-3 * 0.135) ~ 1.5e4 1/s, so h = 1e-3 is refused and h = 1e-4 kept

@@ -266,8 +266,8 @@ double reactivationWindow(const OnlineOptions& on) {
 /// One RK4 step of the arm's (q, q'). The base attitude is held (zero angular velocity) and its
 /// translation enters no other equation (Galilean invariance, uniform gravity), so only the arm
 /// state is integrated; the Multibody is set through Multibody::setState (the base at rest).
-Eigen::Vector3d rk4Step(Multibody& mb, RobotState& s, const std::vector<bool>& pm, const Eigen::Matrix<double, 6, 1>& W, const Eigen::VectorXd& q_set,
-             const OnlineOptions& on, double h) {
+Eigen::Vector3d rk4Step(Multibody& mb, RobotState& s, const std::vector<bool>& pm, const Eigen::Matrix<double, 6, 1>& W,
+                        const Eigen::VectorXd& q_set, const OnlineOptions& on, double h) {
   const Eigen::VectorXd q0 = s.q, v0 = s.qdot;
   Eigen::VectorXd kq[4], kv[4];
   Eigen::Vector3d tau0 = Eigen::Vector3d::Zero();
@@ -368,7 +368,6 @@ Run runOnline(const RobotModel& robot, const RobotState& s0, const PassiveSelect
 
 namespace {
 
-
 /// The segments' summary from the two runs (same time grid).
 void summarize(OnlineResult& r, const RobotModel& robot, const OnlineOptions& on, const Run& sw, const Run& aa, const Wheels& w) {
   for (size_t k = 0; k < on.sequence.size(); ++k) {
@@ -456,8 +455,9 @@ OnlineResult simulateOnline(const RobotModel& robot, const RobotState& state, co
     r.warnings.push_back("Coulomb/static friction is regularized with tanh(qd / " + fmtNum(fr.sign_velocity_rad_s) +
                          " rad/s): a passive joint under a torque below it creeps (at v_eps atanh(load / F_c)) instead of sticking");
   if (fr.any())
-    r.warnings.push_back("the selection (static, qd = 0) ignores the passive friction: a selected joint whose friction exceeds its load "
-                         "holds instead of relieving the base");
+    r.warnings.push_back(
+        "the selection (static, qd = 0) ignores the passive friction: a selected joint whose friction exceeds its load "
+        "holds instead of relieving the base");
   return r;
 }
 

@@ -24,22 +24,23 @@ OJson toJson(const OnlineResult& r) {
   out["selection"] = r.selection_rule;
   OJson segs = OJson::array();
   for (const auto& s : r.segments)
-    segs.push_back(OJson{{"t_start_s", s.t_start},
-                         {"t_end_s", s.t_end},
-                         {"wrench", s.wrench},
-                         {"passive", s.passive},
-                         {"reactivated", s.reactivated.empty() ? OJson(nullptr) : OJson(s.reactivated)},
-                         {"reactivated_error_deg", s.reactivated_error_deg},
-                         {"static_wheel_torque_Nm", perWheel(r, s.static_selected)},
-                         {"static_wheel_torque_all_active_Nm", perWheel(r, s.static_all_active)},
-                         {"static_unresisted_Nm", s.static_unresisted_Nm},
-                         {"end_wheel_torque_Nm", perWheel(r, s.end_wheel_torque)},
-                         {"end_wheel_torque_all_active_Nm", perWheel(r, s.end_wheel_torque_all_active)},
-                         {"peak_wheel_torque_Nm", s.peak_wheel_torque},
-                         {"peak_wheel_torque_all_active_Nm", s.peak_wheel_torque_all_active},
-                         {"reactivation_window_s", s.reactivation_window_s},
-                         {"reactivation_peak_wheel_torque_Nm", s.reactivated.empty() ? OJson(nullptr) : OJson(s.reactivation_peak_wheel_torque)},
-                         {"steady_peak_wheel_torque_Nm", s.steady_peak_wheel_torque}});
+    segs.push_back(
+        OJson{{"t_start_s", s.t_start},
+              {"t_end_s", s.t_end},
+              {"wrench", s.wrench},
+              {"passive", s.passive},
+              {"reactivated", s.reactivated.empty() ? OJson(nullptr) : OJson(s.reactivated)},
+              {"reactivated_error_deg", s.reactivated_error_deg},
+              {"static_wheel_torque_Nm", perWheel(r, s.static_selected)},
+              {"static_wheel_torque_all_active_Nm", perWheel(r, s.static_all_active)},
+              {"static_unresisted_Nm", s.static_unresisted_Nm},
+              {"end_wheel_torque_Nm", perWheel(r, s.end_wheel_torque)},
+              {"end_wheel_torque_all_active_Nm", perWheel(r, s.end_wheel_torque_all_active)},
+              {"peak_wheel_torque_Nm", s.peak_wheel_torque},
+              {"peak_wheel_torque_all_active_Nm", s.peak_wheel_torque_all_active},
+              {"reactivation_window_s", s.reactivation_window_s},
+              {"reactivation_peak_wheel_torque_Nm", s.reactivated.empty() ? OJson(nullptr) : OJson(s.reactivation_peak_wheel_torque)},
+              {"steady_peak_wheel_torque_Nm", s.steady_peak_wheel_torque}});
   out["segments"] = segs;
   out["peak_wheel_torque_Nm"] = r.peak_wheel_torque;
   out["peak_wheel_torque_all_active_Nm"] = r.peak_wheel_torque_all_active;
