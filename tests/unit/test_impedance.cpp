@@ -1,6 +1,7 @@
 // impedance (seed 002 sec. III-A): the double diagonalization of footnote 2 and the simulated step
 // against the linear closed loop of a hand-derived planar 2R.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -247,4 +248,207 @@ TEST(Impedance, SimbodyReasonKeepsOnlyTheInnermostCause) {
       "  (Required condition 'Ixx+Iyy+Slop>=Izz && Ixx+Izz+Slop>=Iyy && Iyy+Izz+Slop>=Ixx' was not met.)\n";
   EXPECT_EQ(libraryReason(inertia), "Diagonals of an Inertia matrix must satisfy the triangle inequality; got 3.40808,0,0.");
   EXPECT_EQ(libraryReason("plain text"), "plain text");
+}
+
+// ---- issue 21, seed 002: the potentials of sec. III-B (eq. 11-13, 17) and their task priorities (eq. 21-23)
+
+namespace {
+// the 2R of tests/cli/data/two-link.json (l 0.8, 0.6 m; limits j1 +-170 deg, j2 +-150 deg; gravity 0),
+// planar task axes at the tool
+ImpedanceOptions twoLinkOptions() {
+  ImpedanceOptions o;
+  o.link = "l2";
+  o.point_m = Eigen::Vector3d(0.6, 0, 0);
+  o.axes = TaskAxes::XY;
+  o.accuracy = 1e-9;
+  return o;
+}
+Eigen::Vector3d twoLinkTool(double q1, double q2) {
+  return Eigen::Vector3d(0.8 * std::cos(q1) + 0.6 * std::cos(q1 + q2), 0.8 * std::sin(q1) + 0.6 * std::sin(q1 + q2), 0);
+}
+// central differences of an energy over the arm joints
+template <class F>
+Eigen::VectorXd fdGradient(const RobotState& s0, F energy, double h) {
+  Eigen::VectorXd g(s0.q.size());
+  for (Eigen::Index k = 0; k < s0.q.size(); ++k) {
+    RobotState a = s0, b = s0;
+    a.q[k] += h;
+    b.q[k] -= h;
+    g[k] = (energy(a) - energy(b)) / (2 * h);
+  }
+  return g;
+}
+}  // namespace
+
+TEST(Impedance, EndStopTorqueIsMinusTheFiniteDifferenceGradientOfItsEnergy) {
+  // seed 002 eq. 17: tau_lim = -(dV_lim/dq)^T. V_lim by hand: 1/2 k rho (rho - d)^2 / d per active side.
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  o.end_stops.on = true;
+  o.end_stops.activation_rad = 0.3;
+  o.end_stops.stiffness_Nm_per_rad = 20;
+  RobotState s = sc.state;
+  s.q << -170 * M_PI / 180 + 0.2, 150 * M_PI / 180 - 0.1;  // j1 0.2 rad above its lower limit, j2 0.1 below its upper
+  s.qdot.setZero();
+  const ImpedanceTerms t = impedanceTermsAt(sc.robot, s, o);
+  const double rho = 0.3, k = 20;
+  auto V = [&](double d) { return 0.5 * k * rho * (rho - d) * (rho - d) / d; };  // hand calculation
+  EXPECT_NEAR(t.end_stop_energy_J, V(0.2) + V(0.1), 1e-9);
+  const Eigen::VectorXd g = fdGradient(
+      s, [&](const RobotState& x) { return impedanceTermsAt(sc.robot, x, o).end_stop_energy_J; }, 1e-6);
+  EXPECT_NEAR((t.end_stop_torque_Nm + g).norm(), 0, 1e-6 * g.norm()) << t.end_stop_torque_Nm.transpose() << " vs " << -g.transpose();
+  EXPECT_GT(t.end_stop_torque_Nm[0], 0);  // pushes j1 up, away from its lower limit
+  EXPECT_LT(t.end_stop_torque_Nm[1], 0);  // pushes j2 down, away from its upper limit
+  // outside the activation distance: nothing
+  s.q << 0.3, 1.0;
+  const ImpedanceTerms z = impedanceTermsAt(sc.robot, s, o);
+  EXPECT_EQ(z.end_stop_energy_J, 0);
+  EXPECT_EQ(z.end_stop_torque_Nm.norm(), 0);
+}
+
+TEST(Impedance, SingularityTorqueIsMinusTheFiniteDifferenceGradientOfItsEnergy) {
+  // seed 002 eq. 11-13 on the 2R's planar task Jacobian: m = sqrt(det(J J^T)) = |det J| = l1 l2 |sin q2|
+  // (hand calculation), V = k_s (m - m_0)^2 below m_0, tau = -(dV/dq)^T.
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  o.singularity.on = true;
+  o.singularity.k_s = 50;
+  o.singularity.m_0 = 0.3;
+  RobotState s = sc.state;
+  s.q << 0.4, 20 * M_PI / 180;
+  s.qdot.setZero();
+  const ImpedanceTerms t = impedanceTermsAt(sc.robot, s, o);
+  const double m = 0.8 * 0.6 * std::sin(20 * M_PI / 180);
+  EXPECT_NEAR(t.manipulability, m, 1e-12);
+  EXPECT_NEAR(t.singularity_energy_J, 50 * (m - 0.3) * (m - 0.3), 1e-10);
+  const Eigen::VectorXd g = fdGradient(
+      s, [&](const RobotState& x) { return impedanceTermsAt(sc.robot, x, o).singularity_energy_J; }, 1e-5);
+  EXPECT_NEAR((t.singularity_torque_Nm + g).norm(), 0, 1e-6 * g.norm()) << t.singularity_torque_Nm.transpose() << " vs " << -g.transpose();
+  // by hand: dV/dq2 = 2 k_s (m - m_0) l1 l2 cos q2, dV/dq1 = 0
+  EXPECT_NEAR(t.singularity_torque_Nm[1], -2 * 50 * (m - 0.3) * 0.48 * std::cos(20 * M_PI / 180), 1e-6);
+  EXPECT_NEAR(t.singularity_torque_Nm[0], 0, 1e-7);
+}
+
+TEST(Impedance, RunTowardAJointLimitStopsShortOfIt) {
+  // a set-point 0.25 m from the 2R's shoulder needs cos q2 = (0.25^2 - l1^2 - l2^2) / (2 l1 l2), q2 = 167.6 deg, beyond
+  // j2's 150 deg limit. The simulated plant has no end stops of its own: with the end stops in the null
+  // space of the (non-redundant) task they have no effect (N = 0) and j2 passes 150 deg; at the main level
+  // (eq. 21's top priority) the arm stops short of the limit.
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  RobotState s = sc.state;
+  s.q << 30 * M_PI / 180, 120 * M_PI / 180;
+  s.qdot.setZero();
+  const Eigen::Vector3d x0 = twoLinkTool(s.q[0], s.q[1]);
+  o.step_m = x0 * (0.25 / x0.norm() - 1);
+  o.duration_s = 3;
+  o.end_stops.on = true;
+  o.end_stops.activation_rad = 0.3;
+  o.end_stops.stiffness_Nm_per_rad = 20;
+  o.end_stops.damping_Nms_per_rad = 1;
+  const double upper = 150 * M_PI / 180;
+  auto maxQ2 = [](const ImpedanceResult& r) {
+    double q = -1e9;
+    for (const auto& x : r.q) q = std::max(q, x[1]);
+    return q;
+  };
+  o.end_stops.space = TermSpace::Null;
+  const ImpedanceResult free_run = analyseImpedance(sc.robot, s, o);
+  EXPECT_GT(maxQ2(free_run), upper + 0.1);
+  o.end_stops.space = TermSpace::Main;
+  const ImpedanceResult r = analyseImpedance(sc.robot, s, o);
+  EXPECT_LT(maxQ2(r), upper);
+  EXPECT_GT(r.min_limit_distance, 0);
+  EXPECT_EQ(r.min_limit_joint, "j2");
+  EXPECT_EQ(r.main_space_terms.size(), 2u);  // the impedance and the end stops
+}
+
+TEST(Impedance, RunTowardTheStretchedSingularityKeepsTheManipulability) {
+  // a set-point 1.6 m out, beyond the 2R's 1.4 m reach: without the potential the arm stretches into its
+  // singularity (q2 -> 0, the run stops there); with eq. 12-13 at the main level it comes to rest where
+  // the spring's pull on q2 balances the potential. Hand calculation of that rest (the arm along the
+  // set-point, F = K (R_d - r) radial): K (R_d - r) l1 l2 sin q2 / r = 2 k_s (m_0 - l1 l2 sin q2) l1 l2 cos q2,
+  // r^2 = l1^2 + l2^2 + 2 l1 l2 cos q2; solved here by bisection.
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  RobotState s = sc.state;
+  s.q << 0, 60 * M_PI / 180;
+  s.qdot.setZero();
+  const Eigen::Vector3d x0 = twoLinkTool(s.q[0], s.q[1]);
+  const double Rd = 1.6, K = 500, ks = 500, m0 = 0.2, l12 = 0.48;
+  o.step_m = x0 * (Rd / x0.norm() - 1);
+  o.duration_s = 4;
+  EXPECT_THROW(analyseImpedance(sc.robot, s, o), AnalysisError);
+  o.singularity.on = true;
+  o.singularity.k_s = ks;
+  o.singularity.m_0 = m0;
+  o.singularity.space = TermSpace::Main;
+  const ImpedanceResult r = analyseImpedance(sc.robot, s, o);
+  auto balance = [&](double q2) {
+    const double rr = std::sqrt(0.64 + 0.36 + 2 * l12 * std::cos(q2)), mm = l12 * std::sin(q2);
+    return K * (Rd - rr) * mm / rr - 2 * ks * (m0 - mm) * l12 * std::cos(q2);
+  };
+  double a = 1e-6, b = std::asin(m0 / l12);  // balance(a) < 0 < balance(b)
+  for (int i = 0; i < 100; ++i) ((balance(0.5 * (a + b)) < 0) ? a : b) = 0.5 * (a + b);
+  const double m_rest = l12 * std::sin(0.5 * (a + b));
+  EXPECT_NEAR(r.manipulability.back(), m_rest, 2e-3 * m_rest);
+  EXPECT_LT(r.manipulability.back(), m0);  // the potential acts only below m_0, so the rest is below it
+  // the dynamic approach overshoots the rest (the task modes have zeta = 0.7) but stays well away from
+  // the singularity that stops the run without the potential (measured: 0.88 m_rest)
+  EXPECT_GT(r.min_manipulability, 0.5 * m_rest);
+  std::printf("stretched run: m_rest (hand) %.6g, final m %.6g, min m %.6g\n", m_rest, r.manipulability.back(), r.min_manipulability);
+}
+
+TEST(Impedance, EnergyDoesNotIncreaseWithoutExternalInput) {
+  // passivity of the impedance + the potentials at the main level (seed 002 sec. III: every term is a
+  // potential gradient or a damping): the 2R starts displaced from its set-point at rest (no set-point
+  // motion, gravity 0 and compensated, base fixed), folding into j2's end stop with the singularity
+  // potential active near the fold (m = 0.24 at q2 = 150 deg < m_0 = 0.3). The total energy T + 1/2 e^T K e
+  // + V_lim + V_sa may not rise over any earlier sample by more than the integrator's error
+  // (1e-7 of the initial energy; accuracy 1e-9).
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  RobotState s = sc.state;
+  s.q << 30 * M_PI / 180, 120 * M_PI / 180;
+  s.qdot.setZero();
+  const Eigen::Vector3d x0 = twoLinkTool(s.q[0], s.q[1]);
+  o.step_m = x0 * (0.25 / x0.norm() - 1);
+  o.duration_s = 3;
+  o.end_stops = {true, 0.3, 20, 1, TermSpace::Main};
+  o.singularity = {true, 50, 0.3, TermSpace::Main};
+  const ImpedanceResult r = analyseImpedance(sc.robot, s, o);
+  ASSERT_GT(r.energy_J.size(), 1000u);
+  EXPECT_NEAR(r.energy_J.front(), 0.5 * 500 * o.step_m.squaredNorm(), 1e-9);  // at rest: the spring alone
+  // the set-point is out of reach behind the end stop: the rest keeps spring and end-stop energy
+  EXPECT_LT(r.energy_J.back(), r.energy_J.front());
+  EXPECT_LE(r.max_energy_increase_J, 1e-7 * r.energy_J.front());
+  std::printf("passivity run: E0 %.6g J, E_end %.6g J, largest rise %.3g J\n", r.energy_J.front(), r.energy_J.back(),
+              r.max_energy_increase_J);
+}
+
+TEST(Impedance, PotentialBlocksAndASecondTcpNameTheirPath) {
+  const std::string f = kSrc + "/configs/scenarios/ur3e-scout-impedance.json";
+  auto pointer = [&](std::vector<Override> ov) {
+    try {
+      parseImpedanceOptions(loadConfig(f, ov));
+    } catch (const InputError& e) {
+      return e.pointer();
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(pointer({{"impedance.end_stops", "{\"activation_rad\": 0}"}}), "/impedance/end_stops/activation_rad");
+  EXPECT_EQ(pointer({{"impedance.end_stops", "{\"stiffness_Nm_per_rad\": -1}"}}), "/impedance/end_stops/stiffness_Nm_per_rad");
+  EXPECT_EQ(pointer({{"impedance.end_stops", "{\"space\": \"side\"}"}}), "/impedance/end_stops/space");
+  EXPECT_EQ(pointer({{"impedance.end_stops", "{\"gain\": 1}"}}), "/impedance/end_stops/gain");
+  EXPECT_EQ(pointer({{"impedance.singularity_avoidance", "{\"m_0\": 0}"}}), "/impedance/singularity_avoidance/m_0");
+  EXPECT_EQ(pointer({{"impedance.singularity_avoidance", "{\"k_s\": -2}"}}), "/impedance/singularity_avoidance/k_s");
+  // seed 002 eq. 4, 7 (two TCPs) are not built: a second point is refused at its path
+  EXPECT_EQ(pointer({{"impedance.point", "[{\"link\": \"link6\"}, {\"link\": \"link6\"}]"}}), "/impedance/point/1");
+  const ImpedanceOptions o = parseImpedanceOptions(
+      loadConfig(f, {{"impedance.end_stops", "{\"space\": \"main\"}"}, {"impedance.singularity_avoidance", "{\"m_0\": 0.02}"}}));
+  EXPECT_TRUE(o.end_stops.on);
+  EXPECT_EQ(o.end_stops.space, TermSpace::Main);
+  EXPECT_EQ(o.singularity.space, TermSpace::Null);  // the paper's place (eq. 23)
+  EXPECT_EQ(o.singularity.m_0, 0.02);
+  EXPECT_FALSE(parseImpedanceOptions(loadConfig(f)).potentials());  // off by default
 }

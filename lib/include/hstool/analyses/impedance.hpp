@@ -2,7 +2,9 @@
 // the task-space inertia and the stiffness (footnote 2), and a simulated set-point step with
 // tau = J^T (-K dx - D dx') + g(q) (eq. 3-8), null-space damping projected with the dynamically
 // consistent N = I - J^T (J^+)^T (eq. 20, 24-25) and an optional platform admittance
-// M_b v' + D_b v = tau_b (eq. 2).
+// M_b v' + D_b v = tau_b (eq. 2). Optional potentials (off by default): the joint end stops (eq. 17)
+// and the singularity avoidance on the manipulability measure (eq. 11-13), each placed at the main
+// task's level or in its null space (the task priorities of eq. 21-23, stated in TermSpace).
 #pragma once
 #include <functional>
 #include <optional>
@@ -42,6 +44,36 @@ inline constexpr double kImpedanceMaxSteps = 2e5;
 inline constexpr double kImpedanceStepFactor = 5;
 inline constexpr long kImpedanceStepFloor = 2000;
 
+/// The priority level of a term (seed 002 eq. 21): Main adds it unprojected to the main task's torque
+/// J^T F (the level of the tight collision avoidance tau_ca,I, which the task cannot override), Null
+/// projects it with N = I - J^T (J^+)^T into the null space of the main task (eq. 22-23: the paper's
+/// place for the end stops and the singularity avoidance; it vanishes on an arm that is not redundant
+/// for the task axes, N = 0). The null-space damping of eq. 20 is always in the null space.
+enum class TermSpace { Main, Null };
+const char* toString(TermSpace s);
+
+/// seed 002 eq. 17: unilateral springs at each joint's limits. d the distance to a limit (q - lower or
+/// upper - q), rho the activation distance, k the stiffness at d = rho:
+/// V = 1/2 k rho (rho - d)^2 / d for 0 < d < rho (0 beyond rho), so dV/dd = -(k rho / 2) (rho^2 / d^2 - 1)
+/// and the stiffness k (rho / d)^3 grows without bound at the limit ("designed progressively", sec.
+/// III-B.5); below d = 1e-3 rho V continues linearly (finite). Optional damping -c (rho - d) / rho q'
+/// inside the zone (a configuration-dependent damping as D_q,ca(q) of eq. 9; eq. 17 itself has none).
+/// Joints without limits are never active. Prismatic joints: m, N/m, N s/m.
+struct EndStopOptions {
+  bool on = false;
+  double activation_rad = 0.2;
+  double stiffness_Nm_per_rad = 50;
+  double damping_Nms_per_rad = 0;
+  TermSpace space = TermSpace::Null;
+};
+/// seed 002 eq. 11-13: V = k_s (m - m_0)^2 below m_0 on m = sqrt(det(J J^T)) of the task rows' arm
+/// Jacobian (J_arms of eq. 11 restricted to the controlled point's task axes), tau = -(dV/dq)^T.
+struct SingularityAvoidanceOptions {
+  bool on = false;
+  double k_s = 1, m_0 = 0.01;  ///< J / (unit of m)^2; m in m^(rows of translation) (m^2 for "xy", m^3 for "trans")
+  TermSpace space = TermSpace::Null;
+};
+
 struct ImpedanceOptions {
   std::string link;                                   ///< the controlled point (default: the tool)
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  ///< on `link`, in its frame ("point.xyz")
@@ -57,6 +89,9 @@ struct ImpedanceOptions {
   /// M_b and D_b of eq. 2, [x (or v), y, yaw]: kg, kg, kg m^2 and N s/m, N s/m, N m s/rad
   Eigen::Vector3d platform_mass_kg_kgm2 = Eigen::Vector3d(30, 30, 10);
   Eigen::Vector3d platform_damping_Ns_per_m_Nms_per_rad = Eigen::Vector3d(150, 150, 50);
+  EndStopOptions end_stops;                 ///< eq. 17 (off by default)
+  SingularityAvoidanceOptions singularity;  ///< eq. 11-13 (off by default)
+  bool potentials() const { return end_stops.on || singularity.on; }
 };
 ImpedanceOptions parseImpedanceOptions(const Scenario& sc);
 
@@ -88,7 +123,24 @@ struct ImpedanceResult {
   std::vector<double> t, progress;  ///< progress = (x - x0) . e / |step|
   std::vector<Eigen::Vector3d> tool, base;
   std::vector<double> null_speed;
+  // the potentials (filled when o.potentials()): task priorities (eq. 21-23), energy and the distances
+  std::vector<std::string> main_space_terms, null_space_terms;
+  std::vector<Eigen::VectorXd> q;      ///< arm joint positions per sample (rad or m)
+  std::vector<double> energy_J;        ///< kinetic + impedance spring 1/2 e^T K e + end stops + singularity potential
+  std::vector<double> manipulability;  ///< m_kin of the task rows (eq. 11) per sample
+  std::vector<double> limit_distance;  ///< the smallest distance of an arm joint to its limit per sample
+  double min_manipulability = 0, min_limit_distance = 0;
+  std::string min_limit_joint;
+  double max_energy_increase_J = 0;  ///< the largest rise of energy_J over any earlier sample (0: non-increasing)
 };
+
+/// The potential terms and the energy at one state (the controller's own computation; for the
+/// finite-difference tests and checks): the set-point is x0 + step as in the run.
+struct ImpedanceTerms {
+  double end_stop_energy_J = 0, singularity_energy_J = 0, manipulability = 0, energy_J = 0;
+  Eigen::VectorXd end_stop_torque_Nm, singularity_torque_Nm, arm_torque_Nm;  ///< per arm joint
+};
+ImpedanceTerms impedanceTermsAt(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o);
 
 ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o);
 

@@ -33,6 +33,17 @@ struct ManipulabilityOptions {
 
 ManipulabilityOptions parseManipulabilityOptions(const Scenario& sc);
 
+/// seed 002 eq. 11: m_kin = sqrt(det(J J^T)), the product of J's singular values (0, up to rounding, when J has
+/// more rows than columns or is rank-deficient). The one implementation: manipulability and impedance use it.
+double kinematicManipulability(const Eigen::MatrixXd& J);
+/// seed 002 eq. 12: V = k_s (m - m_0)^2 for m <= m_0, else 0, and its derivative dV/dm = 2 k_s (m - m_0)
+/// (<= 0) below m_0; the torque of eq. 13 is -dV/dm (dm/dq)^T. Shared by manipulability (the value at a
+/// configuration) and impedance (the simulated avoidance torque).
+struct SingularityPotential {
+  double V = 0, dV_dm = 0;
+};
+SingularityPotential singularityPotential(double m_kin, double k_s, double m_0);
+
 struct ManipulabilityResult {
   int rows = 0, cols = 0;
   Eigen::MatrixXd J;                ///< the Jacobian used (rows by `axes`), arm joints as columns

@@ -1,14 +1,20 @@
 // impedance's controller (seed 002 sec. III-A): the Cartesian impedance law tau = J^T (-K e - D x') + g(q)
 // (eq. 3-8) with D(q) from the double diagonalization (footnote 2), the null-space damping projected with
 // N = I - J^T (J^+)^T (eq. 20, 24-25), and the platform admittance M_b v' + D_b v = tau_b (eq. 2).
+// The optional potentials: the end stops (eq. 17) and the singularity avoidance (eq. 11-13), each at the
+// main task's level or in its null space (eq. 21-23, TermSpace in impedance.hpp).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <Eigen/Dense>
 
 #include "analyses/impedance/impedance_impl.hpp"
+#include "hstool/analyses/manipulability.hpp"
 #include "hstool/core/error.hpp"
 #include "hstool/multibody/multibody.hpp"
 
@@ -60,6 +66,8 @@ void Controller::compute(const st::State& s) const {
   Lambda = 0.5 * (Lambda + Lambda.transpose());
   D = doubleDiagonalize(Lambda, K, o->zeta).D;  // D(q): the damping ratio holds along the motion
   const Eigen::VectorXd F = taskForce(s);
+  endStops(s);
+  singularityAvoidance(s, tj.Ja);
   armTorques(s, tj, F);
   platformAdmittance(s, tj.J, F);
   key.set(s);
@@ -99,6 +107,8 @@ bool Controller::singular(const st::State& s, const Eigen::MatrixXd& Ja) const {
   }
   tau_arm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm_u.size()));
   null_speed = tau_arm;
+  tau_lim = tau_sa = tau_arm;
+  V_lim = V_sa = m_kin = 0;
   base_udot = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(base_u.size()));
   key.clear();
   return true;
@@ -125,20 +135,108 @@ Eigen::VectorXd Controller::taskForce(const st::State& s) const {
   return F;
 }
 
+Eigen::MatrixXd Controller::armTaskJacobian(const st::State& s) const {
+  const Eigen::MatrixXd J6 = frameJacobianVW(m->matter, s, body_index, station);
+  Eigen::MatrixXd Ja(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(arm_u.size()));
+  for (size_t r = 0; r < rows.size(); ++r)
+    for (size_t c = 0; c < arm_u.size(); ++c) Ja(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = J6(rows[r], arm_u[c]);
+  return Ja;
+}
+
+namespace {
+// seed 002 eq. 17's unilateral spring at distance d from a limit (EndStopOptions): V and dV/dd, with
+// the linear continuation below d = 1e-3 rho
+std::pair<double, double> endStopSpring(double d, double rho, double k) {
+  if (d >= rho) return {0.0, 0.0};
+  const double eps = 1e-3 * rho, dd = std::max(d, eps);
+  const double V = 0.5 * k * rho * (rho - dd) * (rho - dd) / dd, dV = -0.5 * k * rho * (rho * rho / (dd * dd) - 1);
+  return {V + dV * (d - dd), dV};
+}
+}  // namespace
+
+void Controller::endStops(const st::State& s) const {
+  const auto na = static_cast<Eigen::Index>(arm_u.size());
+  tau_lim = Eigen::VectorXd::Zero(na);
+  V_lim = 0;
+  limit_distance = std::numeric_limits<double>::infinity();
+  limit_joint = -1;
+  const EndStopOptions& e = o->end_stops;
+  for (Eigen::Index a = 0; a < na; ++a) {
+    const size_t j = static_cast<size_t>(a);
+    const double q = m->joints[j].getOneQ(s, 0), qd = s.getU()[arm_u[j]];
+    const bool has_lo = lower[j] > -1e8, has_up = upper[j] < 1e8;
+    const double d_lo = has_lo ? q - lower[j] : std::numeric_limits<double>::infinity();
+    const double d_up = has_up ? upper[j] - q : std::numeric_limits<double>::infinity();
+    if ((has_lo || has_up) && std::min(d_lo, d_up) < limit_distance) {
+      limit_distance = std::min(d_lo, d_up);
+      limit_joint = static_cast<int>(a);
+    }
+    if (!e.on) continue;
+    const double rho = e.activation_rad, k = e.stiffness_Nm_per_rad;
+    const auto [V_l, dV_l] = has_lo ? endStopSpring(d_lo, rho, k) : std::pair<double, double>{0, 0};
+    const auto [V_u, dV_u] = has_up ? endStopSpring(d_up, rho, k) : std::pair<double, double>{0, 0};
+    V_lim += V_l + V_u;
+    tau_lim[a] = -dV_l + dV_u;                                            // -dV/dq: d_lo = q - lower, d_up = upper - q
+    const double zone = std::max({0.0, 1 - d_lo / rho, 1 - d_up / rho});  // (rho - d) / rho inside the zone
+    tau_lim[a] -= e.damping_Nms_per_rad * zone * qd;
+  }
+}
+
+void Controller::singularityAvoidance(const st::State& s, const Eigen::MatrixXd& Ja) const {
+  const auto na = static_cast<Eigen::Index>(arm_u.size());
+  tau_sa = Eigen::VectorXd::Zero(na);
+  V_sa = 0;
+  m_kin = kinematicManipulability(Ja);  // eq. 11
+  if (!o->singularity.on) return;
+  const SingularityPotential p = singularityPotential(m_kin, o->singularity.k_s, o->singularity.m_0);  // eq. 12
+  V_sa = p.V;
+  if (p.dV_dm == 0) return;
+  const Eigen::MatrixXd AJ = (Ja * Ja.transpose()).ldlt().solve(Ja);  // (Ja Ja^T)^-1 Ja
+  const double h = 1e-6;
+  for (Eigen::Index k = 0; k < na; ++k) {
+    st::State sp = s;
+    const double q = m->joints[static_cast<size_t>(k)].getOneQ(s, 0);
+    m->joints[static_cast<size_t>(k)].setOneQ(sp, 0, q + h);
+    m->system.realize(sp, st::Stage::Position);
+    const Eigen::MatrixXd Jp = armTaskJacobian(sp);
+    m->joints[static_cast<size_t>(k)].setOneQ(sp, 0, q - h);
+    m->system.realize(sp, st::Stage::Position);
+    const Eigen::MatrixXd dJ = (Jp - armTaskJacobian(sp)) / (2 * h);
+    const double dm = m_kin * (AJ.array() * dJ.array()).sum();  // m tr((J J^T)^-1 J dJ^T)
+    tau_sa[k] = -p.dV_dm * dm;                                  // eq. 13
+  }
+}
+
+double Controller::energy(const st::State& s) const {
+  double T = m->system.calcKineticEnergy(s);
+  const Eigen::Vector3d x = toEigen(body().findStationLocationInGround(s, station));
+  const Eigen::Matrix3d R = toEigen(body().getBodyRotation(s));
+  Eigen::Matrix<double, 6, 1> e6;
+  e6.head<3>() = x - xd;
+  e6.tail<3>() = rotationVector(R * Rd.transpose());
+  Eigen::VectorXd e(static_cast<Eigen::Index>(rows.size()));
+  for (size_t r = 0; r < rows.size(); ++r) e[static_cast<Eigen::Index>(r)] = e6[rows[r]];
+  return T + 0.5 * e.dot(K * e) + V_lim + V_sa;
+}
+
 void Controller::armTorques(const st::State& s, const TaskJacobians& tj, const Eigen::VectorXd& F) const {
-  // the arm: J^T F (eq. 8), null-space damping projected with N = I - J^T (J^+)^T, J^+ = M^-1 J^T Lambda (eq. 24-25)
+  // eq. 21: tau = J^T F (eq. 8) + the main-space terms + N tau_null, N = I - J^T (J^+)^T,
+  // J^+ = M^-1 J^T Lambda (eq. 24-25); tau_null = -D_q,d q' (eq. 20) + the null-space terms (eq. 23)
   const auto nt = static_cast<Eigen::Index>(rows.size());
   const auto na = static_cast<Eigen::Index>(arm_u.size());
   const Eigen::MatrixXd& Ja = tj.Ja;
   Eigen::VectorXd qd(na);
   for (Eigen::Index a = 0; a < na; ++a) qd[a] = s.getU()[arm_u[static_cast<size_t>(a)]];
+  Eigen::VectorXd tau_main = Eigen::VectorXd::Zero(na), tau_null = -o->null_damping_Nms_per_rad * qd;
+  (o->end_stops.space == TermSpace::Main ? tau_main : tau_null) += tau_lim;
+  (o->singularity.space == TermSpace::Main ? tau_main : tau_null) += tau_sa;
   if (na > nt) {
     const Eigen::MatrixXd Jpinv = tj.MiJt * Lambda;
     const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - Ja.transpose() * Jpinv.transpose();
-    tau_arm = Ja.transpose() * F + N * (-o->null_damping_Nms_per_rad * qd);
+    tau_arm = Ja.transpose() * F + tau_main + N * tau_null;
     null_speed = (Eigen::MatrixXd::Identity(na, na) - Jpinv * Ja) * qd;
   } else {  // not redundant: J is square and invertible here, N = 0 exactly (not its rounding residue)
-    tau_arm = Ja.transpose() * F;
+    tau_arm = Ja.transpose() * F + tau_main;
     null_speed = Eigen::VectorXd::Zero(na);
   }
 }

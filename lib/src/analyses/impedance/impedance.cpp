@@ -80,6 +80,10 @@ std::shared_ptr<Controller> makeController(const RobotModel& robot, const Impeda
     kdiag[r] = row < 3 ? o.stiffness_trans_N_per_m[row] : o.stiffness_rot_Nm_per_rad[row - 3];
   }
   ctl->K = kdiag.asDiagonal();
+  for (const auto& J : robot.joints) {
+    ctl->lower.push_back(J.limits.lower);
+    ctl->upper.push_back(J.limits.upper);
+  }
   if (robot.dof() < static_cast<size_t>(nt))
     throw AnalysisError("the arm has " + std::to_string(robot.dof()) + " joints, fewer than the " + std::to_string(nt) + " task axes (" +
                         toString(o.axes) + ")");
@@ -201,6 +205,27 @@ void predictLinear(const StepDirection& d, const ImpedanceOptions& o, ImpedanceR
   res.linear_overshoot_percent = std::max(0.0, pmax - 1) * 100;
 }
 
+// The task priorities of eq. 21-23 as built (TermSpace): which term acts in which space, and the
+// checks of the potentials at the start (a joint at or beyond its limit; a null-space term on an arm
+// that is not redundant for the task axes has no effect).
+void taskPriorities(const Controller& ctl, const RobotModel& robot, const ImpedanceOptions& o, ImpedanceResult& res) {
+  res.main_space_terms = {"cartesian impedance J^T (-K e - D x') (eq. 5-8)"};
+  res.null_space_terms = {"null-space damping -D_q,d q' (eq. 20)"};
+  if (o.end_stops.on)
+    (o.end_stops.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("joint end stops (eq. 17)");
+  if (o.singularity.on)
+    (o.singularity.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("singularity avoidance (eq. 11-13)");
+  const bool null_terms =
+      (o.end_stops.on && o.end_stops.space == TermSpace::Null) || (o.singularity.on && o.singularity.space == TermSpace::Null);
+  if (null_terms && !res.redundant)
+    res.warnings.push_back(
+        "the arm is not redundant for the task axes (N = 0): the null-space potentials have no effect; use \"space\": "
+        "\"main\"");
+  if (o.end_stops.on && ctl.limit_joint >= 0 && !(ctl.limit_distance > 0))
+    throw AnalysisError("joint '" + robot.joints[static_cast<size_t>(ctl.limit_joint)].name +
+                        "' starts at or beyond its limit: the end stops (eq. 17) need a start inside the limits");
+}
+
 ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o) {
   if (o.platform && robot.base.type != BaseType::DiffDrive && robot.base.type != BaseType::Omni && robot.base.type != BaseType::PlanarFree)
     throw AnalysisError(std::string("a platform admittance needs a diff-drive, omni or planar base, not ") + toString(robot.base.type));
@@ -214,6 +239,7 @@ ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotSt
   MultibodyImpl& m = sim.impl();
   const StartPose start = startPose(sim, *ctl, robot, state, o, res);
   designAtStart(*ctl, start.s0, robot, o, res);
+  if (o.potentials()) taskPriorities(*ctl, robot, o, res);
   const StepDirection dir = stepDirection(*ctl, o);
   predictOneDof(dir, o, res);
   predictLinear(dir, o, res);
@@ -223,6 +249,26 @@ ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotSt
   return res;
 }
 }  // namespace
+
+ImpedanceTerms impedanceTermsAt(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o) {
+  ImpedanceResult res;
+  auto ctl = makeController(robot, o, res);
+  Multibody sim(robot, [&](MultibodyImpl& m) { impedance::addControllerElements(m, ctl, robot, o.platform); });
+  const StartPose start = startPose(sim, *ctl, robot, state, o, res);
+  st::State s = start.s0;
+  sim.impl().system.realize(s, st::Stage::Velocity);
+  ctl->compute(s);
+  if (!ctl->fault.empty()) throw AnalysisError(ctl->fault);
+  ImpedanceTerms t;
+  t.end_stop_energy_J = ctl->V_lim;
+  t.singularity_energy_J = ctl->V_sa;
+  t.manipulability = ctl->m_kin;
+  t.energy_J = ctl->energy(s);
+  t.end_stop_torque_Nm = ctl->tau_lim;
+  t.singularity_torque_Nm = ctl->tau_sa;
+  t.arm_torque_Nm = ctl->tau_arm;
+  return t;
+}
 
 ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o) {
   try {

@@ -50,6 +50,12 @@ struct Controller {
   mutable std::string fault;            ///< the first singular configuration met (reported after the step)
   mutable std::string fault_q;          ///< its joint positions, "[q1, q2, ...]" (rad)
   mutable bool fault_diverged = false;  ///< the state met there had exploded (|q| > 1e4 rad or not finite)
+  std::vector<double> lower, upper;     ///< the arm joints' limits (rad or m), for the end stops (eq. 17)
+  // the potentials at the state (before any projection), their energies and what they watch
+  mutable Eigen::VectorXd tau_lim, tau_sa;  ///< eq. 17 (with its zone damping), eq. 13; per arm joint
+  mutable double V_lim = 0, V_sa = 0, m_kin = 0;
+  mutable double limit_distance = 0;  ///< the smallest distance of an arm joint to a limit
+  mutable int limit_joint = -1;       ///< that joint (-1: no joint has limits)
 
   /// tau_arm, null_speed, base_udot, Lambda and D at s (a singular state records `fault` and zeroes them).
   void compute(const SimTK::State& s) const;
@@ -63,7 +69,17 @@ struct Controller {
   bool singular(const SimTK::State& s, const Eigen::MatrixXd& Ja) const;
   /// The Cartesian impedance force F = -K e - D(q) x' (eq. 5-6) on the task rows.
   Eigen::VectorXd taskForce(const SimTK::State& s) const;
-  /// tau = J^T F plus the null-space damping N (-D_q,d q') (eq. 8, 20, 24-25).
+  /// The task rows' arm Jacobian Ja at s (for the manipulability and its finite-difference derivative).
+  Eigen::MatrixXd armTaskJacobian(const SimTK::State& s) const;
+  /// The end stops (eq. 17): tau_lim, V_lim and the nearest limit at s.
+  void endStops(const SimTK::State& s) const;
+  /// The singularity avoidance (eq. 11-13): m_kin, V_sa and tau_sa = -dV/dm (dm/dq)^T, dm/dq_k = m tr((Ja Ja^T)^-1 Ja dJa_k^T)
+  /// with dJa_k = dJa/dq_k by central differences of the Jacobian.
+  void singularityAvoidance(const SimTK::State& s, const Eigen::MatrixXd& Ja) const;
+  /// The total energy at s after compute(s): kinetic (links and rotors) + 1/2 e^T K e + V_lim + V_sa
+  /// (gravity is compensated exactly by g(q), so its potential is left out).
+  double energy(const SimTK::State& s) const;
+  /// tau = J^T F + the main-space terms + N (the null-space terms) (eq. 8, 20-25; TermSpace).
   void armTorques(const SimTK::State& s, const TaskJacobians& tj, const Eigen::VectorXd& F) const;
   /// The platform's prescribed acceleration from M_b v' + D_b v = tau_b (eq. 2).
   void platformAdmittance(const SimTK::State& s, const Eigen::MatrixXd& J, const Eigen::VectorXd& F) const;
@@ -94,6 +110,7 @@ struct SimulationEnd {
   SimTK::State state;
   Eigen::Vector3d last_x = Eigen::Vector3d::Zero();
   double final_rot_err = 0;
+  double lowest_energy_J = 0;  ///< the lowest total energy so far (the potentials' passivity check)
 };
 /// Integrates the step from s0 over duration_s and records the series and the running maxima in res.
 SimulationEnd simulateStep(MultibodyImpl& m, const SimTK::State& s0, Controller& ctl, const Eigen::Vector3d& x0, const Eigen::Matrix3d& R0,

@@ -10,9 +10,14 @@ namespace hstool {
 
 namespace {
 
-// the controlled point: "point" {link, xyz}, else the robot's tool
+// the controlled point: "point" {link, xyz}, else the robot's tool. One TCP: seed 002's two TCPs
+// (eq. 4, 7: both arms' springs stacked in one Jacobian) are not built, so a list of points is refused.
 void readPoint(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
   if (auto p = v.get("point")) {
+    if (p->isArray() && p->size() > 1)
+      (*p)[1].fail(
+          "a second TCP: hs-tool's impedance controls one point (seed 002's two-TCP impedance, eq. 4 and 7, is not built; "
+          "hs-tool's robots have one tool frame); give one {\"link\", \"xyz\"} object");
     p->requireObject();
     o.link = p->string("link");
     if (r.linkIndex(o.link) < 0) p->failKey("link", unknownName("link", o.link, r.linkNames()));
@@ -80,7 +85,41 @@ void readPlatform(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
   p->finish();
 }
 
+TermSpace readSpace(const JsonView& b) { return b.choice("space", {"main", "null"}, "null") == "main" ? TermSpace::Main : TermSpace::Null; }
+
+// seed 002 eq. 17: "end_stops": {activation_rad, stiffness_Nm_per_rad, damping_Nms_per_rad, space}
+void readEndStops(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
+  auto b = v.get("end_stops");
+  if (!b) return;
+  b->requireObject();
+  EndStopOptions& e = o.end_stops;
+  e.on = true;
+  e.activation_rad = b->number("activation_rad", e.activation_rad, Check::Positive);
+  e.stiffness_Nm_per_rad = b->number("stiffness_Nm_per_rad", e.stiffness_Nm_per_rad, Check::Positive);
+  e.damping_Nms_per_rad = b->number("damping_Nms_per_rad", e.damping_Nms_per_rad, Check::NonNegative);
+  e.space = readSpace(*b);
+  bool any = false;
+  for (const auto& j : r.joints) any = any || j.limits.lower > -1e8 || j.limits.upper < 1e8;
+  if (!any) b->fail("no joint of robot '" + r.name + "' has limits: the end stops (eq. 17) would never act");
+  b->finish();
+}
+
+// seed 002 eq. 11-13: "singularity_avoidance": {k_s, m_0, space}
+void readSingularity(const JsonView& v, ImpedanceOptions& o) {
+  auto b = v.get("singularity_avoidance");
+  if (!b) return;
+  b->requireObject();
+  SingularityAvoidanceOptions& sa = o.singularity;
+  sa.on = true;
+  sa.k_s = b->number("k_s", sa.k_s, Check::Positive);
+  sa.m_0 = b->number("m_0", sa.m_0, Check::Positive);
+  sa.space = readSpace(*b);
+  b->finish();
+}
+
 }  // namespace
+
+const char* toString(TermSpace s) { return s == TermSpace::Main ? "main" : "null"; }
 
 ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
   const RobotModel& r = sc.robot;
@@ -101,6 +140,8 @@ ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
   o.accuracy = v.numberIn("accuracy", o.accuracy, 1e-12, 1e-2);
   o.null_damping_Nms_per_rad = v.number("null_space_damping_Nms_per_rad", o.null_damping_Nms_per_rad, Check::NonNegative);
   readPlatform(v, r, o);
+  readEndStops(v, r, o);
+  readSingularity(v, o);
   {
     const double samples = o.duration_s / o.sample_s;     // a double: it can exceed every integer type
     if (!(samples <= kImpedanceMaxSamples * (1 + 1e-9)))  // slack: 200 s / 0.002 s rounds above 1e5

@@ -93,6 +93,26 @@ void recomputeAtAccepted(const MultibodyImpl& m, const Controller& ctl, st::Stat
   if (!ctl.fault.empty()) throw AnalysisError(ctl.fault + " (a smaller step or another configuration keeps the arm away from it)");
 }
 
+// The potentials' sample (o.potentials()): the joint positions, the total energy and its largest rise
+// over an earlier sample, the manipulability and the nearest joint limit.
+void recordPotentials(const MultibodyImpl& m, const st::State& s, const Controller& ctl, ImpedanceResult& res, SimulationEnd& end) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(ctl.arm_u.size()));
+  for (size_t a = 0; a < ctl.arm_u.size(); ++a) q[static_cast<Eigen::Index>(a)] = m.joints[a].getOneQ(s, 0);
+  const bool first = res.q.empty();
+  res.q.push_back(q);
+  const double E = ctl.energy(s);
+  if (!first) res.max_energy_increase_J = std::max(res.max_energy_increase_J, E - end.lowest_energy_J);
+  end.lowest_energy_J = first ? E : std::min(end.lowest_energy_J, E);
+  res.energy_J.push_back(E);
+  res.manipulability.push_back(ctl.m_kin);
+  res.limit_distance.push_back(ctl.limit_joint >= 0 ? ctl.limit_distance : 0);
+  if (first || ctl.m_kin < res.min_manipulability) res.min_manipulability = ctl.m_kin;
+  if (ctl.limit_joint >= 0 && (res.min_limit_joint.empty() || ctl.limit_distance < res.min_limit_distance)) {
+    res.min_limit_distance = ctl.limit_distance;
+    res.min_limit_joint = res.joints[static_cast<size_t>(ctl.limit_joint)];
+  }
+}
+
 // One output sample at time t: the progress along the step, the tool and base poses, the null-space
 // speed and the running maxima.
 void recordSample(const MultibodyImpl& m, const st::State& s, const Controller& ctl, double t, const Eigen::Vector3d& x0,
@@ -125,6 +145,7 @@ void recordSample(const MultibodyImpl& m, const st::State& s, const Controller& 
   }
   end.last_x = x;
   end.final_rot_err = rotationVector(R * ctl.Rd.transpose()).norm();
+  if (o.potentials()) recordPotentials(m, s, ctl, res, end);
 }
 
 }  // namespace

@@ -44,6 +44,20 @@ OJson toJson(const ImpedanceResult& r) {
   for (size_t k = 0; k < r.joints.size(); ++k) pt[r.joints[k]] = r.peak_torque_Nm[k];
   s["peak_impedance_torque_Nm"] = pt;
   j["step_response"] = s;
+  if (!r.energy_J.empty()) {  // the potentials are on (eq. 17, 11-13; eq. 21-23)
+    OJson pr;
+    pr["main_task"] = r.main_space_terms;
+    pr["null_space"] = r.null_space_terms;
+    j["task_priorities"] = pr;
+    OJson po;
+    po["min_manipulability"] = r.min_manipulability;
+    po["min_limit_distance"] = r.min_limit_joint.empty() ? OJson(nullptr) : OJson(r.min_limit_distance);
+    po["min_limit_joint"] = r.min_limit_joint.empty() ? OJson(nullptr) : OJson(r.min_limit_joint);
+    po["energy_initial_J"] = r.energy_J.front();
+    po["energy_final_J"] = r.energy_J.back();
+    po["max_energy_increase_J"] = r.max_energy_increase_J;
+    j["potentials"] = po;
+  }
   j["warnings"] = r.warnings;
   return j;
 }
@@ -62,9 +76,13 @@ Table toTable(const ImpedanceResult& r) {
 std::string seriesCsv(const ImpedanceResult& r) {
   Table t;
   t.header = {"t_s", "progress", "tool_x_m", "tool_y_m", "tool_z_m", "base_x_m", "base_y_m", "base_yaw_rad", "null_space_speed_rad_s"};
-  for (size_t k = 0; k < r.t.size(); ++k)
+  const bool pot = !r.energy_J.empty();  // with the potentials: energy, manipulability, nearest limit
+  if (pot) t.header.insert(t.header.end(), {"energy_J", "manipulability", "min_limit_distance"});
+  for (size_t k = 0; k < r.t.size(); ++k) {
     t.rows.push_back(
         {r.t[k], r.progress[k], r.tool[k].x(), r.tool[k].y(), r.tool[k].z(), r.base[k].x(), r.base[k].y(), r.base[k].z(), r.null_speed[k]});
+    if (pot) t.rows.back().insert(t.rows.back().end(), {r.energy_J[k], r.manipulability[k], r.limit_distance[k]});
+  }
   return toCsvText(t);
 }
 

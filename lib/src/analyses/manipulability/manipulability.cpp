@@ -134,13 +134,20 @@ void seed003Objectives(ManipulabilityResult& res, const Eigen::MatrixXd& Jarm, c
   res.F = o.w1 * o.a1 * res.F1 + o.w2 * o.a2 * *res.F2 - o.w3 * o.a3 * res.F3;
 }
 
-/// seed 002 eq. 12 on the arm Jacobian's Yoshikawa index: k_s (m - m_0)^2 below m_0, else 0.
-double singularityPotential(const Eigen::MatrixXd& Jarm, const ManipulabilityOptions& o) {
-  double mk = std::sqrt(std::max(0.0, (Jarm * Jarm.transpose()).determinant()));
-  return mk <= o.m_0 ? o.k_s * (mk - o.m_0) * (mk - o.m_0) : 0.0;
+}  // namespace
+
+double kinematicManipulability(const Eigen::MatrixXd& J) {
+  // more rows than columns: det(J J^T) is 0 up to rounding (its residue is kept, clamped at 0)
+  return std::sqrt(std::max(0.0, (J * J.transpose()).determinant()));
 }
 
-}  // namespace
+SingularityPotential singularityPotential(double m_kin, double k_s, double m_0) {
+  SingularityPotential p;
+  if (m_kin > m_0) return p;
+  p.V = k_s * (m_kin - m_0) * (m_kin - m_0);
+  p.dV_dm = 2 * k_s * (m_kin - m_0);
+  return p;
+}
 
 ManipulabilityResult analyseManipulability(const RobotModel& robot, const RobotState& state, const ManipulabilityOptions& o) {
   Multibody mb(robot);
@@ -161,7 +168,7 @@ ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& stat
   wholeBodyJacobian(res, mb, J, n);
   gravityLoad(res, mb, n);
   seed003Objectives(res, J.arm, o);
-  res.singularity_potential = singularityPotential(J.arm, o);
+  res.singularity_potential = singularityPotential(kinematicManipulability(J.arm), o.k_s, o.m_0).V;  // eq. 11-12 on the 6-row arm Jacobian
   return res;
 }
 
