@@ -522,7 +522,16 @@ hs_cli_test(assess.2r.hand-check ARGS assess --config tests/cli/data/assess-2r.j
             EXPECTED tests/cli/expected/assess-2r.json REL 1e-9 ABS 1e-12)
 
 # ---- issue 21, seed 002 (impedance) ----
-# (seed-002 cases go here)
+# the end stops (eq. 17) and the singularity potential (eq. 11-13) at the main level: passive, j2 held short of its limit
+hs_cli_test(impedance.seed002.potentials ARGS impedance --config tests/cli/data/impedance-two-link-potentials.json
+            EXPECTED tests/cli/expected/impedance-two-link-potentials.json REL 0 ABS 1e-6)
+hs_cli_test(bad.impedance.end-stops.activation ARGS impedance --config tests/cli/data/impedance-two-link-potentials.json
+            --set impedance.end_stops.activation_rad=0 EXIT 3 STDERR_HAS "/impedance/end_stops/activation_rad: must be > 0")
+hs_cli_test(bad.impedance.singularity.space ARGS impedance --config tests/cli/data/impedance-two-link-potentials.json
+            --set impedance.singularity_avoidance.space=top EXIT 3 STDERR_HAS "/impedance/singularity_avoidance/space")
+# seed 002's two TCPs (eq. 4, 7) are not built: a second point is refused, naming its path
+hs_cli_test(bad.impedance.second-tcp ARGS impedance --config tests/cli/data/impedance-two-link.json
+            --set "impedance.point=[{\"link\": \"l2\"}, {\"link\": \"l2\"}]" EXIT 3 STDERR_HAS "/impedance/point/1: a second TCP")
 # ---- end of seed 002 ----
 
 # separator line one

@@ -394,7 +394,7 @@ TEST(Impedance, RunTowardTheStretchedSingularityKeepsTheManipulability) {
   EXPECT_NEAR(r.manipulability.back(), m_rest, 2e-3 * m_rest);
   EXPECT_LT(r.manipulability.back(), m0);  // the potential acts only below m_0, so the rest is below it
   // the dynamic approach overshoots the rest (the task modes have zeta = 0.7) but stays well away from
-  // the singularity that stops the run without the potential (measured: 0.88 m_rest)
+  // the singularity that stops the run without the potential (measured: 0.80 m_rest)
   EXPECT_GT(r.min_manipulability, 0.5 * m_rest);
   std::printf("stretched run: m_rest (hand) %.6g, final m %.6g, min m %.6g\n", m_rest, r.manipulability.back(), r.min_manipulability);
 }
