@@ -529,6 +529,9 @@ hs_cli_test(bad.impedance.end-stops.activation ARGS impedance --config tests/cli
             --set impedance.end_stops.activation_rad=0 EXIT 3 STDERR_HAS "/impedance/end_stops/activation_rad: must be > 0")
 hs_cli_test(bad.impedance.singularity.space ARGS impedance --config tests/cli/data/impedance-two-link-potentials.json
             --set impedance.singularity_avoidance.space=top EXIT 3 STDERR_HAS "/impedance/singularity_avoidance/space")
+hs_cli_test(bad.impedance.collision.link ARGS impedance --config tests/cli/data/impedance-two-link.json
+            --set "impedance.collision_avoidance={\"pairs\": [{\"a\": {\"link\": \"l3\"}, \"b\": {\"point\": [1, 0, 0]}}]}" EXIT 3
+            STDERR_HAS "/impedance/collision_avoidance/pairs/0/a/link")
 # seed 002's two TCPs (eq. 4, 7) are not built: a second point is refused, naming its path
 hs_cli_test(bad.impedance.second-tcp ARGS impedance --config tests/cli/data/impedance-two-link.json
             --set "impedance.point=[{\"link\": \"l2\"}, {\"link\": \"l2\"}]" EXIT 3 STDERR_HAS "/impedance/point/1: a second TCP")

@@ -442,6 +442,12 @@ TEST(Impedance, PotentialBlocksAndASecondTcpNameTheirPath) {
   EXPECT_EQ(pointer({{"impedance.end_stops", "{\"gain\": 1}"}}), "/impedance/end_stops/gain");
   EXPECT_EQ(pointer({{"impedance.singularity_avoidance", "{\"m_0\": 0}"}}), "/impedance/singularity_avoidance/m_0");
   EXPECT_EQ(pointer({{"impedance.singularity_avoidance", "{\"k_s\": -2}"}}), "/impedance/singularity_avoidance/k_s");
+  EXPECT_EQ(pointer({{"impedance.collision_avoidance", "{\"pairs\": []}"}}), "/impedance/collision_avoidance/pairs");
+  EXPECT_EQ(pointer({{"impedance.collision_avoidance", "{\"pairs\": [{\"a\": {\"link\": \"nolink\"}, \"b\": {\"point\": [1, 0, 0]}}]}"}}),
+            "/impedance/collision_avoidance/pairs/0/a/link");
+  EXPECT_EQ(pointer({{"impedance.collision_avoidance",
+                      "{\"pairs\": [{\"a\": {\"link\": \"link6\"}, \"b\": {\"point\": [1, 0, 0]}}], \"activation_m\": -1}"}}),
+            "/impedance/collision_avoidance/activation_m");
   // seed 002 eq. 4, 7 (two TCPs) are not built: a second point is refused at its path
   EXPECT_EQ(pointer({{"impedance.point", "[{\"link\": \"link6\"}, {\"link\": \"link6\"}]"}}), "/impedance/point/1");
   const ImpedanceOptions o = parseImpedanceOptions(
@@ -451,4 +457,70 @@ TEST(Impedance, PotentialBlocksAndASecondTcpNameTheirPath) {
   EXPECT_EQ(o.singularity.space, TermSpace::Null);  // the paper's place (eq. 23)
   EXPECT_EQ(o.singularity.m_0, 0.02);
   EXPECT_FALSE(parseImpedanceOptions(loadConfig(f)).potentials());  // off by default
+}
+
+TEST(Impedance, PointPairTorqueIsMinusTheFiniteDifferenceGradientOfItsEnergy) {
+  // seed 002 eq. 9-10 on the 2R at q = (0.3, 160 deg): an obstacle point 0.08 m from the tool and a
+  // self-collision pair (0.3 m along l2, 0.2 m along l1), spheres of radius sum 0.02 m, activation 0.4 m,
+  // k = 500 N/m. V by hand from the points' positions (the progressive spring of eq. 17's end stops);
+  // at rest the damping is 0, so tau = -(dV/dq)^T by central differences.
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  RobotState s = sc.state;
+  s.q << 0.3, 160 * M_PI / 180;
+  s.qdot.setZero();
+  const Eigen::Vector3d tool = twoLinkTool(s.q[0], s.q[1]), obstacle = tool + Eigen::Vector3d(0.08 * 0.6, 0.08 * 0.8, 0);
+  o.collision.on = true;
+  o.collision.pairs = {{"l2", "", Eigen::Vector3d(0.6, 0, 0), obstacle},
+                       {"l2", "l1", Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0.2, 0, 0)}};
+  o.collision.radius_m = 0.02;
+  o.collision.activation_m = 0.4;
+  o.collision.stiffness_N_per_m = 500;
+  o.collision.damping_Ns_per_m = 10;
+  const ImpedanceTerms t = impedanceTermsAt(sc.robot, s, o);
+  const double q1 = s.q[0], q12 = s.q[0] + s.q[1];
+  const Eigen::Vector3d pa(0.8 * std::cos(q1) + 0.3 * std::cos(q12), 0.8 * std::sin(q1) + 0.3 * std::sin(q12), 0);
+  const Eigen::Vector3d pb(0.2 * std::cos(q1), 0.2 * std::sin(q1), 0);
+  auto V = [](double d) { return 0.5 * 500 * 0.4 * (0.4 - d) * (0.4 - d) / d; };
+  EXPECT_NEAR(t.collision_energy_J, V(0.08 - 0.02) + V((pa - pb).norm() - 0.02), 1e-9);
+  EXPECT_NEAR(t.min_pair_distance_m, 0.06, 1e-12);
+  const Eigen::VectorXd g = fdGradient(
+      s, [&](const RobotState& x) { return impedanceTermsAt(sc.robot, x, o).collision_energy_J; }, 1e-7);
+  EXPECT_NEAR((t.collision_torque_Nm + g).norm(), 0, 1e-6 * g.norm()) << t.collision_torque_Nm.transpose() << " vs " << -g.transpose();
+}
+
+TEST(Impedance, RunPastAnObstacleNeverTouchesItAndStaysPassive) {
+  // a 0.2 m step of the 2R's tool along x with an obstacle sphere (radius sum 0.04 m) 0.1 m ahead, on the
+  // path's midpoint; activation 0.05 m, so start and set-point (both 0.06 m from the surface) are outside
+  // it. A repulsive field on a point obstacle has no equilibrium in front of it that the arm's coupling
+  // keeps (the front is a saddle): eq. 9-10 at the main level (eq. 21's tight avoidance) must keep the
+  // surface distance above 0 while the tool goes round it to its set-point, and the closed loop stays
+  // passive (no rise of the total energy above 1e-7 of the start's 1/2 K |step|^2 = 10 J).
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  RobotState s = sc.state;
+  s.q << 30 * M_PI / 180, 90 * M_PI / 180;
+  s.qdot.setZero();
+  const Eigen::Vector3d x0 = twoLinkTool(s.q[0], s.q[1]);
+  o.step_m = Eigen::Vector3d(0.2, 0, 0);
+  o.duration_s = 3;
+  o.collision.on = true;
+  o.collision.pairs = {{"l2", "", Eigen::Vector3d(0.6, 0, 0), x0 + Eigen::Vector3d(0.1, 0, 0)}};
+  o.collision.radius_m = 0.04;
+  o.collision.activation_m = 0.05;
+  o.collision.stiffness_N_per_m = 1000;
+  o.collision.damping_Ns_per_m = 20;
+  const ImpedanceResult r = analyseImpedance(sc.robot, s, o);
+  ASSERT_TRUE(r.min_pair_distance_m.has_value());
+  EXPECT_GT(*r.min_pair_distance_m, 0);
+  EXPECT_NEAR(r.progress.back(), 1, 0.02);  // round it, at the set-point
+  EXPECT_NEAR(r.energy_J.front(), 0.5 * 500 * 0.04, 1e-9);
+  EXPECT_LE(r.max_energy_increase_J, 1e-7 * r.energy_J.front());
+  // the same pair in the null space of the non-redundant task (N = 0) has no effect: the straight path
+  // runs through the sphere
+  o.collision.space = TermSpace::Null;
+  const ImpedanceResult through = analyseImpedance(sc.robot, s, o);
+  EXPECT_LT(*through.min_pair_distance_m, 0);
+  std::printf("obstacle run: min surface distance %.4g m, final progress %.4g, largest energy rise %.3g J\n", *r.min_pair_distance_m,
+              r.progress.back(), r.max_energy_increase_J);
 }

@@ -74,6 +74,23 @@ struct SingularityAvoidanceOptions {
   TermSpace space = TermSpace::Null;
 };
 
+/// seed 002 eq. 9 (with eq. 10's obstacle form): repulsive potentials between point pairs, each point a
+/// sphere centre on a link (or, for b, a fixed world point: an obstacle). d = |p_a - p_b| - radius_m
+/// (the two spheres' radii summed), rho = activation_m, k = stiffness_N_per_m: the progressive spring of
+/// the end stops, V = 1/2 k rho (rho - d)^2 / d for d < rho, and the damping of eq. 9's D_q,ca(q) along
+/// the pair: -c (rho - d)/rho d'. tau = -(dV/dq)^T - D_q,ca q' = (J_a - J_b)^T n (-dV/dd - c (rho - d)/rho d'),
+/// n the unit vector from b to a, J the points' translational arm Jacobians.
+struct PointPair {
+  std::string link_a, link_b;                                                    ///< link_b empty: b is the world point p_b
+  Eigen::Vector3d p_a = Eigen::Vector3d::Zero(), p_b = Eigen::Vector3d::Zero();  ///< link frames (p_b: world if link_b empty)
+};
+struct CollisionAvoidanceOptions {
+  bool on = false;
+  std::vector<PointPair> pairs;
+  double radius_m = 0, activation_m = 0.1, stiffness_N_per_m = 500, damping_Ns_per_m = 0;
+  TermSpace space = TermSpace::Main;  ///< eq. 21: the tight avoidance tau_ca,I is at the top level
+};
+
 struct ImpedanceOptions {
   std::string link;                                   ///< the controlled point (default: the tool)
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  ///< on `link`, in its frame ("point.xyz")
@@ -91,7 +108,8 @@ struct ImpedanceOptions {
   Eigen::Vector3d platform_damping_Ns_per_m_Nms_per_rad = Eigen::Vector3d(150, 150, 50);
   EndStopOptions end_stops;                 ///< eq. 17 (off by default)
   SingularityAvoidanceOptions singularity;  ///< eq. 11-13 (off by default)
-  bool potentials() const { return end_stops.on || singularity.on; }
+  CollisionAvoidanceOptions collision;      ///< eq. 9-10 (off by default)
+  bool potentials() const { return end_stops.on || singularity.on || collision.on; }
 };
 ImpedanceOptions parseImpedanceOptions(const Scenario& sc);
 
@@ -130,6 +148,7 @@ struct ImpedanceResult {
   std::vector<double> manipulability;  ///< m_kin of the task rows (eq. 11) per sample
   std::vector<double> limit_distance;  ///< the smallest distance of an arm joint to its limit per sample
   double min_manipulability = 0, min_limit_distance = 0;
+  std::optional<double> min_pair_distance_m;  ///< eq. 9-10: the smallest surface distance of a point pair over the run
   std::string min_limit_joint;
   double max_energy_increase_J = 0;  ///< the largest rise of energy_J over any earlier sample (0: non-increasing)
 };
@@ -137,8 +156,9 @@ struct ImpedanceResult {
 /// The potential terms and the energy at one state (the controller's own computation; for the
 /// finite-difference tests and checks): the set-point is x0 + step as in the run.
 struct ImpedanceTerms {
-  double end_stop_energy_J = 0, singularity_energy_J = 0, manipulability = 0, energy_J = 0;
-  Eigen::VectorXd end_stop_torque_Nm, singularity_torque_Nm, arm_torque_Nm;  ///< per arm joint
+  double end_stop_energy_J = 0, singularity_energy_J = 0, collision_energy_J = 0, manipulability = 0, energy_J = 0;
+  double min_pair_distance_m = 0;  ///< the smallest d of the point pairs (0 without pairs)
+  Eigen::VectorXd end_stop_torque_Nm, singularity_torque_Nm, collision_torque_Nm, arm_torque_Nm;  ///< per arm joint
 };
 ImpedanceTerms impedanceTermsAt(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o);
 

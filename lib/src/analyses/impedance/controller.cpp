@@ -68,6 +68,7 @@ void Controller::compute(const st::State& s) const {
   const Eigen::VectorXd F = taskForce(s);
   endStops(s);
   singularityAvoidance(s, tj.Ja);
+  collisionAvoidance(s);
   armTorques(s, tj, F);
   platformAdmittance(s, tj.J, F);
   key.set(s);
@@ -107,8 +108,8 @@ bool Controller::singular(const st::State& s, const Eigen::MatrixXd& Ja) const {
   }
   tau_arm = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(arm_u.size()));
   null_speed = tau_arm;
-  tau_lim = tau_sa = tau_arm;
-  V_lim = V_sa = m_kin = 0;
+  tau_lim = tau_sa = tau_ca = tau_arm;
+  V_lim = V_sa = m_kin = V_ca = 0;
   base_udot = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(base_u.size()));
   key.clear();
   return true;
@@ -207,6 +208,43 @@ void Controller::singularityAvoidance(const st::State& s, const Eigen::MatrixXd&
   }
 }
 
+void Controller::collisionAvoidance(const st::State& s) const {
+  const auto na = static_cast<Eigen::Index>(arm_u.size());
+  tau_ca = Eigen::VectorXd::Zero(na);
+  V_ca = 0;
+  pair_distance = std::numeric_limits<double>::infinity();
+  const CollisionAvoidanceOptions& c = o->collision;
+  if (!c.on) return;
+  auto point = [&](st::MobilizedBodyIndex b, const st::Vec3& p, Eigen::Vector3d& x, Eigen::Vector3d& v, Eigen::MatrixXd& Jt) {
+    Jt = Eigen::MatrixXd::Zero(3, na);
+    if (!b.isValid()) {  // a world point (an obstacle, eq. 10)
+      x = toEigen(p);
+      v.setZero();
+      return;
+    }
+    const st::MobilizedBody& mb = m->matter.getMobilizedBody(b);
+    x = toEigen(mb.findStationLocationInGround(s, p));
+    v = toEigen(mb.findStationVelocityInGround(s, p));
+    const Eigen::MatrixXd J6 = frameJacobianVW(m->matter, s, b, p);
+    for (Eigen::Index a = 0; a < na; ++a) Jt.col(a) = J6.col(arm_u[static_cast<size_t>(a)]).head<3>();
+  };
+  for (size_t i = 0; i < pair_a.size(); ++i) {
+    Eigen::Vector3d xa, va, xb, vb;
+    Eigen::MatrixXd Ja, Jb;
+    point(pair_a[i], station_a[i], xa, va, Ja);
+    point(pair_b[i], station_b[i], xb, vb, Jb);
+    const Eigen::Vector3d r = xa - xb;
+    const double len = r.norm(), d = len - c.radius_m;
+    pair_distance = std::min(pair_distance, d);
+    if (!(d < c.activation_m) || !(len > 0)) continue;
+    const Eigen::Vector3d n = r / len;
+    const auto [V, dV] = endStopSpring(d, c.activation_m, c.stiffness_N_per_m);  // the same progressive spring
+    const double ddot = n.dot(va - vb), zone = 1 - d / c.activation_m;
+    V_ca += V;
+    tau_ca += (Ja - Jb).transpose() * n * (-dV - c.damping_Ns_per_m * zone * ddot);  // eq. 9: -dV/dq - D_q,ca(q) q'
+  }
+}
+
 double Controller::energy(const st::State& s) const {
   double T = m->system.calcKineticEnergy(s);
   const Eigen::Vector3d x = toEigen(body().findStationLocationInGround(s, station));
@@ -216,7 +254,7 @@ double Controller::energy(const st::State& s) const {
   e6.tail<3>() = rotationVector(R * Rd.transpose());
   Eigen::VectorXd e(static_cast<Eigen::Index>(rows.size()));
   for (size_t r = 0; r < rows.size(); ++r) e[static_cast<Eigen::Index>(r)] = e6[rows[r]];
-  return T + 0.5 * e.dot(K * e) + V_lim + V_sa;
+  return T + 0.5 * e.dot(K * e) + V_lim + V_sa + V_ca;
 }
 
 void Controller::armTorques(const st::State& s, const TaskJacobians& tj, const Eigen::VectorXd& F) const {
@@ -230,6 +268,7 @@ void Controller::armTorques(const st::State& s, const TaskJacobians& tj, const E
   Eigen::VectorXd tau_main = Eigen::VectorXd::Zero(na), tau_null = -o->null_damping_Nms_per_rad * qd;
   (o->end_stops.space == TermSpace::Main ? tau_main : tau_null) += tau_lim;
   (o->singularity.space == TermSpace::Main ? tau_main : tau_null) += tau_sa;
+  (o->collision.space == TermSpace::Main ? tau_main : tau_null) += tau_ca;
   if (na > nt) {
     const Eigen::MatrixXd Jpinv = tj.MiJt * Lambda;
     const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(na, na) - Ja.transpose() * Jpinv.transpose();

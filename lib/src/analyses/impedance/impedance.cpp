@@ -109,6 +109,12 @@ StartPose startPose(Multibody& sim, Controller& ctl, const RobotModel& robot, co
     res.joints.push_back(robot.joints[j].name);
   }
   ctl.base_u = sim.baseU();
+  for (const auto& pp : o.collision.pairs) {  // eq. 9-10's point pairs
+    ctl.pair_a.push_back(m.body(pp.link_a).getMobilizedBodyIndex());
+    ctl.station_a.push_back(m.stationOnBody(pp.link_a, pp.p_a));
+    ctl.pair_b.push_back(pp.link_b.empty() ? st::MobilizedBodyIndex() : m.body(pp.link_b).getMobilizedBodyIndex());
+    ctl.station_b.push_back(pp.link_b.empty() ? toSim(pp.p_b) : m.stationOnBody(pp.link_b, pp.p_b));
+  }
   for (const auto& J : robot.joints)
     if (J.mode == JointMode::Passive || J.mode == JointMode::Compliant)
       res.warnings.push_back("joint '" + J.name + "' is " + toString(J.mode) + ": the impedance commands it like an active joint");
@@ -224,6 +230,9 @@ void taskPriorities(const Controller& ctl, const RobotModel& robot, const Impeda
   if (o.end_stops.on && ctl.limit_joint >= 0 && !(ctl.limit_distance > 0))
     throw AnalysisError("joint '" + robot.joints[static_cast<size_t>(ctl.limit_joint)].name +
                         "' starts at or beyond its limit: the end stops (eq. 17) need a start inside the limits");
+  if (o.collision.on && !(ctl.pair_distance > 0))
+    throw AnalysisError("a point pair of the collision avoidance (eq. 9-10) starts in contact (surface distance " +
+                        impedance::fmtShort(ctl.pair_distance) + " m): the start must keep every pair apart");
 }
 
 ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o) {
@@ -266,6 +275,9 @@ ImpedanceTerms impedanceTermsAt(const RobotModel& robot, const RobotState& state
   t.energy_J = ctl->energy(s);
   t.end_stop_torque_Nm = ctl->tau_lim;
   t.singularity_torque_Nm = ctl->tau_sa;
+  t.collision_energy_J = ctl->V_ca;
+  t.collision_torque_Nm = ctl->tau_ca;
+  t.min_pair_distance_m = o.collision.pairs.empty() ? 0 : ctl->pair_distance;
   t.arm_torque_Nm = ctl->tau_arm;
   return t;
 }

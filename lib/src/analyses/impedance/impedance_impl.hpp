@@ -53,7 +53,11 @@ struct Controller {
   std::vector<double> lower, upper;     ///< the arm joints' limits (rad or m), for the end stops (eq. 17)
   // the potentials at the state (before any projection), their energies and what they watch
   mutable Eigen::VectorXd tau_lim, tau_sa;  ///< eq. 17 (with its zone damping), eq. 13; per arm joint
-  mutable double V_lim = 0, V_sa = 0, m_kin = 0;
+  mutable Eigen::VectorXd tau_ca;           ///< eq. 9-10 (with its damping); per arm joint
+  mutable double V_lim = 0, V_sa = 0, m_kin = 0, V_ca = 0;
+  mutable double pair_distance = 0;                       ///< the smallest surface distance of the point pairs
+  std::vector<SimTK::MobilizedBodyIndex> pair_a, pair_b;  ///< per pair (pair_b invalid: a world point)
+  std::vector<SimTK::Vec3> station_a, station_b;
   mutable double limit_distance = 0;  ///< the smallest distance of an arm joint to a limit
   mutable int limit_joint = -1;       ///< that joint (-1: no joint has limits)
 
@@ -76,7 +80,9 @@ struct Controller {
   /// The singularity avoidance (eq. 11-13): m_kin, V_sa and tau_sa = -dV/dm (dm/dq)^T, dm/dq_k = m tr((Ja Ja^T)^-1 Ja dJa_k^T)
   /// with dJa_k = dJa/dq_k by central differences of the Jacobian.
   void singularityAvoidance(const SimTK::State& s, const Eigen::MatrixXd& Ja) const;
-  /// The total energy at s after compute(s): kinetic (links and rotors) + 1/2 e^T K e + V_lim + V_sa
+  /// The point-pair collision avoidance (eq. 9-10): tau_ca, V_ca and the nearest pair at s.
+  void collisionAvoidance(const SimTK::State& s) const;
+  /// The total energy at s after compute(s): kinetic (links and rotors) + 1/2 e^T K e + V_lim + V_sa + V_ca
   /// (gravity is compensated exactly by g(q), so its potential is left out).
   double energy(const SimTK::State& s) const;
   /// tau = J^T F + the main-space terms + N (the null-space terms) (eq. 8, 20-25; TermSpace).

@@ -117,6 +117,48 @@ void readSingularity(const JsonView& v, ImpedanceOptions& o) {
   b->finish();
 }
 
+// one end of a point pair: {"link", "xyz"} (a sphere centre on a link) or, when `world` is allowed,
+// {"point": [x, y, z]} (a fixed obstacle point, world frame)
+void readPairEnd(const JsonView& e, const RobotModel& r, bool world, std::string& link, Eigen::Vector3d& p) {
+  e.requireObject();
+  if (world && e.has("point")) {
+    p = e.vec3("point", Eigen::Vector3d::Zero());
+  } else {
+    link = e.string("link");
+    if (r.linkIndex(link) < 0) e.failKey("link", unknownName("link", link, r.linkNames()));
+    p = e.vec3("xyz", Eigen::Vector3d::Zero());
+  }
+  e.finish();
+}
+
+// seed 002 eq. 9-10: "collision_avoidance": {pairs: [{a, b}], radius_m, activation_m, stiffness_N_per_m,
+// damping_Ns_per_m, space}
+void readCollision(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
+  auto b = v.get("collision_avoidance");
+  if (!b) return;
+  b->requireObject();
+  CollisionAvoidanceOptions& c = o.collision;
+  c.on = true;
+  const JsonView pairs = b->at("pairs");
+  if (!pairs.isArray() || pairs.size() == 0) pairs.fail("a non-empty list of {\"a\": {link, xyz}, \"b\": {link, xyz} or {point}}");
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const JsonView pv = pairs[i];
+    pv.requireObject();
+    PointPair pp;
+    readPairEnd(pv.at("a"), r, false, pp.link_a, pp.p_a);
+    readPairEnd(pv.at("b"), r, true, pp.link_b, pp.p_b);
+    if (pp.link_a == pp.link_b) pv.failKey("b", "both points are on link '" + pp.link_a + "': their distance never changes");
+    pv.finish();
+    c.pairs.push_back(pp);
+  }
+  c.radius_m = b->number("radius_m", c.radius_m, Check::NonNegative);
+  c.activation_m = b->number("activation_m", c.activation_m, Check::Positive);
+  c.stiffness_N_per_m = b->number("stiffness_N_per_m", c.stiffness_N_per_m, Check::Positive);
+  c.damping_Ns_per_m = b->number("damping_Ns_per_m", c.damping_Ns_per_m, Check::NonNegative);
+  c.space = b->choice("space", {"main", "null"}, "main") == "main" ? TermSpace::Main : TermSpace::Null;
+  b->finish();
+}
+
 }  // namespace
 
 const char* toString(TermSpace s) { return s == TermSpace::Main ? "main" : "null"; }
@@ -142,6 +184,7 @@ ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
   readPlatform(v, r, o);
   readEndStops(v, r, o);
   readSingularity(v, o);
+  readCollision(v, r, o);
   {
     const double samples = o.duration_s / o.sample_s;     // a double: it can exceed every integer type
     if (!(samples <= kImpedanceMaxSamples * (1 + 1e-9)))  // slack: 200 s / 0.002 s rounds above 1e5

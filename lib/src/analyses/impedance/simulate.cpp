@@ -107,6 +107,8 @@ void recordPotentials(const MultibodyImpl& m, const st::State& s, const Controll
   res.manipulability.push_back(ctl.m_kin);
   res.limit_distance.push_back(ctl.limit_joint >= 0 ? ctl.limit_distance : 0);
   if (first || ctl.m_kin < res.min_manipulability) res.min_manipulability = ctl.m_kin;
+  if (!ctl.pair_a.empty() && (!res.min_pair_distance_m || ctl.pair_distance < *res.min_pair_distance_m))
+    res.min_pair_distance_m = ctl.pair_distance;
   if (ctl.limit_joint >= 0 && (res.min_limit_joint.empty() || ctl.limit_distance < res.min_limit_distance)) {
     res.min_limit_distance = ctl.limit_distance;
     res.min_limit_joint = res.joints[static_cast<size_t>(ctl.limit_joint)];

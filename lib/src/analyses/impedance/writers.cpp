@@ -53,6 +53,7 @@ OJson toJson(const ImpedanceResult& r) {
     po["min_manipulability"] = r.min_manipulability;
     po["min_limit_distance"] = r.min_limit_joint.empty() ? OJson(nullptr) : OJson(r.min_limit_distance);
     po["min_limit_joint"] = r.min_limit_joint.empty() ? OJson(nullptr) : OJson(r.min_limit_joint);
+    po["min_pair_distance_m"] = optJson(r.min_pair_distance_m);
     po["energy_initial_J"] = r.energy_J.front();
     po["energy_final_J"] = r.energy_J.back();
     po["max_energy_increase_J"] = r.max_energy_increase_J;
