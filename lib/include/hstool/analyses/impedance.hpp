@@ -2,9 +2,10 @@
 // the task-space inertia and the stiffness (footnote 2), and a simulated set-point step with
 // tau = J^T (-K dx - D dx') + g(q) (eq. 3-8), null-space damping projected with the dynamically
 // consistent N = I - J^T (J^+)^T (eq. 20, 24-25) and an optional platform admittance
-// M_b v' + D_b v = tau_b (eq. 2). Optional potentials (off by default): the joint end stops (eq. 17)
-// and the singularity avoidance on the manipulability measure (eq. 11-13), each placed at the main
-// task's level or in its null space (the task priorities of eq. 21-23, stated in TermSpace).
+// M_b v' + D_b v = tau_b (eq. 2). Optional potentials (off by default): the point-pair collision
+// avoidance (eq. 9-10), the singularity avoidance on the manipulability measure (eq. 11-13) and the joint
+// end stops (eq. 17), each placed at the main task's level or in its null space (the task priorities of
+// eq. 21-23, stated in TermSpace). One TCP: the two-TCP impedance of eq. 4, 7 is refused by the parser.
 #pragma once
 #include <functional>
 #include <optional>

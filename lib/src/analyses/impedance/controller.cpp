@@ -1,8 +1,8 @@
 // impedance's controller (seed 002 sec. III-A): the Cartesian impedance law tau = J^T (-K e - D x') + g(q)
 // (eq. 3-8) with D(q) from the double diagonalization (footnote 2), the null-space damping projected with
 // N = I - J^T (J^+)^T (eq. 20, 24-25), and the platform admittance M_b v' + D_b v = tau_b (eq. 2).
-// The optional potentials: the end stops (eq. 17) and the singularity avoidance (eq. 11-13), each at the
-// main task's level or in its null space (eq. 21-23, TermSpace in impedance.hpp).
+// The optional potentials: the point pairs (eq. 9-10), the singularity avoidance (eq. 11-13) and the end
+// stops (eq. 17), each at the main task's level or in its null space (eq. 21-23, TermSpace in impedance.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,7 @@
 // Internal (lib/src/analyses/impedance): what the impedance files share. The controller (seed 002:
 // the Cartesian impedance law eq. 3-8 with the damping of footnote 2, the null-space damping of eq. 20
-// and 24-25, the platform admittance of eq. 2), the start pose, and the steps of the simulation
+// and 24-25, the platform admittance of eq. 2, the optional potentials of eq. 9-10, 11-13 and 17 in the
+// spaces of eq. 21-23), the start pose, and the steps of the simulation
 // (simulate.cpp) that the driver in impedance.cpp calls.
 #pragma once
 #include <Simbody.h>
