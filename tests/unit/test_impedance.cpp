@@ -524,3 +524,38 @@ TEST(Impedance, RunPastAnObstacleNeverTouchesItAndStaysPassive) {
   std::printf("obstacle run: min surface distance %.4g m, final progress %.4g, largest energy rise %.3g J\n", *r.min_pair_distance_m,
               r.progress.back(), r.max_energy_increase_J);
 }
+
+TEST(Impedance, NullSpacePotentialDoesNotDisturbTheTaskButAMainOneDoes) {
+  // eq. 21-23 as stated (TermSpace): a term in the null space enters as N tau with the dynamically
+  // consistent N, so it gives no task acceleration (J M^-1 N = 0); at the main level it does. The
+  // redundant planar 3R (2 task axes) at rest, the singularity potential active at the start
+  // (m_0 = 2.5 above its m = 1.80): over 2 ms the tool with the null-space term matches the run without
+  // it to the third-order effect of the different joint velocities (< 1e-7 m, as the null-space damping
+  // test above); at the main level it moves the tool by more (> 1e-6 m).
+  RobotModel robot = loadRobot(kSrc + "/configs/robots/seed000-planar3-fixed.json");
+  RobotState s;
+  s.q = Eigen::Vector3d(27.76, 113.24, -120.99) * M_PI / 180;
+  s.qdot = Eigen::Vector3d::Zero();
+  ImpedanceOptions o;
+  o.axes = TaskAxes::XY;
+  o.link = "link3";
+  o.point_m = Eigen::Vector3d(1, 0, 0);
+  o.step_m = Eigen::Vector3d(0.01, 0.005, 0);
+  o.duration_s = 0.002;
+  o.sample_s = 0.002;
+  o.accuracy = 1e-12;
+  o.null_damping_Nms_per_rad = 0;
+  const ImpedanceResult a = analyseImpedance(robot, s, o);
+  o.singularity = {true, 20, 2.5, TermSpace::Null};
+  const ImpedanceTerms t = impedanceTermsAt(robot, s, o);
+  ASSERT_GT(t.singularity_torque_Nm.norm(), 1.0);  // the potential acts here
+  const ImpedanceResult b = analyseImpedance(robot, s, o);
+  o.singularity.space = TermSpace::Main;
+  const ImpedanceResult c = analyseImpedance(robot, s, o);
+  EXPECT_LT((a.tool[1] - b.tool[1]).norm(), 1e-7);
+  EXPECT_GT((a.tool[1] - c.tool[1]).norm(), 1e-6);
+  EXPECT_EQ(b.null_space_terms.back(), "singularity avoidance (eq. 11-13)");
+  EXPECT_EQ(c.main_space_terms.back(), "singularity avoidance (eq. 11-13)");
+  std::printf("null vs main: tool offset %.3g m (null), %.3g m (main), |tau_sa| %.4g N m\n", (a.tool[1] - b.tool[1]).norm(),
+              (a.tool[1] - c.tool[1]).norm(), t.singularity_torque_Nm.norm());
+}
