@@ -135,8 +135,10 @@ StartPose startPose(Multibody& sim, Controller& ctl, const RobotModel& robot, co
   ctl.Rd = (ang > 0 ? Eigen::AngleAxisd(ang, o.step_rot_rad / ang).toRotationMatrix() : Eigen::Matrix3d::Identity()) * p.R0;
   m.system.realize(p.s0, st::Stage::Acceleration);
   if (!std::isfinite(p.s0.getUDot().normRMS()) || !p.x0.allFinite())
-    throw AnalysisError("the robot's accelerations at the start are not finite (gravity, masses or geometry of robot '" + robot.name +
-                        "' out of range for double precision)");
+    throw AnalysisError(
+        "the robot's accelerations at the start are not finite (gravity, masses or geometry of robot '" + robot.name +
+        "' out of range for double precision" +
+        std::string(o.potentials() ? ", or the parameters of end_stops, singularity_avoidance or collision_avoidance" : "") + ")");
   return p;
 }
 

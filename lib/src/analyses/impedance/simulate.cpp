@@ -68,7 +68,7 @@ GuardedStepper::Policy stepperPolicy(const Controller& ctl, const StepBudget& b,
            "coupling, a long lever from the base to the arm, a high stiffness or null-space damping); lower them, raise the "
            "platform mass, or loosen impedance.accuracy";
   };
-  p.on_failure = [&ctl](const std::exception& ex, double t) {
+  p.on_failure = [&ctl, &o](const std::exception& ex, double t) {
     if (!ctl.fault.empty() && !ctl.fault_diverged)
       throw AnalysisError(ctl.fault + " (a smaller step or another configuration keeps the arm away from it)");
     if (ctl.fault_diverged)  // a trial step of the integrator exploded: not a singularity of the arm
@@ -78,7 +78,9 @@ GuardedStepper::Policy stepperPolicy(const Controller& ctl, const StepBudget& b,
           "(a very high platform damping or null-space damping, a tiny platform mass); " +
           libraryReason(ex.what()));
     throw AnalysisError("the impedance simulation failed near t = " + fmtNum(t) + " s: " + libraryReason(ex.what()) +
-                        " (a smaller step, a stiffer platform or another configuration keeps the arm away from it)");
+                        " (a smaller step, a stiffer platform or another configuration keeps the arm away from it" +
+                        std::string(o.potentials() ? "; or softer potentials: end_stops, singularity_avoidance, collision_avoidance" : "") +
+                        ")");
   };
   return p;
 }
