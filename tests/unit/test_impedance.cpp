@@ -1,5 +1,6 @@
 // impedance (seed 002 sec. III-A): the double diagonalization of footnote 2 and the simulated step
 // against the linear closed loop of a hand-derived planar 2R.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -521,6 +522,13 @@ TEST(Impedance, RunPastAnObstacleNeverTouchesItAndStaysPassive) {
   o.collision.space = TermSpace::Null;
   const ImpedanceResult through = analyseImpedance(sc.robot, s, o);
   EXPECT_LT(*through.min_pair_distance_m, 0);
+  // review 002 #1: the pair is listed at the level it acts on, and the N = 0 warning counts it (the 2R has
+  // 2 joints for 2 task axes: not redundant by construction, so the warning is expected by counting)
+  EXPECT_EQ(r.main_space_terms.back(), "point-pair collision avoidance (eq. 9-10)");
+  EXPECT_TRUE(r.warnings.empty() || r.warnings.front().find("N = 0") == std::string::npos);
+  EXPECT_EQ(through.null_space_terms.back(), "point-pair collision avoidance (eq. 9-10)");
+  EXPECT_TRUE(std::any_of(through.warnings.begin(), through.warnings.end(),
+                          [](const std::string& w) { return w.find("not redundant") != std::string::npos; }));
   std::printf("obstacle run: min surface distance %.4g m, final progress %.4g, largest energy rise %.3g J\n", *r.min_pair_distance_m,
               r.progress.back(), r.max_energy_increase_J);
 }

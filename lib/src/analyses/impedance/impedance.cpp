@@ -223,8 +223,11 @@ void taskPriorities(const Controller& ctl, const RobotModel& robot, const Impeda
     (o.end_stops.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("joint end stops (eq. 17)");
   if (o.singularity.on)
     (o.singularity.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("singularity avoidance (eq. 11-13)");
-  const bool null_terms =
-      (o.end_stops.on && o.end_stops.space == TermSpace::Null) || (o.singularity.on && o.singularity.space == TermSpace::Null);
+  if (o.collision.on)
+    (o.collision.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("point-pair collision avoidance (eq. 9-10)");
+  const bool null_terms = (o.end_stops.on && o.end_stops.space == TermSpace::Null) ||
+                          (o.singularity.on && o.singularity.space == TermSpace::Null) ||
+                          (o.collision.on && o.collision.space == TermSpace::Null);
   if (null_terms && !res.redundant)
     res.warnings.push_back(
         "the arm is not redundant for the task axes (N = 0): the null-space potentials have no effect; use \"space\": "
