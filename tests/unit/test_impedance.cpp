@@ -356,12 +356,21 @@ TEST(Impedance, RunTowardAJointLimitStopsShortOfIt) {
   o.end_stops.space = TermSpace::Null;
   const ImpedanceResult free_run = analyseImpedance(sc.robot, s, o);
   EXPECT_GT(maxQ2(free_run), upper + 0.1);
+  // review 002 #3: past the limit is reported (the set-point needs q2 = 167.6 deg > 150 deg, hand calculation
+  // above), and a null-space potential leaves max_energy_increase_J uncertified (null in the JSON)
+  EXPECT_LT(free_run.min_limit_distance, 0);
+  EXPECT_TRUE(std::any_of(free_run.warnings.begin(), free_run.warnings.end(),
+                          [](const std::string& w) { return w.find("joint 'j2' went") != std::string::npos; }));
+  EXPECT_FALSE(free_run.energy_note.empty());
+  EXPECT_TRUE(toJson(free_run)["potentials"]["max_energy_increase_J"].is_null());
   o.end_stops.space = TermSpace::Main;
   const ImpedanceResult r = analyseImpedance(sc.robot, s, o);
   EXPECT_LT(maxQ2(r), upper);
   EXPECT_GT(r.min_limit_distance, 0);
   EXPECT_EQ(r.min_limit_joint, "j2");
   EXPECT_EQ(r.main_space_terms.size(), 2u);  // the impedance and the end stops
+  EXPECT_TRUE(r.energy_note.empty());
+  EXPECT_TRUE(std::none_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("went") != std::string::npos; }));
 }
 
 TEST(Impedance, RunTowardTheStretchedSingularityKeepsTheManipulability) {

@@ -152,6 +152,9 @@ struct ImpedanceResult {
   std::optional<double> min_pair_distance_m;  ///< eq. 9-10: the smallest surface distance of a point pair over the run
   std::string min_limit_joint;
   double max_energy_increase_J = 0;  ///< the largest rise of energy_J over any earlier sample (0: non-increasing)
+  /// non-empty: max_energy_increase_J certifies nothing and is written null, with this note (a potential in
+  /// the null space: N tau is not the gradient of the V counted in energy_J)
+  std::string energy_note;
 };
 
 /// The potential terms and the energy at one state (the controller's own computation; for the

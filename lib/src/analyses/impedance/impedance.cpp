@@ -228,6 +228,10 @@ void taskPriorities(const Controller& ctl, const RobotModel& robot, const Impeda
   const bool null_terms = (o.end_stops.on && o.end_stops.space == TermSpace::Null) ||
                           (o.singularity.on && o.singularity.space == TermSpace::Null) ||
                           (o.collision.on && o.collision.space == TermSpace::Null);
+  if (null_terms)
+    res.energy_note =
+        "a potential in the null space: N (-dV/dq) is not the gradient of the V counted in energy_J, so the rise "
+        "certifies nothing (max_energy_increase_J null)";
   if (null_terms && !res.redundant)
     res.warnings.push_back(
         "the arm is not redundant for the task axes (N = 0): the null-space potentials have no effect; use \"space\": "

@@ -56,7 +56,8 @@ OJson toJson(const ImpedanceResult& r) {
     po["min_pair_distance_m"] = optJson(r.min_pair_distance_m);
     po["energy_initial_J"] = r.energy_J.front();
     po["energy_final_J"] = r.energy_J.back();
-    po["max_energy_increase_J"] = r.max_energy_increase_J;
+    po["max_energy_increase_J"] = r.energy_note.empty() ? OJson(r.max_energy_increase_J) : OJson(nullptr);
+    if (!r.energy_note.empty()) po["energy_note"] = r.energy_note;
     j["potentials"] = po;
   }
   j["warnings"] = r.warnings;
