@@ -469,6 +469,19 @@ TEST(Impedance, PotentialBlocksAndASecondTcpNameTheirPath) {
   EXPECT_FALSE(parseImpedanceOptions(loadConfig(f)).potentials());  // off by default
 }
 
+TEST(Impedance, PlatformRunReportsNoPassivityNumber) {
+  // review 002 #2: with the platform's admittance (eq. 2) the base bodies move under prescribed motion, so
+  // calcKineticEnergy + springs is no storage function (by construction: the admittance's own 1/2 v^T M_b v
+  // is not in it, and the base bodies' kinetic energy is driven by the motion): no passivity number.
+  const std::string f = kSrc + "/configs/scenarios/ur3e-scout-impedance.json";
+  const Scenario sc = loadConfig(f, {{"impedance.end_stops", "{\"space\": \"main\"}"}, {"impedance.duration_s", "0.05"}});
+  ImpedanceOptions o = parseImpedanceOptions(sc);
+  ASSERT_TRUE(o.platform);
+  const ImpedanceResult r = analyseImpedance(sc.robot, sc.state, o);
+  EXPECT_NE(r.energy_note.find("platform"), std::string::npos);
+  EXPECT_TRUE(toJson(r)["potentials"]["max_energy_increase_J"].is_null());
+}
+
 TEST(Impedance, PointPairTorqueIsMinusTheFiniteDifferenceGradientOfItsEnergy) {
   // seed 002 eq. 9-10 on the 2R at q = (0.3, 160 deg): an obstacle point 0.08 m from the tool and a
   // self-collision pair (0.3 m along l2, 0.2 m along l1), spheres of radius sum 0.02 m, activation 0.4 m,

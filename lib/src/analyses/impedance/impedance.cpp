@@ -228,7 +228,11 @@ void taskPriorities(const Controller& ctl, const RobotModel& robot, const Impeda
   const bool null_terms = (o.end_stops.on && o.end_stops.space == TermSpace::Null) ||
                           (o.singularity.on && o.singularity.space == TermSpace::Null) ||
                           (o.collision.on && o.collision.space == TermSpace::Null);
-  if (null_terms)
+  if (o.platform)
+    res.energy_note =
+        "passivity not applicable with a platform: energy_J (the kinetic energy of the prescribed base bodies, without "
+        "the admittance's virtual 1/2 v^T M_b v) is not a storage function (max_energy_increase_J null)";
+  else if (null_terms)
     res.energy_note =
         "a potential in the null space: N (-dV/dq) is not the gradient of the V counted in energy_J, so the rise "
         "certifies nothing (max_energy_increase_J null)";
