@@ -532,6 +532,10 @@ hs_cli_test(bad.impedance.singularity.space ARGS impedance --config tests/cli/da
 hs_cli_test(bad.impedance.collision.link ARGS impedance --config tests/cli/data/impedance-two-link.json
             --set "impedance.collision_avoidance={\"pairs\": [{\"a\": {\"link\": \"l3\"}, \"b\": {\"point\": [1, 0, 0]}}]}" EXIT 3
             STDERR_HAS "/impedance/collision_avoidance/pairs/0/a/link")
+# a point pair in contact at the start is an input error at its path (review 002 #9)
+hs_cli_test(bad.impedance.collision.contact ARGS impedance --config tests/cli/data/impedance-two-link.json
+            --set "impedance.collision_avoidance={\"pairs\": [{\"a\": {\"link\": \"l2\", \"xyz\": [0.6, 0, 0]}, \"b\": {\"link\": \"l1\", \"xyz\": [0.8, 0, 0]}}], \"radius_m\": 0.7}"
+            EXIT 3 STDERR_HAS "/impedance/collision_avoidance/pairs/0: this point pair")
 # seed 002's two TCPs (eq. 4, 7) are not built: a second point is refused, naming its path
 hs_cli_test(bad.impedance.second-tcp ARGS impedance --config tests/cli/data/impedance-two-link.json
             --set "impedance.point=[{\"link\": \"l2\"}, {\"link\": \"l2\"}]" EXIT 3 STDERR_HAS "/impedance/point/1: a second TCP")

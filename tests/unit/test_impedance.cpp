@@ -458,6 +458,13 @@ TEST(Impedance, PotentialBlocksAndASecondTcpNameTheirPath) {
   EXPECT_EQ(pointer({{"impedance.collision_avoidance",
                       "{\"pairs\": [{\"a\": {\"link\": \"link6\"}, \"b\": {\"point\": [1, 0, 0]}}], \"activation_m\": -1}"}}),
             "/impedance/collision_avoidance/activation_m");
+  // review 002 #9: sizes that overflow V are refused at parse time (the UR3e's widest joint range is 720 deg,
+  // 12.57 rad; m_0 <= 1e3, activation_m <= 100 m), not by a failed run
+  EXPECT_EQ(pointer({{"impedance.end_stops", "{\"activation_rad\": 1e200}"}}), "/impedance/end_stops/activation_rad");
+  EXPECT_EQ(pointer({{"impedance.singularity_avoidance", "{\"m_0\": 1e200}"}}), "/impedance/singularity_avoidance/m_0");
+  EXPECT_EQ(pointer({{"impedance.collision_avoidance",
+                      "{\"pairs\": [{\"a\": {\"link\": \"link6\"}, \"b\": {\"point\": [1, 0, 0]}}], \"activation_m\": 1e200}"}}),
+            "/impedance/collision_avoidance/activation_m");
   // seed 002 eq. 4, 7 (two TCPs) are not built: a second point is refused at its path
   EXPECT_EQ(pointer({{"impedance.point", "[{\"link\": \"link6\"}, {\"link\": \"link6\"}]"}}), "/impedance/point/1");
   const ImpedanceOptions o = parseImpedanceOptions(
@@ -510,6 +517,29 @@ TEST(Impedance, PointPairTorqueIsMinusTheFiniteDifferenceGradientOfItsEnergy) {
   const Eigen::VectorXd g = fdGradient(
       s, [&](const RobotState& x) { return impedanceTermsAt(sc.robot, x, o).collision_energy_J; }, 1e-7);
   EXPECT_NEAR((t.collision_torque_Nm + g).norm(), 0, 1e-6 * g.norm()) << t.collision_torque_Nm.transpose() << " vs " << -g.transpose();
+}
+
+TEST(Impedance, PairInContactAtTheStartNamesItsPath) {
+  // review 002 #9: pair 1 puts the obstacle on the tool point itself (surface distance -radius by
+  // construction); pair 0 is 1 m away. An input error (exit 3) at that pair's path, naming the file.
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  o.source_file = "scenario.json";
+  RobotState s = sc.state;
+  s.q << 0.3, 1.0;
+  s.qdot.setZero();
+  const Eigen::Vector3d tool = twoLinkTool(s.q[0], s.q[1]);
+  o.collision.on = true;
+  o.collision.pairs = {{"l2", "", Eigen::Vector3d(0.6, 0, 0), tool + Eigen::Vector3d(1, 0, 0)}, {"l2", "", Eigen::Vector3d(0.6, 0, 0), tool}};
+  o.collision.radius_m = 0.02;
+  try {
+    analyseImpedance(sc.robot, s, o);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "/impedance/collision_avoidance/pairs/1");
+    EXPECT_EQ(e.file(), "scenario.json");
+    EXPECT_NE(e.message().find("-0.02 m"), std::string::npos) << e.message();
+  }
 }
 
 TEST(Impedance, RunPastAnObstacleNeverTouchesItAndStaysPassive) {

@@ -44,6 +44,9 @@ inline constexpr double kImpedanceMaxSamples = 1e5;
 inline constexpr double kImpedanceMaxSteps = 2e5;
 inline constexpr double kImpedanceStepFactor = 5;
 inline constexpr long kImpedanceStepFloor = 2000;
+/// parse-time bounds of the potentials (a huge m_0 or activation distance makes V overflow: exit 3, not 1)
+inline constexpr double kImpedanceMaxM0 = 1e3;              ///< singularity_avoidance.m_0, m^(translation rows)
+inline constexpr double kImpedanceMaxActivation_m = 100;  ///< collision_avoidance.activation_m
 
 /// The priority level of a term (seed 002 eq. 21): Main adds it unprojected to the main task's torque
 /// J^T F (the level of the tight collision avoidance tau_ca,I, which the task cannot override), Null
@@ -93,6 +96,7 @@ struct CollisionAvoidanceOptions {
 };
 
 struct ImpedanceOptions {
+  std::string source_file;                            ///< the scenario file (for messages)
   std::string link;                                   ///< the controlled point (default: the tool)
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  ///< on `link`, in its frame ("point.xyz")
   TaskAxes axes = TaskAxes::Trans;                    ///< "trans" (3), "all" (6: [v; w]), "xy" (2)

@@ -213,6 +213,7 @@ void Controller::collisionAvoidance(const st::State& s) const {
   tau_ca = Eigen::VectorXd::Zero(na);
   V_ca = 0;
   pair_distance = std::numeric_limits<double>::infinity();
+  pair_nearest = -1;
   const CollisionAvoidanceOptions& c = o->collision;
   if (!c.on) return;
   auto point = [&](st::MobilizedBodyIndex b, const st::Vec3& p, Eigen::Vector3d& x, Eigen::Vector3d& v, Eigen::MatrixXd& Jt) {
@@ -235,7 +236,10 @@ void Controller::collisionAvoidance(const st::State& s) const {
     point(pair_b[i], station_b[i], xb, vb, Jb);
     const Eigen::Vector3d r = xa - xb;
     const double len = r.norm(), d = len - c.radius_m;
-    pair_distance = std::min(pair_distance, d);
+    if (d < pair_distance) {
+      pair_distance = d;
+      pair_nearest = static_cast<int>(i);
+    }
     if (!(d < c.activation_m) || !(len > 0)) continue;
     const Eigen::Vector3d n = r / len;
     const auto [V, dV] = endStopSpring(d, c.activation_m, c.stiffness_N_per_m);  // the same progressive spring

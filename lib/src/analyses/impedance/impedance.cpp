@@ -244,8 +244,9 @@ void taskPriorities(const Controller& ctl, const RobotModel& robot, const Impeda
     throw AnalysisError("joint '" + robot.joints[static_cast<size_t>(ctl.limit_joint)].name +
                         "' starts at or beyond its limit: the end stops (eq. 17) need a start inside the limits");
   if (o.collision.on && !(ctl.pair_distance > 0))
-    throw AnalysisError("a point pair of the collision avoidance (eq. 9-10) starts in contact (surface distance " +
-                        impedance::fmtShort(ctl.pair_distance) + " m): the start must keep every pair apart");
+    throw InputError(o.source_file, "/impedance/collision_avoidance/pairs/" + std::to_string(std::max(ctl.pair_nearest, 0)),
+                     "this point pair of the collision avoidance (eq. 9-10) starts in contact (surface distance " +
+                         impedance::fmtShort(ctl.pair_distance) + " m at the start): the start must keep every pair apart");
 }
 
 ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o) {

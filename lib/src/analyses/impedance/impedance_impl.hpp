@@ -57,6 +57,7 @@ struct Controller {
   mutable Eigen::VectorXd tau_ca;           ///< eq. 9-10 (with its damping); per arm joint
   mutable double V_lim = 0, V_sa = 0, m_kin = 0, V_ca = 0;
   mutable double pair_distance = 0;                       ///< the smallest surface distance of the point pairs
+  mutable int pair_nearest = -1;                          ///< that pair's index in o.collision.pairs
   std::vector<SimTK::MobilizedBodyIndex> pair_a, pair_b;  ///< per pair (pair_b invalid: a world point)
   std::vector<SimTK::Vec3> station_a, station_b;
   mutable double limit_distance = 0;  ///< the smallest distance of an arm joint to a limit

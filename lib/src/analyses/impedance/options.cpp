@@ -1,4 +1,5 @@
 // impedance options (docs/formats.md "impedance"): read and validate the scenario's "impedance" block.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -99,8 +100,14 @@ void readEndStops(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
   e.damping_Nms_per_rad = b->number("damping_Nms_per_rad", e.damping_Nms_per_rad, Check::NonNegative);
   e.space = readSpace(*b);
   bool any = false;
-  for (const auto& j : r.joints) any = any || j.limits.lower > -1e8 || j.limits.upper < 1e8;
+  double range = 0;  // the widest two-sided joint range: a larger activation distance covers every joint's whole range
+  for (const auto& j : r.joints) {
+    any = any || j.limits.lower > -1e8 || j.limits.upper < 1e8;
+    if (j.limits.lower > -1e8 && j.limits.upper < 1e8) range = std::max(range, j.limits.upper - j.limits.lower);
+  }
   if (!any) b->fail("no joint of robot '" + r.name + "' has limits: the end stops (eq. 17) would never act");
+  if (range > 0 && e.activation_rad > range)
+    b->failKey("activation_rad", "must be <= the widest joint range " + fmtNum(range) + " rad (m if prismatic), got " + fmtNum(e.activation_rad));
   b->finish();
 }
 
@@ -113,6 +120,7 @@ void readSingularity(const JsonView& v, ImpedanceOptions& o) {
   sa.on = true;
   sa.k_s = b->number("k_s", sa.k_s, Check::Positive);
   sa.m_0 = b->number("m_0", sa.m_0, Check::Positive);
+  if (sa.m_0 > kImpedanceMaxM0) b->failKey("m_0", "must be <= " + fmtNum(kImpedanceMaxM0) + " (m^rows: far above any arm's m), got " + fmtNum(sa.m_0));
   sa.space = readSpace(*b);
   b->finish();
 }
@@ -153,6 +161,8 @@ void readCollision(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) 
   }
   c.radius_m = b->number("radius_m", c.radius_m, Check::NonNegative);
   c.activation_m = b->number("activation_m", c.activation_m, Check::Positive);
+  if (c.activation_m > kImpedanceMaxActivation_m)
+    b->failKey("activation_m", "must be <= " + fmtNum(kImpedanceMaxActivation_m) + " m, got " + fmtNum(c.activation_m));
   c.stiffness_N_per_m = b->number("stiffness_N_per_m", c.stiffness_N_per_m, Check::Positive);
   c.damping_Ns_per_m = b->number("damping_Ns_per_m", c.damping_Ns_per_m, Check::NonNegative);
   c.space = b->choice("space", {"main", "null"}, "main") == "main" ? TermSpace::Main : TermSpace::Null;
@@ -171,6 +181,7 @@ ImpedanceOptions parseImpedanceOptions(const Scenario& sc) {
   JsonView v(it == sc.blocks.end() ? empty : it->second, sc.file, "/impedance");
   v.requireObject();
   v.allow({"source", "notes"});
+  o.source_file = sc.file;
   readPoint(v, r, o);
   o.axes = readTaskAxes(v, "axes", {TaskAxes::Trans, TaskAxes::All, TaskAxes::XY}, TaskAxes::Trans);
   o.stiffness_trans_N_per_m = readStiffness(v, "stiffness_N_per_m", o.stiffness_trans_N_per_m);
