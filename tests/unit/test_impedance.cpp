@@ -519,6 +519,35 @@ TEST(Impedance, PointPairTorqueIsMinusTheFiniteDifferenceGradientOfItsEnergy) {
   EXPECT_NEAR((t.collision_torque_Nm + g).norm(), 0, 1e-6 * g.norm()) << t.collision_torque_Nm.transpose() << " vs " << -g.transpose();
 }
 
+TEST(Impedance, PointPairDampingActsOnTheArmRatesAlongThePair) {
+  // review 002 #6: eq. 9's damping along the pair, -c (rho - d)/rho d', with d' = n^T (J_a - J_b) q'_arm, so its
+  // power q'^T tau = -c zone d'^2 <= 0. Hand calculation on the 2R: obstacle 0.1 m from the tool along
+  // u = (0.6, 0.8), tool Jacobian J = [[-l1 s1 - l2 s12, -l2 s12], [l1 c1 + l2 c12, l2 c12]] (b is a world point,
+  // J_b = 0), n = -u; the spring part is the same at any q' (the FD test above), so tau(q') - tau(0) is the damping.
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  RobotState s = sc.state;
+  s.q << 0.3, 1.2;
+  s.qdot.setZero();
+  const Eigen::Vector3d u(0.6, 0.8, 0), tool = twoLinkTool(s.q[0], s.q[1]);
+  o.collision.on = true;
+  o.collision.pairs = {{"l2", "", Eigen::Vector3d(0.6, 0, 0), tool + 0.1 * u}};
+  o.collision.radius_m = 0.02;
+  o.collision.activation_m = 0.2;
+  o.collision.damping_Ns_per_m = 30;
+  const ImpedanceTerms t0 = impedanceTermsAt(sc.robot, s, o);
+  s.qdot << 0.7, -0.4;
+  const ImpedanceTerms t1 = impedanceTermsAt(sc.robot, s, o);
+  const double s1 = std::sin(s.q[0]), c1 = std::cos(s.q[0]), s12 = std::sin(s.q[0] + s.q[1]), c12 = std::cos(s.q[0] + s.q[1]);
+  Eigen::Matrix2d J;
+  J << -0.8 * s1 - 0.6 * s12, -0.6 * s12, 0.8 * c1 + 0.6 * c12, 0.6 * c12;
+  const Eigen::Vector2d n = -u.head<2>(), qd = s.qdot;
+  const double ddot = n.dot(J * qd), zone = 1 - (0.1 - 0.02) / 0.2;
+  const Eigen::Vector2d expected = J.transpose() * n * (-30 * zone * ddot);
+  EXPECT_NEAR((t1.collision_torque_Nm - t0.collision_torque_Nm - expected).norm(), 0, 1e-9 * expected.norm()) << expected.transpose();
+  EXPECT_LT(qd.dot(t1.collision_torque_Nm - t0.collision_torque_Nm), 0);  // dissipative
+}
+
 TEST(Impedance, PairInContactAtTheStartNamesItsPath) {
   // review 002 #9: pair 1 puts the obstacle on the tool point itself (surface distance -radius by
   // construction); pair 0 is 1 m away. An input error (exit 3) at that pair's path, naming the file.

@@ -216,24 +216,24 @@ void Controller::collisionAvoidance(const st::State& s) const {
   pair_nearest = -1;
   const CollisionAvoidanceOptions& c = o->collision;
   if (!c.on) return;
-  auto point = [&](st::MobilizedBodyIndex b, const st::Vec3& p, Eigen::Vector3d& x, Eigen::Vector3d& v, Eigen::MatrixXd& Jt) {
+  auto point = [&](st::MobilizedBodyIndex b, const st::Vec3& p, Eigen::Vector3d& x, Eigen::MatrixXd& Jt) {
     Jt = Eigen::MatrixXd::Zero(3, na);
     if (!b.isValid()) {  // a world point (an obstacle, eq. 10)
       x = toEigen(p);
-      v.setZero();
       return;
     }
     const st::MobilizedBody& mb = m->matter.getMobilizedBody(b);
     x = toEigen(mb.findStationLocationInGround(s, p));
-    v = toEigen(mb.findStationVelocityInGround(s, p));
     const Eigen::MatrixXd J6 = frameJacobianVW(m->matter, s, b, p);
     for (Eigen::Index a = 0; a < na; ++a) Jt.col(a) = J6.col(arm_u[static_cast<size_t>(a)]).head<3>();
   };
+  Eigen::VectorXd qd(na);
+  for (Eigen::Index a = 0; a < na; ++a) qd[a] = s.getU()[arm_u[static_cast<size_t>(a)]];
   for (size_t i = 0; i < pair_a.size(); ++i) {
-    Eigen::Vector3d xa, va, xb, vb;
+    Eigen::Vector3d xa, xb;
     Eigen::MatrixXd Ja, Jb;
-    point(pair_a[i], station_a[i], xa, va, Ja);
-    point(pair_b[i], station_b[i], xb, vb, Jb);
+    point(pair_a[i], station_a[i], xa, Ja);
+    point(pair_b[i], station_b[i], xb, Jb);
     const Eigen::Vector3d r = xa - xb;
     const double len = r.norm(), d = len - c.radius_m;
     if (d < pair_distance) {
@@ -243,7 +243,9 @@ void Controller::collisionAvoidance(const st::State& s) const {
     if (!(d < c.activation_m) || !(len > 0)) continue;
     const Eigen::Vector3d n = r / len;
     const auto [V, dV] = endStopSpring(d, c.activation_m, c.stiffness_N_per_m);  // the same progressive spring
-    const double ddot = n.dot(va - vb), zone = 1 - d / c.activation_m;
+    // d' from the arm's joint rates only (n^T (J_a - J_b) q'_arm): the torque maps through the arm's columns
+    // alone, so this keeps the damping's power -c zone d'^2 <= 0 when the platform moves the base (review 002 #6)
+    const double ddot = n.dot((Ja - Jb) * qd), zone = 1 - d / c.activation_m;
     V_ca += V;
     tau_ca += (Ja - Jb).transpose() * n * (-dV - c.damping_Ns_per_m * zone * ddot);  // eq. 9: -dV/dq - D_q,ca(q) q'
   }
