@@ -643,6 +643,11 @@ TEST(Impedance, NullSpacePotentialDoesNotDisturbTheTaskButAMainOneDoes) {
   const ImpedanceResult c = analyseImpedance(robot, s, o);
   EXPECT_LT((a.tool[1] - b.tool[1]).norm(), 1e-7);
   EXPECT_GT((a.tool[1] - c.tool[1]).norm(), 1e-6);
+  // review 002 #5: the null-space term must act (dropping N tau_null would make b equal a). Closed form: the
+  // task torque J^T F alone gives no null-space speed, (I - J^+ J) M^-1 J^T = M^-1 J^T - M^-1 J^T Lambda J M^-1 J^T
+  // = 0, so a's null_speed is 0 up to second order in t while b's grows as t (I - J^+ J) M^-1 N tau_sa != 0.
+  EXPECT_GT(b.null_speed.back(), 100 * a.null_speed.back() + 1e-9);
+  std::printf("null-space speed at 2 ms: %.3g rad/s (null-space potential), %.3g rad/s (none)\n", b.null_speed.back(), a.null_speed.back());
   EXPECT_EQ(b.null_space_terms.back(), "singularity avoidance (eq. 11-13)");
   EXPECT_EQ(c.main_space_terms.back(), "singularity avoidance (eq. 11-13)");
   std::printf("null vs main: tool offset %.3g m (null), %.3g m (main), |tau_sa| %.4g N m\n", (a.tool[1] - b.tool[1]).norm(),
