@@ -370,6 +370,12 @@ TEST(Impedance, RunTowardAJointLimitStopsShortOfIt) {
   EXPECT_EQ(r.min_limit_joint, "j2");
   EXPECT_EQ(r.main_space_terms.size(), 2u);  // the impedance and the end stops
   EXPECT_TRUE(r.energy_note.empty());
+  // review 002 #10: the series' min_limit_distance column exists because j1, j2 have limits; without any
+  // limited joint it is left out (as the JSON's null), never written as 0
+  EXPECT_NE(seriesCsv(r).find("min_limit_distance"), std::string::npos);
+  ImpedanceResult nolim = r;
+  nolim.min_limit_joint.clear();
+  EXPECT_EQ(seriesCsv(nolim).find("min_limit_distance"), std::string::npos);
   EXPECT_TRUE(std::none_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("went") != std::string::npos; }));
 }
 

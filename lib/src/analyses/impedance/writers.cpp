@@ -79,11 +79,14 @@ std::string seriesCsv(const ImpedanceResult& r) {
   Table t;
   t.header = {"t_s", "progress", "tool_x_m", "tool_y_m", "tool_z_m", "base_x_m", "base_y_m", "base_yaw_rad", "null_space_speed_rad_s"};
   const bool pot = !r.energy_J.empty();  // with the potentials: energy, manipulability, nearest limit
-  if (pot) t.header.insert(t.header.end(), {"energy_J", "manipulability", "min_limit_distance"});
+  const bool lim = pot && !r.min_limit_joint.empty();  // min_limit_distance only when some arm joint has limits (JSON null otherwise)
+  if (pot) t.header.insert(t.header.end(), {"energy_J", "manipulability"});
+  if (lim) t.header.push_back("min_limit_distance");
   for (size_t k = 0; k < r.t.size(); ++k) {
     t.rows.push_back(
         {r.t[k], r.progress[k], r.tool[k].x(), r.tool[k].y(), r.tool[k].z(), r.base[k].x(), r.base[k].y(), r.base[k].z(), r.null_speed[k]});
-    if (pot) t.rows.back().insert(t.rows.back().end(), {r.energy_J[k], r.manipulability[k], r.limit_distance[k]});
+    if (pot) t.rows.back().insert(t.rows.back().end(), {r.energy_J[k], r.manipulability[k]});
+    if (lim) t.rows.back().push_back(r.limit_distance[k]);
   }
   return toCsvText(t);
 }
