@@ -45,7 +45,7 @@ inline constexpr double kImpedanceMaxSteps = 2e5;
 inline constexpr double kImpedanceStepFactor = 5;
 inline constexpr long kImpedanceStepFloor = 2000;
 /// parse-time bounds of the potentials (a huge m_0 or activation distance makes V overflow: exit 3, not 1)
-inline constexpr double kImpedanceMaxM0 = 1e3;              ///< singularity_avoidance.m_0, m^(translation rows)
+inline constexpr double kImpedanceMaxM0 = 1e3;            ///< singularity_avoidance.m_0, m^(translation rows)
 inline constexpr double kImpedanceMaxActivation_m = 100;  ///< collision_avoidance.activation_m
 
 /// The priority level of a term (seed 002 eq. 21): Main adds it unprojected to the main task's torque
@@ -59,10 +59,10 @@ const char* toString(TermSpace s);
 /// seed 002 eq. 17: unilateral springs at each joint's limits. d the distance to a limit (q - lower or
 /// upper - q), rho the activation distance, k the stiffness at d = rho:
 /// V = 1/2 k rho (rho - d)^2 / d for 0 < d < rho (0 beyond rho), so dV/dd = -(k rho / 2) (rho^2 / d^2 - 1)
-/// and the stiffness k (rho / d)^3 grows without bound at the limit ("designed progressively", sec.
-/// III-B.5); below d = 1e-3 rho V continues linearly (finite). Optional damping -c (rho - d) / rho q'
-/// inside the zone (a configuration-dependent damping as D_q,ca(q) of eq. 9; eq. 17 itself has none).
-/// Joints without limits are never active. Prismatic joints: m, N/m, N s/m.
+/// and the stiffness k (rho / d)^3 grows without bound at the limit (hs-tool's form: the paper asks for
+/// springs "designed progressively", sec. III-B.5, and gives no closed form); below d = 1e-3 rho V continues linearly (finite). Optional
+/// damping -c (rho - d) / rho q' inside the zone (a configuration-dependent damping as D_q,ca(q) of eq. 9; eq. 17 itself has none). Joints
+/// without limits are never active. Prismatic joints: m, N/m, N s/m.
 struct EndStopOptions {
   bool on = false;
   double activation_rad = 0.2;
@@ -78,12 +78,13 @@ struct SingularityAvoidanceOptions {
   TermSpace space = TermSpace::Null;
 };
 
-/// seed 002 eq. 9 (with eq. 10's obstacle form): repulsive potentials between point pairs, each point a
-/// sphere centre on a link (or, for b, a fixed world point: an obstacle). d = |p_a - p_b| - radius_m
+/// seed 002 eq. 9: repulsive potentials between point pairs, each point a sphere centre on a link (or,
+/// for b, a fixed world point: an obstacle, eq. 9 with a fixed partner; eq. 10, the platform's repulsion
+/// on X_odo, is not built). d = |p_a - p_b| - radius_m
 /// (the two spheres' radii summed), rho = activation_m, k = stiffness_N_per_m: the progressive spring of
 /// the end stops, V = 1/2 k rho (rho - d)^2 / d for d < rho, and the damping of eq. 9's D_q,ca(q) along
-/// the pair: -c (rho - d)/rho d'. tau = -(dV/dq)^T - D_q,ca q' = (J_a - J_b)^T n (-dV/dd - c (rho - d)/rho d'),
-/// n the unit vector from b to a, J the points' translational arm Jacobians.
+/// the pair: -c (rho - d)/rho d', d' = n^T (J_a - J_b) q'_arm. tau = -(dV/dq)^T - D_q,ca q' = (J_a - J_b)^T n (-dV/dd - c (rho - d)/rho
+/// d'), n the unit vector from b to a, J the points' translational arm Jacobians.
 struct PointPair {
   std::string link_a, link_b;                                                    ///< link_b empty: b is the world point p_b
   Eigen::Vector3d p_a = Eigen::Vector3d::Zero(), p_b = Eigen::Vector3d::Zero();  ///< link frames (p_b: world if link_b empty)
@@ -149,7 +150,7 @@ struct ImpedanceResult {
   // the potentials (filled when o.potentials()): task priorities (eq. 21-23), energy and the distances
   std::vector<std::string> main_space_terms, null_space_terms;
   std::vector<Eigen::VectorXd> q;      ///< arm joint positions per sample (rad or m)
-  std::vector<double> energy_J;        ///< kinetic + impedance spring 1/2 e^T K e + end stops + singularity potential
+  std::vector<double> energy_J;        ///< kinetic + impedance spring 1/2 e^T K e + end stops + singularity potential + point pairs
   std::vector<double> manipulability;  ///< m_kin of the task rows (eq. 11) per sample
   std::vector<double> limit_distance;  ///< the smallest distance of an arm joint to its limit per sample
   double min_manipulability = 0, min_limit_distance = 0;

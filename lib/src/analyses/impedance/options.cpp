@@ -107,7 +107,8 @@ void readEndStops(const JsonView& v, const RobotModel& r, ImpedanceOptions& o) {
   }
   if (!any) b->fail("no joint of robot '" + r.name + "' has limits: the end stops (eq. 17) would never act");
   if (range > 0 && e.activation_rad > range)
-    b->failKey("activation_rad", "must be <= the widest joint range " + fmtNum(range) + " rad (m if prismatic), got " + fmtNum(e.activation_rad));
+    b->failKey("activation_rad",
+               "must be <= the widest joint range " + fmtNum(range) + " rad (m if prismatic), got " + fmtNum(e.activation_rad));
   b->finish();
 }
 
@@ -120,7 +121,8 @@ void readSingularity(const JsonView& v, ImpedanceOptions& o) {
   sa.on = true;
   sa.k_s = b->number("k_s", sa.k_s, Check::Positive);
   sa.m_0 = b->number("m_0", sa.m_0, Check::Positive);
-  if (sa.m_0 > kImpedanceMaxM0) b->failKey("m_0", "must be <= " + fmtNum(kImpedanceMaxM0) + " (m^rows: far above any arm's m), got " + fmtNum(sa.m_0));
+  if (sa.m_0 > kImpedanceMaxM0)
+    b->failKey("m_0", "must be <= " + fmtNum(kImpedanceMaxM0) + " (m^rows: far above any arm's m), got " + fmtNum(sa.m_0));
   sa.space = readSpace(*b);
   b->finish();
 }

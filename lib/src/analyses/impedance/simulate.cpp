@@ -258,9 +258,10 @@ void summarise(MultibodyImpl& m, const Controller& ctl, const SimulationEnd& end
   res.final_null_space_motion_rad = finalNullSpaceMotion(m, ctl, end, robot, state);
   addWarnings(robot, o, res);
   if (!res.min_limit_joint.empty() && res.min_limit_distance < 0)
-    res.warnings.push_back("joint '" + res.min_limit_joint + "' went " + fmtShort(-res.min_limit_distance) +
-                           " rad (m if prismatic) past its limit (min_limit_distance < 0): the end stops did not hold it (off, or in the null space of a "
-                           "task that leaves none)");
+    res.warnings.push_back(
+        "joint '" + res.min_limit_joint + "' went " + fmtShort(-res.min_limit_distance) +
+        " rad (m if prismatic) past its limit (min_limit_distance < 0): the end stops did not hold it (off, or in the null space of a "
+        "task that leaves none)");
   if (res.min_pair_distance_m && *res.min_pair_distance_m < 0)
     res.warnings.push_back("a point pair of the collision avoidance (eq. 9-10) interpenetrated by " + fmtShort(-*res.min_pair_distance_m) +
                            " m (min_pair_distance_m < 0): the avoidance did not keep it apart");

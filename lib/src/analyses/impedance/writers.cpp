@@ -78,7 +78,7 @@ Table toTable(const ImpedanceResult& r) {
 std::string seriesCsv(const ImpedanceResult& r) {
   Table t;
   t.header = {"t_s", "progress", "tool_x_m", "tool_y_m", "tool_z_m", "base_x_m", "base_y_m", "base_yaw_rad", "null_space_speed_rad_s"};
-  const bool pot = !r.energy_J.empty();  // with the potentials: energy, manipulability, nearest limit
+  const bool pot = !r.energy_J.empty();                // with the potentials: energy, manipulability, nearest limit
   const bool lim = pot && !r.min_limit_joint.empty();  // min_limit_distance only when some arm joint has limits (JSON null otherwise)
   if (pot) t.header.insert(t.header.end(), {"energy_J", "manipulability"});
   if (lim) t.header.push_back("min_limit_distance");
