@@ -565,7 +565,8 @@ TEST(Impedance, PairInContactAtTheStartNamesItsPath) {
   s.qdot.setZero();
   const Eigen::Vector3d tool = twoLinkTool(s.q[0], s.q[1]);
   o.collision.on = true;
-  o.collision.pairs = {{"l2", "", Eigen::Vector3d(0.6, 0, 0), tool + Eigen::Vector3d(1, 0, 0)}, {"l2", "", Eigen::Vector3d(0.6, 0, 0), tool}};
+  o.collision.pairs = {{"l2", "", Eigen::Vector3d(0.6, 0, 0), tool + Eigen::Vector3d(1, 0, 0)},
+                       {"l2", "", Eigen::Vector3d(0.6, 0, 0), tool}};
   o.collision.radius_m = 0.02;
   try {
     analyseImpedance(sc.robot, s, o);
@@ -574,6 +575,23 @@ TEST(Impedance, PairInContactAtTheStartNamesItsPath) {
     EXPECT_EQ(e.pointer(), "/impedance/collision_avoidance/pairs/1");
     EXPECT_EQ(e.file(), "scenario.json");
     EXPECT_NE(e.message().find("-0.02 m"), std::string::npos) << e.message();
+  }
+}
+
+TEST(Impedance, PairThatNoArmJointMovesIsRefused) {
+  // review 002 #11: the 2R's base link is moved by neither j1 nor j2 (by the robot's tree), so a pair from it to
+  // a world point keeps its distance whatever q: refused at its path, exit 3
+  Scenario sc = loadConfig(kSrc + "/tests/cli/data/two-link.json");
+  ImpedanceOptions o = twoLinkOptions();
+  o.source_file = "scenario.json";
+  o.collision.on = true;
+  o.collision.pairs = {{"l2", "", Eigen::Vector3d(0.6, 0, 0), Eigen::Vector3d(5, 0, 0)},
+                       {"base", "", Eigen::Vector3d::Zero(), Eigen::Vector3d(5, 0, 0)}};
+  try {
+    analyseImpedance(sc.robot, sc.state, o);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "/impedance/collision_avoidance/pairs/1");
   }
 }
 

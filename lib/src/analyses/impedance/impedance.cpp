@@ -109,6 +109,24 @@ StartPose startPose(Multibody& sim, Controller& ctl, const RobotModel& robot, co
     res.joints.push_back(robot.joints[j].name);
   }
   ctl.base_u = sim.baseU();
+  // the arm joints upstream of a body (a set of joint numbers as a bit string); equal for both ends of a
+  // pair, no arm joint changes their distance: J_a - J_b = 0, the pair would count V and push nothing
+  auto movedBy = [&](const std::string& link) {
+    std::string bits(robot.dof(), '0');
+    if (link.empty()) return bits;
+    for (st::MobilizedBody b = m.body(link); b.getMobilizedBodyIndex() != st::GroundIndex; b = b.getParentMobilizedBody())
+      for (size_t j = 0; j < robot.dof(); ++j)
+        if (m.joints[j].getMobilizedBodyIndex() == b.getMobilizedBodyIndex()) bits[j] = '1';
+    return bits;
+  };
+  for (size_t i = 0; i < o.collision.pairs.size(); ++i) {
+    const PointPair& pp = o.collision.pairs[i];
+    if (movedBy(pp.link_a) == movedBy(pp.link_b))
+      throw InputError(o.source_file, "/impedance/collision_avoidance/pairs/" + std::to_string(i),
+                       "no arm joint moves link '" + pp.link_a + "' relative to " +
+                           (pp.link_b.empty() ? "the world point" : "link '" + pp.link_b + "'") +
+                           ": the pair (eq. 9) would count its V and never push");
+  }
   for (const auto& pp : o.collision.pairs) {  // eq. 9-10's point pairs
     ctl.pair_a.push_back(m.body(pp.link_a).getMobilizedBodyIndex());
     ctl.station_a.push_back(m.stationOnBody(pp.link_a, pp.p_a));
@@ -224,7 +242,8 @@ void taskPriorities(const Controller& ctl, const RobotModel& robot, const Impeda
   if (o.singularity.on)
     (o.singularity.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("singularity avoidance (eq. 11-13)");
   if (o.collision.on)
-    (o.collision.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("point-pair collision avoidance (eq. 9-10)");
+    (o.collision.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms)
+        .push_back("point-pair collision avoidance (eq. 9-10)");
   const bool null_terms = (o.end_stops.on && o.end_stops.space == TermSpace::Null) ||
                           (o.singularity.on && o.singularity.space == TermSpace::Null) ||
                           (o.collision.on && o.collision.space == TermSpace::Null);
