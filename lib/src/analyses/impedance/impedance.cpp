@@ -80,6 +80,10 @@ std::shared_ptr<Controller> makeController(const RobotModel& robot, const Impeda
     kdiag[r] = row < 3 ? o.stiffness_trans_N_per_m[row] : o.stiffness_rot_Nm_per_rad[row - 3];
   }
   ctl->K = kdiag.asDiagonal();
+  for (const auto& J : robot.joints) {
+    ctl->lower.push_back(J.limits.lower);
+    ctl->upper.push_back(J.limits.upper);
+  }
   if (robot.dof() < static_cast<size_t>(nt))
     throw AnalysisError("the arm has " + std::to_string(robot.dof()) + " joints, fewer than the " + std::to_string(nt) + " task axes (" +
                         toString(o.axes) + ")");
@@ -105,6 +109,30 @@ StartPose startPose(Multibody& sim, Controller& ctl, const RobotModel& robot, co
     res.joints.push_back(robot.joints[j].name);
   }
   ctl.base_u = sim.baseU();
+  // the arm joints upstream of a body (a set of joint numbers as a bit string); equal for both ends of a
+  // pair, no arm joint changes their distance: J_a - J_b = 0, the pair would count V and push nothing
+  auto movedBy = [&](const std::string& link) {
+    std::string bits(robot.dof(), '0');
+    if (link.empty()) return bits;
+    for (st::MobilizedBody b = m.body(link); b.getMobilizedBodyIndex() != st::GroundIndex; b = b.getParentMobilizedBody())
+      for (size_t j = 0; j < robot.dof(); ++j)
+        if (m.joints[j].getMobilizedBodyIndex() == b.getMobilizedBodyIndex()) bits[j] = '1';
+    return bits;
+  };
+  for (size_t i = 0; i < o.collision.pairs.size(); ++i) {
+    const PointPair& pp = o.collision.pairs[i];
+    if (movedBy(pp.link_a) == movedBy(pp.link_b))
+      throw InputError(o.source_file, "/impedance/collision_avoidance/pairs/" + std::to_string(i),
+                       "no arm joint moves link '" + pp.link_a + "' relative to " +
+                           (pp.link_b.empty() ? "the world point" : "link '" + pp.link_b + "'") +
+                           ": the pair (eq. 9) would count its V and never push");
+  }
+  for (const auto& pp : o.collision.pairs) {  // eq. 9-10's point pairs
+    ctl.pair_a.push_back(m.body(pp.link_a).getMobilizedBodyIndex());
+    ctl.station_a.push_back(m.stationOnBody(pp.link_a, pp.p_a));
+    ctl.pair_b.push_back(pp.link_b.empty() ? st::MobilizedBodyIndex() : m.body(pp.link_b).getMobilizedBodyIndex());
+    ctl.station_b.push_back(pp.link_b.empty() ? toSim(pp.p_b) : m.stationOnBody(pp.link_b, pp.p_b));
+  }
   for (const auto& J : robot.joints)
     if (J.mode == JointMode::Passive || J.mode == JointMode::Compliant)
       res.warnings.push_back("joint '" + J.name + "' is " + toString(J.mode) + ": the impedance commands it like an active joint");
@@ -125,8 +153,10 @@ StartPose startPose(Multibody& sim, Controller& ctl, const RobotModel& robot, co
   ctl.Rd = (ang > 0 ? Eigen::AngleAxisd(ang, o.step_rot_rad / ang).toRotationMatrix() : Eigen::Matrix3d::Identity()) * p.R0;
   m.system.realize(p.s0, st::Stage::Acceleration);
   if (!std::isfinite(p.s0.getUDot().normRMS()) || !p.x0.allFinite())
-    throw AnalysisError("the robot's accelerations at the start are not finite (gravity, masses or geometry of robot '" + robot.name +
-                        "' out of range for double precision)");
+    throw AnalysisError(
+        "the robot's accelerations at the start are not finite (gravity, masses or geometry of robot '" + robot.name +
+        "' out of range for double precision" +
+        std::string(o.potentials() ? ", or the parameters of end_stops, singularity_avoidance or collision_avoidance" : "") + ")");
   return p;
 }
 
@@ -201,6 +231,43 @@ void predictLinear(const StepDirection& d, const ImpedanceOptions& o, ImpedanceR
   res.linear_overshoot_percent = std::max(0.0, pmax - 1) * 100;
 }
 
+// The task priorities of eq. 21-23 as built (TermSpace): which term acts in which space, and the
+// checks of the potentials at the start (a joint at or beyond its limit; a null-space term on an arm
+// that is not redundant for the task axes has no effect).
+void taskPriorities(const Controller& ctl, const RobotModel& robot, const ImpedanceOptions& o, ImpedanceResult& res) {
+  res.main_space_terms = {"cartesian impedance J^T (-K e - D x') (eq. 5-8)"};
+  res.null_space_terms = {"null-space damping -D_q,d q' (eq. 20)"};
+  if (o.end_stops.on)
+    (o.end_stops.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("joint end stops (eq. 17)");
+  if (o.singularity.on)
+    (o.singularity.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms).push_back("singularity avoidance (eq. 11-13)");
+  if (o.collision.on)
+    (o.collision.space == TermSpace::Main ? res.main_space_terms : res.null_space_terms)
+        .push_back("point-pair collision avoidance (eq. 9-10)");
+  const bool null_terms = (o.end_stops.on && o.end_stops.space == TermSpace::Null) ||
+                          (o.singularity.on && o.singularity.space == TermSpace::Null) ||
+                          (o.collision.on && o.collision.space == TermSpace::Null);
+  if (o.platform)
+    res.energy_note =
+        "passivity not applicable with a platform: energy_J (the kinetic energy of the prescribed base bodies, without "
+        "the admittance's virtual 1/2 v^T M_b v) is not a storage function (max_energy_increase_J null)";
+  else if (null_terms)
+    res.energy_note =
+        "a potential in the null space: N (-dV/dq) is not the gradient of the V counted in energy_J, so the rise "
+        "certifies nothing (max_energy_increase_J null)";
+  if (null_terms && !res.redundant)
+    res.warnings.push_back(
+        "the arm is not redundant for the task axes (N = 0): the null-space potentials have no effect; use \"space\": "
+        "\"main\"");
+  if (o.end_stops.on && ctl.limit_joint >= 0 && !(ctl.limit_distance > 0))
+    throw AnalysisError("joint '" + robot.joints[static_cast<size_t>(ctl.limit_joint)].name +
+                        "' starts at or beyond its limit: the end stops (eq. 17) need a start inside the limits");
+  if (o.collision.on && !(ctl.pair_distance > 0))
+    throw InputError(o.source_file, "/impedance/collision_avoidance/pairs/" + std::to_string(std::max(ctl.pair_nearest, 0)),
+                     "this point pair of the collision avoidance (eq. 9-10) starts in contact (surface distance " +
+                         impedance::fmtShort(ctl.pair_distance) + " m at the start): the start must keep every pair apart");
+}
+
 ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o) {
   if (o.platform && robot.base.type != BaseType::DiffDrive && robot.base.type != BaseType::Omni && robot.base.type != BaseType::PlanarFree)
     throw AnalysisError(std::string("a platform admittance needs a diff-drive, omni or planar base, not ") + toString(robot.base.type));
@@ -214,6 +281,7 @@ ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotSt
   MultibodyImpl& m = sim.impl();
   const StartPose start = startPose(sim, *ctl, robot, state, o, res);
   designAtStart(*ctl, start.s0, robot, o, res);
+  if (o.potentials()) taskPriorities(*ctl, robot, o, res);
   const StepDirection dir = stepDirection(*ctl, o);
   predictOneDof(dir, o, res);
   predictLinear(dir, o, res);
@@ -223,6 +291,29 @@ ImpedanceResult analyseImpedanceUnwrapped(const RobotModel& robot, const RobotSt
   return res;
 }
 }  // namespace
+
+ImpedanceTerms impedanceTermsAt(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o) {
+  ImpedanceResult res;
+  auto ctl = makeController(robot, o, res);
+  Multibody sim(robot, [&](MultibodyImpl& m) { impedance::addControllerElements(m, ctl, robot, o.platform); });
+  const StartPose start = startPose(sim, *ctl, robot, state, o, res);
+  st::State s = start.s0;
+  sim.impl().system.realize(s, st::Stage::Velocity);
+  ctl->compute(s);
+  if (!ctl->fault.empty()) throw AnalysisError(ctl->fault);
+  ImpedanceTerms t;
+  t.end_stop_energy_J = ctl->V_lim;
+  t.singularity_energy_J = ctl->V_sa;
+  t.manipulability = ctl->m_kin;
+  t.energy_J = ctl->energy(s);
+  t.end_stop_torque_Nm = ctl->tau_lim;
+  t.singularity_torque_Nm = ctl->tau_sa;
+  t.collision_energy_J = ctl->V_ca;
+  t.collision_torque_Nm = ctl->tau_ca;
+  t.min_pair_distance_m = o.collision.pairs.empty() ? 0 : ctl->pair_distance;
+  t.arm_torque_Nm = ctl->tau_arm;
+  return t;
+}
 
 ImpedanceResult analyseImpedance(const RobotModel& robot, const RobotState& state, const ImpedanceOptions& o) {
   try {

@@ -68,7 +68,7 @@ GuardedStepper::Policy stepperPolicy(const Controller& ctl, const StepBudget& b,
            "coupling, a long lever from the base to the arm, a high stiffness or null-space damping); lower them, raise the "
            "platform mass, or loosen impedance.accuracy";
   };
-  p.on_failure = [&ctl](const std::exception& ex, double t) {
+  p.on_failure = [&ctl, &o](const std::exception& ex, double t) {
     if (!ctl.fault.empty() && !ctl.fault_diverged)
       throw AnalysisError(ctl.fault + " (a smaller step or another configuration keeps the arm away from it)");
     if (ctl.fault_diverged)  // a trial step of the integrator exploded: not a singularity of the arm
@@ -78,7 +78,9 @@ GuardedStepper::Policy stepperPolicy(const Controller& ctl, const StepBudget& b,
           "(a very high platform damping or null-space damping, a tiny platform mass); " +
           libraryReason(ex.what()));
     throw AnalysisError("the impedance simulation failed near t = " + fmtNum(t) + " s: " + libraryReason(ex.what()) +
-                        " (a smaller step, a stiffer platform or another configuration keeps the arm away from it)");
+                        " (a smaller step, a stiffer platform or another configuration keeps the arm away from it" +
+                        std::string(o.potentials() ? "; or softer potentials: end_stops, singularity_avoidance, collision_avoidance" : "") +
+                        ")");
   };
   return p;
 }
@@ -91,6 +93,28 @@ void recomputeAtAccepted(const MultibodyImpl& m, const Controller& ctl, st::Stat
   ctl.key.clear();
   ctl.compute(s);
   if (!ctl.fault.empty()) throw AnalysisError(ctl.fault + " (a smaller step or another configuration keeps the arm away from it)");
+}
+
+// The potentials' sample (o.potentials()): the joint positions, the total energy and its largest rise
+// over an earlier sample, the manipulability and the nearest joint limit.
+void recordPotentials(const MultibodyImpl& m, const st::State& s, const Controller& ctl, ImpedanceResult& res, SimulationEnd& end) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(ctl.arm_u.size()));
+  for (size_t a = 0; a < ctl.arm_u.size(); ++a) q[static_cast<Eigen::Index>(a)] = m.joints[a].getOneQ(s, 0);
+  const bool first = res.q.empty();
+  res.q.push_back(q);
+  const double E = ctl.energy(s);
+  if (!first) res.max_energy_increase_J = std::max(res.max_energy_increase_J, E - end.lowest_energy_J);
+  end.lowest_energy_J = first ? E : std::min(end.lowest_energy_J, E);
+  res.energy_J.push_back(E);
+  res.manipulability.push_back(ctl.m_kin);
+  res.limit_distance.push_back(ctl.limit_joint >= 0 ? ctl.limit_distance : 0);
+  if (first || ctl.m_kin < res.min_manipulability) res.min_manipulability = ctl.m_kin;
+  if (!ctl.pair_a.empty() && (!res.min_pair_distance_m || ctl.pair_distance < *res.min_pair_distance_m))
+    res.min_pair_distance_m = ctl.pair_distance;
+  if (ctl.limit_joint >= 0 && (res.min_limit_joint.empty() || ctl.limit_distance < res.min_limit_distance)) {
+    res.min_limit_distance = ctl.limit_distance;
+    res.min_limit_joint = res.joints[static_cast<size_t>(ctl.limit_joint)];
+  }
 }
 
 // One output sample at time t: the progress along the step, the tool and base poses, the null-space
@@ -125,6 +149,7 @@ void recordSample(const MultibodyImpl& m, const st::State& s, const Controller& 
   }
   end.last_x = x;
   end.final_rot_err = rotationVector(R * ctl.Rd.transpose()).norm();
+  if (o.potentials()) recordPotentials(m, s, ctl, res, end);
 }
 
 }  // namespace
@@ -232,6 +257,14 @@ void summarise(MultibodyImpl& m, const Controller& ctl, const SimulationEnd& end
   res.steady_state_error_rad = o.axes == TaskAxes::All ? end.final_rot_err : 0;
   res.final_null_space_motion_rad = finalNullSpaceMotion(m, ctl, end, robot, state);
   addWarnings(robot, o, res);
+  if (!res.min_limit_joint.empty() && res.min_limit_distance < 0)
+    res.warnings.push_back(
+        "joint '" + res.min_limit_joint + "' went " + fmtShort(-res.min_limit_distance) +
+        " rad (m if prismatic) past its limit (min_limit_distance < 0): the end stops did not hold it (off, or in the null space of a "
+        "task that leaves none)");
+  if (res.min_pair_distance_m && *res.min_pair_distance_m < 0)
+    res.warnings.push_back("a point pair of the collision avoidance (eq. 9-10) interpenetrated by " + fmtShort(-*res.min_pair_distance_m) +
+                           " m (min_pair_distance_m < 0): the avoidance did not keep it apart");
 }
 
 }  // namespace impedance
