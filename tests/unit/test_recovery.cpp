@@ -178,7 +178,8 @@ TEST(Recovery, PlanOnlyPassiveJointLimitsMatchTheSimulatedPassiveAngle) {
 
 TEST(Recovery, ExperimentBaseAssistedEndsWithinOneCentimetreAndOneHundredthRadian) {
   // seed 000 sec. 4.5: the free link 0.1351 rad -> 0, then a 0.40 m translation (issue: 1 cm, 0.01 rad)
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json", {{"recovery.robustness", "false"}});  // the nominal run
+  Scenario sc =
+      loadConfig(kSrc + "/configs/scenarios/seed000-experiment-recovery.json", {{"recovery.robustness", "false"}});  // the nominal run
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   EXPECT_EQ(r.kind, RecoveryCase::BaseAssisted);
   EXPECT_NEAR(r.angle0 - M_PI / 2, 0.1351, 1e-12);
@@ -245,7 +246,8 @@ TEST(Recovery, HeldTorquesAtTheStartBalanceTheSpinningLinksPull) {
   // joint outward along O -> G with m a w^2 = 5 * 0.5 * 0.47^2 = 0.55225 N (the centripetal force its
   // pin supplies); joints 1 and 2 (O not accelerating at t = 0: the stop phase starts at rest) hold
   // it with tau = -J_O^T F, J_O's columns by hand: z x (O - p_j).
-  Scenario sc = loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.robustness", "false"}});  // t = 0 only
+  Scenario sc =
+      loadConfig(kSrc + "/configs/scenarios/seed000-simulation1-recovery.json", {{"recovery.robustness", "false"}});  // t = 0 only
   RecoveryResult r = planRecovery(sc.robot, sc.state, parseRecoveryOptions(sc));
   const double q1 = sc.state.q[0], q12 = q1 + sc.state.q[1], th = q12 + sc.state.q[2];
   const Eigen::Vector2d p2(1.5 * std::cos(q1), 1.5 * std::sin(q1)), O = p2 + Eigen::Vector2d(std::cos(q12), std::sin(q12));
