@@ -541,8 +541,6 @@ hs_cli_test(bad.impedance.second-tcp ARGS impedance --config tests/cli/data/impe
             --set "impedance.point=[{\"link\": \"l2\"}, {\"link\": \"l2\"}]" EXIT 3 STDERR_HAS "/impedance/point/1: a second TCP")
 # ---- end of seed 002 ----
 
-# separator line one
-# separator line two
 
 # ---- issue 21, seed 003 (manipulability, admittance) ----
 hs_cli_test(manipulability.seed003.table4 ARGS manipulability --config configs/scenarios/ur3e-scout-optimize.json --optimize
@@ -563,8 +561,6 @@ hs_cli_test(admittance.seed003.split-check-within ARGS admittance --config confi
             --check)
 # ---- end of seed 003 ----
 
-# separator line one
-# separator line two
 
 # ---- issue 21, seed 004 (passive-select) ----
 hs_cli_test(passive-select.sweep.grid.csv ARGS passive-select --config configs/scenarios/seed004-passive-select.json
