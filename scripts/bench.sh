@@ -3,7 +3,12 @@
 # kernels), runs the kernels, then whole-process comparisons:
 #   (a) `hs-tool impact` on one scenario (seed 000 link 3 at 0.5 m, 50 kg at 0.5 m/s, instant release)
 #   (b) a 1,000-scenario sweep with --jobs 1 and --jobs 2 (speed-up; outputs must be byte-identical)
-#   (c) the SciPy baseline bench/scipy_impact.py (per-solve time in-process, and the process time)
+#   (c) the SciPy baselines (per-solve time in-process, and the process time): the careful one,
+#       bench/scipy_impact_careful.py (issue 22: RK45 at default tolerances, the hybrid case as two
+#       segments split at the release, dense-output peak), for the instant and the hybrid case, and the
+#       naive one, bench/scipy_impact.py (max_step 1 ms, instant), kept as a reference row; all three
+#       cross-checked against hs-tool for the same peak force and compression (0.1 %). Every ratio
+#       is against the careful baseline.
 #   (d) start-up: `hs-tool info --config configs/robots/ur3e.json` and `hs-tool --version`
 #   (f) `hs-tool assess` on a 10,451-sample UR3e trajectory (scripts/gen_pick_place.py --cycles 11)
 # and prints a table with the ratios and the project's targets. Takes about 2-3 minutes on 2 cores.
@@ -12,7 +17,7 @@
 # default $HSTOOL_BENCH_DIR/bench-results), HSTOOL_BENCH_MIN_TIME (seconds per kernel, default 0.5),
 # HSTOOL_BENCH_PROFILE=1 (also perf-profile
 # BM_ImpactScenario/0 into $OUT/profile.txt; needs /usr/bin/perf, adds ~15 s).
-# Needs: cmake, libbenchmark-dev, hyperfine, /usr/bin/python3 with python3-scipy and python3-numpy.
+# Needs: cmake, libbenchmark-dev, hyperfine (apt-get install -y hyperfine), /usr/bin/python3 with python3-scipy and python3-numpy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -74,10 +79,10 @@ SHIPPED=""
 for f in configs/scenarios/seed000-link3-hybrid.json configs/scenarios/seed000-link3-l0.5-hybrid.json; do
   if [ -f "$f" ]; then SHIPPED=$f; break; fi
 done
-if [ -n "$SHIPPED" ] && "$HS" impact --config "$SHIPPED" > /dev/null 2>&1; then
+if [ -n "$SHIPPED" ] && "$HS" impact --config "$SHIPPED" > "$OUT/impact-shipped.json" 2>/dev/null; then
   hyperfine -N --warmup 2 --min-runs 10 --export-json "$OUT/hf-impact-shipped.json" "$HS impact --config $ROOT/$SHIPPED" >&2
 else
-  rm -f "$OUT/hf-impact-shipped.json"
+  rm -f "$OUT/hf-impact-shipped.json" "$OUT/impact-shipped.json"
 fi
 
 echo "== (b) 10,000-scenario sweep (CSV), --jobs 1 and --jobs 2" >&2
@@ -124,8 +129,12 @@ read -r R5 W5 < <(rss 100000)
 printf '{"rss_1e3_kB": %s, "wall_1e3_s": %s, "rss_1e5_kB": %s, "wall_1e5_s": %s}\n' "$R3" "$W3" "$R5" "$W5" > "$OUT/rss.json"
 echo "peak RSS: 1e3 scenarios $R3 kB ($W3 s), 1e5 scenarios $R5 kB ($W5 s)" >&2
 
-echo "== (c) SciPy baseline" >&2
+echo "== (c) SciPy baselines: careful (instant, hybrid) and naive (instant)" >&2
+"$PY" bench/scipy_impact_careful.py --strategy instant --repeat 200 > "$OUT/scipy-careful-instant.json"
+"$PY" bench/scipy_impact_careful.py --strategy hybrid --repeat 200 > "$OUT/scipy-careful-hybrid.json"
 "$PY" bench/scipy_impact.py --repeat 50 > "$OUT/scipy.json"
+hyperfine -N --warmup 1 --min-runs 5 --export-json "$OUT/hf-scipy-careful-process.json" \
+  "$PY $ROOT/bench/scipy_impact_careful.py --strategy instant" "$PY $ROOT/bench/scipy_impact_careful.py --strategy hybrid" >&2
 hyperfine -N --warmup 1 --min-runs 5 --export-json "$OUT/hf-scipy-process.json" "$PY $ROOT/bench/scipy_impact.py" >&2
 
 echo "== (d) start-up" >&2
@@ -175,18 +184,32 @@ def hf(f, i=0):
     return r["median"], r["stddev"] or 0.0
 
 hs_one = J("impact-one.json")
-sc = J("scipy.json")
+sc = J("scipy.json")                      # naive (max_step 1 ms), instant: a reference row only
+ci = J("scipy-careful-instant.json")      # careful (issue 22), instant: the baseline of every ratio
+ch = J("scipy-careful-hybrid.json")       # careful, hybrid (0.045 s): against the shipped scenario
+hs_sh = J("impact-shipped.json") if os.path.exists(os.path.join(out, "impact-shipped.json")) else None
 sw = J("sweep.json")
 hs_in_us = us("BM_ImpactScenario/0")
+hs_in_h_us = us("BM_ImpactScenario/1")
 sc_in_us = sc["solve_time_median_s"] * 1e6
-ratio = sc_in_us / hs_in_us
-agree = abs(hs_one["peak_force_N"] - sc["peak_force_N"]) / abs(sc["peak_force_N"]) * 100
-agree_c = abs(hs_one["max_compression_m"] - sc["max_compression_m"]) / abs(sc["max_compression_m"]) * 100
+ci_in_us = ci["solve_time_median_s"] * 1e6
+ch_in_us = ch["solve_time_median_s"] * 1e6
+ratio = ci_in_us / hs_in_us
+ratio_h = ch_in_us / hs_in_h_us
+ratio_naive = sc_in_us / hs_in_us
+rel = lambda a, b: abs(a - b) / abs(b) * 100
+# the cross-check: every baseline and hs-tool on the same peak force and compression (0.1 %)
+checks = [("hs-tool / careful, instant", hs_one, ci), ("naive / careful, instant", sc, ci)]
+if hs_sh is not None:
+    checks.append(("hs-tool (shipped) / careful, hybrid", hs_sh, ch))
+agree = max(max(rel(a["peak_force_N"], b["peak_force_N"]), rel(a["max_compression_m"], b["max_compression_m"])) for _, a, b in checks)
 speedup = sw["jobs1_s"] / sw["jobs2_s"]
 v_med, v_sd = hf("hf-startup.json", 0)
 i_med, i_sd = hf("hf-startup.json", 1)
 a_med, a_sd = hf("hf-impact-one.json")
 p_med, p_sd = hf("hf-scipy-process.json")
+pci_med, pci_sd = hf("hf-scipy-careful-process.json", 0)
+pch_med, pch_sd = hf("hf-scipy-careful-process.json", 1)
 
 rows = []
 def row(what, value, note=""):
@@ -215,14 +238,26 @@ row("(b') sweep 1,000 scenarios, Simbody path, --jobs 1 / 2", f"{ss['jobs1_s']:.
 rs = J("rss.json")
 row("(e) peak RSS, 1,000-scenario sweep (streamed)", f"{rs['rss_1e3_kB']/1024:.1f} MB", f"{rs['wall_1e3_s']} s")
 row("(e) peak RSS, 100,000-scenario sweep (streamed)", f"{rs['rss_1e5_kB']/1024:.1f} MB", f"{rs['wall_1e5_s']} s")
-row("(c) scipy solve_ivp RK45, per solve (in-process)", f"{sc_in_us/1e3:.2f} ms", f"median of {sc['repeat']}; {sc['steps']} steps, {sc['nfev']} f-evals")
-row("(c) scipy script, whole process", f"{p_med*1e3:.0f} ms +- {p_sd*1e3:.0f}", "python3 start-up + imports + 1 solve")
-row("(c) hs-tool impact in-process (BM_ImpactScenario/0)", f"{hs_in_us/1e3:.3f} ms", f"{hs_one['integrator']['steps']} steps, {hs_one['integrator']['method']}")
-row("ratio scipy / hs-tool Simbody path, in-process (BM_ImpactScenario/3)", f"{sc_in_us / us('BM_ImpactScenario/3'):.2f}x", "for reference")
-row("ratio scipy / hs-tool, in-process", f"{ratio:.2f}x", "target >= 20x")
-row("ratio scipy / hs-tool, whole process", f"{p_med/a_med:.2f}x", "")
-row("peak force hs-tool / scipy", f"{hs_one['peak_force_N']:.6f} / {sc['peak_force_N']:.6f} N", f"differ by {agree:.4f} % (target <= 0.1 %)")
-row("max compression hs-tool / scipy", f"{hs_one['max_compression_m']*1e3:.5f} / {sc['max_compression_m']*1e3:.5f} mm", f"differ by {agree_c:.4f} %")
+row("(c) careful scipy, instant, per solve (in-process)", f"{ci_in_us/1e3:.3f} ms", f"median of {ci['repeat']}; {ci['steps']} steps, {ci['nfev']} f-evals (RK45 default tolerances, dense-output peak)")
+row("(c) careful scipy, hybrid, per solve (in-process)", f"{ch_in_us/1e3:.3f} ms", f"median of {ch['repeat']}; {ch['steps']} steps, {ch['nfev']} f-evals (2 segments split at 0.045 s)")
+row("(c) naive scipy (max_step 1 ms), instant, per solve (in-process)", f"{sc_in_us/1e3:.2f} ms", f"reference only; median of {sc['repeat']}; {sc['steps']} steps, {sc['nfev']} f-evals")
+row("(c) careful scipy script, whole process, instant / hybrid", f"{pci_med*1e3:.0f} / {pch_med*1e3:.0f} ms", "python3 start-up + imports + 1 solve")
+row("(c) naive scipy script, whole process", f"{p_med*1e3:.0f} ms +- {p_sd*1e3:.0f}", "reference only")
+row("(c) hs-tool impact in-process (BM_ImpactScenario/0, /1)", f"{hs_in_us/1e3:.3f} / {hs_in_h_us/1e3:.3f} ms", f"instant / hybrid; {hs_one['integrator']['steps']} steps, {hs_one['integrator']['method']}")
+row("ratio careful scipy / hs-tool, in-process, instant (/0)", f"{ratio:.2f}x", "issue 10 target >= 20x")
+row("ratio careful scipy / hs-tool, in-process, hybrid (/1)", f"{ratio_h:.2f}x", "")
+row("ratio careful scipy / hs-tool Simbody path, in-process (/3, /4)", f"{ci_in_us / us('BM_ImpactScenario/3'):.2f}x / {ch_in_us / us('BM_ImpactScenario/4'):.2f}x", "instant / hybrid")
+row("ratio careful scipy / hs-tool, whole process, instant (a)", f"{pci_med/a_med:.2f}x", "")
+if os.path.exists(os.path.join(out, "hf-impact-shipped.json")):
+    row("ratio careful scipy / hs-tool, whole process, hybrid (a')", f"{pch_med/hf('hf-impact-shipped.json')[0]:.2f}x", "")
+row("ratio careful scipy / sweep, per scenario (--jobs 2)", f"{ci_in_us / (sw['jobs2_s']/sw['n']*1e6):.2f}x", f"issue 22 target >= 100x; (b) amortized over {sw['n']}")
+row("ratio naive scipy / hs-tool, in-process, instant (/0)", f"{ratio_naive:.2f}x", "reference only: the naive baseline caps the step at 1 ms")
+row("peak force hs-tool / careful / naive, instant", f"{hs_one['peak_force_N']:.6f} / {ci['peak_force_N']:.6f} / {sc['peak_force_N']:.6f} N", "")
+row("max compression hs-tool / careful / naive, instant", f"{hs_one['max_compression_m']*1e3:.5f} / {ci['max_compression_m']*1e3:.5f} / {sc['max_compression_m']*1e3:.5f} mm", "")
+if hs_sh is not None:
+    row("peak force, compression hs-tool / careful, hybrid", f"{hs_sh['peak_force_N']:.6f} / {ch['peak_force_N']:.6f} N, {hs_sh['max_compression_m']*1e3:.5f} / {ch['max_compression_m']*1e3:.5f} mm", "shipped seed000-link3-hybrid.json")
+for name, a, b in checks:
+    row(f"agreement {name}", f"{rel(a['peak_force_N'], b['peak_force_N']):.5f} % / {rel(a['max_compression_m'], b['max_compression_m']):.5f} %", "peak force / max compression (target <= 0.1 %)")
 row("(d) hs-tool --version", f"{v_med*1e3:.1f} ms +- {v_sd*1e3:.1f}", "target <= 30 ms")
 row("(d) hs-tool info --config ur3e.json", f"{i_med*1e3:.1f} ms +- {i_sd*1e3:.1f}", "target <= 30 ms")
 
@@ -231,8 +266,11 @@ lines = [f"| {'measurement'.ljust(w0)} | {'value'.ljust(w1)} | note |", f"|{'-'*
 lines += [f"| {a.ljust(w0)} | {b.ljust(w1)} | {c} |" for a, b, c in rows]
 
 targets = [
-    ("impact >= 20x faster than scipy (in-process) at <= 0.1 % peak-force agreement",
-     ratio >= 20 and agree <= 0.1, f"{ratio:.2f}x, {agree:.4f} %"),
+    ("impact >= 20x faster than the careful scipy baseline (in-process, instant) at <= 0.1 % agreement",
+     ratio >= 20 and agree <= 0.1, f"{ratio:.2f}x (hybrid {ratio_h:.2f}x; naive baseline {ratio_naive:.0f}x), {agree:.4f} %"),
+    ("issue 22: the baselines and hs-tool agree on peak force and compression (0.1 %)", agree <= 0.1, f"largest difference {agree:.5f} %"),
+    ("issue 22: sweep >= 100x the careful scipy baseline per scenario (whole process, amortized)",
+     ci_in_us / (sw["jobs2_s"] / sw["n"] * 1e6) >= 100, f"{ci_in_us / (sw['jobs2_s']/sw['n']*1e6):.2f}x"),
     ("10,000-scenario impact sweep <= 20 s on 2 cores", sw["jobs2_s"] <= 20 and sw["n"] == 10000, f"{sw['jobs2_s']:.2f} s (n = {sw['n']})"),
     ("sweep speed-up 1 -> 2 threads >= 1.8x, reduced path (identical output)",
      speedup >= 1.8 and sw["identical"] == "yes", f"{speedup:.2f}x, identical {sw['identical']}, n = {sw['n']}"),
