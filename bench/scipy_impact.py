@@ -18,6 +18,9 @@ compression; closed form (reduced-mass oscillator, mu = 5.882 kg): 50.0 N at t =
 
 Prints one JSON object; with --repeat N also the per-solve time (median of N in-process solves).
 Run with Debian's /usr/bin/python3 (python3-scipy, python3-numpy).
+
+This is the "naive" baseline (issue 22): max_step=1e-3 makes it take 330 steps where RK45 needs
+about 6. The baseline of every ratio is bench/scipy_impact_careful.py; this one is a reference row.
 """
 import argparse
 import json
