@@ -6,6 +6,7 @@ add_library(hstool
   src/model/model.cpp
   src/model/config.cpp
   src/model/urdf.cpp
+  src/model/kinematics.cpp
   src/multibody/multibody.cpp
   src/geometry/geometry.cpp
   src/numerics/peaks.cpp

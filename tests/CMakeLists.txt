@@ -25,6 +25,7 @@ add_executable(hstool_unit
   unit/test_urdf.cpp
   unit/test_assess.cpp
   unit/test_assess_report.cpp
+  unit/test_kinematics.cpp
 )
 target_link_libraries(hstool_unit PRIVATE hstool GTest::gtest_main)
 target_compile_definitions(hstool_unit PRIVATE HSTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "hstool/core/error.hpp"
+#include "hstool/model/kinematics.hpp"
 #include "multibody/multibody_impl.hpp"
 
 namespace st = SimTK;
@@ -338,9 +339,7 @@ void Multibody::requireInertiaAboutFreeJoints(const std::vector<int>& free_u, co
       have = true;
     }
     if (M(u, u) > 1e-12) continue;
-    throw InputError(r.file, "/links/" + std::to_string(r.linkIndex(r.joints[j].child)),
-                     "link '" + r.joints[j].child + "' has no inertia about joint '" + r.joints[j].name + "', which is " + role +
-                         ": give it a shape or an inertia (its dynamics would be singular)");
+    throwNoInertiaAbout(r, j, role);
   }
 }
 
@@ -371,12 +370,6 @@ Eigen::MatrixXd Multibody::rigidMassMatrix() const {
   st::Matrix M;
   impl_->matter.calcM(impl_->state, M);
   return toEigen(M).topLeftCorner(nuRobot(), nuRobot());
-}
-
-std::vector<bool> drivesEngagedByMode(const RobotModel& r) {
-  std::vector<bool> e(r.joints.size(), false);
-  for (size_t j = 0; j < r.joints.size(); ++j) e[j] = r.joints[j].mode != JointMode::Passive;
-  return e;
 }
 
 Eigen::MatrixXd Multibody::massMatrix(const std::vector<bool>& engaged) const {

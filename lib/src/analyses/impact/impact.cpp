@@ -127,8 +127,10 @@ bool Roles::anyBackdriven() const { return std::find(backdriven.begin(), backdri
 
 // The contact point and the outward normal at first touch (robot alone), and the approach speed
 // along it for the time-scale estimate (the reported approach speed comes from the locked state of
-// the run).
-Touch touchGeometry(const Multibody& probe, const ImpactOptions& o) {
+// the run). K: the Simbody probe or the model's own Kinematics.
+namespace {
+template <class K>
+Touch touchGeometryT(const K& probe, const ImpactOptions& o) {
   Touch t;
   t.c0 = probe.pointInWorld(o.link, o.point_link);
   t.n0 = o.normal_world ? *o.normal_world : Eigen::Vector3d((probe.linkRotation(o.link) * o.normal_link).normalized());
@@ -136,6 +138,10 @@ Touch touchGeometry(const Multibody& probe, const ImpactOptions& o) {
   t.approach_estimate_m_per_s = std::max((o.barrier ? 0.0 : o.human_speed_m_per_s) + cdot0.dot(t.n0), 1e-6);
   return t;
 }
+}  // namespace
+
+Touch touchGeometry(const Multibody& probe, const ImpactOptions& o) { return touchGeometryT(probe, o); }
+Touch touchGeometry(const Kinematics& kin, const ImpactOptions& o) { return touchGeometryT(kin, o); }
 
 // Reduced mass mu = m_H m_e / (m_H + m_e) (ISO/TS 15066 Annex A.3; a barrier: m_e; an immovable robot:
 // m_H), at touch and after the release; infinite when unbounded.
@@ -188,21 +194,8 @@ void storeRun(ContactRun& run, const ImpactOptions& o, ImpactResult& res) {
   for (auto& w : run.warnings) res.warnings.push_back(std::move(w));
 }
 
-}  // namespace
-}  // namespace impact_detail
-
-ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o) {
-  using namespace impact_detail;
-  ImpactResult res = echoOptions(o);
-  const Roles roles = jointRoles(robot, o);
-  if (roles.rel >= 0) res.released_joint = robot.joints[static_cast<size_t>(roles.rel)].name;
-  res.release_time_s = roles.t_rel;
-
-  // geometry and effective masses at first touch (robot alone)
-  Multibody probe(robot);
-  probe.setState(state);
-  const Touch touch = touchGeometry(probe, o);
-  Mobility mob = mobilityAtTouch(robot, state, o, roles, probe, touch.n0);
+/// Effective and reduced masses and the time scales into the result (both paths).
+ContactScales massesAndScales(const ImpactOptions& o, const Touch& touch, Mobility& mob, ImpactResult& res) {
   res.effective_mass_at_touch_kg = mob.effective_mass_at_touch_kg;
   res.effective_mass_after_release_kg = mob.effective_mass_after_release_kg;
   res.drive_approach_speed_m_per_s = mob.drive_approach_speed_m_per_s;
@@ -212,6 +205,56 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   if (std::isfinite(mu.after_kg)) res.reduced_mass_after_release_kg = mu.after_kg;
   const ContactScales cs = contactScales(o, mu.touch_kg, mu.after_kg, touch.approach_estimate_m_per_s, mob);
   res.max_step_s = cs.max_step_s;
+  return cs;
+}
+
+/// The run into the result, the summary from the samples and the verdict.
+void summarise(const RobotModel& robot, const ImpactOptions& o, const Roles& roles, ContactRun& run, const ContactScales& cs,
+               ImpactResult& res) {
+  storeRun(run, o, res);
+  const double t_kink = roles.t_rel > 0 ? roles.t_rel : -1;  // the clutch opening is a kink; instant release has none
+  const size_t k_first = summarisePeaks(o, run, t_kink, res);
+  if (o.barrier) quasiStaticForce(run, k_first, t_kink, cs.half_period_s, res);
+  verdict(o, res);
+  verdictWarnings(o, res);
+  jointSummary(robot, roles, run, res);
+}
+
+/// The reduced path without a Simbody system (issue 22): the geometry at touch, the reduced model and
+/// the effective masses from the model's own kinematics. False (res untouched) when reducedModel
+/// refuses the hit after all, for the Simbody path to decide.
+bool reducedPath(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles, ImpactResult& res) {
+  Kinematics kin(robot);
+  kin.setState(state);
+  const Touch touch = touchGeometry(kin, o);
+  const ReducedModel reduced_model = reducedModel(robot, state, o, roles, kin);
+  Mobility mob = reducedMobility(robot, roles, reduced_model, touch.n0);  // throws for a joint without inertia, as mobilityAtTouch
+  if (!reduced_model.ok) return false;
+  const ContactScales cs = massesAndScales(o, touch, mob, res);
+  checkStiffness(o, mob, true);
+  ContactRun run = runReduced(robot, state, o, reduced_model, roles.t_rel, cs.max_step_s, touch.n0);
+  summarise(robot, o, roles, run, cs, res);
+  return true;
+}
+
+}  // namespace
+}  // namespace impact_detail
+
+ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, const ImpactOptions& o) {
+  using namespace impact_detail;
+  ImpactResult res = echoOptions(o);
+  const Roles roles = jointRoles(robot, o);
+  if (roles.rel >= 0) res.released_joint = robot.joints[static_cast<size_t>(roles.rel)].name;
+  res.release_time_s = roles.t_rel;
+  if (o.integrator != "simbody" && reducedPathBlocker(robot, state, o, roles).empty() && reducedPath(robot, state, o, roles, res))
+    return res;
+
+  // geometry and effective masses at first touch (robot alone) from a Simbody probe
+  Multibody probe(robot);
+  probe.setState(state);
+  const Touch touch = touchGeometry(probe, o);
+  Mobility mob = mobilityAtTouch(robot, state, o, roles, probe, touch.n0);
+  const ContactScales cs = massesAndScales(o, touch, mob, res);
 
   // the contact phase: the reduced 2-DOF integrator when the hit allows it, else Simbody
   ReducedModel reduced_model;
@@ -222,15 +265,7 @@ ImpactResult analyseImpact(const RobotModel& robot, const RobotState& state, con
   checkStiffness(o, mob, reduced_model.ok);
   ContactRun run = reduced_model.ok ? runReduced(robot, state, o, reduced_model, roles.t_rel, cs.max_step_s, touch.n0)
                                     : runSimbody(robot, state, o, roles, probe, touch, cs.max_step_s);
-  storeRun(run, o, res);
-
-  // summary from the samples and the verdict
-  const double t_kink = roles.t_rel > 0 ? roles.t_rel : -1;  // the clutch opening is a kink; instant release has none
-  const size_t k_first = summarisePeaks(o, run, t_kink, res);
-  if (o.barrier) quasiStaticForce(run, k_first, t_kink, cs.half_period_s, res);
-  verdict(o, res);
-  verdictWarnings(o, res);
-  jointSummary(robot, roles, run, res);
+  summarise(robot, o, roles, run, cs, res);
   return res;
 }
 

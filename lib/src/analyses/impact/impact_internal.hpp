@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "hstool/analyses/impact.hpp"
+#include "hstool/model/kinematics.hpp"
 #include "hstool/multibody/multibody.hpp"
 
 namespace hstool::impact_detail {
@@ -145,11 +146,19 @@ struct ContactScales {
 // ---- the steps, in the driver's order (impact.cpp: roles, touch, reduced masses; masses.cpp:
 // mobility, scales, stiffness check; reduced.cpp / simulate.cpp: the run; summary.cpp: the rest)
 Roles jointRoles(const RobotModel& robot, const ImpactOptions& o);
+/// From the Simbody probe (every path) or the model's own kinematics (the reduced path, issue 22): the same formulas.
 Touch touchGeometry(const Multibody& probe, const ImpactOptions& o);
+Touch touchGeometry(const Kinematics& kin, const ImpactOptions& o);
 /// Effective masses m_e = (n^T J N (N^T M N)^-1 N^T J^T n)^-1 at touch and after the release (seed 000
 /// sec. 4.2), the sustained drive speed along the normal and the joints' rate bound.
 Mobility mobilityAtTouch(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
                          const Multibody& probe, const Eigen::Vector3d& n0);
+/// mobilityAtTouch on the reduced path (issue 22), without a Simbody system: at most one joint j (M.rel)
+/// moves, so N (N^T M N)^-1 N^T has the one entry 1 / M_jj with M_jj = M.I (the subtree's inertia about
+/// the joint's axis, the rigid mass matrix's diagonal) plus the drive's reflected inertia while it is
+/// engaged, and m_e = M_jj / (n . (a x (c - O)))^2 (0 in the denominator: nullopt), the same
+/// effectiveMass; the stiffness bound c / M_jj. Throws the same InputError for a joint without inertia.
+Mobility reducedMobility(const RobotModel& robot, const Roles& roles, const ReducedModel& M, const Eigen::Vector3d& n0);
 /// Throws when the robot cannot move along the normal against a fixed barrier.
 ReducedMasses reducedMasses(const ImpactOptions& o, const Mobility& mob);
 /// Kelvin-Voigt: period 2 pi sqrt(mu / k) (and 2 pi mu / c); Hunt-Crossley: 3 d_max / v with
@@ -157,8 +166,14 @@ ReducedMasses reducedMasses(const ImpactOptions& o, const Mobility& mob);
 ContactScales contactScales(const ImpactOptions& o, double mu_touch, double mu_after, double approach, Mobility& mob);
 /// An explicit integrator needs more than duration * rate / 3 steps: refuse a run over the budget.
 void checkStiffness(const ImpactOptions& o, const Mobility& mob, bool reduced);
+/// Why the reduced path does not apply, from the roles, the options and the state alone (no
+/// kinematics); "" when it applies (reducedModel can still refuse a joint without inertia).
+std::string reducedPathBlocker(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles);
+/// The 2-DOF model from the Simbody probe or from the model's own kinematics (the same formulas).
 ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
                           const Multibody& probe);
+ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                          const Kinematics& kin);
 ContactRun runReduced(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const ReducedModel& M, double t_rel,
                       double h, const Eigen::Vector3d& n0);
 ContactRun runSimbody(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles, const Multibody& probe,

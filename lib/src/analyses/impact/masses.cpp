@@ -109,6 +109,37 @@ Mobility mobilityAtTouch(const RobotModel& robot, const RobotState& state, const
   return mob;
 }
 
+Mobility reducedMobility(const RobotModel& robot, const Roles& roles, const ReducedModel& M, const Eigen::Vector3d& n0) {
+  Mobility mob;
+  if (M.rel < 0) return mob;  // nothing moves: no effective mass, no drive, no rates (the blocker: nothing moves at touch)
+  const size_t j = static_cast<size_t>(M.rel);
+  const Joint& J = robot.joints[j];
+  const JointRole role = roles.role[j];
+  const bool backdriven = roles.backdriven[j];
+  // as freeMobilities: free after the release always (released, or a backdriven held joint); at touch
+  // when backdriven or released instantly
+  const bool free_touch = backdriven || (role == JointRole::Released && roles.t_rel == 0);
+  if (!(M.I > 1e-12)) throwNoInertiaAbout(robot, j, "free in this impact");
+  const double B = J.drive ? J.drive->reflected_inertia : 0.0;
+  const double M_touch = M.I + (backdriven ? B : 0.0);
+  const double M_after = M.I + (backdriven && M.rel != roles.rel ? B : 0.0);  // the released joint's clutch opens
+  const double Jn = M.contact_moves ? n0.dot(M.a.cross(M.c0 - M.O)) : 0.0;    // n^T J N: the one column
+  auto effective = [&](double Mjj) -> std::optional<double> {
+    const double inv = Jn * Jn / Mjj;  // effectiveMassFromMobility's test
+    if (!(inv > 1e-12)) return std::nullopt;
+    return 1.0 / inv;
+  };
+  if (free_touch) mob.effective_mass_at_touch_kg = effective(M_touch);
+  mob.effective_mass_after_release_kg = effective(M_after);
+  // no driven base and no held joint moving at touch on the reduced path: nothing is driven into the contact
+  mob.drive_approach_speed_m_per_s = 0.0;
+  const double c = J.damping + (backdriven && J.drive ? J.drive->viscous : 0.0);  // jointRates (a compliant joint is not here)
+  const double inv = 1.0 / M_after;                                               // (N (N^T M N)^-1 N^T)_jj
+  if (c > 0 && c * inv > mob.fastest_rate_per_s)
+    mob.fastest_rate_per_s = c * inv, mob.fastest_why = "joint '" + J.name + "''s damping " + fmtNum(c);
+  return mob;
+}
+
 ContactScales contactScales(const ImpactOptions& o, double mu_touch, double mu_after, double approach, Mobility& mob) {
   ContactScales cs;
   // ---- largest step (= sample spacing) from the contact time scales

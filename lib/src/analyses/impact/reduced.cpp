@@ -24,7 +24,9 @@ namespace {
 Eigen::Matrix3d rotAbout(const Eigen::Vector3d& a, double th) { return Eigen::AngleAxisd(th, a).toRotationMatrix(); }
 
 /// The joints' origins and axes at touch (world) and which of them ride on the released subtree.
-void jointAxesAtTouch(const RobotModel& robot, const Multibody& probe, int rel, ReducedModel& M) {
+/// K: the Eigen Kinematics (the reduced path) or the Simbody probe (the tests' reference).
+template <class K>
+void jointAxesAtTouch(const RobotModel& robot, const K& probe, int rel, ReducedModel& M) {
   const size_t nj = robot.dof();
   M.p0.resize(nj);
   M.a0.resize(nj);
@@ -58,31 +60,41 @@ int movingJoint(const RobotModel& robot, const Roles& roles, std::string& why) {
 }
 }  // namespace
 
-ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
-                          const Multibody& probe) {
+std::string reducedPathBlocker(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles) {
+  std::string why;
+  const int rel = movingJoint(robot, roles, why);
+  if (rel == -2) return why;
+  const bool drive = rel >= 0 && roles.backdriven[static_cast<size_t>(rel)];
+  const bool moves_at_touch = rel >= 0 && (roles.t_rel == 0 || drive);
+  if (o.barrier) return "a barrier (the robot would have to move into it)";
+  if (robot.base.moving() && o.base_mode != BaseMode::Braked) return "the base moves";
+  if (!robot.base.reaction_wheels.empty()) return "reaction wheels";
+  for (size_t j = 0; j < robot.dof(); ++j) {
+    const JointRole role = roles.role[j];
+    if (role == JointRole::Passive || role == JointRole::Compliant) return "joint '" + robot.joints[j].name + "' is " + toString(role);
+    const double qd = state.qdot[static_cast<Eigen::Index>(j)];
+    if (qd != 0 && !(static_cast<int>(j) == rel && moves_at_touch)) return "joint '" + robot.joints[j].name + "' moves at touch";
+  }
+  for (size_t j = 0; j < robot.dof(); ++j)
+    if (robot.joints[j].type != JointType::Revolute) return "a prismatic joint ('" + robot.joints[j].name + "')";
+  return "";
+}
+
+namespace {
+
+template <class K>
+ReducedModel reducedModelT(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles, const K& probe) {
   ReducedModel M;
   const size_t nj = robot.dof();
-  const std::vector<JointRole>& role = roles.role;
   auto no = [&](const std::string& w) {
     M.why = w;
     return M;
   };
+  const std::string blocker = reducedPathBlocker(robot, state, o, roles);
+  if (!blocker.empty()) return no(blocker);
   std::string why;
   const int rel = movingJoint(robot, roles, why);
-  if (rel == -2) return no(why);
   const bool drive = rel >= 0 && roles.backdriven[static_cast<size_t>(rel)];
-  const bool moves_at_touch = rel >= 0 && (roles.t_rel == 0 || drive);
-  if (o.barrier) return no("a barrier (the robot would have to move into it)");
-  if (robot.base.moving() && o.base_mode != BaseMode::Braked) return no("the base moves");
-  if (!robot.base.reaction_wheels.empty()) return no("reaction wheels");
-  for (size_t j = 0; j < nj; ++j) {
-    if (role[j] == JointRole::Passive || role[j] == JointRole::Compliant)
-      return no("joint '" + robot.joints[j].name + "' is " + toString(role[j]));
-    const double qd = state.qdot[static_cast<Eigen::Index>(j)];
-    if (qd != 0 && !(static_cast<int>(j) == rel && moves_at_touch)) return no("joint '" + robot.joints[j].name + "' moves at touch");
-  }
-  for (size_t j = 0; j < nj; ++j)
-    if (robot.joints[j].type != JointType::Revolute) return no("a prismatic joint ('" + robot.joints[j].name + "')");
   M.rel = rel;
   jointAxesAtTouch(robot, probe, rel, M);
   if (rel >= 0) {
@@ -125,6 +137,17 @@ ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, cons
     if (cj >= 0 && inSubtree(robot, static_cast<int>(k), cj)) M.contact_inboard.push_back(static_cast<int>(k));
   M.ok = true;
   return M;
+}
+
+}  // namespace
+
+ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                          const Multibody& probe) {
+  return reducedModelT(robot, state, o, roles, probe);
+}
+ReducedModel reducedModel(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles,
+                          const Kinematics& kin) {
+  return reducedModelT(robot, state, o, roles, kin);
 }
 
 namespace {
