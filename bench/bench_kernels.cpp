@@ -2,10 +2,14 @@
 // Every kernel works on fixed inputs (shipped robot files, fixed q), so runs are deterministic:
 // the same work every iteration, and the results are checked once before timing.
 #include <benchmark/benchmark.h>
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "hstool/analyses/assess.hpp"
@@ -13,6 +17,7 @@
 #include "hstool/analyses/info.hpp"
 #include "hstool/analyses/manipulability.hpp"
 #include "hstool/model/config.hpp"
+#include "hstool/model/kinematics.hpp"
 #include "hstool/multibody/multibody.hpp"
 
 using namespace hstool;
@@ -147,30 +152,114 @@ BENCHMARK_MAIN();
 
 // issue 7: the 6-DOF indices over a 100k-configuration grid (reused system): Jacobian + Yoshikawa
 // (|det J|) + the effective mass along z at the tool, one configuration per iteration.
+// issue 22: on the model's own kinematics (hstool/model/kinematics.hpp, what analyseManipulability
+// uses on a fixed base); /1 the same on the Simbody Multibody (the issue-7 kernel), and
+// BM_ManipulabilityCoreKdl the same on Orocos KDL.
+namespace {
+/// The grid's configuration k: a 10 x 10 x 10 x 10 x 10 grid over joints 1-5 (joint 6 does not
+/// change these indices).
+void gridQ(long k, Eigen::VectorXd& q) {
+  long i = k % 100000;
+  for (int j = 0; j < 5; ++j, i /= 10) q[j] = -3.0 + 0.6 * static_cast<double>(i % 10);
+  q[5] = 0;
+}
+}  // namespace
+
 static void BM_ManipulabilityCore(benchmark::State& st) {
   const Scenario& sc = ur3e();
+  const bool simbody = st.range(0) == 1;
+  st.SetLabel(simbody ? "Simbody Multibody" : "hstool Kinematics (Eigen)");
   Multibody mb(sc.robot);
+  Kinematics kin(sc.robot);
+  const int tip = kin.frame("link6");
   Eigen::VectorXd q(6);
   const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
   const std::vector<int> free = {0, 1, 2, 3, 4, 5};  // fixed base: the arm joints are the mobilities
+  const Eigen::MatrixXd N = mb.allowedVelocities(free);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Jk;
   long k = 0;
   double acc = 0;
   for (auto _ : st) {
-    // a 10 x 10 x 10 x 10 x 10 grid over joints 1-5 (joint 6 does not change these indices)
-    long i = k++ % 100000;
-    for (int j = 0; j < 5; ++j, i /= 10) q[j] = -3.0 + 0.6 * static_cast<double>(i % 10);
-    q[5] = 0;
-    mb.setArmQ(q);
-    Eigen::MatrixXd J = mb.frameJacobian("link6", Eigen::Vector3d::Zero());  // rows [v; w]
-    double w = std::abs(J.determinant());
-    // the effective mass from the same Jacobian's translational rows and M(q)
-    auto m = effectiveMass(mb.massMatrix(), J.topRows(3), u, mb.allowedVelocities(free));
+    gridQ(k++, q);
+    double w = 0;
+    std::optional<double> m;
+    if (simbody) {
+      mb.setArmQ(q);
+      Eigen::MatrixXd J = mb.frameJacobian("link6", Eigen::Vector3d::Zero());  // rows [v; w]
+      w = std::abs(J.determinant());
+      // the effective mass from the same Jacobian's translational rows and M(q)
+      m = effectiveMass(mb.massMatrix(), J.topRows(3), u, mb.allowedVelocities(free));
+    } else {
+      kin.setArmQ(q);
+      kin.frameJacobian(tip, Eigen::Vector3d::Zero(), Jk);
+      w = std::abs(Eigen::Matrix<double, 6, 6>(Jk).determinant());
+      m = effectiveMass(kin.massMatrix(), Jk.topRows(3), u, N);
+    }
     acc += w + m.value_or(0);
     benchmark::DoNotOptimize(acc);
   }
   st.counters["configs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ManipulabilityCore);
+BENCHMARK(BM_ManipulabilityCore)->Arg(0)->Arg(1);
+
+namespace {
+KDL::Frame kdlFrame(const Transform& X) {
+  const Eigen::Matrix3d& R = X.R;
+  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+                    KDL::Vector(X.p.x(), X.p.y(), X.p.z()));
+}
+/// The KDL chain of a serial RobotModel (as tests/unit/test_kinematics.cpp builds it, where it is
+/// cross-checked): the mount, then per joint origin * Motion(axis, q) * post with the child's inertia.
+KDL::Chain kdlChain(const RobotModel& r) {
+  KDL::Chain c;
+  c.addSegment(KDL::Segment("mount", KDL::Joint(KDL::Joint::None), kdlFrame(r.base.mount)));
+  for (const Joint& J : r.joints) {
+    const Link& L = r.links[static_cast<size_t>(r.linkIndex(J.child))];
+    const KDL::Frame F = kdlFrame(J.origin);
+    const Eigen::Vector3d a = J.axis.normalized();
+    const KDL::Joint kj(J.name, F.p, F.M * KDL::Vector(a.x(), a.y(), a.z()),
+                        J.type == JointType::Revolute ? KDL::Joint::RotAxis : KDL::Joint::TransAxis);
+    const Eigen::Matrix3d I = L.inertia.matrix();
+    c.addSegment(KDL::Segment(J.child, kj, F * kdlFrame(J.post),
+                              KDL::RigidBodyInertia(L.mass, KDL::Vector(L.com.x(), L.com.y(), L.com.z()),
+                                                    KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)))));
+  }
+  return c;
+}
+}  // namespace
+
+// The same kernel on Orocos KDL 1.5 (ChainJntToJacSolver, ChainDynParam::JntToMass, the drives'
+// reflected inertia added to the diagonal as Multibody::massMatrix does), the same effectiveMass.
+static void BM_ManipulabilityCoreKdl(benchmark::State& st) {
+  const RobotModel& r = ur3e().robot;
+  const KDL::Chain chain = kdlChain(r);
+  KDL::ChainJntToJacSolver jac(chain);
+  KDL::ChainDynParam dyn(chain, KDL::Vector(0, 0, -9.81));
+  KDL::JntArray qk(6);
+  KDL::Jacobian Jk(6);
+  KDL::JntSpaceInertiaMatrix Mk(6);
+  Eigen::VectorXd q(6), B = Eigen::VectorXd::Zero(6);
+  const std::vector<bool> engaged = drivesEngagedByMode(r);
+  for (size_t j = 0; j < 6; ++j)
+    if (engaged[j] && r.joints[j].drive) B[static_cast<Eigen::Index>(j)] = r.joints[j].drive->reflected_inertia;
+  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
+  const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(6, 6);
+  long k = 0;
+  double acc = 0;
+  for (auto _ : st) {
+    gridQ(k++, q);
+    qk.data = q;
+    jac.JntToJac(qk, Jk);
+    dyn.JntToMass(qk, Mk);
+    const double w = std::abs(Eigen::Matrix<double, 6, 6>(Jk.data).determinant());
+    Eigen::MatrixXd M = Mk.data;
+    M.diagonal() += B;
+    acc += w + effectiveMass(M, Jk.data.topRows(3), u, N).value_or(0);
+    benchmark::DoNotOptimize(acc);
+  }
+  st.counters["configs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ManipulabilityCoreKdl);
 
 // everything `hs-tool manipulability` reports for one configuration (SVD, dynamic indices, three
 // effective masses, g(q), seed 003 objectives) on a reused system

@@ -7,10 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Dense>
 
 #include "hstool/core/error.hpp"
+#include "hstool/model/kinematics.hpp"
 #include "hstool/multibody/multibody.hpp"
 #include "manipulability_steps.hpp"
 
@@ -24,8 +26,15 @@ using manipulability::diffDriveColumns;
 struct ArmJacobian {
   Eigen::MatrixXd full, arm;
 };
-ArmJacobian armJacobian(Multibody& mb, const ManipulabilityOptions& o, size_t n) {
+/// A fixed base without reaction wheels (issue 22): the arm joints are all the mobilities, and the
+/// Jacobian and the mass matrix come from the model's own kinematics (`kin`, null otherwise).
+ArmJacobian armJacobian(Multibody& mb, const Kinematics* kin, const ManipulabilityOptions& o, size_t n) {
   ArmJacobian J;
+  if (kin) {
+    J.arm = kin->frameJacobian(o.link, o.point_link_m);
+    J.full = J.arm;
+    return J;
+  }
   J.full = mb.frameJacobian(o.link, o.point_link_m);
   J.arm = Eigen::MatrixXd(6, static_cast<Eigen::Index>(n));
   for (size_t j = 0; j < n; ++j) J.arm.col(static_cast<Eigen::Index>(j)) = J.full.col(mb.jointU(static_cast<int>(j)));
@@ -52,19 +61,20 @@ void kinematicIndices(ManipulabilityResult& res) {
 
 /// The dynamic indices with the listed joints held: sqrt(det(J M^-1 M^-T J^T)) (Yoshikawa 1985) and
 /// the operational-space inertia Lambda = (J M^-1 J^T)^-1 of the chosen rows (Khatib 1995).
-void dynamicIndices(ManipulabilityResult& res, Multibody& mb, const ManipulabilityOptions& o, size_t n) {
-  const Eigen::MatrixXd M = mb.massMatrix();
+void dynamicIndices(ManipulabilityResult& res, Multibody& mb, const Kinematics* kin, const ManipulabilityOptions& o, size_t n) {
+  const Eigen::MatrixXd M = kin ? kin->massMatrix() : mb.massMatrix();
+  auto jointU = [&](int j) { return kin ? j : mb.jointU(j); };
   std::vector<int> freeU;
   for (size_t j = 0; j < n; ++j)
     if (std::find(o.locked_joints.begin(), o.locked_joints.end(), static_cast<int>(j)) == o.locked_joints.end())
-      freeU.push_back(mb.jointU(static_cast<int>(j)));
+      freeU.push_back(jointU(static_cast<int>(j)));
   const Eigen::Index nf = static_cast<Eigen::Index>(freeU.size());
   Eigen::MatrixXd Mf(nf, nf), Jf(res.J.rows(), nf);
   for (Eigen::Index a = 0; a < nf; ++a) {
     for (Eigen::Index b = 0; b < nf; ++b) Mf(a, b) = M(freeU[static_cast<size_t>(a)], freeU[static_cast<size_t>(b)]);
     int col = -1;
     for (size_t j = 0; j < n; ++j)
-      if (mb.jointU(static_cast<int>(j)) == freeU[static_cast<size_t>(a)]) col = static_cast<int>(j);
+      if (jointU(static_cast<int>(j)) == freeU[static_cast<size_t>(a)]) col = static_cast<int>(j);
     Jf.col(a) = res.J.col(col);
   }
   if (nf == 0) return;
@@ -80,6 +90,29 @@ void dynamicIndices(ManipulabilityResult& res, Multibody& mb, const Manipulabili
     res.lambda = Linv.inverse();
   else
     res.notes.push_back("the operational-space inertia is undefined here (J M^-1 J^T is singular): reported as null");
+}
+
+/// The effective masses along the options' directions with the locked joints held (Khatib 1995;
+/// Multibody::effectiveMassAt, or on `kin` the same effectiveMass and inertia check).
+void effectiveMasses(ManipulabilityResult& res, const Multibody& mb, const Kinematics* kin, const ManipulabilityOptions& o) {
+  const RobotModel& r = mb.model();
+  for (const auto& u : o.directions) {
+    if (!kin) {
+      res.effective_masses.push_back({u, mb.effectiveMassAt(o.link, o.point_link_m, u, o.locked_joints, false)});
+      continue;
+    }
+    const Eigen::MatrixXd Mr = kin->rigidMassMatrix();
+    std::vector<Eigen::Index> free;
+    for (size_t j = 0; j < r.dof(); ++j)
+      if (std::find(o.locked_joints.begin(), o.locked_joints.end(), static_cast<int>(j)) == o.locked_joints.end()) {
+        const Eigen::Index k = static_cast<Eigen::Index>(j);
+        if (!(Mr(k, k) > 1e-12)) throwNoInertiaAbout(r, j, "free (not locked) for this effective mass");
+        free.push_back(k);
+      }
+    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(r.dof()), static_cast<Eigen::Index>(free.size()));
+    for (size_t c = 0; c < free.size(); ++c) N(free[c], static_cast<Eigen::Index>(c)) = 1;
+    res.effective_masses.push_back({u, effectiveMass(kin->massMatrix(), kin->stationJacobian(o.link, o.point_link_m), u, N)});
+  }
 }
 
 /// The whole-body Jacobian with a moving base (seed 003 eq. 1-3): diff-drive [J_b P(psi), J_m] over
@@ -159,12 +192,17 @@ ManipulabilityResult analyseManipulability(Multibody& mb, const RobotState& stat
   ManipulabilityResult res;
   mb.setState(state);
   const size_t n = robot.dof();
-  const ArmJacobian J = armJacobian(mb, o, n);
+  std::optional<Kinematics> kin;
+  if (!robot.base.moving() && robot.base.reaction_wheels.empty()) {
+    kin.emplace(robot);
+    kin->setState(state);
+  }
+  const Kinematics* k = kin ? &*kin : nullptr;
+  const ArmJacobian J = armJacobian(mb, k, o, n);
   res.J = selectTaskRows(J.arm, o.axes);
   kinematicIndices(res);
-  dynamicIndices(res, mb, o, n);
-  for (const auto& u : o.directions)
-    res.effective_masses.push_back({u, mb.effectiveMassAt(o.link, o.point_link_m, u, o.locked_joints, false)});
+  dynamicIndices(res, mb, k, o, n);
+  effectiveMasses(res, mb, k, o);
   wholeBodyJacobian(res, mb, J, n);
   gravityLoad(res, mb, n);
   seed003Objectives(res, J.arm, o);
