@@ -41,8 +41,6 @@ void jointAxesAtTouch(const RobotModel& robot, const K& probe, int rel, ReducedM
 
 }  // namespace
 
-/// The 2-DOF model at touch: the released joint's axis, the subtree's inertia about it (parallel-axis
-/// sum), mass and COM, each body's pose and inboard joints, the contact point (seed 000 sec. 4.2).
 namespace {
 /// The one joint that moves in the reduced model: the released one, else the one backdriven held
 /// joint (issue 17); -1 with `why` when two would move.
@@ -82,6 +80,9 @@ std::string reducedPathBlocker(const RobotModel& robot, const RobotState& state,
 
 namespace {
 
+/// The 2-DOF model at touch: the released joint's axis, the subtree's inertia about it (parallel-axis
+/// sum), mass and COM, each body's pose and inboard joints, the contact point (seed 000 sec. 4.2).
+/// K: the Eigen Kinematics (the reduced path) or the Simbody probe (the tests' reference).
 template <class K>
 ReducedModel reducedModelT(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const Roles& roles, const K& probe) {
   ReducedModel M;
