@@ -10,6 +10,7 @@ add_library(hstool
   src/geometry/geometry.cpp
   src/numerics/peaks.cpp
   src/numerics/second_order.cpp
+  src/numerics/linear_segment.cpp
   src/io/output.cpp
   src/io/sweep.cpp
   src/io/sweep_runner.cpp

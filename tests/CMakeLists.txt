@@ -18,6 +18,7 @@ add_executable(hstool_unit
   unit/test_impact_bottoming.cpp
   unit/test_robustness.cpp
   unit/test_numerics.cpp
+  unit/test_linear_segment.cpp
   unit/test_sweep_runner.cpp
   unit/test_json_reader.cpp
   unit/test_drive_payload.cpp

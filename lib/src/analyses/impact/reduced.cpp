@@ -15,6 +15,7 @@
 
 #include "hstool/core/error.hpp"
 #include "hstool/numerics/dopri45.hpp"
+#include "hstool/numerics/linear_segment.hpp"
 #include "impact_internal.hpp"
 
 namespace hstool::impact_detail {
@@ -309,6 +310,87 @@ double landOnKink(const DP& fixed, const ReducedDynamics& dyn, bool free, const 
   throw AnalysisError("the reduced impact integrator could not locate the cover's bottoming (delta = " + fmtNum(db) + " m)");
 }
 
+/// The closed-form part of the run (issue 22). Exact, not an approximation: while the contact point
+/// does not move (the robot held or blocked; or the released subtree at rest, not pushed by the
+/// contact, no torque on it) delta = s and the person obeys m_h s'' = -F with the Kelvin-Voigt law
+/// F = k delta + c delta' (+ kb (delta - db) past the core's kink), clipped at zero tension: a linear
+/// ODE on each side of the kink, solved by LinearOscillator; after the end of contact (the force's
+/// zero, from which the unclipped law only falls) free flight, delta = delta_e + delta'_e (t - t_e).
+/// Samples at most h apart (h_hard past the kink), plus the exact event instants: the force's and
+/// the compression's maxima, the kink, the end of contact, delta = 0, and t_stop (the release).
+/// Returns true when the run separated; t and y are the run's end (t_stop when it did not).
+bool runLinearKV(ContactRun& run, const ReducedDynamics& dyn, const Eigen::VectorXd& q0, bool free, double t_stop, double h,
+                 double h_hard, double settle, SeparationWatch& sep, double& t, ReducedState& y) {
+  const KelvinVoigtContact law{dyn.mh, dyn.law.stiffness, dyn.law.damping, dyn.law.bottom_stiffness, dyn.law.bottom_compression};
+  bool contact = y.s > 0 || (y.s == 0 && y.v > 0);
+  while (t < t_stop) {
+    ContactPiece p;
+    double t1 = t_stop, hmax = h, ex[2] = {-1, -1};
+    if (contact) {
+      p = nextContactPiece(law, t, LinearOscillator::State{y.s, y.v}, t_stop);
+      t1 = p.ends == ContactPiece::Ends::Horizon ? t_stop : p.t1;
+      hmax = p.hard ? h_hard : h;
+      ex[0] = p.t_force_max, ex[1] = p.t_compression_max;
+    } else if (y.s > 0 && y.v < 0) {
+      ex[0] = t - y.s / y.v;  // delta = 0: where the separation's settling starts
+    }
+    const double x0 = y.s, v0 = y.v, t0 = t;
+    auto state = [&](double ts) {
+      if (contact) return p.at(ts);
+      return LinearOscillator::State{ts == ex[0] ? 0.0 : x0 + v0 * (ts - t0), v0};
+    };
+    while (t < t1) {
+      double next = std::min(t + hmax, t1);
+      for (double e : ex)
+        if (e > t && e < next) next = e;
+      t = next;
+      const LinearOscillator::State ys = state(t);
+      y.s = ys.x, y.v = ys.v;
+      sampleReduced(run, dyn, q0, t, y, free, contact && t == t1 && p.ends == ContactPiece::Ends::Kink);
+      if (++run.steps > kReducedStepBudget)
+        throw AnalysisError("more than " + fmtNum(static_cast<double>(kReducedStepBudget)) + " samples before t = " + fmtNum(t) +
+                            " s: shorten duration or raise max_step");
+      if (sep.separated(run.series.force.back(), run.series.compression.back(), t, settle)) return true;
+    }
+    if (contact && p.ends == ContactPiece::Ends::Kink) y.s = law.db;  // also when the piece was shorter than t's last bit
+    if (contact && p.ends == ContactPiece::Ends::ForceZero) contact = false;
+  }
+  return false;
+}
+
+/// The run's closed-form phases from touch (runLinearKV), while the motion is linear: the held
+/// phase to the release, then the rest of the run when the released subtree stays at rest (the contact
+/// point outside it, no torque on it). Sets the run's integrator; true when the run has ended.
+bool closedFormPhases(ContactRun& run, ReducedDynamics& dyn, const ImpactOptions& o, const Eigen::VectorXd& q0, double t_rel, double h,
+                      double h_hard, bool& released, SeparationWatch& sep, double& t, ReducedState& y) {
+  const ReducedModel& M = dyn.M;
+  auto moving = [&] { return released || M.drive_engaged; };
+  auto linear = [&] {
+    if (o.law.type != ContactLawType::KelvinVoigt) return false;
+    if (!moving()) return true;
+    return !M.contact_moves && y.th == 0 && y.w == 0 && dyn.eval(y, true).thdd == 0;
+  };
+  bool closed = false;
+  for (int phase = 0; phase < 2 && t < o.duration_s && linear(); ++phase) {
+    closed = true;
+    const double stop = !released && t_rel > 0 ? std::min(t_rel, o.duration_s) : o.duration_s;
+    const bool separated = runLinearKV(run, dyn, q0, moving(), stop, h, h_hard, o.settle_time_s, sep, t, y);
+    if (separated || t >= o.duration_s) {
+      run.ended_by = separated ? "separation" : "duration";
+      run.end_time_s = t;
+      run.integrator = "closed form (reduced: linear Kelvin-Voigt segments, the contact point not moving)";
+      return true;
+    }
+    if (!released && t_rel > 0 && t >= t_rel) {
+      released = true;
+      dyn.engaged = false;  // the clutch opens; a locked joint (not moving before its release) has no rate
+      y.w = 0;
+    }
+  }
+  if (closed) run.integrator = "closed form to the release, then DormandPrince45 (reduced: released joint + person)";
+  return false;
+}
+
 }  // namespace
 
 ContactRun runReduced(const RobotModel& robot, const RobotState& state, const ImpactOptions& o, const ReducedModel& M, double t_rel,
@@ -342,6 +424,7 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
   sep.started = run.series.force.back() > 0;
   run.ended_by = "duration";
   const double h_hard = bottomedMaxStep(o.law, h);
+  if (closedFormPhases(run, dyn, o, state.q, t_rel, h, h_hard, released, sep, t, y)) return run;
   while (t < o.duration_s - 1e-15) {
     const bool hard = run.series.compression.back() >= o.law.bottom_compression - 1e-12;  // on the core
     const bool free = moving();
