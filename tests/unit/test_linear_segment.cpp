@@ -94,7 +94,8 @@ Summary integrated(const KelvinVoigtContact& law, double v) {
       if (F(ye) > s.peak_N) s.peak_N = F(ye), s.t_peak = t + H;
     }
     if (y[1] > 0 && yn[1] <= 0) {
-      const double H = locate(y, st.taken, [](const DP::State& z) { return z[1]; }, ye);
+      const double H = locate(
+          y, st.taken, [](const DP::State& z) { return z[1]; }, ye);
       if (ye[0] > s.max_x) s.max_x = ye[0], s.t_max_x = t + H;
     }
     if (F(yn) <= 0) {
@@ -183,8 +184,8 @@ TEST(LinearSegment, HundredRandomCasesAgainstDormandPrince) {
   int kinked = 0;
   for (int n = 0; n < 100; ++n) {
     KelvinVoigtContact law;
-    law.m = std::pow(10, U(rng) * 2);        // 1 .. 100 kg
-    law.k = std::pow(10, 2 + U(rng) * 3);    // 1e2 .. 1e5 N/m
+    law.m = std::pow(10, U(rng) * 2);      // 1 .. 100 kg
+    law.k = std::pow(10, 2 + U(rng) * 3);  // 1e2 .. 1e5 N/m
     const double zeta = n % 10 == 0 ? 0.0 : (n % 10 == 1 ? 1.0 : 2 * U(rng));
     law.c = zeta * 2 * std::sqrt(law.k * law.m);
     const double v = 0.1 + 1.9 * U(rng);
@@ -195,7 +196,7 @@ TEST(LinearSegment, HundredRandomCasesAgainstDormandPrince) {
     }
     const Summary a = closedForm(law, v), b = integrated(law, v);
     if (law.hasKink() && a.max_x > law.db) ++kinked;
-    const double d[4] = {rel(a.peak_N, b.peak_N), std::abs(a.t_peak - b.t_peak) / std::max(b.t_peak, 1e-300 + 0 * b.duration),
+    const double d[4] = {rel(a.peak_N, b.peak_N), std::abs(a.t_peak - b.t_peak) / std::max(b.t_peak, 1e-300),
                          rel(a.max_x, b.max_x), rel(a.duration, b.duration)};
     for (int i = 0; i < 4; ++i) {
       if (i == 1 && b.t_peak == 0) {
@@ -207,6 +208,6 @@ TEST(LinearSegment, HundredRandomCasesAgainstDormandPrince) {
     }
   }
   EXPECT_GE(kinked, 45);
-  std::printf("max relative differences: peak force %.2e, time of peak %.2e, max compression %.2e, duration %.2e\n", worst[0],
-              worst[1], worst[2], worst[3]);
+  std::printf("max relative differences: peak force %.2e, time of peak %.2e, max compression %.2e, duration %.2e\n", worst[0], worst[1],
+              worst[2], worst[3]);
 }

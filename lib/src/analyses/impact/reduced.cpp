@@ -319,8 +319,8 @@ double landOnKink(const DP& fixed, const ReducedDynamics& dyn, bool free, const 
 /// Samples at most h apart (h_hard past the kink), plus the exact event instants: the force's and
 /// the compression's maxima, the kink, the end of contact, delta = 0, and t_stop (the release).
 /// Returns true when the run separated; t and y are the run's end (t_stop when it did not).
-bool runLinearKV(ContactRun& run, const ReducedDynamics& dyn, const Eigen::VectorXd& q0, bool free, double t_stop, double h,
-                 double h_hard, double settle, SeparationWatch& sep, double& t, ReducedState& y) {
+bool runLinearKV(ContactRun& run, const ReducedDynamics& dyn, const Eigen::VectorXd& q0, bool free, double t_stop, double h, double h_hard,
+                 double settle, SeparationWatch& sep, double& t, ReducedState& y) {
   const KelvinVoigtContact law{dyn.mh, dyn.law.stiffness, dyn.law.damping, dyn.law.bottom_stiffness, dyn.law.bottom_compression};
   bool contact = y.s > 0 || (y.s == 0 && y.v > 0);
   while (t < t_stop) {
