@@ -196,8 +196,8 @@ TEST(LinearSegment, HundredRandomCasesAgainstDormandPrince) {
     }
     const Summary a = closedForm(law, v), b = integrated(law, v);
     if (law.hasKink() && a.max_x > law.db) ++kinked;
-    const double d[4] = {rel(a.peak_N, b.peak_N), std::abs(a.t_peak - b.t_peak) / std::max(b.t_peak, 1e-300),
-                         rel(a.max_x, b.max_x), rel(a.duration, b.duration)};
+    const double d[4] = {rel(a.peak_N, b.peak_N), std::abs(a.t_peak - b.t_peak) / std::max(b.t_peak, 1e-300), rel(a.max_x, b.max_x),
+                         rel(a.duration, b.duration)};
     for (int i = 0; i < 4; ++i) {
       if (i == 1 && b.t_peak == 0) {
         EXPECT_EQ(a.t_peak, 0) << "case " << n;  // the peak at touch (c^2 > k m)
