@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <random>
 
+#include "hstool/analyses/impact.hpp"
+#include "hstool/model/config.hpp"
 #include "hstool/numerics/dopri45.hpp"
 #include "hstool/numerics/linear_segment.hpp"
 
@@ -210,4 +212,30 @@ TEST(LinearSegment, HundredRandomCasesAgainstDormandPrince) {
   EXPECT_GE(kinked, 45);
   std::printf("max relative differences: peak force %.2e, time of peak %.2e, max compression %.2e, duration %.2e\n", worst[0], worst[1],
               worst[2], worst[3]);
+}
+
+// The reduced path uses the closed form while the robot is held (seed 000 link 3, 50 kg at 0.5 m/s on
+// k = 800, c = 100, the 0.06 m cover bottoming onto k_b = 150000 N/m): rigid against SciPy's DOP853
+// at rtol 1e-13 with the kink and the end of contact as events (tests/cli/expected/
+// scipy_seed000_rigid_events.py): 814.7710598 N, contact 0.2764664152 s; at 0.2 m/s
+// (no bottoming) 32.42814993 N, 0.6806722125 s. Hybrid: the peak at the release t_r = 0.045 s is the
+// held m = 50 kg oscillator's force there, 62.0565993936 N (hand calculation, as
+// bench/scipy_impact_careful.py).
+TEST(LinearSegment, ReducedPathUsesTheClosedFormWhileTheRobotIsHeld) {
+  const std::string cfg = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-link3-hybrid.json";
+  auto run = [&](const std::vector<Override>& ov) {
+    Scenario sc = loadConfig(cfg, ov);
+    return analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  };
+  const ImpactResult r5 = run({{"impact.strategy", "rigid"}});
+  EXPECT_EQ(r5.integrator.rfind("closed form", 0), 0u) << r5.integrator;
+  EXPECT_NEAR(r5.peak_force_N, 814.7710598, 1e-9 * 814.77);
+  EXPECT_NEAR(r5.contact_duration_s, 0.2764664152, 1e-9);
+  const ImpactResult r2 = run({{"impact.strategy", "rigid"}, {"impact.human.speed", "0.2"}});
+  EXPECT_NEAR(r2.peak_force_N, 32.42814993, 1e-9 * 32.43);
+  EXPECT_NEAR(r2.contact_duration_s, 0.6806722125, 1e-9);
+  const ImpactResult rh = run({});
+  EXPECT_EQ(rh.integrator.rfind("closed form to the release", 0), 0u) << rh.integrator;
+  EXPECT_NEAR(rh.peak_force_N, 62.0565993936, 1e-9);
+  EXPECT_EQ(rh.time_of_peak_s, 0.045);
 }
