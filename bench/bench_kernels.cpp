@@ -197,3 +197,23 @@ static void BM_OptimizerIterations(benchmark::State& st) {
   st.counters["iterations_per_s"] = benchmark::Counter(200.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_OptimizerIterations)->Unit(benchmark::kMillisecond);
+
+// issue 22: the seed-001 case on the Simbody path (configs/scenarios/seed001-config1-solid.json: a
+// base driven at 0.2 m/s into a barrier, compliant joints), the whole analysis as `hs-tool impact`
+// runs it after parsing; compare with bench/scipy_seed001.py --repeat (scripts/bench.sh, section g)
+static void BM_ImpactSeed001Simbody(benchmark::State& st) {
+  static const Scenario sc = loadConfig(configPath("configs/scenarios/seed001-config1-solid.json"));
+  const ImpactOptions o = parseImpactOptions(sc);
+  ImpactResult first = analyseImpact(sc.robot, sc.state, o);
+  char label[96];
+  std::snprintf(label, sizeof label, "peak=%.9g N first_peak=%.9g N steps=%ld", first.peak_force_N, first.first_peak_N, first.steps);
+  st.SetLabel(label);
+  for (auto _ : st) {
+    ImpactResult r = analyseImpact(sc.robot, sc.state, o);
+    if (r.peak_force_N != first.peak_force_N) st.SkipWithError("non-deterministic peak force");
+    benchmark::DoNotOptimize(r.peak_force_N);
+  }
+  st.counters["steps"] = static_cast<double>(first.steps);
+  st.counters["samples"] = static_cast<double>(first.series.t.size());
+}
+BENCHMARK(BM_ImpactSeed001Simbody)->Unit(benchmark::kMillisecond);

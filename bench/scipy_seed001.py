@@ -47,7 +47,8 @@ first_peak_N): the first local maximum of F on the grid of the first contact seg
 
 Prints one JSON object; with --hstool FILE (hs-tool impact's JSON for the same scenario) also the
 relative differences; with --repeat N the per-solve time (median and minimum of N in-process solves,
-each: all segments, events, the peak searches). Run with Debian's /usr/bin/python3.
+and the median CPU time, which a loaded machine inflates less than the wall time; each solve: all
+segments, events, the peak searches). Run with Debian's /usr/bin/python3.
 """
 import argparse
 import json
@@ -237,14 +238,16 @@ def main():
                                          "effective_mass_at_touch_kg")}
         r["rel_diff_vs_hstool"] = {k: abs(r[k] - v) / abs(v) for k, v in r["hstool"].items()}
     if a.repeat > 0:
-        ts = []
+        ts, cs = [], []
         for _ in range(a.repeat):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             solve(rtol, atol)
             ts.append(time.perf_counter() - t0)
+            cs.append(time.process_time() - c0)
         r["repeat"] = a.repeat
         r["solve_time_median_s"] = statistics.median(ts)
         r["solve_time_min_s"] = min(ts)
+        r["solve_cpu_median_s"] = statistics.median(cs)  # CPU time: comparable on a loaded machine
     r["python"] = sys.version.split()[0]
     import scipy
     r["scipy"] = scipy.__version__

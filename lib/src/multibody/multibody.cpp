@@ -55,15 +55,21 @@ SimTK::MassProperties massProps(double mass, const Eigen::Vector3d& com, const I
 
 }  // namespace
 
-st::Vector_<st::SpatialVec> gravityBodyForces(const st::SimbodyMatterSubsystem& matter, const st::State& s, const st::Vec3& g) {
+void gravityBodyForces(const st::SimbodyMatterSubsystem& matter, const st::State& s, const st::Vec3& g, st::Vector_<st::SpatialVec>& F) {
   const int nb = matter.getNumBodies();
-  st::Vector_<st::SpatialVec> F(nb, st::SpatialVec(st::Vec3(0), st::Vec3(0)));
+  if (F.size() != nb) F.resize(nb);
+  F[0] = st::SpatialVec(st::Vec3(0), st::Vec3(0));  // Ground
   for (st::MobilizedBodyIndex i(1); i < nb; ++i) {
     const st::MobilizedBody& mb = matter.getMobilizedBody(i);
     const st::MassProperties& mp = mb.getBodyMassProperties(s);
     st::Vec3 f = mp.getMass() * g;
     F[i] = st::SpatialVec((mb.getBodyRotation(s) * mp.getMassCenter()) % f, f);  // moment about the body origin
   }
+}
+
+st::Vector_<st::SpatialVec> gravityBodyForces(const st::SimbodyMatterSubsystem& matter, const st::State& s, const st::Vec3& g) {
+  st::Vector_<st::SpatialVec> F;
+  gravityBodyForces(matter, s, g, F);
   return F;
 }
 

@@ -23,6 +23,10 @@ Eigen::MatrixXd frameJacobianVW(const SimTK::SimbodyMatterSubsystem& matter, con
 /// Gravity on every body as spatial forces [moment about the body origin; force], ground frame.
 SimTK::Vector_<SimTK::SpatialVec> gravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
                                                     const SimTK::Vec3& g);
+/// The same into `F` (resized to the number of bodies; no allocation once sized: for force elements
+/// that evaluate it at every realization).
+void gravityBodyForces(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s, const SimTK::Vec3& g,
+                       SimTK::Vector_<SimTK::SpatialVec>& F);
 
 /// The (time, q, u) a cached per-state computation was made for (Motion/Force implementations that
 /// Simbody calls several times per evaluation).

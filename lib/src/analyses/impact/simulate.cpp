@@ -148,9 +148,9 @@ class GravityCompensationImpl : public st::Force::Custom::Implementation {
   GravityCompensationImpl(const st::SimbodyMatterSubsystem& matter, st::Vec3 g, std::vector<int> us)
       : matter_(matter), g_(g), us_(std::move(us)) {}
   void calcForce(const st::State& s, st::Vector_<st::SpatialVec>&, st::Vector_<st::Vec3>&, st::Vector& mobilityForces) const override {
-    st::Vector gen;
-    matter_.multiplyBySystemJacobianTranspose(s, gravityBodyForces(matter_, s, g_), gen);
-    for (int u : us_) mobilityForces[u] -= gen[u];  // cancel gravity's generalized force
+    gravityBodyForces(matter_, s, g_, F_);  // buffers reused: this runs at every realization
+    matter_.multiplyBySystemJacobianTranspose(s, F_, gen_);
+    for (int u : us_) mobilityForces[u] -= gen_[u];  // cancel gravity's generalized force
   }
   st::Real calcPotentialEnergy(const st::State&) const override { return 0; }
   bool dependsOnlyOnPositions() const override { return true; }
@@ -159,6 +159,10 @@ class GravityCompensationImpl : public st::Force::Custom::Implementation {
   const st::SimbodyMatterSubsystem& matter_;
   st::Vec3 g_;
   std::vector<int> us_;
+  // scratch of calcForce (Simbody evaluates a system's forces serially: Custom forces are not
+  // parallelized unless they ask to be)
+  mutable st::Vector_<st::SpatialVec> F_;
+  mutable st::Vector gen_;
 };
 
 /// The contact geometry of the run: the person touches the cover at t = 0 (h0 = c0 + thickness n0).
