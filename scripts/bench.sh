@@ -11,6 +11,8 @@
 #       is against the careful baseline.
 #   (d) start-up: `hs-tool info --config configs/robots/ur3e.json` and `hs-tool --version`
 #   (f) `hs-tool assess` on a 10,451-sample UR3e trajectory (scripts/gen_pick_place.py --cycles 11)
+#   (g) the seed-001 Simbody path (configs/scenarios/seed001-config1-solid.json) against its careful
+#       SciPy model, bench/scipy_seed001.py (issue 22; also at rtol 1e-7, nearer hs-tool's accuracy)
 # and prints a table with the ratios and the project's targets. Takes about 2-3 minutes on 2 cores.
 #
 # Environment: HSTOOL_BENCH_DIR (build dir, default build-bench), HSTOOL_BENCH_OUT (result files,
@@ -146,6 +148,14 @@ echo "== (f) hs-tool assess, a 10,451-sample UR3e trajectory (whole process; iss
 hyperfine -N --warmup 1 --min-runs 3 --export-json "$OUT/hf-assess.json" \
   "$HS assess --config $ROOT/configs/scenarios/ur3e-assess.json --trajectory $TMP/assess-long.csv -o /dev/null" >&2
 
+echo "== (g) seed-001 Simbody path (base driven into a barrier) vs its careful SciPy model (issue 22)" >&2
+S001="$ROOT/configs/scenarios/seed001-config1-solid.json"
+"$HS" impact --config "$S001" > "$OUT/impact-seed001.json" 2>/dev/null
+"$PY" bench/scipy_seed001.py --repeat 20 --hstool "$OUT/impact-seed001.json" > "$OUT/scipy-seed001.json"
+"$PY" bench/scipy_seed001.py --rtol 1e-7 --repeat 5 --hstool "$OUT/impact-seed001.json" > "$OUT/scipy-seed001-rtol1e-7.json"
+hyperfine -N --warmup 1 --min-runs 5 --export-json "$OUT/hf-seed001.json" \
+  "$HS impact --config $S001 -o /dev/null" "$PY $ROOT/bench/scipy_seed001.py" >&2
+
 if [ "${HSTOOL_BENCH_PROFILE:-0}" = "1" ]; then
   echo "== profile of BM_ImpactScenario/0 (perf record --call-graph dwarf)" >&2
   PERF=${PERF:-/usr/bin/perf}
@@ -258,6 +268,22 @@ if hs_sh is not None:
     row("peak force, compression hs-tool / careful, hybrid", f"{hs_sh['peak_force_N']:.6f} / {ch['peak_force_N']:.6f} N, {hs_sh['max_compression_m']*1e3:.5f} / {ch['max_compression_m']*1e3:.5f} mm", "shipped seed000-link3-hybrid.json")
 for name, a, b in checks:
     row(f"agreement {name}", f"{rel(a['peak_force_N'], b['peak_force_N']):.5f} % / {rel(a['max_compression_m'], b['max_compression_m']):.5f} %", "peak force / max compression (target <= 0.1 %)")
+if os.path.exists(os.path.join(out, "scipy-seed001.json")):
+    s1, s7, hs1 = J("scipy-seed001.json"), J("scipy-seed001-rtol1e-7.json"), J("impact-seed001.json")
+    k1 = us("BM_ImpactSeed001Simbody")
+    g_hs, _ = hf("hf-seed001.json", 0)
+    g_py, _ = hf("hf-seed001.json", 1)
+    row("(g) seed001 careful scipy, per solve (in-process)", f"{s1['solve_time_median_s']*1e3:.2f} ms",
+        f"median of {s1['repeat']}; {s1['steps']} steps, {s1['nfev']} f-evals, {s1['segments']} segments (RK45 default tolerances)")
+    row("(g) seed001 scipy at rtol 1e-7, per solve (in-process)", f"{s7['solve_time_median_s']*1e3:.2f} ms", f"{s7['steps']} steps, {s7['nfev']} f-evals")
+    row("(g) seed001 hs-tool Simbody path in-process (BM_ImpactSeed001Simbody)", f"{k1/1e3:.2f} ms",
+        f"{hs1['integrator']['steps']} steps, {hs1['integrator']['method']}, accuracy {hs1['integrator']['accuracy']}")
+    row("(g) ratio careful scipy / hs-tool Simbody path, seed001, in-process", f"{s1['solve_time_median_s']*1e6/k1:.2f}x", "issue 22 target >= 5x")
+    row("(g) ratio scipy rtol 1e-7 / hs-tool Simbody path, seed001, in-process", f"{s7['solve_time_median_s']*1e6/k1:.2f}x", "")
+    row("(g) seed001 whole process hs-tool / scipy script", f"{g_hs*1e3:.0f} / {g_py*1e3:.0f} ms", f"ratio {g_py/g_hs:.2f}x")
+    row("(g) seed001 agreement scipy / hs-tool, peak force / compression",
+        f"{s1['rel_diff_vs_hstool']['peak_force_N']*100:.4f} % / {s1['rel_diff_vs_hstool']['max_compression_m']*100:.4f} %",
+        f"first peak {s1['rel_diff_vs_hstool']['first_peak_N']*100:.4f} % (target <= 0.1 %)")
 row("(d) hs-tool --version", f"{v_med*1e3:.1f} ms +- {v_sd*1e3:.1f}", "target <= 30 ms")
 row("(d) hs-tool info --config ur3e.json", f"{i_med*1e3:.1f} ms +- {i_sd*1e3:.1f}", "target <= 30 ms")
 
@@ -271,6 +297,10 @@ targets = [
     ("issue 22: the baselines and hs-tool agree on peak force and compression (0.1 %)", agree <= 0.1, f"largest difference {agree:.5f} %"),
     ("issue 22: sweep >= 100x the careful scipy baseline per scenario (whole process, amortized)",
      ci_in_us / (sw["jobs2_s"] / sw["n"] * 1e6) >= 100, f"{ci_in_us / (sw['jobs2_s']/sw['n']*1e6):.2f}x"),
+    ("issue 22: seed-001 Simbody path >= 5x its careful scipy model (in-process), <= 0.1 % agreement",
+     os.path.exists(os.path.join(out, "scipy-seed001.json")) and J("scipy-seed001.json")["solve_time_median_s"] * 1e6 / us("BM_ImpactSeed001Simbody") >= 5
+     and max(J("scipy-seed001.json")["rel_diff_vs_hstool"][k] for k in ("peak_force_N", "max_compression_m")) <= 1e-3,
+     f"{J('scipy-seed001.json')['solve_time_median_s'] * 1e6 / us('BM_ImpactSeed001Simbody'):.2f}x" if os.path.exists(os.path.join(out, "scipy-seed001.json")) else "not run"),
     ("10,000-scenario impact sweep <= 20 s on 2 cores", sw["jobs2_s"] <= 20 and sw["n"] == 10000, f"{sw['jobs2_s']:.2f} s (n = {sw['n']})"),
     ("sweep speed-up 1 -> 2 threads >= 1.8x, reduced path (identical output)",
      speedup >= 1.8 and sw["identical"] == "yes", f"{speedup:.2f}x, identical {sw['identical']}, n = {sw['n']}"),
