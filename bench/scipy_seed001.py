@@ -37,7 +37,8 @@ while delta > 0 (F is continuous at delta = 0, its slope is not: the switch is a
 cover's bottoming (delta > 0.01 m) is not reached here (the script checks).
 
 Segments: in contact (delta > 0) and free (delta < 0), split at delta = 0 by terminal events
-(direction -1 in contact, +1 when free), each solve_ivp(method='RK45', dense_output=True) at SciPy's
+(direction -1 in contact, +1 when free; a part event with delta already rising again, a grazing
+touch that a loose step dipped through, stays in contact), each solve_ivp(method='RK45', dense_output=True) at SciPy's
 default tolerances (rtol 1e-3, atol 1e-6), no max_step, until t = 0.5 s (the scenario's duration).
 Peak force and maximum compression: the dense output on a grid (the steps plus 256 points per
 segment, ends included), the largest grid value refined by a bounded scalar search when interior
@@ -108,6 +109,14 @@ def mass_matrix_and_h(q1, q2, q3, u1, u2, u3):
 
 def compression(t, y):
     return V * t + tip_x(y) - X0
+
+
+def compression_rate(y):
+    """d delta / dt = V + J u (J = d p_x / dq)."""
+    q1, q2, q3, u1, u2, u3 = y
+    c1, s1 = math.cos(q1), math.sin(q1)
+    c2, s2, c23, s23 = math.cos(q2), math.sin(q2), math.cos(q2 + q3), math.sin(q2 + q3)
+    return V - (L2 * c2 + L3 * c23) * s1 * u1 - (L2 * s2 + L3 * s23) * c1 * u2 - L3 * s23 * c1 * u3
 
 
 def rhs(t, y, contact):
@@ -182,8 +191,12 @@ def solve(rtol=1e-3, atol=1e-6):
     t, y, contact = 0.0, [Q0[0], Q0[1], Q0[2], 0.0, 0.0, 0.0], True  # touch at t = 0, closing at V
     contacts, steps, nfev, nseg = [], 0, 0, 0
     while t < T_END - 1e-15:
+        # a free segment starts at delta = +0 (the part event's root): its first step is short, so that
+        # its end is already below 0 and a re-touch inside the next steps is a sign change at step ends
+        # (config 2 at default tolerances re-touches within the first adaptive step: 3.3 ms)
+        first = None if contact else 1e-7
         sol = solve_ivp(rhs_contact if contact else rhs_free, (t, T_END), y, method="RK45", dense_output=True,
-                        events=ev_part if contact else ev_touch, rtol=rtol, atol=atol)
+                        events=ev_part if contact else ev_touch, rtol=rtol, atol=atol, first_step=first)
         steps += len(sol.t) - 1
         nfev += sol.nfev
         nseg += 1
@@ -192,7 +205,10 @@ def solve(rtol=1e-3, atol=1e-6):
         t, y = float(sol.t[-1]), sol.y[:, -1]
         if sol.status != 1:
             break
-        contact = not contact
+        # a grazing touch: at the part event delta = 0 but already rising again (delta's rate
+        # V + J u >= 0; a loose step can dip through 0 and back): stay in contact, else the free
+        # segment starts at delta = +0 and its rising event never sees a sign change
+        contact = (not contact) or compression_rate(y) >= 0.0
     peaks = [segment_max(s, 1) for s in contacts]
     comps = [segment_max(s, 0) for s in contacts]
     pk = max(peaks, key=lambda p: p[0])
@@ -226,9 +242,15 @@ def main():
     ap.add_argument("--repeat", type=int, default=0, help="time N in-process solves (median, min)")
     ap.add_argument("--rtol", type=float, default=1e-3, help="RK45 rtol (default: SciPy's, 1e-3); atol = rtol / 1000")
     ap.add_argument("--hstool", help="hs-tool impact JSON of the same scenario: print the relative differences")
+    ap.add_argument("--q-deg", type=float, nargs=3, default=None,
+                    help="initial joint angles in deg (default 0 90 0, configuration 1; 90 90 90 is seed001-config2-solid)")
     a = ap.parse_args()
+    global Q0, X0
+    if a.q_deg:
+        Q0 = tuple(math.radians(v) for v in a.q_deg)
+        X0 = tip_x(Q0)
     rtol, atol = a.rtol, a.rtol * 1e-3
-    r = {"scenario": "seed001-config1-solid", "rtol": rtol, "atol": atol}
+    r = {"scenario": "seed001-config1-solid" if not a.q_deg else f"q = {a.q_deg} deg", "rtol": rtol, "atol": atol}
     r.update(solve(rtol, atol))
     assert r["max_compression_m"] < BOTTOM, "the cover bottoms out: the model lacks the hard core"
     r["effective_mass_at_touch_kg"] = effective_mass_at_touch()
