@@ -134,6 +134,42 @@ TEST(Kinematics, MatchesSimbodyOnShippedRobots) {
   EXPECT_GE(robots, 10);
 }
 
+// Review of issue 22, finding 1: no shipped robot has a prismatic joint, so a branched fixture with
+// two prismatic joints (one on a tilted axis, one outboard of a revolute joint), rpy origins, a
+// non-z revolute axis and drives on both kinds: every function against Simbody, 40 random states.
+TEST(Kinematics, MatchesSimbodyWithPrismaticJointsOnABranchedTree) {
+  const RobotModel r = parseRobot(Json::parse(R"({"format": "hs-tool/robot/1", "name": "prismatic-tree", "gravity": [0, 0, -9.81],
+    "links": [{"name": "s", "mass": 3, "com": [0.01, 0.02, -0.03], "inertia": {"ixx": 0.02, "iyy": 0.03, "izz": 0.04, "ixy": 0.001}},
+              {"name": "a", "mass": 1.2, "com": [0.1, 0, 0.02], "inertia": {"ixx": 0.01, "iyy": 0.015, "izz": 0.012}},
+              {"name": "t", "mass": 0.7, "com": [0, 0.05, 0], "inertia": {"ixx": 0.004, "iyy": 0.003, "izz": 0.005}},
+              {"name": "b", "mass": 0.9, "com": [0.02, 0.02, 0.1], "inertia": {"ixx": 0.006, "iyy": 0.007, "izz": 0.002}}],
+    "joints": [{"name": "lift", "type": "prismatic", "parent": "base", "child": "s", "axis": [0, 0.6, 0.8],
+                "origin": {"xyz": [0.1, -0.2, 0.3], "rpy": [0.3, -0.2, 0.5]}, "drive": {"reflected_inertia": 2.5, "viscous": 3}},
+               {"name": "elbow", "parent": "s", "child": "a", "axis": [1, 0, 0], "origin": {"xyz": [0, 0.1, 0.2], "rpy": [0, 0.4, 0]},
+                "drive": {"reflected_inertia": 0.05, "viscous": 0.5}},
+               {"name": "slide", "type": "prismatic", "parent": "a", "child": "t", "axis": [1, 0, 0], "origin": {"xyz": [0.3, 0, 0]}},
+               {"name": "side", "parent": "s", "child": "b", "axis": [0, 0, 1], "origin": {"xyz": [0, -0.1, 0.1], "rpy": [-0.7, 0, 0.2]}}],
+    "tool": {"link": "t", "xyz": [0.05, 0, 0]}})"), "inline-prismatic.json");
+  const Worst w = againstSimbody(r, 40, 4242u);
+  EXPECT_EQ(w.states, 40);
+  std::printf("prismatic-tree: poses %.2g velocities %.2g axes %.2g jacobians %.2g mass %.2g\n", w.pose, w.vel, w.axes, w.jac, w.mass);
+}
+
+// Hand check (tests/cli/data/slider-10kg.json, the issue 4 fixture): one 10 kg body on a prismatic
+// joint along x: M = [10] kg, the point Jacobian along x is 1 whatever q.
+TEST(Kinematics, SliderMassMatrixIsTheBodyMass) {
+  const Scenario sc = loadConfig(src("tests/cli/data/slider-10kg.json"));
+  Kinematics kin(sc.robot);
+  Eigen::VectorXd q(1);
+  q << 0.37;
+  kin.setArmQ(q);
+  EXPECT_NEAR(kin.rigidMassMatrix()(0, 0), 10.0, 1e-12);
+  const Eigen::MatrixXd J = kin.stationJacobian("carriage", Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_NEAR(J(0, 0), 1.0, 1e-15);
+  EXPECT_NEAR(J(1, 0), 0.0, 1e-15);
+  EXPECT_NEAR(kin.pointInWorld("carriage", Eigen::Vector3d(0.1, 0, 0)).x(), 0.47, 1e-15);
+}
+
 TEST(Kinematics, UnknownLinkAndWrongSize) {
   const Scenario sc = loadConfig(src("configs/robots/ur3e.json"));
   Kinematics kin(sc.robot);
