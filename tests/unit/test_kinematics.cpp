@@ -149,7 +149,8 @@ TEST(Kinematics, MatchesSimbodyWithPrismaticJointsOnABranchedTree) {
                 "drive": {"reflected_inertia": 0.05, "viscous": 0.5}},
                {"name": "slide", "type": "prismatic", "parent": "a", "child": "t", "axis": [1, 0, 0], "origin": {"xyz": [0.3, 0, 0]}},
                {"name": "side", "parent": "s", "child": "b", "axis": [0, 0, 1], "origin": {"xyz": [0, -0.1, 0.1], "rpy": [-0.7, 0, 0.2]}}],
-    "tool": {"link": "t", "xyz": [0.05, 0, 0]}})"), "inline-prismatic.json");
+    "tool": {"link": "t", "xyz": [0.05, 0, 0]}})"),
+                                  "inline-prismatic.json");
   const Worst w = againstSimbody(r, 40, 4242u);
   EXPECT_EQ(w.states, 40);
   std::printf("prismatic-tree: poses %.2g velocities %.2g axes %.2g jacobians %.2g mass %.2g\n", w.pose, w.vel, w.axes, w.jac, w.mass);
