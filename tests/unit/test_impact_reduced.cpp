@@ -2,6 +2,7 @@
 // Simbody path on the same scenarios: the same model written twice, one general (Simbody), one
 // specialised (2 DOF, Eigen); they must agree to the integrators' accuracy.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,10 @@ void compare(const std::string& scenario, const std::vector<Override>& ov, const
   EXPECT_NEAR(rb.time_of_peak_s, ra.time_of_peak_s, 1e-4 + 1e-4 * ra.time_of_peak_s) << what;
   EXPECT_NEAR(rb.max_compression_m, ra.max_compression_m, 1e-5 * ra.max_compression_m) << what;
   EXPECT_NEAR(rb.contact_duration_s, ra.contact_duration_s, 2e-3 * ra.contact_duration_s) << what;
-  EXPECT_NEAR(rb.impulse_Ns, ra.impulse_Ns, 1e-3 * ra.impulse_Ns) << what;
+  // the reduced path's impulse is exact (m_h (v0 - v_end), review of issue 22, finding 1), the
+  // Simbody path's a trapezoid over its samples: 0.33 % off at its default step on seed 000's
+  // instant hit at 0.7 m (ImpactReduced.ImpulseIsThePersonsMomentumChange converges it)
+  EXPECT_NEAR(rb.impulse_Ns, ra.impulse_Ns, 5e-3 * ra.impulse_Ns) << what;
   EXPECT_NEAR(rb.approach_speed_m_per_s, ra.approach_speed_m_per_s, 1e-12) << what;
   EXPECT_EQ(rb.pass, ra.pass) << what;
   ASSERT_EQ(rb.joints.size(), ra.joints.size());
@@ -46,6 +50,27 @@ TEST(ImpactReduced, Seed000LinkThreeAllStrategiesAndPoints) {
   for (const char* st : {"instant", "hybrid", "rigid"})
     for (const char* d : {"0.3", "0.5", "0.7"})
       compare("seed000-link3-hybrid.json", {{"impact.strategy", st}, {"impact.contact.distance", d}}, std::string(st) + " at " + d);
+}
+
+// The reduced path's impulse m_h (v0 - v_end) against the Simbody path's sampled impulse with its
+// step refined 1000-fold (max_step 1e-5 s: the trapezoid's error falls as h^2), and on the rigid hit
+// (no release: the person bounces off a held link) against the same at 1e-5 s.
+TEST(ImpactReduced, ImpulseIsThePersonsMomentumChange) {
+  for (const char* st : {"instant", "rigid"}) {
+    std::vector<Override> a = {{"impact.strategy", st}, {"impact.contact.distance", "0.7"}}, b = a;
+    a.push_back({"impact.integrator", "simbody"});
+    a.push_back({"impact.max_step", "1e-5"});
+    b.push_back({"impact.integrator", "reduced"});
+    Scenario sa = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json", a);
+    Scenario sb = loadConfig(kSrc + "/configs/scenarios/seed000-link3-hybrid.json", b);
+    const ImpactResult ra = analyseImpact(sa.robot, sa.state, parseImpactOptions(sa));
+    const ImpactResult rb = analyseImpact(sb.robot, sb.state, parseImpactOptions(sb));
+    EXPECT_NEAR(rb.impulse_Ns, ra.impulse_Ns, 1e-5 * ra.impulse_Ns) << st;
+    // and the time above the 50 N limit: the closed form's limit crossings are samples (finding 1)
+    if (std::string(st) == "rigid") EXPECT_NEAR(rb.time_above_limit_s, ra.time_above_limit_s, 1e-5 * ra.time_above_limit_s) << st;
+    std::printf("%s: impulse %.9g vs %.9g N s, time above the limit %.9g vs %.9g s\n", st, rb.impulse_Ns, ra.impulse_Ns,
+                rb.time_above_limit_s, ra.time_above_limit_s);
+  }
 }
 
 TEST(ImpactReduced, HuntCrossleyAndSlowAndFastPeople) {

@@ -69,6 +69,10 @@ struct ContactRun {
   std::vector<double> dF, dDelta;           ///< time derivatives of force and compression (peak refinement)
   std::vector<double> peak_tau, excursion;  ///< per joint, while in contact
   double approach_speed_m_per_s = 0;
+  /// The impulse when the run knows it exactly (the reduced path: the contact force is the only force
+  /// on the person, so its impulse is m_h (v0 - v_end), review of issue 22, finding 1); else the
+  /// summary sums the samples (trapezoid).
+  std::optional<double> exact_impulse_Ns;
   std::string integrator, ended_by;
   long steps = 0;
   double end_time_s = 0;

@@ -343,18 +343,32 @@ double landOnKink(const DP& fixed, const ReducedDynamics& dyn, bool free, const 
 /// Samples at most h apart (h_hard past the kink), plus the exact event instants: the force's and
 /// the compression's maxima, the kink, the end of contact, delta = 0, and t_stop (the release).
 /// Returns true when the run separated; t and y are the run's end (t_stop when it did not).
+/// The first up- and down-crossings of the force limit inside a contact piece (absolute times, -1:
+/// none), as event samples, so that the time above the limit is exact too (review of issue 22,
+/// finding 1: between samples h apart the linear interpolation undershoots it).
+void limitCrossings(const KelvinVoigtContact& law, const ContactPiece& p, double f_lim, double* ex) {
+  if (!(f_lim > 0) || !std::isfinite(f_lim)) return;
+  const double kx = p.hard ? law.k + law.kb : law.k, r = p.hard ? f_lim + law.kb * law.db : f_lim;  // F - f_lim = kx x + c v - r
+  const double horizon = p.t1 - p.t0;
+  const double down = p.osc.firstDownCrossing(p.y0, kx, law.c, r, 0.0, horizon);
+  const double up = p.osc.firstDownCrossing(p.y0, -kx, -law.c, -r, 0.0, horizon);
+  ex[0] = down > 0 ? p.t0 + down : -1;
+  ex[1] = up > 0 ? p.t0 + up : -1;
+}
+
 bool runLinearKV(ContactRun& run, const ReducedDynamics& dyn, const Eigen::VectorXd& q0, bool free, double t_stop, double h, double h_hard,
-                 double settle, SeparationWatch& sep, double& t, ReducedState& y) {
+                 double settle, double f_lim, SeparationWatch& sep, double& t, ReducedState& y) {
   const KelvinVoigtContact law{dyn.mh, dyn.law.stiffness, dyn.law.damping, dyn.law.bottom_stiffness, dyn.law.bottom_compression};
   bool contact = y.s > 0 || (y.s == 0 && y.v > 0);
   while (t < t_stop) {
     ContactPiece p;
-    double t1 = t_stop, hmax = h, ex[2] = {-1, -1};
+    double t1 = t_stop, hmax = h, ex[4] = {-1, -1, -1, -1};
     if (contact) {
       p = nextContactPiece(law, t, LinearOscillator::State{y.s, y.v}, t_stop);
       t1 = p.ends == ContactPiece::Ends::Horizon ? t_stop : p.t1;
       hmax = p.hard ? h_hard : h;
       ex[0] = p.t_force_max, ex[1] = p.t_compression_max;
+      limitCrossings(law, p, f_lim, ex + 2);
     } else if (y.s > 0 && y.v < 0) {
       ex[0] = t - y.s / y.v;  // delta = 0: where the separation's settling starts
     }
@@ -398,10 +412,12 @@ bool closedFormPhases(ContactRun& run, ReducedDynamics& dyn, const ImpactOptions
   for (int phase = 0; phase < 2 && t < o.duration_s && linear(); ++phase) {
     closed = true;
     const double stop = !released && t_rel > 0 ? std::min(t_rel, o.duration_s) : o.duration_s;
-    const bool separated = runLinearKV(run, dyn, q0, moving(), stop, h, h_hard, o.settle_time_s, sep, t, y);
+    const double f_lim = o.contact_not_permitted ? 0.0 : o.force_limit_N;
+    const bool separated = runLinearKV(run, dyn, q0, moving(), stop, h, h_hard, o.settle_time_s, f_lim, sep, t, y);
     if (separated || t >= o.duration_s) {
       run.ended_by = separated ? "separation" : "duration";
       run.end_time_s = t;
+      run.exact_impulse_Ns = dyn.mh * (o.human_speed_m_per_s - y.v);  // the person's momentum change
       run.integrator = "closed form (reduced: linear Kelvin-Voigt segments, the contact point not moving)";
       return true;
     }
@@ -489,6 +505,7 @@ ContactRun runReduced(const RobotModel& robot, const RobotState& state, const Im
     }
   }
   run.end_time_s = t;
+  run.exact_impulse_Ns = dyn.mh * (o.human_speed_m_per_s - y.v);  // the contact force is the only force on the person
   return run;
 }
 

@@ -60,6 +60,7 @@ size_t summarisePeaks(const ImpactOptions& o, const ContactRun& run, double t_ki
     res.contact_duration_s += timeAbove(raw[k - 1], raw[k], 0.0, dt);
     if (!o.contact_not_permitted) res.time_above_limit_s += timeAbove(f0, f1, o.force_limit_N, dt);
   }
+  if (run.exact_impulse_Ns) res.impulse_Ns = *run.exact_impulse_Ns;
   res.mean_force_N = res.contact_duration_s > 0 ? res.impulse_Ns / res.contact_duration_s : 0.0;
   // the approach energy, with the joints as at touch and after the release (named by their masses)
   const double v_app = res.approach_speed_m_per_s;
