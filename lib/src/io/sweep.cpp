@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "hstool/core/error.hpp"
+#include "hstool/model/json_reader.hpp"
 
 namespace hstool {
 
@@ -261,6 +262,77 @@ std::vector<std::string> WarningSummary::lines(size_t total) const {
                   " of " + std::to_string(total) + " scenarios: " + at + "; --verbose lists each)");
   }
   return out;
+}
+
+namespace {
+/// The comma-separated fields of text[b, e), spaces around each trimmed (and a trailing '\r').
+std::vector<std::string> csvFields(const std::string& text, size_t b, size_t e) {
+  std::vector<std::string> out;
+  auto trim = [&](size_t x, size_t y) {
+    while (x < y && (text[x] == ' ' || text[x] == '\t')) ++x;
+    while (y > x && (text[y - 1] == ' ' || text[y - 1] == '\t' || text[y - 1] == '\r')) --y;
+    out.push_back(text.substr(x, y - x));
+  };
+  for (size_t x = b;;) {
+    size_t c = text.find(',', x);
+    if (c == std::string::npos || c >= e) {
+      trim(x, e);
+      return out;
+    }
+    trim(x, c);
+    x = c + 1;
+  }
+}
+
+/// The end of the line starting at b (its '\n', or the end of the text).
+size_t lineEnd(const std::string& text, size_t b) {
+  size_t e = text.find('\n', b);
+  return e == std::string::npos ? text.size() : e;
+}
+
+/// Checks one row's fields against the header: as many values as keys, none empty.
+void checkRow(const std::string& where, const std::vector<std::string>& f, const std::vector<std::string>& keys) {
+  if (f.size() > keys.size())
+    throw InputError(where, "",
+                     std::to_string(f.size()) + " values, the header names " + std::to_string(keys.size()) + " keys (the last is " +
+                         keys.back() + ")");
+  if (f.size() < keys.size())
+    throw InputError(where, "", "no value for " + keys[f.size()] + " (" + std::to_string(f.size()) + " of " + std::to_string(keys.size()) + " values)");
+  for (size_t k = 0; k < f.size(); ++k)
+    if (f[k].empty()) throw InputError(where, "", "empty value for " + keys[k]);
+}
+}  // namespace
+
+PointList::PointList(const std::string& path) : file_(path) {
+  text_ = readTextFile(path, size_t{1} << 30, "points file");
+  const size_t h_end = lineEnd(text_, 0);
+  keys_ = csvFields(text_, 0, h_end);
+  std::set<std::string> seen;
+  for (const auto& k : keys_) {
+    if (k.empty()) throw InputError(path + ":1", "", "an empty key in the header (expected KEY,KEY,... naming the overrides, e.g. impact.human.mass)");
+    if (k.find_first_of(" \"=") != std::string::npos) throw InputError(path + ":1", "", "'" + k + "' is not an override key (expected e.g. impact.human.mass)");
+    if (!seen.insert(k).second) throw InputError(path + ":1", "", "the key " + k + " is named twice");
+  }
+  for (size_t b = h_end + 1; b < text_.size();) {
+    const size_t e = lineEnd(text_, b);
+    const std::string where = path + ":" + std::to_string(starts_.size() + 2);
+    if (e == b || (e == b + 1 && text_[b] == '\r')) {
+      if (e >= text_.size() - 1) break;  // the final newline
+      throw InputError(where, "", "an empty line (every line after the header is one scenario)");
+    }
+    checkRow(where, csvFields(text_, b, e), keys_);
+    starts_.push_back(b);
+    b = e + 1;
+  }
+  if (starts_.empty()) throw InputError(path, "", "no scenarios: the header line is followed by no rows of values");
+}
+
+std::vector<Override> PointList::point(size_t i) const {
+  const size_t b = starts_[i];
+  std::vector<std::string> f = csvFields(text_, b, lineEnd(text_, b));
+  std::vector<Override> p(keys_.size());
+  for (size_t k = 0; k < keys_.size(); ++k) p[k] = {keys_[k], std::move(f[k])};
+  return p;
 }
 
 void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn) {

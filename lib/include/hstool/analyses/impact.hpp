@@ -92,6 +92,9 @@ double hardBodyStiffnessNperM();
 
 /// Reads the scenario's "impact" block (errors name the scenario file and /impact/...).
 ImpactOptions parseImpactOptions(const Scenario& sc);
+/// The same for `block` in place of the scenario's own "impact" block (a sweep point's overrides
+/// applied to a copy of it, the scenario and robot parsed once for the sweep).
+ImpactOptions parseImpactOptions(const Scenario& sc, const Json& block);
 
 struct JointImpact {
   std::string name;

@@ -31,6 +31,27 @@ std::vector<std::vector<Override>> sweepGrid(const std::vector<SweepAxis>& axes)
 size_t gridSize(const std::vector<SweepAxis>& axes);
 std::vector<Override> gridPoint(const std::vector<SweepAxis>& axes, size_t i);
 
+/// A list of scenarios (--points FILE.csv) instead of a grid: the header line names the override keys,
+/// every further line is one scenario's values (override texts, as after --set KEY=), in file order.
+/// The file is read and checked once (a row with too few or too many values, or an empty one, is an
+/// InputError naming FILE:LINE and the column's key); a point's overrides are made on demand from the
+/// text, so only the file and one offset per row are held.
+class PointList {
+ public:
+  PointList() = default;
+  explicit PointList(const std::string& path);
+  const std::string& file() const { return file_; }
+  const std::vector<std::string>& keys() const { return keys_; }
+  size_t size() const { return starts_.size(); }
+  size_t line(size_t i) const { return i + 2; }  ///< row i's line in the file (the header is line 1)
+  std::vector<Override> point(size_t i) const;
+
+ private:
+  std::string file_, text_;
+  std::vector<std::string> keys_;
+  std::vector<size_t> starts_;  ///< offset of each row's first character in text_
+};
+
 /// A slice of a sweep: --shard K/N (1 <= K <= N).
 struct Shard {
   int k = 1, n = 1;

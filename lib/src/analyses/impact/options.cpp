@@ -263,7 +263,11 @@ double hardBodyStiffnessNperM() {
 ImpactOptions parseImpactOptions(const Scenario& sc) {
   auto it = sc.blocks.find("impact");
   if (it == sc.blocks.end()) throw InputError(sc.file, "/impact", "the scenario has no \"impact\" block (see man hs-tool-impact)");
-  JsonView v(it->second, sc.file, "/impact");
+  return parseImpactOptions(sc, it->second);
+}
+
+ImpactOptions parseImpactOptions(const Scenario& sc, const Json& block) {
+  JsonView v(block, sc.file, "/impact");
   v.requireObject();
   ImpactOptions o;
   const Link& link = readContact(v, sc.robot, o);
