@@ -597,3 +597,24 @@ hs_cli_test(bad.passive-select.online-wrench ARGS passive-select --config config
 hs_cli_test(bad.passive-select.check-no-online ARGS passive-select --config configs/scenarios/seed004-online.json --check
             EXIT 2 STDERR_HAS "--check: exits 4")
 # ---- end of seed 004 ----
+# ---- issue 22, parse once per sweep and --points
+# parse once: the same bytes as the full per-point parse (HSTOOL_SWEEP_FULL_PARSE=1), rows, errors, --points
+hs_cli_script(sweep.parse-once-same-bytes run_parse_once.cmake)
+# --points lists seed000-sec42-sweep's nine scenarios in its grid order: its expected rows (seed 000 sec. 4.2)
+hs_cli_test(impact.points.sec42 ARGS impact --config ${S000} --format csv --points tests/cli/data/impact-points-sec42.csv --jobs 2
+            EXPECTED tests/cli/expected/seed000-sec42-sweep.csv REL 2e-3 ABS 1e-6)
+hs_cli_test(bad.impact.points-and-sweep ARGS impact --config ${S000} --points tests/cli/data/impact-points-sec42.csv
+            --sweep impact.human.mass=50,60 EXIT 2 STDERR_HAS "--sweep excludes --points")
+hs_cli_test(bad.impact.points-short ARGS impact --config ${S000} --points tests/cli/bad/impact-points-short.csv
+            EXIT 3 STDERR_HAS "impact-points-short.csv:3: no value for impact.human.speed")
+hs_cli_test(bad.impact.points-long ARGS impact --config ${S000} --points tests/cli/bad/impact-points-long.csv
+            EXIT 3 STDERR_HAS "impact-points-long.csv:3: 3 values, the header names 2 keys")
+hs_cli_test(bad.impact.points-empty ARGS impact --config ${S000} --points tests/cli/bad/impact-points-empty.csv
+            EXIT 3 STDERR_HAS "impact-points-empty.csv:3: empty value for impact.human.mass")
+hs_cli_test(bad.impact.points-word ARGS impact --config ${S000} --points tests/cli/bad/impact-points-word.csv --format csv
+            EXIT 3 STDERR_HAS "/impact/human/speed: expected a number"
+            "(tests/cli/bad/impact-points-word.csv:3: impact.human.mass=60, impact.human.speed=fast)" STDERR_NOT "peak_force_N")
+hs_cli_test(bad.impact.points-set ARGS impact --config ${S000} --points tests/cli/data/impact-points-sec42.csv
+            --set impact.strategy=rigid EXIT 3 STDERR_HAS "--set impact.strategy: this key is also a column of --points")
+hs_cli_test(bad.impact.points-missing ARGS impact --config ${S000} --points tests/cli/data/no-such-points.csv
+            EXIT 3 STDERR_HAS "no-such-points.csv")
