@@ -13,8 +13,8 @@ se=$(awk -F': ' '$1 == "standard error" { print $2 }' "$OUT/summary.txt")
 # 1. Every draw simulated once, the masses and speeds within the stated bounds.
 [ "$(($(wc -l < "$r") - 1))" -eq "$n" ] || fail "results.csv has $(($(wc -l < "$r") - 1)) rows for $n draws"
 [ "$(tail -n +2 "$r" | cut -d, -f1 | sort -n -u | wc -l)" -eq "$n" ] || fail "a sample is missing or repeated"
-awk -F, 'NR > 1 && ($2 < 40 || $2 > 130 || $3 < 0.1 || $3 > 0.6) { exit 1 }' "$r" || fail "a draw outside the bounds"
-ok "$n draws, each once, within [40, 130] kg and [0.1, 0.6] m/s"
+awk -F, 'NR > 1 && ($2 < 40 || $2 > 130 || $3 < 0.1 || $3 > 0.6 || $9 < 0.3 || $9 > 0.9) { exit 1 }' "$r" || fail "a draw outside the bounds"
+ok "$n draws, each once, within [40, 130] kg, [0.1, 0.6] m/s and [0.3, 0.9] m"
 
 # 2. P(exceed) in [0, 1] and equal to the fraction of rows whose peak force exceeds the limit (the
 #    example counts the verdict column; here the two force columns are compared), the standard error
@@ -26,15 +26,15 @@ near "$se" "$(awk -v c="$count" -v n="$n" 'BEGIN { q = c / n; printf "%.4f", sqr
 
 # 3. Physics: below bottoming the cover law (seed 000 eq. 5) is linear and every hit starts from
 #    rest, and with the 0.045 s release the peak is at the release instant while the link is held, so
-#    for one mass the peak force is proportional to the speed: peak / speed is the same for every
-#    draw of that mass (relative 1e-6).
-pairs=$(awk -F, 'NR > 1 && $7 == "false" { q = $4 / $3
-           if (!($2 in ref)) ref[$2] = q
-           else { c++; d = q / ref[$2] - 1; if (d < 0) d = -d
-                  if (d > 1e-6) { print "mass " $2 ": " q " vs " ref[$2] > "/dev/stderr"; bad = 1 } } }
-         END { print c + 0; exit bad }' "$r") || fail "peak / speed differs within a mass"
-[ "$pairs" -gt 0 ] || fail "no mass drawn twice: the proportionality check compared nothing"
-ok "peak force proportional to speed within every mass ($pairs comparisons)"
+#    for one mass and contact point the peak force is proportional to the speed: peak / speed is the
+#    same for every draw of that mass and distance (relative 1e-6).
+pairs=$(awk -F, 'NR > 1 && $7 == "false" { q = $4 / $3; g = $2 " kg at " $9 " m"
+           if (!(g in ref)) ref[g] = q
+           else { c++; d = q / ref[g] - 1; if (d < 0) d = -d
+                  if (d > 1e-6) { print "mass " g ": " q " vs " ref[g] > "/dev/stderr"; bad = 1 } } }
+         END { print c + 0; exit bad }' "$r") || fail "peak / speed differs within a mass and distance"
+[ "$pairs" -gt 0 ] || fail "no (mass, distance) drawn twice: the proportionality check compared nothing"
+ok "peak force proportional to speed within every mass and distance ($pairs comparisons)"
 
 # 4. Deterministic: the same seed and N give byte-identical files, with another thread count.
 OUT1=$OUT
