@@ -46,7 +46,9 @@ struct Points {
     return is_list ? list.file() + ":" + std::to_string(list.line(i)) + ": " + at : "sweep point " + at;
   }
   /// The point as an analysis error names it: "sweep point N" or "FILE:LINE".
-  std::string number(size_t i) const { return is_list ? list.file() + ":" + std::to_string(list.line(i)) : "sweep point " + std::to_string(i + 1); }
+  std::string number(size_t i) const {
+    return is_list ? list.file() + ":" + std::to_string(list.line(i)) : "sweep point " + std::to_string(i + 1);
+  }
 };
 
 /// Loads a point's scenario and impact options: the --set overrides, then the point's; an input error
@@ -174,7 +176,8 @@ Points readPoints(const ImpactCliOptions& o, const std::vector<Override>& base) 
   for (const auto& s : base)
     for (const auto& k : pts.list.keys())
       if (s.path == k)
-        throw InputError("--set " + s.path, "", "this key is also a column of --points " + o.points + ": the row would override it; give one of them");
+        throw InputError("--set " + s.path, "",
+                         "this key is also a column of --points " + o.points + ": the row would override it; give one of them");
   return pts;
 }
 
@@ -263,7 +266,8 @@ Command registerImpact(CLI::App& app) {
       "  hs-tool impact --config s.json --sweep impact.human.speed=0.1:1.0:0.001 --format csv --shard 2/8 --no-header\n"
       "  hs-tool impact --config s.json --points draws.csv --format csv --jobs 2 > results.csv\n"
       "    (draws.csv: a header 'impact.human.mass,impact.human.speed,impact.contact.distance', then one row per scenario)\n"
-      "Sweeps and point lists stream their rows (memory does not grow with the grid or the list). Exit 4 with --check when any scenario exceeds its force limit.");
+      "Sweeps and point lists stream their rows (memory does not grow with the grid or the list). Exit 4 with --check when any scenario "
+      "exceeds its force limit.");
   addConfigOptions(sub, o->c);
   CLI::Option* sweep = sub->add_option("--sweep", o->sweeps, "sweep a scenario scalar: KEY=FROM:TO:STEP or KEY=A,B,C (repeat for a grid)");
   sub->add_option("--points", o->points,

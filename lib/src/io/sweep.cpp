@@ -293,11 +293,12 @@ size_t lineEnd(const std::string& text, size_t b) {
 /// Checks one row's fields against the header: as many values as keys, none empty.
 void checkRow(const std::string& where, const std::vector<std::string>& f, const std::vector<std::string>& keys) {
   if (f.size() > keys.size())
-    throw InputError(where, "",
-                     std::to_string(f.size()) + " values, the header names " + std::to_string(keys.size()) + " keys (the last is " +
-                         keys.back() + ")");
+    throw InputError(
+        where, "",
+        std::to_string(f.size()) + " values, the header names " + std::to_string(keys.size()) + " keys (the last is " + keys.back() + ")");
   if (f.size() < keys.size())
-    throw InputError(where, "", "no value for " + keys[f.size()] + " (" + std::to_string(f.size()) + " of " + std::to_string(keys.size()) + " values)");
+    throw InputError(
+        where, "", "no value for " + keys[f.size()] + " (" + std::to_string(f.size()) + " of " + std::to_string(keys.size()) + " values)");
   for (size_t k = 0; k < f.size(); ++k)
     if (f[k].empty()) throw InputError(where, "", "empty value for " + keys[k]);
 }
@@ -309,8 +310,10 @@ PointList::PointList(const std::string& path) : file_(path) {
   keys_ = csvFields(text_, 0, h_end);
   std::set<std::string> seen;
   for (const auto& k : keys_) {
-    if (k.empty()) throw InputError(path + ":1", "", "an empty key in the header (expected KEY,KEY,... naming the overrides, e.g. impact.human.mass)");
-    if (k.find_first_of(" \"=") != std::string::npos) throw InputError(path + ":1", "", "'" + k + "' is not an override key (expected e.g. impact.human.mass)");
+    if (k.empty())
+      throw InputError(path + ":1", "", "an empty key in the header (expected KEY,KEY,... naming the overrides, e.g. impact.human.mass)");
+    if (k.find_first_of(" \"=") != std::string::npos)
+      throw InputError(path + ":1", "", "'" + k + "' is not an override key (expected e.g. impact.human.mass)");
     if (!seen.insert(k).second) throw InputError(path + ":1", "", "the key " + k + " is named twice");
   }
   for (size_t b = h_end + 1; b < text_.size();) {
