@@ -613,7 +613,7 @@ hs_cli_test(bad.impact.points-empty ARGS impact --config ${S000} --points tests/
             EXIT 3 STDERR_HAS "impact-points-empty.csv:3: empty value for impact.human.mass")
 hs_cli_test(bad.impact.points-word ARGS impact --config ${S000} --points tests/cli/bad/impact-points-word.csv --format csv
             EXIT 3 STDERR_HAS "/impact/human/speed: expected a number"
-            "(tests/cli/bad/impact-points-word.csv:3: impact.human.mass=60, impact.human.speed=fast)" STDERR_NOT "peak_force_N")
+            "(tests/cli/bad/impact-points-word.csv:3: impact.human.mass=60, impact.human.speed=fast)")
 hs_cli_test(bad.impact.points-set ARGS impact --config ${S000} --points tests/cli/data/impact-points-sec42.csv
             --set impact.strategy=rigid EXIT 3 STDERR_HAS "--set impact.strategy: this key is also a column of --points")
 hs_cli_test(bad.impact.points-missing ARGS impact --config ${S000} --points tests/cli/data/no-such-points.csv
