@@ -240,6 +240,10 @@ int runImpact(const ImpactCliOptions& o) {
     for (const auto& J : sc.robot.joints) r.joints.push_back({J.name, "", J.type == JointType::Revolute, 0, 0});
     return toCsvText(sweepCsvHeader(pts, r), true);
   };
+  h.single_done = [&]() {
+    if (!o.series.empty()) writeText(seriesCsv(single_r, single_sc.robot), o.series);
+    if (!o.plot.empty()) writeText(plotSvg(single_r), o.plot);
+  };
   TextSink out(o.c.output);
   const bool any_fail = runSweep(ro, h, out);
   out.close();
