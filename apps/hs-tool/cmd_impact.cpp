@@ -277,7 +277,9 @@ Command registerImpact(CLI::App& app) {
   sub->add_option("--points", o->points,
                   "run a list of scenarios instead of a grid: a CSV file whose header names the override keys "
                   "(e.g. impact.human.mass,impact.human.speed) and whose every row is one scenario's values, run in file order")
-      ->excludes(sweep);
+      ->excludes(sweep)
+      ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("needs a file name (it is empty)") : std::string(); },
+                             "FILE"));
   sub->add_option("-j,--jobs", o->jobs, "threads for sweeps (same output for any N)")->check(CLI::Range(1, 256))->default_val(1);
   sub->add_option("--series", o->series, "write the time series (t_s, force_N, compression_m, q, qdot) as CSV to FILE");
   sub->add_option("--plot", o->plot, "write an SVG plot of force over time with the limit to FILE");

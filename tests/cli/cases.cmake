@@ -618,3 +618,6 @@ hs_cli_test(bad.impact.points-set ARGS impact --config ${S000} --points tests/cl
             --set impact.strategy=rigid EXIT 3 STDERR_HAS "--set impact.strategy: this key is also a column of --points")
 hs_cli_test(bad.impact.points-missing ARGS impact --config ${S000} --points tests/cli/data/no-such-points.csv
             EXIT 3 STDERR_HAS "no-such-points.csv")
+# review of issue 22 (sweep, finding 5): an empty file name is a usage error, not the base scenario
+hs_cli_test(bad.impact.points-empty-name ARGS impact --config ${S000} --points=
+            EXIT 2 STDERR_HAS "--points: ")

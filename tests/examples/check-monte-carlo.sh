@@ -24,17 +24,24 @@ count=$(awk -F, 'NR > 1 && $4 + 0 > $5 + 0 { c++ } END { print c + 0 }' "$r")
 near "$p" "$(awk -v c="$count" -v n="$n" 'BEGIN { printf "%.4f", c / n }')" 1e-9 "P(exceed) = peak > limit count / n"
 near "$se" "$(awk -v c="$count" -v n="$n" 'BEGIN { q = c / n; printf "%.4f", sqrt(q * (1 - q) / n) }')" 1e-9 "binomial standard error"
 
-# 3. Physics: below bottoming the cover law (seed 000 eq. 5) is linear and every hit starts from
-#    rest, and with the 0.045 s release the peak is at the release instant while the link is held, so
-#    for one mass and contact point the peak force is proportional to the speed: peak / speed is the
-#    same for every draw of that mass and distance (relative 1e-6).
-pairs=$(awk -F, 'NR > 1 && $7 == "false" { q = $4 / $3; g = $2 " kg at " $9 " m"
-           if (!(g in ref)) ref[g] = q
-           else { c++; d = q / ref[g] - 1; if (d < 0) d = -d
-                  if (d > 1e-6) { print "mass " g ": " q " vs " ref[g] > "/dev/stderr"; bad = 1 } } }
-         END { print c + 0; exit bad }' "$r") || fail "peak / speed differs within a mass and distance"
-[ "$pairs" -gt 0 ] || fail "no (mass, distance) drawn twice: the proportionality check compared nothing"
-ok "peak force proportional to speed within every mass and distance ($pairs comparisons)"
+# 3. Physics, per draw against a closed form (review of issue 22, finding 1): until the clutch opens
+#    at t_r = 0.045 s the link is held, so the person is a mass m on the Kelvin-Voigt cover (seed 000
+#    eq. 5, k = 800 N/m, c = 100 N s/m; configs/scenarios/seed000-link3-hybrid.json):
+#    m x'' + c x' + k x = 0, x(0) = 0, x'(0) = v, and below bottoming the peak is F(t_r) = k x + c x'
+#    (seed 000 sec. 4.2: the peak at the release), whatever the contact point (relative 1e-6).
+checked=$(awk -F, 'NR > 1 && $7 == "false" { m = $2; v = $3; k = 800; c = 100; t = 0.045
+           wn = sqrt(k / m); z = c / (2 * sqrt(k * m)); wd = wn * sqrt(1 - z * z); e = exp(-z * wn * t)
+           x = v / wd * e * sin(wd * t); xd = v * e * (cos(wd * t) - z * wn / wd * sin(wd * t)); F = k * x + c * xd
+           d = $4 / F - 1; if (d < 0) d = -d
+           if (d > 1e-6) { print "sample " $1 ": peak " $4 " N, closed form " F " N" > "/dev/stderr"; bad = 1 }; n++ }
+         END { print n + 0; exit bad }' "$r") || fail "a peak force differs from the held-link closed form"
+[ "$checked" -gt 0 ] || fail "no draw below bottoming: the closed-form check compared nothing"
+ok "peak force equals the held-link closed form F(0.045 s) in every draw below bottoming ($checked draws)"
+# ... and the rows come back in the draws' order (finding 2): mass, speed and distance row by row
+paste -d, <(tail -n +2 "$OUT/draws.csv") <(tail -n +2 "$r") |
+  awk -F, -v nd="$(head -1 "$OUT/draws.csv" | awk -F, '{ print NF }')" '{ if ($2 != $(nd + 2) || $3 != $(nd + 3)) { print "row " NR ": draw " $0 > "/dev/stderr"; exit 1 } }' ||
+  fail "results.csv rows are not in the draws' order"
+ok "results.csv rows in the draws' order"
 
 # 4. Deterministic: the same seed and N give byte-identical files, with another thread count.
 OUT1=$OUT
