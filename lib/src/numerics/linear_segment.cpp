@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "hstool/core/error.hpp"
+
 namespace hstool {
 
 namespace {
@@ -113,7 +115,9 @@ double LinearOscillator::firstDownCrossing(const State& y0, double lx, double lv
     a = b;
     ga = gb;
   }
-  return -1;
+  // never "no crossing" by exhaustion: that would drop an event (a bottoming: the unsafe side)
+  throw AnalysisError("the closed-form contact segment could not bracket an event within 1e8 extrema (t in [" + fmtNum(t_lo) + ", " +
+                      fmtNum(t_hi) + "] s)");
 }
 
 LinearOscillator::State ContactPiece::at(double t) const {
@@ -135,11 +139,17 @@ ContactPiece nextContactPiece(const KelvinVoigtContact& law, double t, const Lin
   auto take = [&](double te, ContactPiece::Ends why) {
     if (te > 0 && te < len) len = te, p.ends = why;
   };
+  // a piece that starts with no force and not at touch closing (delta == 0, delta' > 0) has already
+  // ended: a rounding tie of the end of contact with the kink (review of issue 22, finding 3)
+  if (k * y.x + c * y.v - f <= 0 && !(y.x == 0 && y.v > 0)) {
+    p.t1 = t, p.ends = ContactPiece::Ends::ForceZero;
+    return p;
+  }
   // the end of contact: F = k delta + c delta' - f reaching zero from above
   take(p.osc.firstDownCrossing(y, k, c, f, 0, span), ContactPiece::Ends::ForceZero);
-  if (law.hasKink()) {  // into the core: db - delta reaching zero from above; out of it: delta - db
+  if (law.hasKink()) {  // into the core: db - delta reaching zero from above; out of it: delta - db (before the end of contact)
     const double s = p.hard ? 1.0 : -1.0;
-    take(p.osc.firstDownCrossing(y, s, 0, s * law.db, 0, span), ContactPiece::Ends::Kink);
+    take(p.osc.firstDownCrossing(y, s, 0, s * law.db, 0, len), ContactPiece::Ends::Kink);
   }
   p.t1 = len >= span ? t_end : t + len;
   // dF/dt = k delta' + c delta'' = -(c k / m) delta + (k - c^2 / m) delta' + c f / m
