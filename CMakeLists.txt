@@ -12,6 +12,11 @@ option(HSTOOL_BUILD_TESTS "Build unit and CLI tests" ON)
 option(HSTOOL_BUILD_BENCH "Build Google Benchmark kernels" OFF)
 option(HSTOOL_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(HSTOOL_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers; scripts/fuzz.sh)" OFF)
+# Unity build (CMake's UNITY_BUILD: the library's sources compiled a batch at a
+# time): the Eigen, nlohmann-json and Simbody templates are instantiated once per batch instead of once
+# per file: a clean -j2 build of the library took 222 s (394 s CPU) against 405 s (667 s CPU) here. scripts/setup.sh (so CI) turns it on; it is
+# off by default because an edit then recompiles its whole batch.
+option(HSTOOL_UNITY "Unity build of the library (faster clean builds; the tests stay one file per translation unit)" OFF)
 
 include(GNUInstallDirs)
 

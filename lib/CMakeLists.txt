@@ -66,6 +66,11 @@ add_library(hstool
   src/analyses/impedance/options.cpp
   src/analyses/impedance/writers.cpp
 )
+if(HSTOOL_UNITY)
+  set_target_properties(hstool PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # CGAL stays in its one translation unit (docs/architecture.md)
+  set_source_files_properties(src/geometry/geometry.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 target_include_directories(hstool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(hstool SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(hstool PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${Simbody_LIBRARIES} Threads::Threads CGAL::CGAL urdfdom::urdfdom_model)

@@ -24,5 +24,6 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 BUILD=${HSTOOL_BUILD_DIR:-build}
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release "$@" >&2
+# HSTOOL_UNITY: a clean build compiles the library a batch of files at a time (about half the time)
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DHSTOOL_UNITY=ON "$@" >&2
 cmake --build "$BUILD" -j2 >&2
