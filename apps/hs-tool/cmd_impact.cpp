@@ -189,7 +189,8 @@ int runImpact(const ImpactCliOptions& o) {
   ro.grid_n = pts.size();  // grid points are made on demand (the grid is never held), rows from the file's text
   ro.swept = pts.is_list || !pts.axes.empty();
   if (ro.grid_n > 1 && (!o.series.empty() || !o.plot.empty()))
-    throw InputError("--series/--plot", "", "a time series needs a single scenario (no --sweep with several values)");
+    throw InputError("--series/--plot", "",
+                     "a time series needs a single scenario (no --sweep with several values, no --points file with several rows)");
   ro.slice = {0, ro.grid_n};
   if (!o.shard.empty()) {
     ro.slice = shardSlice(ro.grid_n, parseShard(o.shard));

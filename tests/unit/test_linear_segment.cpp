@@ -239,3 +239,34 @@ TEST(LinearSegment, ReducedPathUsesTheClosedFormWhileTheRobotIsHeld) {
   EXPECT_NEAR(rh.peak_force_N, 62.0565993936, 1e-9);
   EXPECT_EQ(rh.time_of_peak_s, 0.045);
 }
+
+// Review of issue 22 (analytic segments, finding 8): c = 0 (the force starts at zero at touch) and a
+// run cut by `duration` mid-contact, on the reduced path's closed form. Hand calculation for the
+// person (m = 50 kg, v = 0.2 m/s) on the undamped k = 800 N/m cover against the held link (rigid):
+// w = sqrt(k/m) = 4 rad/s, F = v sqrt(k m) sin(w t): peak 40 N at pi/8 s, delta_max = v/w = 0.05 m
+// (below the 0.06 m bottoming), contact pi/4 s, impulse 2 m v = 20 N s; cut at 0.3 s the force still
+// rises: the window's peak is F(0.3) = 40 sin(1.2), delta = 0.05 sin(1.2), impulse m v (1 - cos 1.2).
+TEST(LinearSegment, UndampedCoverAndARunCutMidContact) {
+  const std::string cfg = std::string(HSTOOL_SOURCE_DIR) + "/configs/scenarios/seed000-link3-hybrid.json";
+  auto run = [&](const char* duration) {
+    Scenario sc = loadConfig(
+        cfg, {{"impact.strategy", "rigid"}, {"impact.cover.damping", "0"}, {"impact.human.speed", "0.2"}, {"impact.duration", duration}});
+    return analyseImpact(sc.robot, sc.state, parseImpactOptions(sc));
+  };
+  const ImpactResult full = run("1");
+  EXPECT_EQ(full.ended_by, "separation");
+  EXPECT_NEAR(full.peak_force_N, 40.0, 1e-9 * 40);
+  EXPECT_NEAR(full.time_of_peak_s, M_PI / 8, 1e-9);
+  EXPECT_NEAR(full.max_compression_m, 0.05, 1e-9 * 0.05);
+  EXPECT_NEAR(full.contact_duration_s, M_PI / 4, 1e-9);
+  EXPECT_NEAR(full.impulse_Ns, 20.0, 1e-9 * 20);
+  EXPECT_FALSE(full.in_contact_at_end);
+  const ImpactResult cut = run("0.3");
+  EXPECT_EQ(cut.ended_by, "duration");
+  EXPECT_TRUE(cut.in_contact_at_end);
+  EXPECT_TRUE(cut.force_rising_at_end);
+  EXPECT_TRUE(cut.peak_at_end_of_window);
+  EXPECT_NEAR(cut.peak_force_N, 40 * std::sin(1.2), 1e-9 * 40);
+  EXPECT_NEAR(cut.max_compression_m, 0.05 * std::sin(1.2), 1e-9 * 0.05);
+  EXPECT_NEAR(cut.impulse_Ns, 50 * 0.2 * (1 - std::cos(1.2)), 1e-9 * 10);
+}
