@@ -226,7 +226,8 @@ def row(what, value, note=""):
     rows.append((what, value, note))
 for name in ["BM_BuildMultibody/0", "BM_BuildMultibody/1", "BM_ImpactScenario/0", "BM_ImpactScenario/1",
              "BM_ImpactScenario/2", "BM_ImpactScenario/3", "BM_ImpactScenario/4", "BM_ImpactScenario/5",
-             "BM_EffectiveMassJacobian", "BM_ManipulabilityCore", "BM_ManipulabilityFull", "BM_OptimizerIterations",
+             "BM_EffectiveMassJacobian", "BM_ManipulabilityCore/0", "BM_ManipulabilityCore/1", "BM_ManipulabilityCoreKdl",
+             "BM_ManipulabilityFull", "BM_OptimizerIterations",
              "BM_InfoUr3e", "BM_LoadConfigUr3e", "BM_AssessTrajectory/iterations:1"]:
     if name in kern:
         row(f"kernel {name}", f"{us(name):,.1f} us", kern[name][2])
@@ -306,8 +307,11 @@ targets = [
      speedup >= 1.8 and sw["identical"] == "yes", f"{speedup:.2f}x, identical {sw['identical']}, n = {sw['n']}"),
     ("sweep speed-up 1 -> 2 threads >= 1.8x, Simbody path (identical output)",
      ss["jobs1_s"] / ss["jobs2_s"] >= 1.8 and ss["identical"] == "yes", f"{ss['jobs1_s']/ss['jobs2_s']:.2f}x, identical {ss['identical']}, n = 1000"),
-    ("manipulability >= 100k configurations/s per core (BM_ManipulabilityCore)",
-     1e6 / us("BM_ManipulabilityCore") >= 1e5, f"{1e6 / us('BM_ManipulabilityCore'):,.0f} /s"),
+    ("manipulability >= 100k configurations/s per core (BM_ManipulabilityCore/0, the Eigen kinematics)",
+     1e6 / us("BM_ManipulabilityCore/0") >= 1e5, f"{1e6 / us('BM_ManipulabilityCore/0'):,.0f} /s"),
+    ("issue 22: manipulability core at least as fast as KDL (BM_ManipulabilityCore/0 vs BM_ManipulabilityCoreKdl)",
+     us("BM_ManipulabilityCore/0") <= us("BM_ManipulabilityCoreKdl"),
+     f"{us('BM_ManipulabilityCoreKdl') / us('BM_ManipulabilityCore/0'):.2f}x KDL's speed"),
     ("sweep memory does not grow with the number of scenarios (1e3 vs 1e5)",
      rs["rss_1e5_kB"] <= 1.2 * rs["rss_1e3_kB"] + 2048, f"{rs['rss_1e3_kB']/1024:.1f} MB vs {rs['rss_1e5_kB']/1024:.1f} MB"),
     ("start-up <= 30 ms (hs-tool --version and info ur3e)", max(v_med, i_med) <= 0.030,
